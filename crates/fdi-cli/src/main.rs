@@ -1,0 +1,41 @@
+//! `fdi`: fault detection and classification for vibrating structures, from the command line.
+//!
+//! Exit codes: 0 success; 1 an error (bad input, unreadable file, failed computation), with a
+//! one-line message on stderr; 2 a usage error reported by the argument parser.
+#![allow(clippy::print_stdout, clippy::print_stderr)]
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod output;
+mod simulate;
+
+/// Fault detection and classification for vibrating structures.
+#[derive(Debug, Parser)]
+#[command(name = "fdi", version, about, long_about = None, args_override_self = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Simulate tests of a structural model, optionally with faults, and write one CSV per test.
+    Simulate(simulate::SimulateArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(args) => simulate::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            // One line: the chain of causes joined, most specific last.
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

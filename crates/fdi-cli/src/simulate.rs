@@ -1,0 +1,131 @@
+//! `fdi simulate`: write simulated tests of a model as CSV files.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator, TestRecord};
+use rayon::prelude::*;
+
+use crate::output::{ensure_dir, write_atomic};
+
+/// Arguments of `fdi simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Model file (TOML), e.g. fixtures/models/five-dof.toml.
+    #[arg(long)]
+    model: PathBuf,
+    /// Commanded input: white (unit-variance Gaussian on every actuator), impulse (unit pulse at
+    /// t = 0 on every actuator) or impulse:J (on actuator J only).
+    #[arg(long, default_value = "white")]
+    excitation: String,
+    /// Length of each test (s).
+    #[arg(long)]
+    duration: f64,
+    /// Sample interval (s).
+    #[arg(long)]
+    dt: f64,
+    /// Measurement noise as a fraction of each channel's healthy RMS (0.05 = 5 %).
+    #[arg(long, default_value_t = 0.0)]
+    noise: f64,
+    /// Number of tests to write.
+    #[arg(long, default_value_t = 1)]
+    tests: usize,
+    /// Random seed; test k uses stream k of this seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Fault to inject (repeatable): sensor:I:gain=G, sensor:I:dead, actuator:J:gain=G,
+    /// actuator:J:dead, mass:I:scale=F, spring:I:scale=F (1-based).
+    #[arg(long = "fault", value_name = "SPEC")]
+    faults: Vec<String>,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+pub fn run(args: SimulateArgs) -> Result<ExitCode> {
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        bail!(
+            "--duration must be a positive number of seconds, got {}",
+            args.duration
+        );
+    }
+    if !(args.dt.is_finite() && args.dt > 0.0) {
+        bail!("--dt must be a positive number of seconds, got {}", args.dt);
+    }
+    if args.tests == 0 {
+        bail!("--tests must be at least 1");
+    }
+    let samples = (args.duration / args.dt).round();
+    if !(2.0..=1e9).contains(&samples) {
+        bail!(
+            "--duration {} / --dt {} gives {samples} samples; need 2 to 1e9",
+            args.duration,
+            args.dt
+        );
+    }
+    let model = Model::from_file(&args.model)?;
+    let excitation: Excitation = args.excitation.parse().context("--excitation")?;
+    let faults = args
+        .faults
+        .iter()
+        .map(|s| s.parse::<Fault>())
+        .collect::<Result<Vec<_>, _>>()?;
+    let params = SimulationParams {
+        dt: args.dt,
+        samples: samples as usize,
+        excitation,
+        noise_level: args.noise,
+        seed: args.seed,
+    };
+    let simulator = Simulator::new(&model, &faults, params)?;
+    ensure_dir(&args.out)?;
+    let width = args.tests.to_string().len().max(3);
+    (0..args.tests).into_par_iter().try_for_each(|k| {
+        let record = simulator.simulate(k as u64);
+        let path = args.out.join(format!("test-{:0width$}.csv", k + 1));
+        write_atomic(&path, record_csv(&record).as_bytes())
+    })?;
+    println!(
+        "wrote {} test{} of {} samples ({} inputs, {} outputs, dt {} s) to {}",
+        args.tests,
+        if args.tests == 1 { "" } else { "s" },
+        samples,
+        model.actuators().len(),
+        model.sensors().len(),
+        args.dt,
+        args.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The CSV text of a record: `time,u1..ur,y1..ym`, values in shortest round-trip form.
+pub fn record_csv(record: &TestRecord) -> String {
+    let (n, r, m) = (
+        record.inputs.nrows(),
+        record.inputs.ncols(),
+        record.outputs.ncols(),
+    );
+    let mut text = String::with_capacity(n * (r + m + 1) * 24);
+    text.push_str("time");
+    for j in 1..=r {
+        let _ = write!(text, ",u{j}");
+    }
+    for i in 1..=m {
+        let _ = write!(text, ",y{i}");
+    }
+    text.push('\n');
+    for k in 0..n {
+        let _ = write!(text, "{}", k as f64 * record.dt);
+        for j in 0..r {
+            let _ = write!(text, ",{:e}", record.inputs[(k, j)]);
+        }
+        for i in 0..m {
+            let _ = write!(text, ",{:e}", record.outputs[(k, i)]);
+        }
+        text.push('\n');
+    }
+    text
+}

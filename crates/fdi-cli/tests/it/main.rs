@@ -1,0 +1,5 @@
+//! Integration tests of the `fdi` binary, one test binary with a module per command.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+mod common;
+mod simulate;

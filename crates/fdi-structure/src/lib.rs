@@ -1,0 +1,72 @@
+//! Structural models and their simulation: the first stage of the `fdi` pipeline.
+//!
+//! `fdi-structure` turns a description of a vibrating structure (a lumped spring-mass chain or
+//! full mass and stiffness matrices, a damping model, actuators and sensors) into
+//!
+//! - a modal analysis (natural and damped frequencies, damping ratios, mass-normalised mode
+//!   shapes), see [`Model::modal`];
+//! - a continuous state-space model and its exact zero-order-hold discretisation through a
+//!   Padé scaling-and-squaring matrix exponential ([`expm`]);
+//! - simulated test records with faults injected (sensor gain or death, actuator gain or death,
+//!   changed masses or springs) and measurement noise whose level is fixed by the healthy
+//!   structure, every record drawn from its own random stream so that results never depend on
+//!   thread count ([`Simulator`]).
+//!
+//! Later stages (`fdi-era`, `fdi-align`, `fdi-outlier`, `fdi-expert`) never depend on this crate:
+//! they work on records, whatever produced them. `fdi-pipeline` and the `fdi simulate` command use
+//! it to generate the paper's study.
+//!
+//! # Example
+//!
+//! ```
+//! use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
+//!
+//! let model = Model::from_toml_str(r#"
+//!     [structure]
+//!     kind = "chain"
+//!     masses = [1.0, 1.0]
+//!     springs = [100.0, 100.0, 100.0]
+//!     grounded = "both"
+//!     [damping]
+//!     modal = [0.02, 0.02]
+//!     [[actuators]]
+//!     dof = 1
+//!     [[sensors]]
+//!     dof = 2
+//!     quantity = "displacement"
+//! "#)?;
+//! let modal = model.modal()?;
+//! // Two equal masses between three equal springs: omega^2 = k/m and 3k/m.
+//! assert!((modal.natural_frequencies_hz[0] - 10.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-9);
+//!
+//! let params = SimulationParams {
+//!     dt: 0.01,
+//!     samples: 500,
+//!     excitation: Excitation::WhiteNoise,
+//!     noise_level: 0.05,
+//!     seed: 1,
+//! };
+//! let faults: Vec<Fault> = vec!["sensor:1:gain=0.2".parse()?];
+//! let test = Simulator::new(&model, &faults, params)?.simulate(0);
+//! assert_eq!((test.inputs.nrows(), test.inputs.ncols(), test.outputs.ncols()), (500, 1, 1));
+//! # Ok::<(), fdi_structure::StructureError>(())
+//! ```
+
+mod error;
+mod expm;
+mod fault;
+mod modal;
+mod model;
+mod simulate;
+mod state_space;
+
+pub use error::{Result, StructureError};
+pub use expm::expm;
+pub use fault::Fault;
+pub use modal::ModalAnalysis;
+pub use model::{
+    Actuator, ActuatorSpec, Damping, DampingSpec, Grounding, Model, ModelSpec, Quantity, Sensor,
+    SensorSpec, StructuralChange, Structure, StructureSpec,
+};
+pub use simulate::{Excitation, SimulationParams, Simulator, TestRecord, rms};
+pub use state_space::{DiscreteStateSpace, StateSpace};

@@ -1,0 +1,9 @@
+//! Integration tests of `fdi-structure`, one binary with a module per topic.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+mod common;
+mod faults;
+mod modal;
+mod models;
+mod properties;
+mod response;

@@ -1,0 +1,159 @@
+use fdi_structure::{Model, StructureError};
+
+use crate::common::*;
+
+const BASE: &str = r#"
+[structure]
+kind = "chain"
+masses = [2.0, 1.0]
+springs = [10.0, 20.0, 30.0]
+grounded = "both"
+[damping]
+modal = [0.01, 0.02]
+[[actuators]]
+dof = 1
+[[sensors]]
+dof = 2
+quantity = "velocity"
+"#;
+
+fn err(text: &str) -> String {
+    Model::from_toml_str(text).unwrap_err().to_string()
+}
+
+#[test]
+fn chain_and_matrix_forms_agree() {
+    let chain = Model::from_toml_str(BASE).unwrap();
+    let matrices = BASE.replace(
+        "kind = \"chain\"\nmasses = [2.0, 1.0]\nsprings = [10.0, 20.0, 30.0]\ngrounded = \"both\"",
+        "kind = \"matrices\"\nmass = [[2.0, 0.0], [0.0, 1.0]]\nstiffness = [[30.0, -20.0], [-20.0, 50.0]]",
+    );
+    let full = Model::from_toml_str(&matrices).unwrap();
+    let (a, b) = (chain.modal().unwrap(), full.modal().unwrap());
+    for (x, y) in a
+        .natural_frequencies_hz
+        .iter()
+        .zip(&b.natural_frequencies_hz)
+    {
+        assert!((x - y).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn grounding_sets_the_spring_count() {
+    for (grounded, springs, k11) in [
+        ("left", "[10.0, 20.0]", 30.0),
+        ("right", "[20.0, 30.0]", 20.0),
+    ] {
+        let text = BASE
+            .replace("grounded = \"both\"", &format!("grounded = \"{grounded}\""))
+            .replace("[10.0, 20.0, 30.0]", springs);
+        let model = Model::from_toml_str(&text).unwrap();
+        assert_eq!(model.stiffness_matrix()[(0, 0)], k11);
+    }
+    let free = BASE
+        .replace("grounded = \"both\"", "grounded = \"none\"")
+        .replace("[10.0, 20.0, 30.0]", "[20.0]");
+    let modal = Model::from_toml_str(&free).unwrap().modal().unwrap();
+    assert!(
+        modal.natural_frequencies_hz[0].abs() < 1e-6,
+        "rigid-body mode at 0 Hz"
+    );
+    // Free-free: omega^2 = k (1/m1 + 1/m2).
+    let w = (20.0f64 * (0.5 + 1.0)).sqrt();
+    assert!((modal.natural_frequencies_hz[1] - w / (2.0 * std::f64::consts::PI)).abs() < 1e-12);
+}
+
+#[test]
+fn unknown_keys_are_named() {
+    let e = err(&BASE.replace("grounded = \"both\"", "grounded = \"both\"\nstifness = 3"));
+    assert!(e.contains("stifness"), "{e}");
+    let e = err(&format!("colour = \"red\"\n{BASE}"));
+    assert!(e.contains("colour"), "{e}");
+}
+
+#[test]
+fn out_of_range_values_are_rejected() {
+    let cases = [
+        (BASE.replace("[2.0, 1.0]", "[-2.0, 1.0]"), "mass 1"),
+        (
+            BASE.replace("[10.0, 20.0, 30.0]", "[10.0, 20.0]"),
+            "needs 3 springs",
+        ),
+        (BASE.replace("[0.01, 0.02]", "[0.01, 1.0]"), "mode 2"),
+        (BASE.replace("[0.01, 0.02]", "[0.01]"), "one ratio per mode"),
+        (BASE.replace("dof = 2", "dof = 3"), "sensor 1"),
+        (
+            BASE.replace("[[actuators]]\ndof = 1", "[[actuators]]"),
+            "exactly one of",
+        ),
+        (
+            BASE.replace("quantity = \"velocity\"", "quantity = \"strain\""),
+            "strain",
+        ),
+    ];
+    for (text, needle) in cases {
+        let e = err(&text);
+        assert!(e.contains(needle), "expected '{needle}' in: {e}");
+    }
+}
+
+#[test]
+fn matrices_must_be_square_symmetric_and_definite() {
+    let with = |m: &str, k: &str| {
+        BASE.replace(
+            "kind = \"chain\"\nmasses = [2.0, 1.0]\nsprings = [10.0, 20.0, 30.0]\ngrounded = \"both\"",
+            &format!("kind = \"matrices\"\nmass = {m}\nstiffness = {k}"),
+        )
+    };
+    let e = err(&with(
+        "[[1.0, 0.0], [0.0, 1.0]]",
+        "[[2.0, -1.0], [-1.5, 2.0]]",
+    ));
+    assert!(e.contains("not symmetric"), "{e}");
+    let e = err(&with("[[1.0, 0.0], [0.0]]", "[[2.0, -1.0], [-1.0, 2.0]]"));
+    assert!(e.contains("row 2"), "{e}");
+    let e = Model::from_toml_str(&with(
+        "[[1.0, 2.0], [2.0, 1.0]]",
+        "[[2.0, -1.0], [-1.0, 2.0]]",
+    ))
+    .unwrap_err();
+    assert!(matches!(e, StructureError::MassNotPositiveDefinite), "{e}");
+    let e = Model::from_toml_str(&with(
+        "[[1.0, 0.0], [0.0, 1.0]]",
+        "[[1.0, 3.0], [3.0, 1.0]]",
+    ))
+    .unwrap_err();
+    assert!(
+        matches!(e, StructureError::StiffnessIndefinite { .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn missing_file_and_bad_toml_name_the_file() {
+    let e = Model::from_file("/nonexistent/model.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("/nonexistent/model.toml"), "{e}");
+    let dir = std::env::temp_dir().join(format!("fdi-structure-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("broken.toml");
+    std::fs::write(&path, "[structure\nkind = 1").unwrap();
+    let e = Model::from_file(&path).unwrap_err().to_string();
+    assert!(e.contains("broken.toml") && e.contains("line"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn fixture_is_the_papers_configuration() {
+    let model = five_dof();
+    assert_eq!(model.n_dof(), 5);
+    let dofs: Vec<usize> = model
+        .actuators()
+        .iter()
+        .map(|a| a.weights.iter().position(|w| *w == 1.0).unwrap() + 1)
+        .collect();
+    assert_eq!(dofs, vec![1, 3, 5]);
+    assert_eq!(model.sensors().len(), 5);
+}
