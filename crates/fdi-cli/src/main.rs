@@ -8,7 +8,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod identify;
 mod output;
+mod records;
 mod simulate;
 
 /// Fault detection and classification for vibrating structures.
@@ -23,12 +25,15 @@ struct Cli {
 enum Command {
     /// Simulate tests of a structural model, optionally with faults, and write one CSV per test.
     Simulate(simulate::SimulateArgs),
+    /// Identify a state-space realization and its modes from one test record.
+    Identify(identify::IdentifyArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Identify(args) => identify::run(args),
     };
     match result {
         Ok(code) => code,

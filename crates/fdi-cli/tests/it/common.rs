@@ -34,3 +34,29 @@ pub fn assert_one_line_error(out: &Output, needle: &str) {
     assert!(text.contains(needle), "expected '{needle}' in: {text}");
     assert!(!text.contains("panicked"), "{text}");
 }
+
+/// Simulates `tests` records of the 5-DOF fixture into `dir` (extra arguments appended).
+pub fn simulate_five_dof(dir: &Path, tests: usize, extra: &[&str]) {
+    let model = fixture("models/five-dof.toml");
+    let tests = tests.to_string();
+    let mut args = vec![
+        "simulate",
+        "--model",
+        model.to_str().unwrap(),
+        "--duration",
+        "40",
+        "--dt",
+        "0.02",
+        "--noise",
+        "0.05",
+        "--tests",
+        &tests,
+        "--seed",
+        "5",
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = fdi(&args, None);
+    assert!(out.status.success(), "{}", stderr(&out));
+}

@@ -1,0 +1,273 @@
+//! `fdi identify`: the realization and modes of one test.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use fdi_era::{
+    DEFAULT_HANKEL_BLOCKS, EraParams, MarkovParameters, OkidParams, OrderSelection, Realization,
+    Record, default_observer_order, okid_order_limit, serde_mat,
+};
+use serde_json::json;
+
+use crate::output::write_atomic;
+use crate::records::{TestData, read_test};
+
+/// Arguments of `fdi identify`.
+#[derive(Debug, Args)]
+pub struct IdentifyArgs {
+    /// Test record (CSV with `time`, `u1..ur`, `y1..ym` columns).
+    #[arg(long)]
+    data: PathBuf,
+    /// Model order (number of states). Default: the even order at the largest drop of the
+    /// Hankel singular values.
+    #[arg(long)]
+    order: Option<usize>,
+    /// OKID observer order. Default: ceil(50 / outputs), clamped to 4..50 and to what the record
+    /// length supports.
+    #[arg(long = "observer-order")]
+    observer_order: Option<usize>,
+    /// Hankel block rows and columns, ALPHA,BETA. Default: 20,20.
+    #[arg(long, value_name = "ALPHA,BETA")]
+    hankel: Option<String>,
+    /// Write the realization and modes as JSON.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+/// How the Markov parameters were obtained.
+enum Source {
+    Impulse,
+    Okid {
+        observer_order: usize,
+        condition: f64,
+    },
+}
+
+pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
+    if args.order == Some(0) {
+        bail!("--order must be at least 1");
+    }
+    let data = read_test(&args.data)?;
+    let (alpha, beta) = match &args.hankel {
+        None => (DEFAULT_HANKEL_BLOCKS, DEFAULT_HANKEL_BLOCKS),
+        Some(text) => parse_pair(text).context("--hankel")?,
+    };
+    let count = alpha + beta + 1;
+    let record = Record::new(data.dt, data.inputs.as_ref(), data.outputs.as_ref())
+        .with_context(|| data.path.display().to_string())?;
+    let (markov, source) = markov_parameters(&data, &record, args.observer_order, count)?;
+    let max = match source {
+        Source::Okid { observer_order, .. } => {
+            Some(okid_order_limit(observer_order, record.n_outputs()))
+        }
+        Source::Impulse => None,
+    };
+    let era = EraParams {
+        alpha: Some(alpha),
+        beta: Some(beta),
+        order: match args.order {
+            Some(n) => OrderSelection::Fixed(n),
+            None => OrderSelection::LargestGap { even: true, max },
+        },
+    }
+    .check()?;
+    let realization = era
+        .realize(&markov)
+        .with_context(|| format!("{}: ERA", data.path.display()))?;
+    let modes = realization.modes()?;
+    print!(
+        "{}",
+        report(
+            &data,
+            &source,
+            alpha,
+            beta,
+            args.order,
+            &realization,
+            &modes
+        )
+    );
+    if let Some(path) = &args.json {
+        let value = json!({
+            "order": realization.order(),
+            "dt": realization.dt,
+            "modes": modes.iter().map(|m| json!({
+                "frequency_hz": m.frequency_hz,
+                "natural_frequency_hz": m.natural_frequency_hz,
+                "damping_ratio": m.damping_ratio,
+                "oscillatory": m.oscillatory,
+                "stable": m.stable,
+                "mpc": m.mpc,
+                "emac": m.emac,
+                "emac_output": m.emac_output,
+                "emac_input": m.emac_input,
+                "contribution": m.contribution,
+                "eigenvalue": [m.eigenvalue.re, m.eigenvalue.im],
+                "shape": m.shape.iter().map(|z| [z.re, z.im]).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>(),
+            "hankel_singular_values": realization.hankel_singular_values,
+            "a": serde_mat::to_rows(&realization.a),
+            "b": serde_mat::to_rows(&realization.b),
+            "c": serde_mat::to_rows(&realization.c),
+            "d": serde_mat::to_rows(&realization.d),
+        });
+        let text = serde_json::to_string_pretty(&value)?;
+        write_atomic(path, text.as_bytes())?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn parse_pair(text: &str) -> Result<(usize, usize)> {
+    let parse = |s: &str| -> Result<usize> {
+        match s.trim().parse::<usize>() {
+            Ok(v) if v >= 1 => Ok(v),
+            _ => bail!("'{s}' is not a positive integer"),
+        }
+    };
+    match text.split_once(',') {
+        Some((a, b)) => Ok((parse(a)?, parse(b)?)),
+        None => bail!("expected ALPHA,BETA (e.g. 20,20), got '{text}'"),
+    }
+}
+
+/// True when every input column is zero but for at most one pulse, and some input is pulsed:
+/// then the record is an impulse test (and must pulse every input).
+fn is_impulse(data: &TestData) -> bool {
+    let counts: Vec<usize> = (0..data.inputs.ncols())
+        .map(|j| data.inputs.col(j).iter().filter(|x| **x != 0.0).count())
+        .collect();
+    counts.iter().all(|&c| c <= 1) && counts.contains(&1)
+}
+
+fn markov_parameters(
+    data: &TestData,
+    record: &Record<'_>,
+    observer_order: Option<usize>,
+    count: usize,
+) -> Result<(MarkovParameters, Source)> {
+    let context = || data.path.display().to_string();
+    if is_impulse(data) {
+        let markov = MarkovParameters::from_impulse_records(std::slice::from_ref(record), count)
+            .with_context(context)?;
+        return Ok((markov, Source::Impulse));
+    }
+    let p = observer_order.unwrap_or_else(|| {
+        default_observer_order(record.n_inputs(), record.n_outputs(), record.samples())
+    });
+    let estimate = OkidParams {
+        observer_order: Some(p),
+        markov_count: count,
+        ..OkidParams::default()
+    }
+    .check()?
+    .estimate(record)
+    .with_context(context)?;
+    Ok((
+        estimate.markov,
+        Source::Okid {
+            observer_order: estimate.observer_order,
+            condition: estimate.condition,
+        },
+    ))
+}
+
+fn report(
+    data: &TestData,
+    source: &Source,
+    alpha: usize,
+    beta: usize,
+    order: Option<usize>,
+    realization: &Realization,
+    modes: &[fdi_era::Mode],
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: {} samples, {} inputs, {} outputs, dt {} s",
+        data.path.display(),
+        data.inputs.nrows(),
+        data.inputs.ncols(),
+        data.outputs.ncols(),
+        data.dt
+    );
+    match source {
+        Source::Impulse => {
+            let _ = writeln!(s, "Markov parameters: read from the impulse response");
+        }
+        Source::Okid {
+            observer_order,
+            condition,
+        } => {
+            let _ = writeln!(
+                s,
+                "Markov parameters: OKID, observer order {observer_order} (condition {condition:.1e})"
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "ERA: {alpha} x {beta} block Hankel, order {} ({})",
+        realization.order(),
+        if order.is_some() {
+            "as requested"
+        } else {
+            "largest drop of the singular values"
+        }
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "mode  frequency (Hz)  damping (%)    MPC   EMAC  contribution  notes"
+    );
+    for (i, m) in modes.iter().enumerate() {
+        let mut notes = Vec::new();
+        if !m.oscillatory {
+            notes.push("real pole");
+        }
+        if !m.stable {
+            notes.push("unstable");
+        }
+        if m.oscillatory && m.stable && !m.is_consistent(0.5, 0.5) {
+            notes.push("low consistency");
+        }
+        let _ = writeln!(
+            s,
+            "{:>4}  {:>14.5}  {:>11.3}  {:>5.3}  {:>5}  {:>12.3e}  {}",
+            i + 1,
+            m.frequency_hz,
+            100.0 * m.damping_ratio,
+            m.mpc,
+            m.emac.map_or("-".to_string(), |e| format!("{e:.3}")),
+            m.contribution,
+            notes.join(", ")
+        );
+    }
+    let _ = writeln!(s);
+    let sv = &realization.hankel_singular_values;
+    let first = sv.first().copied().unwrap_or(1.0);
+    let shown = sv.len().min(2 * realization.order() + 10);
+    let _ = writeln!(
+        s,
+        "Hankel singular values / first ({} of {}; the order is marked |):",
+        shown,
+        sv.len()
+    );
+    let mut line = String::from(" ");
+    for (i, v) in sv.iter().take(shown).enumerate() {
+        if i == realization.order() {
+            line.push_str(" |");
+        }
+        let _ = write!(line, " {:.2e}", v / first);
+        if line.len() > 80 {
+            let _ = writeln!(s, "{line}");
+            line = String::from(" ");
+        }
+    }
+    if !line.trim().is_empty() {
+        let _ = writeln!(s, "{line}");
+    }
+    s
+}

@@ -1,0 +1,268 @@
+use std::fs;
+
+use crate::common::*;
+
+/// Damped frequencies of the 5-DOF model (shared/reference/README.md).
+const F_D: [f64; 5] = [2.52947, 4.15850, 6.04170, 8.14713, 9.59481];
+
+#[test]
+fn identifies_the_five_modes_and_writes_json() {
+    let dir = tempfile::tempdir().unwrap();
+    simulate_five_dof(dir.path(), 1, &[]);
+    let data = dir.path().join("test-001.csv");
+    let json = dir.path().join("id.json");
+    let out = fdi(
+        &[
+            "identify",
+            "--data",
+            data.to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("order 10"), "{text}");
+    let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["order"], 10);
+    assert!((v["dt"].as_f64().unwrap() - 0.02).abs() < 1e-12);
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 5);
+    for (m, f) in modes.iter().zip(F_D) {
+        let got = m["frequency_hz"].as_f64().unwrap();
+        assert!((got - f).abs() / f < 0.005, "{got} vs {f}");
+        assert!(m["damping_ratio"].as_f64().unwrap() > 0.0);
+        assert_eq!(m["shape"].as_array().unwrap().len(), 5);
+    }
+    assert_eq!(v["a"].as_array().unwrap().len(), 10);
+    assert_eq!(v["b"].as_array().unwrap()[0].as_array().unwrap().len(), 3);
+    assert_eq!(v["c"].as_array().unwrap().len(), 5);
+    assert_eq!(v["d"].as_array().unwrap().len(), 5);
+    assert_eq!(v["hankel_singular_values"].as_array().unwrap().len(), 60);
+}
+
+#[test]
+fn options_override_the_defaults() {
+    let dir = tempfile::tempdir().unwrap();
+    simulate_five_dof(dir.path(), 1, &[]);
+    let data = dir.path().join("test-001.csv");
+    let json = dir.path().join("id.json");
+    let out = fdi(
+        &[
+            "identify",
+            "--data",
+            data.to_str().unwrap(),
+            "--order",
+            "12",
+            "--observer-order",
+            "6",
+            "--hankel",
+            "15,18",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("observer order 6") && text.contains("15 x 18 block Hankel"),
+        "{text}"
+    );
+    let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["order"], 12);
+    assert_eq!(v["hankel_singular_values"].as_array().unwrap().len(), 54);
+}
+
+#[test]
+fn impulse_records_are_read_directly() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = fixture("models/five-dof.toml");
+    let single = dir.path().join("single.toml");
+    // One actuator at mass 1, so that one impulse record holds every input's response.
+    let text = fs::read_to_string(&model).unwrap();
+    let start = text.find("[[actuators]]").unwrap();
+    let end = text.find("[[sensors]]").unwrap();
+    fs::write(
+        &single,
+        format!(
+            "{}[[actuators]]\ndof = 1\n\n{}",
+            &text[..start],
+            &text[end..]
+        ),
+    )
+    .unwrap();
+    let out = fdi(
+        &[
+            "simulate",
+            "--model",
+            single.to_str().unwrap(),
+            "--excitation",
+            "impulse",
+            "--duration",
+            "4",
+            "--dt",
+            "0.02",
+            "--out",
+            dir.path().to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let data = dir.path().join("test-001.csv");
+    let out = fdi(
+        &[
+            "identify",
+            "--data",
+            data.to_str().unwrap(),
+            "--order",
+            "10",
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("read from the impulse response"), "{text}");
+    // Exact data: the table's five decimals.
+    let freqs: Vec<f64> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("mode"))
+        .skip(1)
+        .take(5)
+        .map(|l| l.split_whitespace().nth(1).unwrap().parse().unwrap())
+        .collect();
+    for (got, want) in freqs.iter().zip(F_D) {
+        assert!((got - want).abs() < 1e-5, "{got} vs {want}");
+    }
+    let out = fdi(
+        &[
+            "identify",
+            "--data",
+            dir.path().join("test-001.csv").to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(out.status.success());
+    let three = tempfile::tempdir().unwrap();
+    let out = fdi(
+        &[
+            "simulate",
+            "--model",
+            model.to_str().unwrap(),
+            "--excitation",
+            "impulse:1",
+            "--duration",
+            "4",
+            "--dt",
+            "0.02",
+            "--out",
+            three.path().to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(out.status.success());
+    let out = fdi(
+        &[
+            "identify",
+            "--data",
+            three.path().join("test-001.csv").to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_one_line_error(&out, "input 2 is never pulsed");
+}
+
+/// `text` with the line starting with `prefix` replaced by `line`.
+fn replace_line(text: &str, prefix: &str, line: &str) -> String {
+    text.lines()
+        .map(|l| if l.starts_with(prefix) { line } else { l })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn malformed_records_give_one_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, body: &str| {
+        let p = dir.path().join(name);
+        fs::write(&p, body).unwrap();
+        p
+    };
+    let mut good = String::from("time,u1,y1\n");
+    for k in 0..200 {
+        good.push_str(&format!(
+            "{},{},{}\n",
+            k as f64 * 0.01,
+            (k as f64).sin(),
+            (k as f64 * 0.3).cos()
+        ));
+    }
+    let cases = [
+        (
+            write("gap.csv", &good.replace("\n0.5,", "\n0.52,")),
+            "gap.csv:52: the time column is not uniform",
+        ),
+        (
+            write("nan.csv", &replace_line(&good, "0.1,", "0.1,NaN,0.5")),
+            "holds NaN",
+        ),
+        (
+            write("text.csv", &replace_line(&good, "0.1,", "0.1,abc,0.5")),
+            "column `u1` holds 'abc', not a number",
+        ),
+        (
+            write("notime.csv", &good.replace("time,", "when,")),
+            "no `time` column",
+        ),
+        (
+            write("noy.csv", &good.replace(",y1", ",z1")),
+            "no output columns",
+        ),
+        (
+            write("ragged.csv", &good.replace("\n0.2,", "\n0.2,1,")),
+            "4 fields where the header has 3",
+        ),
+        (write("header.csv", "time,u1,y1\n"), "0 data rows"),
+        (
+            write("u2.csv", &good.replace("u1", "u2")),
+            "column u1 is missing",
+        ),
+    ];
+    for (path, needle) in cases {
+        let out = fdi(&["identify", "--data", path.to_str().unwrap()], None);
+        assert_one_line_error(&out, needle);
+    }
+    let short = write(
+        "short.csv",
+        &good.lines().take(30).collect::<Vec<_>>().join("\n"),
+    );
+    let out = fdi(&["identify", "--data", short.to_str().unwrap()], None);
+    assert_one_line_error(&out, "short.csv");
+    let out = fdi(
+        &[
+            "identify",
+            "--data",
+            dir.path().join("absent.csv").to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_one_line_error(&out, "absent.csv");
+    let path = write("ok.csv", &good);
+    let out = fdi(
+        &[
+            "identify",
+            "--data",
+            path.to_str().unwrap(),
+            "--hankel",
+            "20",
+        ],
+        None,
+    );
+    assert_one_line_error(&out, "ALPHA,BETA");
+    let out = fdi(
+        &["identify", "--data", path.to_str().unwrap(), "--order", "0"],
+        None,
+    );
+    assert_one_line_error(&out, "at least 1");
+}

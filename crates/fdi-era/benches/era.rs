@@ -1,0 +1,70 @@
+//! Benchmarks of the identification stage: OKID on a 2000-sample record with 3 inputs and 5
+//! outputs, and ERA on a 20 x 20 block Hankel matrix (the sizes of the paper's study).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::hint::black_box;
+use std::path::PathBuf;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fdi_era::{EraParams, OkidParams, OkidSolver, OrderSelection, Record};
+use fdi_structure::{Excitation, Model, SimulationParams, Simulator};
+
+fn test_record() -> fdi_structure::TestRecord {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/models/five-dof.toml");
+    let model = Model::from_file(path).unwrap();
+    let params = SimulationParams {
+        dt: 0.02,
+        samples: 2000,
+        excitation: Excitation::WhiteNoise,
+        noise_level: 0.05,
+        seed: 1,
+    };
+    Simulator::new(&model, &[], params).unwrap().simulate(0)
+}
+
+fn bench(c: &mut Criterion) {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let test = test_record();
+    let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap();
+    for (name, solver) in [
+        ("normal-equations", OkidSolver::NormalEquations),
+        ("qr", OkidSolver::Qr),
+    ] {
+        let okid = OkidParams {
+            observer_order: Some(10),
+            markov_count: 41,
+            regularization: 0.0,
+            solver,
+        }
+        .check()
+        .unwrap();
+        c.bench_function(&format!("okid/2000x3x5/p10/{name}"), |b| {
+            b.iter(|| okid.estimate(black_box(&record)).unwrap())
+        });
+    }
+    let okid = OkidParams {
+        observer_order: Some(10),
+        ..OkidParams::default()
+    }
+    .check()
+    .unwrap();
+    let markov = okid.estimate(&record).unwrap().markov;
+    let era = EraParams {
+        alpha: Some(20),
+        beta: Some(20),
+        order: OrderSelection::Fixed(10),
+    }
+    .check()
+    .unwrap();
+    c.bench_function("era/hankel-20x20/5x3/order10", |b| {
+        b.iter(|| era.realize(black_box(&markov)).unwrap())
+    });
+    let realization = era.realize(&markov).unwrap();
+    c.bench_function("modes/order10", |b| {
+        b.iter(|| black_box(&realization).modes().unwrap())
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,226 @@
+//! The eigensystem realization algorithm (Juang and Pappa, 1985).
+
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{EraError, Result};
+use crate::hankel::hankel;
+use crate::markov::MarkovParameters;
+use crate::realization::{EmacBlocks, Realization};
+
+/// How the model order is chosen from the Hankel singular values.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+pub enum OrderSelection {
+    /// Exactly this order (an error if the Hankel matrix cannot support it).
+    Fixed(usize),
+    /// The order n that maximises sigma_n / sigma_(n+1), the largest drop of the singular values
+    /// (with `even`, only even orders: a structure's modes come in conjugate pairs). The order
+    /// is at most the numerical rank and `max`, and less than the number of singular values.
+    ///
+    /// OKID Markov parameters of an order-p observer are exactly of rank at most p * outputs,
+    /// so their drop to zero there is an artefact of the estimator: give `max` below it
+    /// (see [`okid_order_limit`](crate::okid_order_limit)).
+    LargestGap {
+        /// Restrict to even orders.
+        even: bool,
+        /// Largest order considered.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        max: Option<usize>,
+    },
+    /// The smallest order whose singular values carry this fraction of sum sigma_i^2.
+    Energy {
+        /// Fraction in (0, 1).
+        fraction: f64,
+    },
+}
+
+impl Default for OrderSelection {
+    fn default() -> Self {
+        OrderSelection::LargestGap {
+            even: false,
+            max: None,
+        }
+    }
+}
+
+/// ERA settings as a caller states them; [`EraParams::check`] validates them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct EraParams {
+    /// Block rows of the Hankel matrix. `None`: min(20, (L - 1) / 2) for L Markov parameters.
+    pub alpha: Option<usize>,
+    /// Block columns of the Hankel matrix. `None`: as `alpha`.
+    pub beta: Option<usize>,
+    /// Order selection.
+    pub order: OrderSelection,
+}
+
+/// Default number of block rows and columns when the caller gives none.
+pub const DEFAULT_HANKEL_BLOCKS: usize = 20;
+
+impl EraParams {
+    /// Validates the settings.
+    pub fn check(self) -> Result<Era> {
+        if self.alpha == Some(0) || self.beta == Some(0) {
+            return Err(EraError::InvalidSetting(
+                "the Hankel matrix needs at least one block row and one block column".into(),
+            ));
+        }
+        match self.order {
+            OrderSelection::Fixed(0) => {
+                return Err(EraError::InvalidSetting(
+                    "the model order must be at least 1".into(),
+                ));
+            }
+            OrderSelection::Energy { fraction } if !(fraction > 0.0 && fraction < 1.0) => {
+                return Err(EraError::InvalidSetting(format!(
+                    "the energy fraction must lie in (0, 1), got {fraction}"
+                )));
+            }
+            _ => {}
+        }
+        Ok(Era { params: self })
+    }
+}
+
+/// Validated ERA settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Era {
+    params: EraParams,
+}
+
+impl Era {
+    /// The settings.
+    pub fn params(&self) -> &EraParams {
+        &self.params
+    }
+
+    /// The Hankel block sizes used for `markov`.
+    pub fn hankel_size(&self, markov: &MarkovParameters) -> Result<(usize, usize)> {
+        let available = markov.len().saturating_sub(1);
+        let default = DEFAULT_HANKEL_BLOCKS.min(available / 2);
+        let alpha = self.params.alpha.unwrap_or(default);
+        let beta = self
+            .params
+            .beta
+            .unwrap_or(self.params.alpha.unwrap_or(default));
+        if alpha == 0 || beta == 0 {
+            return Err(EraError::TooShort(format!(
+                "{} Markov parameters cannot fill a Hankel matrix (at least 3 are needed)",
+                markov.len()
+            )));
+        }
+        if alpha + beta > available {
+            return Err(EraError::TooShort(format!(
+                "a {alpha} x {beta} block Hankel pair needs Markov parameters Y0..Y{}, but only \
+                 Y0..Y{available} are available",
+                alpha + beta
+            )));
+        }
+        Ok((alpha, beta))
+    }
+
+    /// Realizes `markov`: H(0) = U S V', truncated to order n, gives
+    /// A = S^-1/2 U' H(1) V S^-1/2, B = first r columns of S^1/2 V', C = first m rows of
+    /// U S^1/2, D = Y0.
+    pub fn realize(&self, markov: &MarkovParameters) -> Result<Realization> {
+        let (alpha, beta) = self.hankel_size(markov)?;
+        let (m, r) = (markov.n_outputs(), markov.n_inputs());
+        let h0 = hankel(markov, alpha, beta, 0);
+        let svd = h0
+            .thin_svd()
+            .map_err(|_| EraError::Decomposition("the Hankel singular value decomposition"))?;
+        let sigma: Vec<f64> = svd.S().column_vector().iter().copied().collect();
+        let rank = numerical_rank(&sigma, alpha * m, beta * r);
+        let n = select_order(&sigma, rank, self.params.order)?;
+        if n > alpha * m || n > beta * r {
+            return Err(EraError::InvalidSetting(format!(
+                "order {n} needs alpha * outputs and beta * inputs of at least {n} (have {} and {})",
+                alpha * m,
+                beta * r
+            )));
+        }
+        if n > rank {
+            return Err(EraError::OrderTooHigh { requested: n, rank });
+        }
+        let h1 = hankel(markov, alpha, beta, 1);
+        let u = svd.U().subcols(0, n);
+        let v = svd.V().subcols(0, n);
+        let sqrt_s: Vec<f64> = sigma[..n].iter().map(|s| s.sqrt()).collect();
+        let core = u.transpose() * &h1 * v;
+        let a = Mat::from_fn(n, n, |i, j| core[(i, j)] / (sqrt_s[i] * sqrt_s[j]));
+        let b = Mat::from_fn(n, r, |i, j| sqrt_s[i] * v[(j, i)]);
+        let c = Mat::from_fn(m, n, |i, j| u[(i, j)] * sqrt_s[j]);
+        let d = markov.get(0).to_owned();
+        let emac_blocks = EmacBlocks {
+            alpha,
+            beta,
+            observability_last: Mat::from_fn(m, n, |i, j| u[((alpha - 1) * m + i, j)] * sqrt_s[j]),
+            controllability_last: Mat::from_fn(n, r, |i, j| sqrt_s[i] * v[((beta - 1) * r + j, i)]),
+        };
+        let realization = Realization {
+            a,
+            b,
+            c,
+            d,
+            dt: markov.dt(),
+            hankel_singular_values: sigma,
+            emac_blocks: Some(emac_blocks),
+        };
+        realization.check_finite()?;
+        Ok(realization)
+    }
+}
+
+/// Singular values above sigma_1 * max(rows, cols) * eps * 10 count towards the rank.
+pub fn numerical_rank(sigma: &[f64], rows: usize, cols: usize) -> usize {
+    let Some(&first) = sigma.first() else {
+        return 0;
+    };
+    let tol = first * rows.max(cols) as f64 * f64::EPSILON * 10.0;
+    sigma.iter().take_while(|s| **s > tol).count()
+}
+
+/// The order chosen by `selection` from non-increasing singular values of numerical rank `rank`.
+pub fn select_order(sigma: &[f64], rank: usize, selection: OrderSelection) -> Result<usize> {
+    if rank == 0 {
+        return Err(EraError::OrderTooHigh {
+            requested: 1,
+            rank: 0,
+        });
+    }
+    match selection {
+        OrderSelection::Fixed(n) => Ok(n),
+        OrderSelection::LargestGap { even, max } => {
+            let step = if even { 2 } else { 1 };
+            let limit = max.map_or(rank, |m| m.min(rank));
+            let mut best: Option<(usize, f64)> = None;
+            let mut n = step;
+            // sigma_(n+1) must exist: the full size of the Hankel matrix cannot be judged.
+            while n <= limit && n < sigma.len() {
+                let next = sigma[n].max(f64::MIN_POSITIVE);
+                let gap = sigma[n - 1] / next;
+                if best.is_none_or(|(_, g)| gap > g) {
+                    best = Some((n, gap));
+                }
+                n += step;
+            }
+            best.map(|(n, _)| n).ok_or(EraError::OrderTooHigh {
+                requested: step,
+                rank: limit,
+            })
+        }
+        OrderSelection::Energy { fraction } => {
+            let total: f64 = sigma.iter().map(|s| s * s).sum();
+            let mut acc = 0.0;
+            for (i, s) in sigma.iter().enumerate().take(rank) {
+                acc += s * s;
+                if acc >= fraction * total {
+                    return Ok(i + 1);
+                }
+            }
+            Ok(rank)
+        }
+    }
+}

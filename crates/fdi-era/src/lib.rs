@@ -1,0 +1,67 @@
+//! System identification for `fdi`: from one test's records to a minimal discrete state-space
+//! realization [A, B, C, D] and its modes.
+//!
+//! This is the first analysis stage of the pipeline. Each healthy and each current test passes
+//! through it:
+//!
+//! 1. **Markov parameters** Y0 = D, Yk = C A^(k-1) B, either read off impulse records
+//!    ([`MarkovParameters::from_impulse_records`]) or estimated from arbitrary input/output
+//!    records by OKID ([`OkidParams`], [`Okid::estimate`]); several tests can be averaged into a
+//!    low-noise reference ([`MarkovParameters::average`]).
+//! 2. **ERA** ([`EraParams`], [`Era::realize`]): block Hankel matrices H(0), H(1), the thin SVD
+//!    of H(0), truncation to order n, and the realization, with all Hankel singular values kept.
+//! 3. **Modes** ([`Realization::modes`]): frequencies, damping, shapes at the sensors and
+//!    participation of the inputs, with MPC and EMAC to tell physical modes from computational
+//!    ones, and [`mac`] to compare shapes.
+//!
+//! `fdi-align` then brings realizations into common coordinates; nothing here depends on how the
+//! records were produced.
+//!
+//! # Example
+//!
+//! ```
+//! use faer::Mat;
+//! use fdi_era::{EraParams, MarkovParameters, OrderSelection};
+//!
+//! // Markov parameters of x[k+1] = 0.9 x[k] + u[k], y = 2 x: Yk = 2 * 0.9^(k-1).
+//! let blocks: Vec<Mat<f64>> = (0..21)
+//!     .map(|k| Mat::from_fn(1, 1, |_, _| if k == 0 { 0.0 } else { 2.0 * 0.9f64.powi(k - 1) }))
+//!     .collect();
+//! let markov = MarkovParameters::new(0.01, blocks)?;
+//! let era = EraParams { order: OrderSelection::Fixed(1), ..EraParams::default() }.check()?;
+//! let realization = era.realize(&markov)?;
+//! assert!((realization.a[(0, 0)] - 0.9).abs() < 1e-12);
+//! let reproduced = realization.markov_parameters(21)?;
+//! assert!(reproduced.relative_difference(&markov) < 1e-12);
+//! # Ok::<(), fdi_era::EraError>(())
+//! ```
+
+mod era;
+mod error;
+mod hankel;
+mod markov;
+mod modal;
+mod okid;
+mod realization;
+mod record;
+pub mod serde_mat;
+
+pub use era::{
+    DEFAULT_HANKEL_BLOCKS, Era, EraParams, OrderSelection, numerical_rank, select_order,
+};
+pub use error::{EraError, Result};
+pub use hankel::hankel;
+pub use markov::MarkovParameters;
+pub use modal::{Mode, mac, mpc};
+pub use okid::{
+    Okid, OkidEstimate, OkidParams, OkidSolver, default_observer_order, okid_order_limit,
+    system_markov_from_observer,
+};
+pub use realization::{EmacBlocks, Realization};
+pub use record::Record;
+
+#[doc(hidden)]
+pub mod internals {
+    //! Exposed for tests and benchmarks only.
+    pub use crate::okid::{normal_equations, regressor};
+}

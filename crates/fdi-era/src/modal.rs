@@ -1,0 +1,243 @@
+//! Modal parameters of a realization and the indicators that tell physical modes from
+//! computational ones.
+
+use faer::prelude::*;
+use faer::{Mat, c64};
+
+use crate::error::{EraError, Result};
+use crate::realization::Realization;
+
+/// One mode of a realization: a conjugate pair of eigenvalues (reported once, with positive
+/// frequency) or a single real eigenvalue.
+#[derive(Debug, Clone)]
+pub struct Mode {
+    /// Discrete eigenvalue lambda (the one with non-negative imaginary part).
+    pub eigenvalue: c64,
+    /// Continuous pole s = ln(lambda) / dt (rad/s).
+    pub pole: c64,
+    /// Damped natural frequency |Im s| / 2 pi (Hz).
+    pub frequency_hz: f64,
+    /// Undamped natural frequency |s| / 2 pi (Hz).
+    pub natural_frequency_hz: f64,
+    /// Critical-damping ratio -Re s / |s|.
+    pub damping_ratio: f64,
+    /// A complex pair (false: a real eigenvalue, no oscillation).
+    pub oscillatory: bool,
+    /// |lambda| < 1.
+    pub stable: bool,
+    /// Mode shape at the sensors, C psi, scaled so its largest component is 1.
+    pub shape: Vec<c64>,
+    /// Modal participation of the inputs: the mode's row of Psi^-1 B, in the same scaling as
+    /// `shape`.
+    pub participation: Vec<c64>,
+    /// Modal phase collinearity in [0, 1]: 1 for a real (monophase) shape.
+    pub mpc: f64,
+    /// Output extended modal amplitude coherence in [0, 1] (`None` without Hankel data).
+    pub emac_output: Option<f64>,
+    /// Input extended modal amplitude coherence in [0, 1].
+    pub emac_input: Option<f64>,
+    /// emac_output * emac_input.
+    pub emac: Option<f64>,
+    /// The mode's share of the impulse response, sum_k |c_i lambda_i^k b_i| over the Hankel
+    /// horizon (twice that for a pair): a mode the data barely excite has a small contribution.
+    pub contribution: f64,
+}
+
+impl Mode {
+    /// Loose test of a physical structural mode: oscillatory, stable, EMAC and MPC at least the
+    /// given limits (EMAC is ignored when unavailable).
+    pub fn is_consistent(&self, min_emac: f64, min_mpc: f64) -> bool {
+        self.oscillatory
+            && self.stable
+            && self.mpc >= min_mpc
+            && self.emac.is_none_or(|e| e >= min_emac)
+    }
+}
+
+/// Modal assurance criterion |a^H b|^2 / (|a|^2 |b|^2), in [0, 1]; 0 if either vector is zero.
+pub fn mac(a: &[c64], b: &[c64]) -> f64 {
+    let mut cross = c64::new(0.0, 0.0);
+    let (mut na, mut nb) = (0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        cross += x.conj() * y;
+        na += x.norm_sqr();
+        nb += y.norm_sqr();
+    }
+    if na == 0.0 || nb == 0.0 {
+        0.0
+    } else {
+        (cross.norm_sqr() / (na * nb)).min(1.0)
+    }
+}
+
+/// Modal phase collinearity ((l1 - l2) / (l1 + l2))^2, with l1, l2 the eigenvalues of the
+/// real/imaginary scatter [[x.x, x.y], [x.y, y.y]] of the shape x + i y.
+pub fn mpc(shape: &[c64]) -> f64 {
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for z in shape {
+        sxx += z.re * z.re;
+        syy += z.im * z.im;
+        sxy += z.re * z.im;
+    }
+    let total = sxx + syy;
+    if total == 0.0 {
+        return 0.0;
+    }
+    (((sxx - syy).powi(2) + 4.0 * sxy * sxy) / (total * total)).min(1.0)
+}
+
+/// Amplitude-and-phase coherence of an identified vector with its prediction: for each entry,
+/// min(|a|/|p|, |p|/|a|) times a phase weight falling linearly from 1 at 0 to 0 at 45 degrees,
+/// averaged with weights |p|^2.
+fn coherence(identified: &[c64], predicted: &[c64]) -> f64 {
+    let mut num = 0.0;
+    let mut den = 0.0;
+    for (a, p) in identified.iter().zip(predicted) {
+        let (na, np) = (a.norm(), p.norm());
+        den += np * np;
+        if na == 0.0 || np == 0.0 {
+            continue;
+        }
+        let ratio = (na / np).min(np / na);
+        let phase = (a / p).arg().abs();
+        let weight = (1.0 - phase / std::f64::consts::FRAC_PI_4).max(0.0);
+        num += ratio * weight * np * np;
+    }
+    if den == 0.0 { 0.0 } else { num / den }
+}
+
+fn complex(m: &Mat<f64>) -> Mat<c64> {
+    Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
+}
+
+impl Realization {
+    /// The modes, sorted by damped frequency. Real and unstable eigenvalues are kept and
+    /// flagged, never dropped.
+    pub fn modes(&self) -> Result<Vec<Mode>> {
+        let n = self.order();
+        if n == 0 {
+            return Ok(Vec::new());
+        }
+        let eig = self
+            .a
+            .eigen()
+            .map_err(|_| EraError::Decomposition("the eigenvalue decomposition of A"))?;
+        let psi = eig.U().to_owned();
+        let lambdas: Vec<c64> = eig.S().column_vector().iter().copied().collect();
+        // Psi^-1 [B, Q_last]: the input side of every mode in one solve.
+        let r = self.n_inputs();
+        let mut rhs = complex(&self.b);
+        if let Some(e) = &self.emac_blocks {
+            let q = complex(&e.controllability_last);
+            let mut both = Mat::<c64>::zeros(n, 2 * r);
+            both.as_mut().submatrix_mut(0, 0, n, r).copy_from(&rhs);
+            both.as_mut().submatrix_mut(0, r, n, r).copy_from(&q);
+            rhs = both;
+        }
+        let left = psi.partial_piv_lu().solve(&rhs);
+        let shapes = complex(&self.c) * &psi;
+        let observed_last = self
+            .emac_blocks
+            .as_ref()
+            .map(|e| complex(&e.observability_last) * &psi);
+        if !(left.is_all_finite() && shapes.is_all_finite()) {
+            return Err(EraError::NumericalFailure("the modal decomposition"));
+        }
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let horizon = self.emac_blocks.as_ref().map_or(1000, |e| e.alpha + e.beta);
+        let m = self.n_outputs();
+        let mut modes = Vec::new();
+        for (i, &lambda) in lambdas.iter().enumerate() {
+            let scale = lambda.norm().max(1e-300);
+            let oscillatory = lambda.im.abs() > 1e-12 * scale;
+            if oscillatory && lambda.im < 0.0 {
+                continue;
+            }
+            let pole = c64::new(scale.ln(), lambda.arg()) / self.dt;
+            let wn = pole.norm();
+            let mut shape: Vec<c64> = (0..m).map(|k| shapes[(k, i)]).collect();
+            let mut participation: Vec<c64> = (0..r).map(|j| left[(i, j)]).collect();
+            let norm_c: f64 = shape.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+            let norm_b: f64 = participation
+                .iter()
+                .map(|z| z.norm_sqr())
+                .sum::<f64>()
+                .sqrt();
+            let radius = lambda.norm();
+            let geometric: f64 = if (radius - 1.0).abs() < 1e-12 {
+                horizon as f64
+            } else {
+                (1.0 - radius.powi(horizon as i32)) / (1.0 - radius)
+            };
+            let contribution = norm_c * norm_b * geometric * if oscillatory { 2.0 } else { 1.0 };
+            let (emac_output, emac_input) = match (&self.emac_blocks, &observed_last) {
+                (Some(e), Some(obs)) => {
+                    let out_id: Vec<c64> = (0..m).map(|k| obs[(k, i)]).collect();
+                    let grow_a = lambda.powu((e.alpha - 1) as u32);
+                    let out_pred: Vec<c64> = shape.iter().map(|z| z * grow_a).collect();
+                    let in_id: Vec<c64> = (0..r).map(|j| left[(i, r + j)]).collect();
+                    let grow_b = lambda.powu((e.beta - 1) as u32);
+                    let in_pred: Vec<c64> = participation.iter().map(|z| z * grow_b).collect();
+                    (
+                        Some(coherence(&out_id, &out_pred)),
+                        Some(coherence(&in_id, &in_pred)),
+                    )
+                }
+                _ => (None, None),
+            };
+            // Scale the shape so that its largest component is 1; the participation takes the
+            // inverse factor so that shape * participation (the residue) is unchanged.
+            if let Some(big) = shape
+                .iter()
+                .copied()
+                .max_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr()))
+                && big.norm() > 0.0
+            {
+                for z in &mut shape {
+                    *z /= big;
+                }
+                for z in &mut participation {
+                    *z *= big;
+                }
+            }
+            modes.push(Mode {
+                eigenvalue: lambda,
+                pole,
+                frequency_hz: pole.im.abs() / two_pi,
+                natural_frequency_hz: wn / two_pi,
+                damping_ratio: if wn > 0.0 { -pole.re / wn } else { 0.0 },
+                oscillatory,
+                stable: radius < 1.0,
+                mpc: mpc(&shape),
+                shape,
+                participation,
+                emac_output,
+                emac_input,
+                emac: emac_output.zip(emac_input).map(|(a, b)| a * b),
+                contribution,
+            });
+        }
+        modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+        Ok(modes)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mac_and_mpc_of_simple_vectors() {
+        let a = [c64::new(1.0, 0.0), c64::new(2.0, 0.0)];
+        let b = [c64::new(0.0, 3.0), c64::new(0.0, 6.0)];
+        assert!((mac(&a, &b) - 1.0).abs() < 1e-15);
+        let c = [c64::new(2.0, 0.0), c64::new(-1.0, 0.0)];
+        assert!(mac(&a, &c).abs() < 1e-15);
+        // A real shape rotated by any phase is still monophase.
+        let rot = c64::new(0.6, 0.8);
+        let rotated: Vec<c64> = a.iter().map(|z| z * rot).collect();
+        assert!((mpc(&rotated) - 1.0).abs() < 1e-15);
+        // Components 90 degrees apart with equal size: no collinearity at all.
+        assert!(mpc(&[c64::new(1.0, 0.0), c64::new(0.0, 1.0)]).abs() < 1e-15);
+    }
+}

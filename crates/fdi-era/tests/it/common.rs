@@ -1,0 +1,55 @@
+use std::path::PathBuf;
+
+use faer::Mat;
+use fdi_era::{MarkovParameters, Record};
+use fdi_structure::{
+    DiscreteStateSpace, Excitation, Model, SimulationParams, Simulator, TestRecord,
+};
+
+pub fn five_dof() -> Model {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/models/five-dof.toml");
+    Model::from_file(path).unwrap()
+}
+
+/// The 5-DOF model with accelerometers instead of displacement sensors (D nonzero).
+pub fn five_dof_accelerometers() -> Model {
+    let model = five_dof();
+    let sensors = model
+        .sensors()
+        .iter()
+        .map(|s| fdi_structure::Sensor {
+            quantity: fdi_structure::Quantity::Acceleration,
+            ..s.clone()
+        })
+        .collect();
+    model.with_sensors(sensors).unwrap()
+}
+
+pub fn simulate(model: &Model, samples: usize, noise: f64, seed: u64, index: u64) -> TestRecord {
+    let params = SimulationParams {
+        dt: 0.02,
+        samples,
+        excitation: Excitation::WhiteNoise,
+        noise_level: noise,
+        seed,
+    };
+    Simulator::new(model, &[], params).unwrap().simulate(index)
+}
+
+pub fn record(test: &TestRecord) -> Record<'_> {
+    Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap()
+}
+
+pub fn true_markov(model: &Model, count: usize) -> (DiscreteStateSpace, MarkovParameters) {
+    let d = model.state_space().unwrap().discretize(0.02).unwrap();
+    let blocks: Vec<Mat<f64>> = d.markov_parameters(count);
+    (d, MarkovParameters::new(0.02, blocks).unwrap())
+}
+
+/// Exact damped frequencies of the model (Hz), ascending.
+pub fn damped_frequencies(model: &Model) -> Vec<f64> {
+    model.modal().unwrap().damped_frequencies_hz
+}
+
+pub const F_D_TABLE: [f64; 5] = [2.52947, 4.15850, 6.04170, 8.14713, 9.59481];

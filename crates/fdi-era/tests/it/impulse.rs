@@ -1,0 +1,76 @@
+use faer::Mat;
+use fdi_era::{EraError, MarkovParameters, Record};
+use fdi_structure::{Excitation, SimulationParams, Simulator};
+
+use crate::common::*;
+
+fn impulse_test(actuator: Option<usize>, samples: usize) -> fdi_structure::TestRecord {
+    let params = SimulationParams {
+        dt: 0.02,
+        samples,
+        excitation: Excitation::Impulse { actuator },
+        noise_level: 0.0,
+        seed: 0,
+    };
+    Simulator::new(&five_dof(), &[], params)
+        .unwrap()
+        .simulate(0)
+}
+
+#[test]
+fn one_record_per_input_gives_the_markov_parameters() {
+    let tests: Vec<_> = (0..3).map(|j| impulse_test(Some(j), 100)).collect();
+    let records: Vec<Record<'_>> = tests.iter().map(record).collect();
+    let markov = MarkovParameters::from_impulse_records(&records, 60).unwrap();
+    let (_, truth) = true_markov(&five_dof(), 60);
+    assert!(markov.relative_difference(&truth) < 1e-12);
+}
+
+#[test]
+fn staggered_pulses_in_one_record_are_separated() {
+    // Pulses of amplitude 2 on inputs 3, 1, 2, 30 s apart: the slowest decay, exp(-zeta w t)
+    // of mode 1, is below 1e-6 by the next pulse.
+    let n = 4500;
+    let mut u = Mat::<f64>::zeros(n, 3);
+    u[(0, 2)] = 2.0;
+    u[(1500, 0)] = 2.0;
+    u[(3000, 1)] = 2.0;
+    let d = five_dof().state_space().unwrap().discretize(0.02).unwrap();
+    let y = d.simulate(u.as_ref());
+    let rec = Record::new(0.02, u.as_ref(), y.as_ref()).unwrap();
+    let markov = MarkovParameters::from_impulse_records(&[rec], 50).unwrap();
+    let (_, truth) = true_markov(&five_dof(), 50);
+    let err = markov.relative_difference(&truth);
+    assert!(err < 1e-5, "separation error {err:e}");
+}
+
+#[test]
+fn simultaneous_pulses_cannot_be_separated() {
+    let test = impulse_test(None, 100);
+    let err = MarkovParameters::from_impulse_records(&[record(&test)], 40).unwrap_err();
+    assert!(matches!(err, EraError::Impulse(_)), "{err}");
+    assert!(err.to_string().contains("same sample"), "{err}");
+}
+
+#[test]
+fn non_impulse_inputs_and_missing_inputs_are_errors() {
+    let white = simulate(&five_dof(), 100, 0.0, 1, 0);
+    let err = MarkovParameters::from_impulse_records(&[record(&white)], 40).unwrap_err();
+    assert!(err.to_string().contains("use OKID"), "{err}");
+    let only_first = impulse_test(Some(0), 100);
+    let err = MarkovParameters::from_impulse_records(&[record(&only_first)], 40).unwrap_err();
+    assert!(err.to_string().contains("input 2 is never pulsed"), "{err}");
+    let tests: Vec<_> = (0..3).map(|j| impulse_test(Some(j), 30)).collect();
+    let records: Vec<Record<'_>> = tests.iter().map(record).collect();
+    let err = MarkovParameters::from_impulse_records(&records, 40).unwrap_err();
+    assert!(matches!(err, EraError::TooShort(_)), "{err}");
+}
+
+#[test]
+fn measured_impulse_responses_map_to_columns() {
+    let tests: Vec<_> = (0..3).map(|j| impulse_test(Some(j), 80)).collect();
+    let responses: Vec<_> = tests.iter().map(|t| t.outputs.as_ref()).collect();
+    let markov = MarkovParameters::from_impulse_responses(0.02, &responses, 80).unwrap();
+    let (_, truth) = true_markov(&five_dof(), 80);
+    assert!(markov.relative_difference(&truth) < 1e-12);
+}

@@ -1,0 +1,8 @@
+//! Integration tests of `fdi-era`, one binary with a module per topic.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+mod common;
+mod errors;
+mod exact;
+mod impulse;
+mod okid;

@@ -1,0 +1,214 @@
+use faer::Mat;
+use fdi_era::{
+    EraParams, MarkovParameters, OkidParams, OkidSolver, OrderSelection,
+    system_markov_from_observer,
+};
+
+use crate::common::*;
+
+fn okid(p: usize, count: usize, solver: OkidSolver) -> fdi_era::Okid {
+    OkidParams {
+        observer_order: Some(p),
+        markov_count: count,
+        regularization: 0.0,
+        solver,
+    }
+    .check()
+    .unwrap()
+}
+
+fn era10() -> fdi_era::Era {
+    EraParams {
+        alpha: Some(20),
+        beta: Some(20),
+        order: OrderSelection::Fixed(10),
+    }
+    .check()
+    .unwrap()
+}
+
+#[test]
+fn recursion_uses_every_term_including_d() {
+    // Observer Markov parameters of a known system and observer gain, built from their
+    // definition: Ybar_i^u = C Abar^(i-1) (B + G D), Ybar_i^y = -C Abar^(i-1) G, Abar = A + G C.
+    let a = Mat::from_fn(3, 3, |i, j| {
+        [[0.5, 0.2, 0.0], [-0.1, 0.7, 0.3], [0.0, -0.2, 0.6]][i][j]
+    });
+    let b = Mat::from_fn(3, 2, |i, j| [[1.0, 0.0], [0.5, -1.0], [0.0, 2.0]][i][j]);
+    let c = Mat::from_fn(2, 3, |i, j| [[1.0, 0.0, 1.0], [0.0, 2.0, -1.0]][i][j]);
+    let d = Mat::from_fn(2, 2, |i, j| [[0.3, -0.2], [0.1, 0.4]][i][j]);
+    let g = Mat::from_fn(3, 2, |i, j| [[-0.2, 0.1], [0.0, -0.3], [0.1, 0.0]][i][j]);
+    let abar = &a + &g * &c;
+    let bu = &b + &g * &d;
+    let p = 60; // Abar^60 is negligible.
+    let mut power = Mat::<f64>::identity(3, 3);
+    let mut observer = Vec::new();
+    for _ in 0..p {
+        observer.push((&c * &power * &bu, -1.0 * (&c * &power * &g)));
+        power = &power * &abar;
+    }
+    let got = system_markov_from_observer(&d, &observer, 30);
+    let mut ab = b.clone();
+    for (k, yk) in got.iter().enumerate() {
+        let want = if k == 0 {
+            d.clone()
+        } else {
+            let y = &c * &ab;
+            ab = &a * &ab;
+            y
+        };
+        assert!((yk - &want).norm_max() < 1e-12, "Y{k}");
+    }
+    // Dropping the i = k term (the one multiplying Y0 = D) breaks Y1 already.
+    let y1_wrong = &observer[0].0;
+    assert!((y1_wrong - &c * &b).norm_max() > 1e-2);
+}
+
+fn check_noise_free(model: &fdi_structure::Model, solver: OkidSolver) {
+    // p = 2: two past output vectors of 5 sensors span the 10 states exactly, so the noise-free
+    // regression has a unique solution.
+    let test = simulate(model, 2000, 0.0, 3, 0);
+    let estimate = okid(2, 41, solver).estimate(&record(&test)).unwrap();
+    let (_, truth) = true_markov(model, 41);
+    let err = estimate.markov.relative_difference(&truth);
+    assert!(err < 1e-8, "{solver:?}: Markov parameters off by {err:e}");
+    let modes = era10().realize(&estimate.markov).unwrap().modes().unwrap();
+    let exact = damped_frequencies(model);
+    assert_eq!(modes.len(), 5);
+    for (i, mode) in modes.iter().enumerate() {
+        assert!(
+            (mode.frequency_hz - exact[i]).abs() < 1e-6,
+            "mode {}",
+            i + 1
+        );
+        assert!(
+            (mode.frequency_hz - F_D_TABLE[i]).abs() < 1e-5,
+            "mode {}",
+            i + 1
+        );
+        assert!(mode.emac.unwrap() > 0.999 && mode.mpc > 0.999);
+    }
+}
+
+#[test]
+fn noise_free_displacement_data_give_the_exact_markov_parameters() {
+    let model = five_dof();
+    check_noise_free(&model, OkidSolver::NormalEquations);
+    check_noise_free(&model, OkidSolver::Qr);
+}
+
+#[test]
+fn noise_free_accelerometer_data_give_the_exact_markov_parameters() {
+    let model = five_dof_accelerometers();
+    check_noise_free(&model, OkidSolver::NormalEquations);
+    check_noise_free(&model, OkidSolver::Qr);
+}
+
+#[test]
+fn normal_equations_equal_the_explicit_regressor_gram() {
+    let model = five_dof();
+    let test = simulate(&model, 300, 0.05, 1, 0);
+    let rec = record(&test);
+    let p = 7;
+    let (g, rhs) = fdi_era::internals::normal_equations(&rec, p);
+    let phi = fdi_era::internals::regressor(&rec, p);
+    let g_direct = phi.transpose() * &phi;
+    let target = test.outputs.as_ref().subrows(p, 300 - p);
+    let rhs_direct = phi.transpose() * target;
+    // Entries span inputs (~1) and outputs (~1e-5): compare each entry to its own scale.
+    for i in 0..g.nrows() {
+        for j in 0..g.ncols() {
+            let scale = (g_direct[(i, i)] * g_direct[(j, j)]).sqrt();
+            assert!(
+                (g[(i, j)] - g_direct[(i, j)]).abs() < 1e-10 * scale,
+                "G({i}, {j})"
+            );
+        }
+        for j in 0..rhs.ncols() {
+            let scale = (g_direct[(i, i)] * target.col(j).squared_norm_l2()).sqrt();
+            assert!(
+                (rhs[(i, j)] - rhs_direct[(i, j)]).abs() < 1e-10 * scale,
+                "R({i}, {j})"
+            );
+        }
+    }
+}
+
+#[test]
+fn five_percent_noise_keeps_frequencies_and_damping_close() {
+    let model = five_dof();
+    let exact = model.modal().unwrap();
+    let okid = okid(10, 41, OkidSolver::NormalEquations);
+    for index in 0..5 {
+        let test = simulate(&model, 4000, 0.05, 17, index);
+        let estimate = okid.estimate(&record(&test)).unwrap();
+        let modes = era10().realize(&estimate.markov).unwrap().modes().unwrap();
+        assert_eq!(modes.len(), 5);
+        for (i, mode) in modes.iter().enumerate() {
+            let f = exact.damped_frequencies_hz[i];
+            let rel = (mode.frequency_hz - f).abs() / f;
+            assert!(
+                rel < 0.005,
+                "test {index} mode {}: {} vs {f} Hz",
+                i + 1,
+                mode.frequency_hz
+            );
+            let dz = (mode.damping_ratio - exact.damping_ratios[i]).abs();
+            assert!(
+                dz < 0.005,
+                "test {index} mode {}: damping off by {dz}",
+                i + 1
+            );
+        }
+    }
+}
+
+#[test]
+fn two_data_sets_give_the_same_system() {
+    let model = five_dof();
+    let okid = okid(2, 41, OkidSolver::Qr);
+    let a = simulate(&model, 1500, 0.0, 1, 0);
+    let b = simulate(&model, 2500, 0.0, 2, 7);
+    let ra = era10()
+        .realize(&okid.estimate(&record(&a)).unwrap().markov)
+        .unwrap();
+    let rb = era10()
+        .realize(&okid.estimate(&record(&b)).unwrap().markov)
+        .unwrap();
+    let (ma, mb) = (ra.modes().unwrap(), rb.modes().unwrap());
+    for (x, y) in ma.iter().zip(&mb) {
+        assert!((x.eigenvalue - y.eigenvalue).norm() < 1e-9);
+    }
+    let ya = ra.markov_parameters(60).unwrap();
+    let yb = rb.markov_parameters(60).unwrap();
+    assert!(ya.relative_difference(&yb) < 1e-8);
+}
+
+#[test]
+fn averaging_reduces_the_noise() {
+    let model = five_dof();
+    let okid = okid(10, 41, OkidSolver::NormalEquations);
+    let (_, truth) = true_markov(&model, 41);
+    let sets: Vec<MarkovParameters> = (0..16)
+        .map(|k| {
+            okid.estimate(&record(&simulate(&model, 2000, 0.05, 5, k)))
+                .unwrap()
+                .markov
+        })
+        .collect();
+    let single = sets[0].relative_difference(&truth);
+    let mean = MarkovParameters::average(&sets)
+        .unwrap()
+        .relative_difference(&truth);
+    assert!(mean < 0.5 * single, "average {mean:e} vs single {single:e}");
+}
+
+#[test]
+fn default_observer_order_follows_its_rule() {
+    assert_eq!(fdi_era::default_observer_order(3, 5, 2000), 10);
+    assert_eq!(fdi_era::default_observer_order(1, 32, 5000), 4);
+    assert_eq!(fdi_era::default_observer_order(1, 1, 100_000), 50);
+    // Short records lower it until the regression has four samples per unknown.
+    let p = fdi_era::default_observer_order(3, 5, 300);
+    assert!(300 >= p + 4 * (3 + 8 * p) && 300 < (p + 1) + 4 * (3 + 8 * (p + 1)));
+}
