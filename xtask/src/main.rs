@@ -6,15 +6,21 @@ use std::process::{Command, ExitCode};
 
 use anyhow::{Context, Result, bail};
 
-const USAGE: &str = "usage: cargo xtask <task>
+mod figures;
+mod table2;
+
+const USAGE: &str = "usage: cargo xtask <task> [options]
 
 tasks:
-  ci    run what CI runs: cargo fmt --check, clippy -D warnings, the test suite";
+  reproduce-table2 [--seed S] [--config FILE] [--json OUT] [--figures DIR] [--stats paper|robust]
+                   the paper's simulation study (Table 2)
+  ci               run what CI runs: cargo fmt --check, clippy -D warnings, the test suite";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("ci") => ci(),
+        Some("reproduce-table2") => table2::run(&args[1..]),
         Some("-h" | "--help" | "help") | None => {
             println!("{USAGE}");
             Ok(())
@@ -31,7 +37,7 @@ fn main() -> ExitCode {
 }
 
 /// The workspace root (xtask lives one level below it).
-fn workspace_root() -> PathBuf {
+pub(crate) fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .map(Path::to_path_buf)

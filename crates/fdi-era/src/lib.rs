@@ -40,6 +40,7 @@ mod era;
 mod error;
 mod hankel;
 mod markov;
+mod matching;
 mod modal;
 mod okid;
 mod realization;
@@ -52,7 +53,8 @@ pub use era::{
 pub use error::{EraError, Result};
 pub use hankel::hankel;
 pub use markov::MarkovParameters;
-pub use modal::{Mode, mac, mpc};
+pub use matching::{ModeMatching, assign};
+pub use modal::{ModalDecomposition, Mode, mac, mpc};
 pub use okid::{
     Okid, OkidEstimate, OkidParams, OkidSolver, default_observer_order, okid_order_limit,
     system_markov_from_observer,
@@ -64,4 +66,7 @@ pub use record::Record;
 pub mod internals {
     //! Exposed for tests and benchmarks only.
     pub use crate::okid::{normal_equations, regressor};
+    pub use crate::testing::random_stable_system;
 }
+
+mod testing;

@@ -110,13 +110,34 @@ fn complex(m: &Mat<f64>) -> Mat<c64> {
     Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
 }
 
+/// The modes of a realization together with their eigenvectors.
+#[derive(Debug, Clone)]
+pub struct ModalDecomposition {
+    /// The modes, sorted by damped frequency.
+    pub modes: Vec<Mode>,
+    /// Right eigenvector psi of each mode (column k belongs to `modes[k]`; for a pair, the
+    /// eigenvector of the eigenvalue with positive imaginary part), unscaled.
+    pub right: Mat<c64>,
+    /// The matching rows of Psi^-1 (row k belongs to `modes[k]`), so that q_k = left_k x.
+    pub left: Mat<c64>,
+}
+
 impl Realization {
     /// The modes, sorted by damped frequency. Real and unstable eigenvalues are kept and
     /// flagged, never dropped.
     pub fn modes(&self) -> Result<Vec<Mode>> {
+        Ok(self.modal_decomposition()?.modes)
+    }
+
+    /// The modes with their right and left eigenvectors.
+    pub fn modal_decomposition(&self) -> Result<ModalDecomposition> {
         let n = self.order();
         if n == 0 {
-            return Ok(Vec::new());
+            return Ok(ModalDecomposition {
+                modes: Vec::new(),
+                right: Mat::zeros(0, 0),
+                left: Mat::zeros(0, 0),
+            });
         }
         let eig = self
             .a
@@ -124,8 +145,9 @@ impl Realization {
             .map_err(|_| EraError::Decomposition("the eigenvalue decomposition of A"))?;
         let psi = eig.U().to_owned();
         let lambdas: Vec<c64> = eig.S().column_vector().iter().copied().collect();
-        // Psi^-1 [B, Q_last]: the input side of every mode in one solve.
+        // Psi^-1, then [B, Q_last] in modal coordinates.
         let r = self.n_inputs();
+        let psi_inv = psi.partial_piv_lu().solve(Mat::<c64>::identity(n, n));
         let mut rhs = complex(&self.b);
         if let Some(e) = &self.emac_blocks {
             let q = complex(&e.controllability_last);
@@ -134,19 +156,20 @@ impl Realization {
             both.as_mut().submatrix_mut(0, r, n, r).copy_from(&q);
             rhs = both;
         }
-        let left = psi.partial_piv_lu().solve(&rhs);
+        let left = &psi_inv * &rhs;
         let shapes = complex(&self.c) * &psi;
         let observed_last = self
             .emac_blocks
             .as_ref()
             .map(|e| complex(&e.observability_last) * &psi);
-        if !(left.is_all_finite() && shapes.is_all_finite()) {
+        if !(left.is_all_finite() && shapes.is_all_finite() && psi_inv.is_all_finite()) {
             return Err(EraError::NumericalFailure("the modal decomposition"));
         }
         let two_pi = 2.0 * std::f64::consts::PI;
         let horizon = self.emac_blocks.as_ref().map_or(1000, |e| e.alpha + e.beta);
         let m = self.n_outputs();
         let mut modes = Vec::new();
+        let mut columns = Vec::new();
         for (i, &lambda) in lambdas.iter().enumerate() {
             let scale = lambda.norm().max(1e-300);
             let oscillatory = lambda.im.abs() > 1e-12 * scale;
@@ -200,6 +223,7 @@ impl Realization {
                     *z *= big;
                 }
             }
+            columns.push(i);
             modes.push(Mode {
                 eigenvalue: lambda,
                 pole,
@@ -217,8 +241,17 @@ impl Realization {
                 contribution,
             });
         }
-        modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-        Ok(modes)
+        let mut order: Vec<usize> = (0..modes.len()).collect();
+        order.sort_by(|&a, &b| modes[a].frequency_hz.total_cmp(&modes[b].frequency_hz));
+        let right = Mat::from_fn(n, order.len(), |i, k| psi[(i, columns[order[k]])]);
+        let left_rows = Mat::from_fn(order.len(), n, |k, j| psi_inv[(columns[order[k]], j)]);
+        let mut slots: Vec<Option<Mode>> = modes.into_iter().map(Some).collect();
+        let modes = order.iter().filter_map(|&k| slots[k].take()).collect();
+        Ok(ModalDecomposition {
+            modes,
+            right,
+            left: left_rows,
+        })
     }
 }
 

@@ -1,6 +1,7 @@
 //! Integration tests of the `fdi` binary, one test binary with a module per command.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
+mod classify;
 mod common;
 mod identify;
 mod simulate;

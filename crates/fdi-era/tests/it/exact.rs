@@ -1,6 +1,6 @@
-use faer::linalg::solvers::DenseSolveCore;
 use faer::{Mat, c64};
-use fdi_era::{EraParams, MarkovParameters, OrderSelection, Realization};
+use fdi_era::internals::random_stable_system;
+use fdi_era::{EraParams, MarkovParameters, OrderSelection};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
@@ -12,40 +12,6 @@ fn runner(cases: u32) -> TestRunner {
         },
         TestRng::from_seed(RngAlgorithm::ChaCha, &[3; 32]),
     )
-}
-
-/// A random stable discrete system of order n with well-separated eigenvalues, in random
-/// (well-conditioned) coordinates.
-fn system(n: usize, r: usize, m: usize, u: &[f64]) -> Realization {
-    let mut next = {
-        let mut i = 0;
-        move || {
-            i += 1;
-            u[(i - 1) % u.len()]
-        }
-    };
-    let pairs = n / 2;
-    let mut a = Mat::<f64>::zeros(n, n);
-    for p in 0..pairs {
-        let rho = 0.5 + 0.45 * next();
-        let theta = (p as f64 + 0.3 + 0.4 * next()) / pairs as f64 * 3.0;
-        let (s, c) = theta.sin_cos();
-        a[(2 * p, 2 * p)] = rho * c;
-        a[(2 * p, 2 * p + 1)] = -rho * s;
-        a[(2 * p + 1, 2 * p)] = rho * s;
-        a[(2 * p + 1, 2 * p + 1)] = rho * c;
-    }
-    if n % 2 == 1 {
-        a[(n - 1, n - 1)] = 0.3 + 0.5 * next();
-    }
-    let t = Mat::from_fn(n, n, |i, j| {
-        f64::from(u8::from(i == j)) + 0.3 * (next() - 0.5)
-    });
-    let t_inv = t.partial_piv_lu().inverse();
-    let b = Mat::from_fn(n, r, |_, _| 2.0 * next() - 1.0);
-    let c = Mat::from_fn(m, n, |_, _| 2.0 * next() - 1.0);
-    let d = Mat::from_fn(m, r, |_, _| 2.0 * next() - 1.0);
-    Realization::new(&t * &a * &t_inv, &t * &b, &c * &t_inv, d, 0.01).unwrap()
 }
 
 fn sorted_eigenvalues(a: &Mat<f64>) -> Vec<c64> {
@@ -64,7 +30,7 @@ fn era_reproduces_random_mimo_systems() {
         .prop_flat_map(|(n, r, m)| (Just((n, r, m)), proptest::collection::vec(0.0f64..1.0, 64)));
     runner(96)
         .run(&strategy, |((n, r, m), u)| {
-            let truth = system(n, r, m, &u);
+            let truth = random_stable_system(n, r, m, &u).unwrap();
             let alpha = n.div_ceil(m) + 4;
             let beta = n.div_ceil(r) + 4;
             let count = alpha + beta + 1;
@@ -117,7 +83,7 @@ fn era_reproduces_random_mimo_systems() {
 
 #[test]
 fn hankel_singular_values_are_returned_in_full() {
-    let truth = system(6, 2, 3, &[0.2, 0.7, 0.4, 0.9, 0.1, 0.5, 0.3, 0.8]);
+    let truth = random_stable_system(6, 2, 3, &[0.2, 0.7, 0.4, 0.9, 0.1, 0.5, 0.3, 0.8]).unwrap();
     let markov = truth.markov_parameters(21).unwrap();
     let realized = EraParams {
         alpha: Some(10),
@@ -165,12 +131,13 @@ fn energy_rule_keeps_the_requested_fraction() {
 
 #[test]
 fn similarity_preserves_markov_parameters_and_modes() {
-    let truth = system(
+    let truth = random_stable_system(
         8,
         2,
         3,
         &[0.15, 0.62, 0.48, 0.91, 0.05, 0.37, 0.73, 0.29, 0.84],
-    );
+    )
+    .unwrap();
     let t = Mat::from_fn(8, 8, |i, j| {
         if i == j {
             2.0
@@ -178,7 +145,7 @@ fn similarity_preserves_markov_parameters_and_modes() {
             0.1 * ((i * 7 + j * 3) % 5) as f64
         }
     });
-    let t_inv = t.partial_piv_lu().inverse();
+    let t_inv = faer::linalg::solvers::DenseSolveCore::inverse(&t.partial_piv_lu());
     let moved = truth.similarity(t.as_ref(), t_inv.as_ref()).unwrap();
     let (a, b): (MarkovParameters, MarkovParameters) = (
         truth.markov_parameters(30).unwrap(),

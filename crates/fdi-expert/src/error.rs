@@ -1,0 +1,15 @@
+//! The error type of `fdi-expert`.
+
+/// What can go wrong when reading thresholds or classifying.
+#[derive(Debug, thiserror::Error)]
+pub enum ExpertError {
+    /// A thresholds file is not valid TOML or has unknown keys.
+    #[error("invalid thresholds: {0}")]
+    Parse(String),
+    /// A threshold or coefficient is out of range.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// Result alias of this crate.
+pub type Result<T, E = ExpertError> = std::result::Result<T, E>;

@@ -1,0 +1,638 @@
+//! Outlier statistics: Mahalanobis discordances of aligned realizations against the healthy
+//! population, reduced to the six coefficients of the paper's Table 1.
+//!
+//! This stage follows `fdi-align` and feeds `fdi-expert`. Every aligned realization yields
+//! [`Observation`]s in four groups, each group made of *slots*:
+//!
+//! | group | slots | variables per slot |
+//! |---|---|---|
+//! | A | each row of A (n) | n |
+//! | B | each column of B (r) | n |
+//! | C | each row of C (m) | n |
+//! | frequencies | each oscillatory mode of the reference | 1 (damped frequency, Hz) |
+//!
+//! For every slot the healthy realizations give a mean and a covariance estimate; the
+//! discordance of a realization in that slot is its squared Mahalanobis distance from the
+//! healthy mean, D = (x - mean)' S^-1 (x - mean) (Eq. 3), evaluated through the Cholesky factor
+//! of S, never an explicit inverse. [`Baseline::fit`] estimates the slots and scores the healthy
+//! realizations; [`Baseline::compare`] scores current ones and forms the coefficients.
+//!
+//! Frequencies need their modes matched first: each realization's modes are paired with the
+//! reference's by frequency and shape ([`fdi_era::ModeMatching`]), so that a spurious or missing
+//! mode is recorded as missing rather than compared with the wrong reference mode.
+//!
+//! Two options keep the statistics honest when the healthy set is small (see `docs/statistics.md`):
+//! the Ledoit-Wolf shrinkage covariance ([`CovarianceEstimator::LedoitWolf`]) and leave-one-out
+//! healthy discordances ([`HealthyScoring::LeaveOneOut`]). [`StatsParams::paper`] is the
+//! published estimator, [`StatsParams::robust`] the two options together.
+//!
+//! # Example
+//!
+//! ```
+//! use faer::Mat;
+//! use fdi_outlier::{Baseline, Observation, StatsParams};
+//!
+//! // Scalar "realizations" whose A, B, C entries scatter around 0.9, 1 and 2.
+//! let obs = |k: usize, shift: f64| {
+//!     let e = ((k * 7919) % 101) as f64 / 101.0 - 0.5;
+//!     let one = |v: f64| Mat::from_fn(1, 1, |_, _| v);
+//!     Observation::new(one(0.9 + 0.01 * e + shift), one(1.0 - 0.02 * e), one(2.0 + 0.01 * e * e), vec![], 1.0)
+//! };
+//! let healthy: Vec<Observation> = (0..50).map(|k| obs(k, 0.0)).collect();
+//! let baseline = Baseline::fit(&healthy, &StatsParams::robust())?;
+//! let same = baseline.compare(&(50..100).map(|k| obs(k, 0.0)).collect::<Vec<_>>())?;
+//! let moved = baseline.compare(&(50..100).map(|k| obs(k, 0.05)).collect::<Vec<_>>())?;
+//! assert!(same.coefficients.a_dis_chg < 2.0);
+//! assert!(moved.coefficients.a_dis_chg > 100.0);
+//! # Ok::<(), fdi_outlier::OutlierError>(())
+//! ```
+
+mod error;
+mod slot;
+
+use faer::Mat;
+use fdi_era::{Mode, ModeMatching};
+use fdi_expert::Coefficients;
+use serde::{Deserialize, Serialize};
+
+pub use error::{OutlierError, Result};
+pub use slot::{CovarianceEstimator, HealthyScoring, SlotModel};
+
+/// The four observation groups.
+pub const GROUPS: [&str; 4] = ["row of A", "column of B", "row of C", "mode"];
+
+/// Statistics settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StatsParams {
+    /// Covariance estimator of every slot.
+    pub covariance: CovarianceEstimator,
+    /// How healthy realizations score themselves.
+    pub healthy: HealthyScoring,
+    /// A mode whose current frequency variance exceeds this multiple of its healthy variance
+    /// is *poorly excited* (the data no longer drive it well), not shifted, and is left out of
+    /// f_chg.
+    pub excitation_variance_ratio: f64,
+    /// A mode found in less than this fraction of the current realizations is *missing* and is
+    /// left out of f_chg.
+    pub min_present_fraction: f64,
+}
+
+impl Default for StatsParams {
+    fn default() -> Self {
+        Self::robust()
+    }
+}
+
+impl StatsParams {
+    /// The paper's estimator: sample covariances, in-sample healthy discordances.
+    pub fn paper() -> Self {
+        Self {
+            covariance: CovarianceEstimator::Sample,
+            healthy: HealthyScoring::InSample,
+            excitation_variance_ratio: 4.0,
+            min_present_fraction: 0.5,
+        }
+    }
+
+    /// Ledoit-Wolf shrinkage and leave-one-out healthy discordances.
+    pub fn robust() -> Self {
+        Self {
+            covariance: CovarianceEstimator::LedoitWolf,
+            healthy: HealthyScoring::LeaveOneOut,
+            ..Self::paper()
+        }
+    }
+
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.excitation_variance_ratio.is_finite() && self.excitation_variance_ratio > 1.0) {
+            return Err(OutlierError::InvalidSetting(format!(
+                "excitation_variance_ratio must exceed 1, got {}",
+                self.excitation_variance_ratio
+            )));
+        }
+        if !(0.0..=1.0).contains(&self.min_present_fraction) {
+            return Err(OutlierError::InvalidSetting(format!(
+                "min_present_fraction must lie in [0, 1], got {}",
+                self.min_present_fraction
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// What one aligned realization contributes to the statistics.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Observation {
+    /// Aligned A (its rows are slots).
+    #[serde(with = "fdi_era::serde_mat")]
+    pub a: Mat<f64>,
+    /// Aligned B (its columns are slots).
+    #[serde(with = "fdi_era::serde_mat")]
+    pub b: Mat<f64>,
+    /// Aligned C (its rows are slots).
+    #[serde(with = "fdi_era::serde_mat")]
+    pub c: Mat<f64>,
+    /// Damped frequency (Hz) of the mode paired with each oscillatory reference mode, `None`
+    /// when no mode pairs with it.
+    pub frequencies: Vec<Option<f64>>,
+    /// Frobenius norm of the realization's output map in reference coordinates (n_cc input).
+    pub c_norm: f64,
+}
+
+impl Observation {
+    /// An observation from its parts.
+    pub fn new(
+        a: Mat<f64>,
+        b: Mat<f64>,
+        c: Mat<f64>,
+        frequencies: Vec<Option<f64>>,
+        c_norm: f64,
+    ) -> Self {
+        Self {
+            a,
+            b,
+            c,
+            frequencies,
+            c_norm,
+        }
+    }
+
+    /// The observation of an aligned realization: `modes` are its modes, `reference` the
+    /// reference's, paired by `matching`; `c_norm` the norm of its output map.
+    pub fn from_realization(
+        aligned: &fdi_era::Realization,
+        modes: &[Mode],
+        reference: &[Mode],
+        matching: &ModeMatching,
+        c_norm: f64,
+    ) -> Self {
+        let paired = matching.pair(reference, modes);
+        let frequencies = reference
+            .iter()
+            .zip(paired)
+            .filter(|(r, _)| r.oscillatory)
+            .map(|(_, p)| p.map(|j| modes[j].frequency_hz))
+            .collect();
+        Self {
+            a: aligned.a.clone(),
+            b: aligned.b.clone(),
+            c: aligned.c.clone(),
+            frequencies,
+            c_norm,
+        }
+    }
+
+    fn slots(&self, group: usize) -> Vec<Vec<f64>> {
+        match group {
+            0 => (0..self.a.nrows())
+                .map(|i| self.a.row(i).iter().copied().collect())
+                .collect(),
+            1 => (0..self.b.ncols())
+                .map(|j| self.b.col(j).iter().copied().collect())
+                .collect(),
+            2 => (0..self.c.nrows())
+                .map(|i| self.c.row(i).iter().copied().collect())
+                .collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    fn shape(&self) -> (usize, usize, usize, usize) {
+        (
+            self.a.nrows(),
+            self.b.ncols(),
+            self.c.nrows(),
+            self.frequencies.len(),
+        )
+    }
+}
+
+/// Discordances of a set of realizations: `group[slot][realization]`.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct Discordances {
+    /// Rows of A.
+    pub a: Vec<Vec<f64>>,
+    /// Columns of B.
+    pub b: Vec<Vec<f64>>,
+    /// Rows of C.
+    pub c: Vec<Vec<f64>>,
+    /// Modes (`None` where the mode is missing in that realization).
+    pub f: Vec<Vec<Option<f64>>>,
+}
+
+impl Discordances {
+    /// Number of realizations scored.
+    pub fn len(&self) -> usize {
+        self.a.first().map_or(0, Vec::len)
+    }
+
+    /// True when no realization was scored.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Per realization, the sum over the slots of group `g` (0 = A, 1 = B, 2 = C).
+    pub fn sums(&self, g: usize) -> Vec<f64> {
+        let group = match g {
+            0 => &self.a,
+            1 => &self.b,
+            _ => &self.c,
+        };
+        (0..self.len())
+            .map(|k| group.iter().map(|slot| slot[k]).sum())
+            .collect()
+    }
+}
+
+/// Why a mode is or is not part of f_chg.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModeStatus {
+    /// Compared.
+    Included,
+    /// Found in too few current realizations.
+    Missing,
+    /// Found, but its current scatter is so much larger than the healthy one that the data no
+    /// longer excite it well.
+    PoorlyExcited,
+    /// Its healthy frequency does not vary (or is found in too few healthy realizations), so it
+    /// has no discordance scale.
+    Unusable,
+}
+
+/// The frequency comparison of one reference mode.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ModeComparison {
+    /// Mean healthy frequency (Hz).
+    pub healthy_mean_hz: f64,
+    /// Healthy standard deviation (Hz).
+    pub healthy_std_hz: f64,
+    /// Mean current frequency (Hz), where found.
+    pub current_mean_hz: Option<f64>,
+    /// Current standard deviation (Hz), where found twice or more.
+    pub current_std_hz: Option<f64>,
+    /// Fraction of current realizations in which the mode was found.
+    pub present_fraction: f64,
+    /// Current variance over healthy variance.
+    pub variance_ratio: Option<f64>,
+    /// Mean current discordance over mean healthy discordance of this mode.
+    pub discordance_ratio: Option<f64>,
+    /// Whether it entered f_chg.
+    pub status: ModeStatus,
+}
+
+/// Current against healthy: the coefficients and what they were made of.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Comparison {
+    /// The six coefficients (with the peaking row and the healthy n_cc).
+    pub coefficients: Coefficients,
+    /// C_disrow(i): mean current discordance of each row of C (Eq. 8).
+    pub c_disrow: Vec<f64>,
+    /// Per reference mode, the frequency comparison.
+    pub modes: Vec<ModeComparison>,
+    /// The current discordances, for plotting.
+    pub current: Discordances,
+    /// Remarks for the report (modes left out of f_chg and why).
+    pub notes: Vec<String>,
+}
+
+/// Everything the healthy realizations determine.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Baseline {
+    /// Settings used.
+    pub params: StatsParams,
+    /// Slot models per group (A rows, B columns, C rows, modes); `None` for an unusable mode.
+    pub slots: [Vec<Option<SlotModel>>; 4],
+    /// Healthy discordances.
+    pub healthy: Discordances,
+    /// Healthy frequencies per mode per realization (Hz).
+    pub healthy_frequencies: Vec<Vec<Option<f64>>>,
+    /// Healthy c_norm per realization.
+    pub healthy_c_norms: Vec<f64>,
+    /// Dimensions (states, inputs, outputs, modes).
+    pub shape: (usize, usize, usize, usize),
+}
+
+impl Baseline {
+    /// Fits the slots to the healthy observations and scores them.
+    pub fn fit(healthy: &[Observation], params: &StatsParams) -> Result<Self> {
+        params.validate()?;
+        let Some(first) = healthy.first() else {
+            return Err(OutlierError::Shape("no healthy realizations".into()));
+        };
+        let shape = first.shape();
+        check_shapes(healthy, shape)?;
+        let n = healthy.len();
+        let mut slots: [Vec<Option<SlotModel>>; 4] = Default::default();
+        let mut disc = Discordances::default();
+        for g in 0..3 {
+            let per: Vec<Vec<Vec<f64>>> = healthy.iter().map(|o| o.slots(g)).collect();
+            let count = per[0].len();
+            for s in 0..count {
+                let samples: Vec<Vec<f64>> = per.iter().map(|o| o[s].clone()).collect();
+                let (model, fitted) = SlotModel::fit(&samples, params.covariance, GROUPS[g], s)?;
+                let scores = fitted.healthy(&model, params.healthy);
+                check_finite(&scores)?;
+                group_mut(&mut disc, g).push(scores);
+                slots[g].push(Some(model));
+            }
+        }
+        let modes = shape.3;
+        let healthy_frequencies: Vec<Vec<Option<f64>>> = (0..modes)
+            .map(|i| healthy.iter().map(|o| o.frequencies[i]).collect())
+            .collect();
+        for (i, values) in healthy_frequencies.iter().enumerate() {
+            let present: Vec<(usize, Vec<f64>)> = values
+                .iter()
+                .enumerate()
+                .filter_map(|(k, v)| v.map(|f| (k, vec![f])))
+                .collect();
+            let samples: Vec<Vec<f64>> = present.iter().map(|(_, v)| v.clone()).collect();
+            let fitted = if present.len() * 2 >= n.max(3) {
+                SlotModel::fit(&samples, params.covariance, GROUPS[3], i)
+                    .ok()
+                    .filter(|(m, _)| !m.kept.is_empty())
+            } else {
+                None
+            };
+            let mut scores = vec![None; n];
+            if let Some((model, fit)) = &fitted {
+                for ((k, _), d) in present.iter().zip(fit.healthy(model, params.healthy)) {
+                    scores[*k] = Some(d);
+                }
+            }
+            disc.f.push(scores);
+            slots[3].push(fitted.map(|(m, _)| m));
+        }
+        Ok(Self {
+            params: *params,
+            slots,
+            healthy: disc,
+            healthy_frequencies,
+            healthy_c_norms: healthy.iter().map(|o| o.c_norm).collect(),
+            shape,
+        })
+    }
+
+    /// Discordances of further realizations against the healthy statistics.
+    pub fn score(&self, observations: &[Observation]) -> Result<Discordances> {
+        check_shapes(observations, self.shape)?;
+        let mut disc = Discordances::default();
+        for g in 0..3 {
+            let per: Vec<Vec<Vec<f64>>> = observations.iter().map(|o| o.slots(g)).collect();
+            for (s, model) in self.slots[g].iter().enumerate() {
+                let scores: Vec<f64> = per
+                    .iter()
+                    .map(|o| model.as_ref().map_or(0.0, |m| m.discordance(&o[s])))
+                    .collect();
+                check_finite(&scores)?;
+                group_mut(&mut disc, g).push(scores);
+            }
+        }
+        for (i, model) in self.slots[3].iter().enumerate() {
+            disc.f.push(
+                observations
+                    .iter()
+                    .map(|o| {
+                        let m = model.as_ref()?;
+                        o.frequencies[i].map(|f| m.discordance(&[f]))
+                    })
+                    .collect(),
+            );
+        }
+        Ok(disc)
+    }
+
+    /// Scores the current realizations and forms the coefficients of Table 1.
+    pub fn compare(&self, current: &[Observation]) -> Result<Comparison> {
+        if current.is_empty() {
+            return Err(OutlierError::Shape("no current realizations".into()));
+        }
+        let disc = self.score(current)?;
+        let h = &self.healthy;
+        let ratio = |g: usize| mean(&disc.sums(g)) / mean(&h.sums(g)).max(f64::MIN_POSITIVE);
+        let c_disrow: Vec<f64> = disc.c.iter().map(|row| mean(row)).collect();
+        let (c_disrow_peak, peak_row) = peak_ratio(&c_disrow);
+        let mut notes = Vec::new();
+        let modes: Vec<ModeComparison> = (0..self.shape.3)
+            .map(|i| self.mode_comparison(i, current, &disc))
+            .collect();
+        let included: Vec<usize> = (0..modes.len())
+            .filter(|&i| modes[i].status == ModeStatus::Included)
+            .collect();
+        for (i, m) in modes.iter().enumerate() {
+            let what = match m.status {
+                ModeStatus::Included => continue,
+                ModeStatus::Missing => format!(
+                    "found in {:.0} % of the current realizations",
+                    100.0 * m.present_fraction
+                ),
+                ModeStatus::PoorlyExcited => format!(
+                    "poorly excited: current frequency variance {:.1} x healthy",
+                    m.variance_ratio.unwrap_or(0.0)
+                ),
+                ModeStatus::Unusable => "no healthy scatter to compare against".to_string(),
+            };
+            notes.push(format!(
+                "mode {} ({:.3} Hz) left out of f_chg: {what}",
+                i + 1,
+                m.healthy_mean_hz
+            ));
+        }
+        let f_ratio = |set: &[usize]| -> Option<f64> {
+            let (mut cur, mut hea) = (0.0, 0.0);
+            for &i in set {
+                cur += mean_present(&disc.f[i])?;
+                hea += mean_present(&h.f[i])?;
+            }
+            (hea > 0.0).then(|| cur / hea)
+        };
+        let f_chg = match f_ratio(&included) {
+            Some(v) if !included.is_empty() => v,
+            _ => {
+                let present: Vec<usize> = (0..modes.len())
+                    .filter(|&i| modes[i].current_mean_hz.is_some() && self.slots[3][i].is_some())
+                    .collect();
+                match f_ratio(&present) {
+                    Some(v) if !present.is_empty() => {
+                        notes.push(
+                            "every mode was left out of f_chg; it is computed over all modes \
+                             found instead"
+                                .into(),
+                        );
+                        v
+                    }
+                    _ => {
+                        notes.push(
+                            "no mode of the current realizations pairs with the reference: \
+                             f_chg is set to 1 (no evidence of a frequency shift)"
+                                .into(),
+                        );
+                        1.0
+                    }
+                }
+            }
+        };
+        let n_cc_healthy = mean(&self.healthy_c_norms);
+        let coefficients = Coefficients {
+            a_dis_chg: ratio(0),
+            b_dis_chg: ratio(1),
+            c_dis_chg: ratio(2),
+            n_cc: mean(&current.iter().map(|o| o.c_norm).collect::<Vec<_>>()),
+            c_disrow_peak,
+            f_chg,
+            c_disrow_peak_row: peak_row,
+            n_cc_healthy: (n_cc_healthy > 0.0).then_some(n_cc_healthy),
+        };
+        let all = [
+            coefficients.a_dis_chg,
+            coefficients.b_dis_chg,
+            coefficients.c_dis_chg,
+            coefficients.n_cc,
+            coefficients.c_disrow_peak,
+            coefficients.f_chg,
+        ];
+        if all.iter().any(|v| !v.is_finite()) {
+            return Err(OutlierError::NonFinite("the coefficients"));
+        }
+        Ok(Comparison {
+            coefficients,
+            c_disrow,
+            modes,
+            current: disc,
+            notes,
+        })
+    }
+
+    fn mode_comparison(
+        &self,
+        i: usize,
+        current: &[Observation],
+        disc: &Discordances,
+    ) -> ModeComparison {
+        let healthy: Vec<f64> = self.healthy_frequencies[i]
+            .iter()
+            .flatten()
+            .copied()
+            .collect();
+        let now: Vec<f64> = current.iter().filter_map(|o| o.frequencies[i]).collect();
+        let (hm, hv) = mean_var(&healthy);
+        let (cm, cv) = mean_var(&now);
+        let present_fraction = now.len() as f64 / current.len() as f64;
+        let variance_ratio = match (hv, cv) {
+            (Some(h), Some(c)) if h > 0.0 => Some(c / h),
+            _ => None,
+        };
+        let discordance_ratio = match (mean_present(&disc.f[i]), mean_present(&self.healthy.f[i])) {
+            (Some(c), Some(h)) if h > 0.0 => Some(c / h),
+            _ => None,
+        };
+        let status = if self.slots[3][i].is_none() {
+            ModeStatus::Unusable
+        } else if present_fraction < self.params.min_present_fraction || now.is_empty() {
+            ModeStatus::Missing
+        } else if variance_ratio.is_some_and(|v| v > self.params.excitation_variance_ratio) {
+            ModeStatus::PoorlyExcited
+        } else {
+            ModeStatus::Included
+        };
+        ModeComparison {
+            healthy_mean_hz: hm.unwrap_or(0.0),
+            healthy_std_hz: hv.unwrap_or(0.0).sqrt(),
+            current_mean_hz: cm,
+            current_std_hz: cv.map(f64::sqrt),
+            present_fraction,
+            variance_ratio,
+            discordance_ratio,
+            status,
+        }
+    }
+}
+
+fn group_mut(d: &mut Discordances, g: usize) -> &mut Vec<Vec<f64>> {
+    match g {
+        0 => &mut d.a,
+        1 => &mut d.b,
+        _ => &mut d.c,
+    }
+}
+
+fn check_shapes(obs: &[Observation], shape: (usize, usize, usize, usize)) -> Result<()> {
+    for (k, o) in obs.iter().enumerate() {
+        let (n, r, m, f) = o.shape();
+        let consistent = o.a.ncols() == n && o.b.nrows() == n && o.c.ncols() == n;
+        if (n, r, m, f) != shape || !consistent {
+            return Err(OutlierError::Shape(format!(
+                "realization {} has {n} states, {r} inputs, {m} outputs and {f} modes; \
+                 expected {}, {}, {} and {}",
+                k + 1,
+                shape.0,
+                shape.1,
+                shape.2,
+                shape.3
+            )));
+        }
+        if !(o.a.is_all_finite()
+            && o.b.is_all_finite()
+            && o.c.is_all_finite()
+            && o.c_norm.is_finite())
+        {
+            return Err(OutlierError::NonFinite("an observation"));
+        }
+    }
+    Ok(())
+}
+
+fn check_finite(v: &[f64]) -> Result<()> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(OutlierError::NonFinite("a discordance"))
+    }
+}
+
+fn mean(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        0.0
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}
+
+fn mean_present(v: &[Option<f64>]) -> Option<f64> {
+    let present: Vec<f64> = v.iter().flatten().copied().collect();
+    (!present.is_empty()).then(|| mean(&present))
+}
+
+fn mean_var(v: &[f64]) -> (Option<f64>, Option<f64>) {
+    if v.is_empty() {
+        return (None, None);
+    }
+    let m = mean(v);
+    let var = (v.len() > 1)
+        .then(|| v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64);
+    (Some(m), var)
+}
+
+/// Largest over second-largest entry (Eqs. 9-10) and the index of the largest; 1 with a single
+/// entry (one sensor cannot stand out from others).
+fn peak_ratio(v: &[f64]) -> (f64, Option<usize>) {
+    let mut order: Vec<usize> = (0..v.len()).collect();
+    order.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+    match order[..] {
+        [] => (1.0, None),
+        [only] => (1.0, Some(only)),
+        [.., second, first] => {
+            let ratio = if v[second] > 0.0 {
+                v[first] / v[second]
+            } else if v[first] > 0.0 {
+                f64::MAX
+            } else {
+                1.0
+            };
+            (ratio, Some(first))
+        }
+    }
+}

@@ -1,0 +1,338 @@
+//! The statistics of one observation slot (one row of A, one column of B, ...): mean,
+//! covariance estimate, its Cholesky factor, and Mahalanobis discordances.
+
+use faer::{Mat, Side};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{OutlierError, Result};
+
+/// Covariance estimator of a slot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CovarianceEstimator {
+    /// The sample covariance (N - 1 denominator), as in the paper. Singular once the slot has
+    /// N - 1 or more variables.
+    Sample,
+    /// Ledoit-Wolf shrinkage of the sample covariance towards its own diagonal (the
+    /// correlations shrink towards zero), with the shrinkage intensity estimated from the data.
+    /// Always positive definite; costs one extra pass over the samples.
+    LedoitWolf,
+}
+
+/// How the healthy realizations' own discordances are computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HealthyScoring {
+    /// Against the statistics they helped estimate, as in the paper: biased low (on average
+    /// p (N-1) / N against about p (N-1)(N+1) / (N (N-p-2)) for a new healthy observation).
+    InSample,
+    /// Each against the statistics of the other N - 1 (exact rank-one downdate, no refit), so
+    /// healthy and current discordances are on the same footing.
+    LeaveOneOut,
+}
+
+/// Fitted statistics of one slot.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SlotModel {
+    /// Variables that vary in the healthy set (constant ones carry no information).
+    pub kept: Vec<usize>,
+    /// Mean of the kept variables.
+    pub mean: Vec<f64>,
+    /// Lower Cholesky factor of the covariance estimate (kept variables).
+    #[serde(with = "fdi_era::serde_mat")]
+    pub factor: Mat<f64>,
+    /// Ledoit-Wolf shrinkage intensity (0 for the sample estimator).
+    pub shrinkage: f64,
+    /// Healthy realizations used.
+    pub count: usize,
+}
+
+/// Variances below this fraction of the largest one count as constant.
+const CONSTANT: f64 = 1e-24;
+/// Cholesky factors whose squared diagonal ratio falls below this are singular.
+const MIN_PIVOT_RATIO: f64 = 1e-14;
+
+impl SlotModel {
+    /// Fits a slot to samples (one row per realization).
+    pub fn fit(
+        samples: &[Vec<f64>],
+        estimator: CovarianceEstimator,
+        group: &'static str,
+        slot: usize,
+    ) -> Result<(Self, Fitted)> {
+        let n = samples.len();
+        let p_all = samples.first().map_or(0, Vec::len);
+        if n < 3 {
+            return Err(OutlierError::Shape(format!(
+                "{group} {}: {n} healthy values; at least 3 are needed",
+                slot + 1
+            )));
+        }
+        let mean_all: Vec<f64> = (0..p_all)
+            .map(|j| samples.iter().map(|s| s[j]).sum::<f64>() / n as f64)
+            .collect();
+        let var: Vec<f64> = (0..p_all)
+            .map(|j| {
+                samples
+                    .iter()
+                    .map(|s| (s[j] - mean_all[j]).powi(2))
+                    .sum::<f64>()
+                    / (n - 1) as f64
+            })
+            .collect();
+        let largest = var.iter().fold(0.0f64, |a, b| a.max(*b));
+        let kept: Vec<usize> = (0..p_all)
+            .filter(|&j| var[j] > CONSTANT * largest && var[j] > 0.0)
+            .collect();
+        let p = kept.len();
+        let mean: Vec<f64> = kept.iter().map(|&j| mean_all[j]).collect();
+        // Centred samples, N x p.
+        let xc = Mat::from_fn(n, p, |k, j| samples[k][kept[j]] - mean[j]);
+        let scatter = xc.transpose() * &xc;
+        let s = (1.0 / (n - 1) as f64) * &scatter;
+        let singular = || OutlierError::SingularCovariance {
+            group,
+            slot: slot + 1,
+            variables: p,
+            realizations: n,
+        };
+        let (sigma, shrinkage) = match estimator {
+            CovarianceEstimator::Sample => {
+                // Rank at most N - 1; the leave-one-out estimate needs N - 2 > p - 1.
+                if p > 0 && p + 2 > n {
+                    return Err(singular());
+                }
+                (s.clone(), 0.0)
+            }
+            CovarianceEstimator::LedoitWolf => {
+                let delta = ledoit_wolf_intensity(&xc, &s);
+                let mut sigma = (1.0 - delta) * &s;
+                for j in 0..p {
+                    sigma[(j, j)] = s[(j, j)];
+                }
+                (sigma, delta)
+            }
+        };
+        let factor = cholesky(&sigma).ok_or_else(singular)?;
+        let model = Self {
+            kept,
+            mean,
+            factor,
+            shrinkage,
+            count: n,
+        };
+        // The leave-one-out downdate needs M = (1-d)(N-1)/(N-2) S + d diag(S) factored.
+        let loo = if n > 3 {
+            let scale = (1.0 - shrinkage) * (n - 1) as f64 / (n - 2) as f64;
+            let mut m = scale * &s;
+            for j in 0..p {
+                m[(j, j)] = scale * s[(j, j)] + shrinkage * s[(j, j)];
+            }
+            cholesky(&m).map(|f| (f, (1.0 - shrinkage) * n as f64 / ((n - 1) * (n - 2)) as f64))
+        } else {
+            None
+        };
+        Ok((model, Fitted { centred: xc, loo }))
+    }
+
+    /// Squared Mahalanobis distance of `x` (all variables of the slot) from the healthy mean.
+    pub fn discordance(&self, x: &[f64]) -> f64 {
+        let u: Vec<f64> = self
+            .kept
+            .iter()
+            .zip(&self.mean)
+            .map(|(&j, m)| x[j] - m)
+            .collect();
+        forward_norm_sq(&self.factor, &u)
+    }
+}
+
+/// What the fit keeps only long enough to score the healthy realizations themselves.
+pub struct Fitted {
+    centred: Mat<f64>,
+    loo: Option<(Mat<f64>, f64)>,
+}
+
+impl Fitted {
+    /// Discordances of the healthy realizations (in fit order).
+    pub fn healthy(&self, model: &SlotModel, scoring: HealthyScoring) -> Vec<f64> {
+        let n = self.centred.nrows();
+        let p = self.centred.ncols();
+        let row = |k: usize| -> Vec<f64> { (0..p).map(|j| self.centred[(k, j)]).collect() };
+        match (scoring, &self.loo) {
+            (HealthyScoring::LeaveOneOut, Some((m_factor, c))) => {
+                // x_k - mean_(k) = N / (N - 1) u and Sigma_(k) = M - c u u', so by
+                // Sherman-Morrison D_(k) = (N / (N-1))^2 q / (1 - c q) with q = u' M^-1 u.
+                let lift = (n as f64 / (n - 1) as f64).powi(2);
+                (0..n)
+                    .map(|k| {
+                        let q = forward_norm_sq(m_factor, &row(k));
+                        lift * q / (1.0 - c * q).max(1e-12)
+                    })
+                    .collect()
+            }
+            _ => (0..n)
+                .map(|k| forward_norm_sq(&model.factor, &row(k)))
+                .collect(),
+        }
+    }
+}
+
+/// |L^-1 u|^2 for lower-triangular L.
+fn forward_norm_sq(l: &Mat<f64>, u: &[f64]) -> f64 {
+    let p = u.len();
+    let mut z = vec![0.0; p];
+    let mut total = 0.0;
+    for i in 0..p {
+        let mut acc = u[i];
+        for j in 0..i {
+            acc -= l[(i, j)] * z[j];
+        }
+        z[i] = acc / l[(i, i)];
+        total += z[i] * z[i];
+    }
+    total
+}
+
+/// The lower Cholesky factor, or `None` when the matrix is not numerically positive definite
+/// (judged on its diagonal-scaled form, so that units do not matter).
+fn cholesky(m: &Mat<f64>) -> Option<Mat<f64>> {
+    let p = m.nrows();
+    if p == 0 {
+        return Some(Mat::zeros(0, 0));
+    }
+    let llt = m.llt(Side::Lower).ok()?;
+    let l = llt.L().to_owned();
+    let ratio = (0..p)
+        .map(|i| l[(i, i)] * l[(i, i)] / m[(i, i)])
+        .fold(f64::INFINITY, f64::min);
+    (l.is_all_finite() && ratio > MIN_PIVOT_RATIO).then_some(l)
+}
+
+/// Ledoit and Wolf's (2004) estimate of the optimal shrinkage of the sample covariance towards
+/// its diagonal, computed on the standardised variables (so the target is the identity there):
+/// delta = min(1, b^2 / d^2) with d^2 = |R - I|_F^2 and b^2 = sum_k |z_k z_k' - R|_F^2 / N^2,
+/// R the (1/N) correlation matrix and z_k the standardised samples.
+fn ledoit_wolf_intensity(xc: &Mat<f64>, s: &Mat<f64>) -> f64 {
+    let (n, p) = (xc.nrows(), xc.ncols());
+    if p <= 1 {
+        return 0.0;
+    }
+    let sd: Vec<f64> = (0..p).map(|j| s[(j, j)].sqrt()).collect();
+    let z = Mat::from_fn(n, p, |k, j| xc[(k, j)] / sd[j]);
+    let r = (1.0 / n as f64) * (z.transpose() * &z);
+    let mut d2 = 0.0;
+    for i in 0..p {
+        for j in 0..p {
+            let target = if i == j { r[(i, i)] } else { 0.0 };
+            d2 += (r[(i, j)] - target).powi(2);
+        }
+    }
+    if d2 <= 0.0 {
+        return 0.0;
+    }
+    // sum_k |z_k z_k' - R|^2 = sum_k |z_k|^4 - N |R|^2 (off-diagonal parts only, as the
+    // target keeps the diagonal).
+    let mut b2 = 0.0;
+    for k in 0..n {
+        for i in 0..p {
+            for j in 0..p {
+                if i != j {
+                    b2 += (z[(k, i)] * z[(k, j)] - r[(i, j)]).powi(2);
+                }
+            }
+        }
+    }
+    b2 /= (n * n) as f64;
+    (b2 / d2).clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn leave_one_out_matches_a_refit() {
+        // Deterministic samples; the closed form must equal refitting without each point.
+        let samples: Vec<Vec<f64>> = (0..12)
+            .map(|k| {
+                let t = k as f64;
+                vec![
+                    (t * 0.7).sin() + 0.1 * t,
+                    (t * 1.3).cos(),
+                    (t * 0.4).sin() * 2.0 - t * 0.05,
+                ]
+            })
+            .collect();
+        for estimator in [CovarianceEstimator::Sample, CovarianceEstimator::LedoitWolf] {
+            let (model, fitted) = SlotModel::fit(&samples, estimator, "row of A", 0).unwrap();
+            let loo = fitted.healthy(&model, HealthyScoring::LeaveOneOut);
+            for k in 0..samples.len() {
+                let rest: Vec<Vec<f64>> = samples
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| *i != k)
+                    .map(|(_, s)| s.clone())
+                    .collect();
+                let (mut refit, _) =
+                    SlotModel::fit(&rest, CovarianceEstimator::Sample, "row of A", 0).unwrap();
+                if estimator == CovarianceEstimator::LedoitWolf {
+                    // Same intensity and target as the full fit, as the downdate assumes.
+                    let p = 3;
+                    let mean: Vec<f64> = (0..p)
+                        .map(|j| rest.iter().map(|s| s[j]).sum::<f64>() / 11.0)
+                        .collect();
+                    let xc = Mat::from_fn(11, p, |i, j| rest[i][j] - mean[j]);
+                    let s = (1.0 / 10.0) * (xc.transpose() * &xc);
+                    let full_mean: Vec<f64> = (0..p)
+                        .map(|j| samples.iter().map(|s| s[j]).sum::<f64>() / 12.0)
+                        .collect();
+                    let full_xc = Mat::from_fn(12, p, |i, j| samples[i][j] - full_mean[j]);
+                    let full_s = (1.0 / 11.0) * (full_xc.transpose() * &full_xc);
+                    let d = model.shrinkage;
+                    let mut sigma = (1.0 - d) * &s;
+                    for j in 0..p {
+                        sigma[(j, j)] = (1.0 - d) * s[(j, j)] + d * full_s[(j, j)];
+                    }
+                    refit.factor = cholesky(&sigma).unwrap();
+                    refit.mean = mean;
+                }
+                let want = refit.discordance(&samples[k]);
+                assert!(
+                    (loo[k] - want).abs() < 1e-9 * want.max(1.0),
+                    "{estimator:?} k={k}: {} vs {want}",
+                    loo[k]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn singular_sample_covariance_is_an_error_and_shrinkage_is_not() {
+        let samples: Vec<Vec<f64>> = (0..4)
+            .map(|k| (0..6).map(|j| ((k * 7 + j * 3) % 5) as f64).collect())
+            .collect();
+        let err = SlotModel::fit(&samples, CovarianceEstimator::Sample, "row of C", 2)
+            .err()
+            .unwrap();
+        assert!(
+            err.to_string()
+                .contains("row of C 3 is singular (6 variables from 4"),
+            "{err}"
+        );
+        let (model, _) =
+            SlotModel::fit(&samples, CovarianceEstimator::LedoitWolf, "row of C", 2).unwrap();
+        assert!(model.shrinkage > 0.0 && model.shrinkage <= 1.0);
+        assert!(model.discordance(&samples[0]).is_finite());
+    }
+
+    #[test]
+    fn constant_variables_are_set_aside() {
+        let samples: Vec<Vec<f64>> = (0..10)
+            .map(|k| vec![k as f64, 3.0, (k * k) as f64])
+            .collect();
+        let (model, _) =
+            SlotModel::fit(&samples, CovarianceEstimator::Sample, "row of A", 0).unwrap();
+        assert_eq!(model.kept, vec![0, 2]);
+    }
+}

@@ -1,0 +1,121 @@
+use faer::Mat;
+use fdi_outlier::{Baseline, ModeStatus, Observation, StatsParams};
+
+/// A tiny deterministic "noise" in [-0.5, 0.5).
+fn noise(k: usize, salt: usize) -> f64 {
+    (((k * 7919 + salt * 104_729) % 1000) as f64) / 1000.0 - 0.5
+}
+
+/// Observations with 2 states, 1 input, 3 outputs and 2 modes at 2 and 5 Hz.
+fn obs(
+    k: usize,
+    c_gain: [f64; 3],
+    freq_shift: [f64; 2],
+    freq_scatter: [f64; 2],
+    present: [bool; 2],
+) -> Observation {
+    let a = Mat::from_fn(2, 2, |i, j| {
+        0.5 + 0.1 * (i + j) as f64 + 0.01 * noise(k, i * 2 + j)
+    });
+    let b = Mat::from_fn(2, 1, |i, _| 1.0 + 0.01 * noise(k, 10 + i));
+    let c = Mat::from_fn(3, 2, |i, j| {
+        c_gain[i] * (1.0 + 0.01 * noise(k, 20 + i * 2 + j))
+    });
+    let f = [2.0, 5.0];
+    let frequencies = (0..2)
+        .map(|i| {
+            present[i].then(|| f[i] + freq_shift[i] + 0.001 * freq_scatter[i] * noise(k, 30 + i))
+        })
+        .collect();
+    Observation::new(a, b, c, frequencies, c_gain.iter().sum())
+}
+
+fn healthy() -> Vec<Observation> {
+    (0..60)
+        .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true; 2]))
+        .collect()
+}
+
+#[test]
+fn a_changed_output_row_peaks_in_c_disrow() {
+    let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
+    let current: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0, 0.2, 1.0], [0.0; 2], [1.0; 2], [true; 2]))
+        .collect();
+    let cmp = base.compare(&current).unwrap();
+    let c = &cmp.coefficients;
+    assert_eq!(c.c_disrow_peak_row, Some(1));
+    let sorted = {
+        let mut v = cmp.c_disrow.clone();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    assert!((c.c_disrow_peak - sorted[2] / sorted[1]).abs() < 1e-12 * c.c_disrow_peak);
+    assert!(c.c_disrow_peak > 100.0 && c.c_dis_chg > 100.0);
+    assert!(c.a_dis_chg < 2.0 && c.f_chg < 2.0);
+    // n_cc: mean current c_norm, against the healthy mean.
+    assert!((c.n_cc - 2.2).abs() < 1e-12 && (c.n_cc_healthy.unwrap() - 3.0).abs() < 1e-12);
+}
+
+#[test]
+fn shifted_frequencies_raise_f_chg_but_scattered_ones_are_set_aside() {
+    let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
+    let shifted: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0; 3], [0.01, 0.0], [1.0; 2], [true; 2]))
+        .collect();
+    let cmp = base.compare(&shifted).unwrap();
+    assert!(cmp.coefficients.f_chg > 100.0, "{}", cmp.coefficients.f_chg);
+    assert!(cmp.modes.iter().all(|m| m.status == ModeStatus::Included));
+    // Mode 2 ten times noisier but centred: poorly excited, left out; f_chg stays near 1.
+    let noisy: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0, 10.0], [true; 2]))
+        .collect();
+    let cmp = base.compare(&noisy).unwrap();
+    assert_eq!(cmp.modes[1].status, ModeStatus::PoorlyExcited);
+    assert!(cmp.coefficients.f_chg < 2.0, "{}", cmp.coefficients.f_chg);
+    assert!(
+        cmp.notes
+            .iter()
+            .any(|n| n.contains("mode 2") && n.contains("poorly excited"))
+    );
+    // Mode 2 absent from most current realizations: missing, not a shift.
+    let missing: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true, k % 4 == 0]))
+        .collect();
+    let cmp = base.compare(&missing).unwrap();
+    assert_eq!(cmp.modes[1].status, ModeStatus::Missing);
+    assert!((cmp.modes[1].present_fraction - 0.25).abs() < 1e-12);
+    assert!(cmp.coefficients.f_chg < 2.0);
+    // Nothing comparable at all: f_chg is the neutral 1, with a note.
+    let none: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [false; 2]))
+        .collect();
+    let cmp = base.compare(&none).unwrap();
+    assert_eq!(cmp.coefficients.f_chg, 1.0);
+    assert!(cmp.notes.iter().any(|n| n.contains("no mode")));
+}
+
+#[test]
+fn mismatched_observations_are_rejected() {
+    let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
+    let bad = Observation::new(
+        Mat::zeros(3, 3),
+        Mat::zeros(3, 1),
+        Mat::zeros(3, 3),
+        vec![None, None],
+        1.0,
+    );
+    let err = base.compare(&[bad]).unwrap_err();
+    assert!(
+        err.to_string().contains("realization 1 has 3 states"),
+        "{err}"
+    );
+    assert!(base.compare(&[]).is_err());
+    assert!(Baseline::fit(&[], &StatsParams::robust()).is_err());
+    let mut nan = healthy();
+    nan[3].a[(0, 0)] = f64::NAN;
+    assert!(Baseline::fit(&nan, &StatsParams::robust()).is_err());
+    let mut bad_params = StatsParams::robust();
+    bad_params.excitation_variance_ratio = 0.5;
+    assert!(Baseline::fit(&healthy(), &bad_params).is_err());
+}

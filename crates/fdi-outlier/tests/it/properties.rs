@@ -1,0 +1,188 @@
+use faer::Mat;
+use fdi_outlier::{Baseline, CovarianceEstimator, HealthyScoring, Observation, StatsParams};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+fn runner(cases: u32) -> TestRunner {
+    TestRunner::new_with_rng(
+        Config {
+            cases,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[5; 32]),
+    )
+}
+
+/// Observations whose A (n x n), B (n x r) and C (m x n) entries are correlated Gaussians
+/// (a fixed random mixing of independent normals), drawn from stream `stream` of `seed`.
+fn gaussian_observations(
+    count: usize,
+    n: usize,
+    r: usize,
+    m: usize,
+    seed: u64,
+    stream: u64,
+    shift: f64,
+) -> Vec<Observation> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    let mut mix_rng = ChaCha8Rng::seed_from_u64(999);
+    let mut mixing = |p: usize| -> Mat<f64> {
+        Mat::from_fn(p, p, |i, j| {
+            let z: f64 = StandardNormal.sample(&mut mix_rng);
+            if i == j { 1.0 + 0.3 * z.abs() } else { 0.3 * z }
+        })
+    };
+    let (ma, mb, mc) = (mixing(n), mixing(n), mixing(n));
+    let mut draw = |rows: usize, cols: usize, mix: &Mat<f64>, by_rows: bool| -> Mat<f64> {
+        let z = Mat::from_fn(rows, cols, |_, _| {
+            let v: f64 = StandardNormal.sample(&mut rng);
+            v
+        });
+        if by_rows {
+            &z * mix.transpose()
+        } else {
+            mix * &z
+        }
+    };
+    (0..count)
+        .map(|_| {
+            let a = draw(n, n, &ma, true) + Mat::from_fn(n, n, |_, _| shift);
+            let b = draw(n, r, &mb, false);
+            let c = draw(m, n, &mc, true);
+            Observation::new(a, b, c, vec![], 1.0)
+        })
+        .collect()
+}
+
+/// x -> G x + h applied to every slot vector (rows of A and C, columns of B).
+fn affine(obs: &[Observation], g: &Mat<f64>, h: &[f64]) -> Vec<Observation> {
+    let n = g.nrows();
+    let hr = Mat::from_fn(1, n, |_, j| h[j]);
+    obs.iter()
+        .map(|o| {
+            let rows = |m: &Mat<f64>| -> Mat<f64> {
+                let moved = m * g.transpose();
+                Mat::from_fn(m.nrows(), n, |i, j| moved[(i, j)] + hr[(0, j)])
+            };
+            let moved_b = g * &o.b;
+            let b = Mat::from_fn(n, o.b.ncols(), |i, j| moved_b[(i, j)] + h[i]);
+            Observation::new(rows(&o.a), b, rows(&o.c), vec![], o.c_norm)
+        })
+        .collect()
+}
+
+#[test]
+fn discordance_is_invariant_under_affine_changes_of_variables() {
+    let strategy = proptest::collection::vec(-1.0f64..1.0, 64);
+    for healthy in [HealthyScoring::InSample, HealthyScoring::LeaveOneOut] {
+        let params = StatsParams {
+            covariance: CovarianceEstimator::Sample,
+            healthy,
+            ..StatsParams::paper()
+        };
+        runner(24)
+            .run(&strategy, |u| {
+                let n = 4;
+                let obs = gaussian_observations(40, n, 2, 3, (u[0].abs() * 1e6) as u64, 0, 0.0);
+                let current = gaussian_observations(10, n, 2, 3, 7, 1, 0.3);
+                // A random invertible G (diagonally dominant) and offset h.
+                let g = Mat::from_fn(n, n, |i, j| {
+                    if i == j {
+                        2.0 + u[i]
+                    } else {
+                        0.5 * u[4 + i * n + j]
+                    }
+                });
+                let h: Vec<f64> = (0..n).map(|i| 10.0 * u[40 + i]).collect();
+                let base = Baseline::fit(&obs, &params).unwrap();
+                let moved = Baseline::fit(&affine(&obs, &g, &h), &params).unwrap();
+                let same = |x: &[Vec<f64>], y: &[Vec<f64>]| -> Result<(), TestCaseError> {
+                    for (a, b) in x.iter().flatten().zip(y.iter().flatten()) {
+                        prop_assert!((a - b).abs() <= 1e-8 * a.abs().max(1.0), "{a} vs {b}");
+                    }
+                    Ok(())
+                };
+                same(&base.healthy.a, &moved.healthy.a)?;
+                same(&base.healthy.b, &moved.healthy.b)?;
+                same(&base.healthy.c, &moved.healthy.c)?;
+                let s1 = base.score(&current).unwrap();
+                let s2 = moved.score(&affine(&current, &g, &h)).unwrap();
+                same(&s1.a, &s2.a)?;
+                same(&s1.c, &s2.c)?;
+                Ok(())
+            })
+            .unwrap();
+    }
+}
+
+/// Mean current over mean healthy summed discordance of the A rows, healthy vs healthy data.
+fn a_ratio(count: usize, params: &StatsParams, seed: u64) -> f64 {
+    let healthy = gaussian_observations(count, 5, 1, 1, seed, 0, 0.0);
+    let current = gaussian_observations(count, 5, 1, 1, seed, 1, 0.0);
+    let base = Baseline::fit(&healthy, params).unwrap();
+    base.compare(&current).unwrap().coefficients.a_dis_chg
+}
+
+#[test]
+fn leave_one_out_coefficients_approach_one_as_the_healthy_set_grows() {
+    let loo = StatsParams {
+        covariance: CovarianceEstimator::Sample,
+        healthy: HealthyScoring::LeaveOneOut,
+        ..StatsParams::paper()
+    };
+    // Average over seeds so that the comparison is about bias, not one draw's noise.
+    let mean_dev = |count: usize, params: &StatsParams| -> f64 {
+        (1..=8)
+            .map(|s| (a_ratio(count, params, s) - 1.0).abs())
+            .sum::<f64>()
+            / 8.0
+    };
+    let small = mean_dev(30, &loo);
+    let large = mean_dev(1000, &loo);
+    assert!(large < 0.05, "N = 1000: mean |ratio - 1| = {large}");
+    assert!(large < small, "{large} vs {small}");
+    // In-sample scoring is biased at small N: about (N + 1) / (N - p - 2) = 31 / 23 for p = 5.
+    let biased = (1..=8)
+        .map(|s| a_ratio(30, &StatsParams::paper(), s))
+        .sum::<f64>()
+        / 8.0;
+    assert!(
+        (biased - 31.0 / 23.0).abs() < 0.15,
+        "in-sample ratio {biased}"
+    );
+    let unbiased = (1..=8).map(|s| a_ratio(30, &loo, s)).sum::<f64>() / 8.0;
+    assert!(
+        (unbiased - 1.0).abs() < 0.1,
+        "leave-one-out ratio {unbiased}"
+    );
+}
+
+#[test]
+fn shrinkage_handles_more_variables_than_realizations() {
+    // 12 variables per A row from 8 realizations: the sample covariance is singular.
+    let healthy = gaussian_observations(8, 12, 1, 2, 3, 0, 0.0);
+    let err = Baseline::fit(&healthy, &StatsParams::paper()).unwrap_err();
+    assert!(err.to_string().contains("singular"), "{err}");
+    let base = Baseline::fit(&healthy, &StatsParams::robust()).unwrap();
+    let same = base
+        .compare(&gaussian_observations(8, 12, 1, 2, 3, 1, 0.0))
+        .unwrap();
+    let moved = base
+        .compare(&gaussian_observations(8, 12, 1, 2, 3, 1, 10.0))
+        .unwrap();
+    assert!(
+        same.coefficients.a_dis_chg < 3.0,
+        "{}",
+        same.coefficients.a_dis_chg
+    );
+    assert!(
+        moved.coefficients.a_dis_chg > 10.0 * same.coefficients.a_dis_chg,
+        "{} vs {}",
+        moved.coefficients.a_dis_chg,
+        same.coefficients.a_dis_chg
+    );
+}

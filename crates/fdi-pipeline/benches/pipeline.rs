@@ -1,0 +1,42 @@
+//! Benchmarks of the whole pipeline: the Table 2 study (11 scenarios, 1300 realizations) and
+//! one baseline of 100 healthy tests. The task `cargo xtask reproduce-table2` prints its own
+//! wall time too; this gives a median over repeated runs.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fdi_pipeline::study::{self, StudyConfig};
+use fdi_pipeline::{Silent, SimulatedSource};
+use fdi_structure::{Excitation, Model, SimulationParams, Simulator};
+
+fn fixtures() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
+}
+
+fn bench(c: &mut Criterion) {
+    let config = StudyConfig::from_file(&fixtures().join("table2.toml")).unwrap();
+    let mut group = c.benchmark_group("pipeline");
+    group.sample_size(10).measurement_time(Duration::from_secs(12));
+    group.bench_function("table2/11-scenarios/1300-realizations", |b| {
+        b.iter(|| study::run(&config, 1, &Silent).unwrap())
+    });
+    let model = Model::from_file(fixtures().join("models/five-dof.toml")).unwrap();
+    let params = SimulationParams {
+        dt: 0.02,
+        samples: 2000,
+        excitation: Excitation::WhiteNoise,
+        noise_level: 0.05,
+        seed: 1,
+    };
+    let healthy = Simulator::new(&model, &[], params).unwrap();
+    let pipeline = config.pipeline.clone().check().unwrap();
+    group.bench_function("baseline/100-tests/2000x3x5", |b| {
+        b.iter(|| pipeline.baseline(&SimulatedSource::new(&healthy, 0, 100), &Silent).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

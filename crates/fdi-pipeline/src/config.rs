@@ -1,0 +1,170 @@
+//! Pipeline settings: one TOML-able struct, validated once into a [`Pipeline`](crate::Pipeline).
+
+use fdi_align::AlignParams;
+use fdi_era::{
+    DEFAULT_HANKEL_BLOCKS, Era, EraParams, ModeMatching, Okid, OkidParams, OkidSolver,
+    OrderSelection, okid_order_limit,
+};
+use fdi_expert::Thresholds;
+use fdi_outlier::StatsParams;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{PipelineError, Result};
+
+/// Where each test's Markov parameters come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MarkovMethod {
+    /// OKID on arbitrary input/output records.
+    #[default]
+    Okid,
+    /// Impulse records: every input a single pulse.
+    Impulse,
+}
+
+/// Which realization the others are aligned to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ReferenceChoice {
+    /// ERA of the mean of the healthy tests' Markov parameters: the least noisy reference.
+    #[default]
+    Averaged,
+    /// ERA of one healthy test (1-based in files).
+    Test(usize),
+}
+
+/// Identification settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IdentificationConfig {
+    /// Markov parameter source.
+    pub markov: MarkovMethod,
+    /// OKID observer order (`None`: the default rule of `fdi-era`).
+    pub observer_order: Option<usize>,
+    /// OKID Tikhonov regularisation.
+    pub regularization: f64,
+    /// OKID least-squares solver.
+    pub solver: OkidSolver,
+    /// Hankel block rows.
+    pub alpha: usize,
+    /// Hankel block columns.
+    pub beta: usize,
+    /// Model order; `None` picks the even order at the largest drop of the reference's Hankel
+    /// singular values.
+    pub order: Option<usize>,
+}
+
+impl Default for IdentificationConfig {
+    fn default() -> Self {
+        Self {
+            markov: MarkovMethod::Okid,
+            observer_order: None,
+            regularization: 0.0,
+            solver: OkidSolver::NormalEquations,
+            alpha: DEFAULT_HANKEL_BLOCKS,
+            beta: DEFAULT_HANKEL_BLOCKS,
+            order: None,
+        }
+    }
+}
+
+/// All pipeline settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct PipelineConfig {
+    /// Markov parameters and ERA.
+    pub identification: IdentificationConfig,
+    /// The reference realization.
+    pub reference: ReferenceChoice,
+    /// Coordinate alignment.
+    pub alignment: AlignParams,
+    /// Mode pairing for the frequency observations.
+    pub matching: ModeMatching,
+    /// Discordance statistics.
+    pub statistics: StatsParams,
+    /// Expert system limits.
+    pub thresholds: Thresholds,
+}
+
+impl PipelineConfig {
+    /// Parses settings from TOML (unknown keys are errors).
+    pub fn from_toml_str(text: &str) -> Result<Self> {
+        toml::from_str(text)
+            .map_err(|e| PipelineError::Config(e.to_string().trim_end().replace('\n', " ")))
+    }
+
+    /// Validates the settings.
+    pub fn check(self) -> Result<crate::Pipeline> {
+        let id = &self.identification;
+        if id.alpha == 0 || id.beta == 0 {
+            return Err(PipelineError::Config(
+                "alpha and beta must be at least 1".into(),
+            ));
+        }
+        if id.order == Some(0) {
+            return Err(PipelineError::Config(
+                "the model order must be at least 1".into(),
+            ));
+        }
+        if self.reference == ReferenceChoice::Test(0) {
+            return Err(PipelineError::Config(
+                "reference tests are numbered from 1".into(),
+            ));
+        }
+        let okid = OkidParams {
+            observer_order: id.observer_order,
+            markov_count: self.markov_count(),
+            regularization: id.regularization,
+            solver: id.solver,
+        }
+        .check()?;
+        self.matching.validate()?;
+        self.statistics.validate()?;
+        let thresholds = self.thresholds.clone().validate()?;
+        Ok(crate::Pipeline {
+            config: Self { thresholds, ..self },
+            okid,
+        })
+    }
+
+    /// Markov parameters each test needs: Y0..Y(alpha + beta).
+    pub fn markov_count(&self) -> usize {
+        self.identification.alpha + self.identification.beta + 1
+    }
+
+    /// ERA with the given order selection.
+    pub(crate) fn era(&self, order: OrderSelection) -> Result<Era> {
+        Ok(EraParams {
+            alpha: Some(self.identification.alpha),
+            beta: Some(self.identification.beta),
+            order,
+        }
+        .check()?)
+    }
+
+    /// The order selection for the reference: fixed, or the largest even gap below the OKID
+    /// rank artefact.
+    pub(crate) fn reference_order(
+        &self,
+        okid: &Okid,
+        outputs: usize,
+        samples: usize,
+        inputs: usize,
+    ) -> OrderSelection {
+        match self.identification.order {
+            Some(n) => OrderSelection::Fixed(n),
+            None => {
+                let max = match self.identification.markov {
+                    MarkovMethod::Okid => {
+                        let p = okid.params().observer_order.unwrap_or_else(|| {
+                            fdi_era::default_observer_order(inputs, outputs, samples)
+                        });
+                        Some(okid_order_limit(p, outputs))
+                    }
+                    MarkovMethod::Impulse => None,
+                };
+                OrderSelection::LargestGap { even: true, max }
+            }
+        }
+    }
+}

@@ -1,0 +1,40 @@
+//! The error type of `fdi-pipeline`.
+
+/// What can go wrong in the pipeline; each stage's error keeps its own message.
+#[derive(Debug, thiserror::Error)]
+pub enum PipelineError {
+    /// Reading or checking a record.
+    #[error("{which} test {index}: {message}")]
+    Record {
+        /// "healthy" or "current".
+        which: &'static str,
+        /// 1-based test number.
+        index: usize,
+        /// What went wrong.
+        message: String,
+    },
+    /// Settings out of range.
+    #[error("invalid settings: {0}")]
+    Config(String),
+    /// Healthy and current data (or a stored baseline) do not fit together.
+    #[error("{0}")]
+    Mismatch(String),
+    /// Identification failed.
+    #[error(transparent)]
+    Era(#[from] fdi_era::EraError),
+    /// Alignment failed.
+    #[error(transparent)]
+    Align(#[from] fdi_align::AlignError),
+    /// Statistics failed.
+    #[error(transparent)]
+    Outlier(#[from] fdi_outlier::OutlierError),
+    /// The expert system rejected its input.
+    #[error(transparent)]
+    Expert(#[from] fdi_expert::ExpertError),
+    /// Simulation settings or model.
+    #[error(transparent)]
+    Structure(#[from] fdi_structure::StructureError),
+}
+
+/// Result alias of this crate.
+pub type Result<T, E = PipelineError> = std::result::Result<T, E>;

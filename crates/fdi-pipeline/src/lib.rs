@@ -1,0 +1,522 @@
+//! The `fdi` pipeline: healthy and current test records in, a diagnosis out.
+//!
+//! This crate composes the stages of the method (section III of the paper):
+//!
+//! 1. **Markov parameters** of every test (OKID or impulse records, `fdi-era`);
+//! 2. a **reference** realization from the averaged healthy Markov parameters (or one chosen
+//!    healthy test), which also fixes the model order;
+//! 3. an **ERA realization** of every test at that order, **aligned** to the reference
+//!    (`fdi-align`), and its modes paired with the reference's;
+//! 4. **discordances** of every realization against the healthy population and the six
+//!    **coefficients** (`fdi-outlier`);
+//! 5. the **diagnosis** of the expert system (`fdi-expert`).
+//!
+//! Tests are processed in parallel with rayon; faer is switched to sequential for the duration
+//! of a call so that the two levels of parallelism do not compete for the cores. Every result is
+//! collected in test order, so the output is bit-identical for any number of threads.
+//!
+//! The healthy side is computed once into a [`Baseline`], which serialises with serde: a
+//! current data set can later be diagnosed against a stored baseline without the healthy
+//! records. Records are read through a [`RecordSource`] one at a time and reduced to Markov
+//! parameters at once, so no more than a few records are held in memory.
+//!
+//! # Example
+//!
+//! ```no_run
+//! use fdi_pipeline::{PipelineConfig, Silent, SimulatedSource};
+//! use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
+//!
+//! let model = Model::from_file("fixtures/models/five-dof.toml")?;
+//! let params = SimulationParams {
+//!     dt: 0.02, samples: 2000, excitation: Excitation::WhiteNoise, noise_level: 0.05, seed: 1,
+//! };
+//! let healthy = Simulator::new(&model, &[], params.clone())?;
+//! let faulty = Simulator::new(&model, &["sensor:1:gain=0.2".parse::<Fault>()?], params)?;
+//!
+//! let pipeline = PipelineConfig::default().check()?;
+//! let baseline = pipeline.baseline(&SimulatedSource::new(&healthy, 0, 100), &Silent)?;
+//! let report = pipeline.diagnose(&baseline, &SimulatedSource::new(&faulty, 100, 100), &Silent)?;
+//! println!("{}", report.diagnosis); // sensor (sensor 1): damaged (gain 0.20)
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod config;
+mod error;
+pub mod study;
+
+use fdi_align::Aligner;
+use fdi_era::{MarkovParameters, Realization, Record};
+use fdi_expert::{Diagnosis, Evidence};
+use fdi_outlier::{Comparison, Discordances, Observation};
+use fdi_structure::{Simulator, TestRecord};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+pub use config::{IdentificationConfig, MarkovMethod, PipelineConfig, ReferenceChoice};
+pub use error::{PipelineError, Result};
+
+/// Version of the [`Baseline`] file format.
+pub const BASELINE_FORMAT_VERSION: u32 = 1;
+
+/// Where test records come from: loaded one at a time, by index.
+pub trait RecordSource: Sync {
+    /// Number of tests.
+    fn len(&self) -> usize;
+    /// True when there are no tests.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Test `index` (0-based); an error message names what went wrong (and the file).
+    fn load(&self, index: usize) -> std::result::Result<TestRecord, String>;
+}
+
+impl RecordSource for [TestRecord] {
+    fn len(&self) -> usize {
+        <[TestRecord]>::len(self)
+    }
+    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
+        self.get(index)
+            .cloned()
+            .ok_or_else(|| format!("no test {}", index + 1))
+    }
+}
+
+impl RecordSource for Vec<TestRecord> {
+    fn len(&self) -> usize {
+        self.as_slice().len()
+    }
+    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
+        self.as_slice().load(index)
+    }
+}
+
+/// Tests `first..first + count` of a simulator, generated when asked for.
+#[derive(Debug, Clone, Copy)]
+pub struct SimulatedSource<'a> {
+    simulator: &'a Simulator,
+    first: u64,
+    count: usize,
+}
+
+impl<'a> SimulatedSource<'a> {
+    /// Tests with random streams `first..first + count`.
+    pub fn new(simulator: &'a Simulator, first: u64, count: usize) -> Self {
+        Self {
+            simulator,
+            first,
+            count,
+        }
+    }
+}
+
+impl RecordSource for SimulatedSource<'_> {
+    fn len(&self) -> usize {
+        self.count
+    }
+    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
+        Ok(self.simulator.simulate(self.first + index as u64))
+    }
+}
+
+/// Progress notifications; the library itself prints nothing.
+pub trait Progress: Sync {
+    /// A stage with `total` steps begins.
+    fn start(&self, _stage: &str, _total: usize) {}
+    /// One step of the current stage is done (called from worker threads).
+    fn advance(&self) {}
+    /// The current stage is done.
+    fn finish(&self) {}
+}
+
+/// No progress reporting.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
+
+impl Progress for Silent {}
+
+/// Validated settings: the entry point of the pipeline.
+#[derive(Debug, Clone)]
+pub struct Pipeline {
+    pub(crate) config: PipelineConfig,
+    pub(crate) okid: fdi_era::Okid,
+}
+
+/// Everything the healthy tests determine, reusable for any number of diagnoses.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Baseline {
+    /// File format version ([`BASELINE_FORMAT_VERSION`]).
+    pub format_version: u32,
+    /// Settings that produced it.
+    pub config: PipelineConfig,
+    /// Sample interval of the healthy tests (s).
+    pub dt: f64,
+    /// Inputs.
+    pub inputs: usize,
+    /// Outputs.
+    pub outputs: usize,
+    /// Model order.
+    pub order: usize,
+    /// How the order was chosen.
+    pub order_rule: String,
+    /// The reference realization (ERA coordinates).
+    pub reference: Realization,
+    /// Damped frequencies of the reference's oscillatory modes (Hz).
+    pub reference_frequencies_hz: Vec<f64>,
+    /// Per-slot statistics and healthy discordances.
+    pub statistics: fdi_outlier::Baseline,
+    /// Mean norm of each output's row of the healthy Markov parameters.
+    pub output_response: Vec<f64>,
+    /// Mean norm of each input's column of the healthy Markov parameters.
+    pub input_response: Vec<f64>,
+    /// Condition number of each healthy alignment.
+    pub conditions: Vec<f64>,
+    /// Number of healthy tests.
+    pub tests: usize,
+}
+
+/// The outcome of a diagnosis, with everything a report or plot needs.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Report {
+    /// The verdict.
+    pub diagnosis: Diagnosis,
+    /// Coefficients, per-row and per-mode details and the current discordances.
+    pub comparison: Comparison,
+    /// Healthy discordances (from the baseline).
+    pub healthy: Discordances,
+    /// Current frequencies per reference mode per test (Hz).
+    pub current_frequencies: Vec<Vec<Option<f64>>>,
+    /// Healthy frequencies per reference mode per test (Hz).
+    pub healthy_frequencies: Vec<Vec<Option<f64>>>,
+    /// Reference frequencies (Hz).
+    pub reference_frequencies_hz: Vec<f64>,
+    /// Condition number of each current alignment.
+    pub conditions: Vec<f64>,
+    /// What the expert system was told besides the coefficients.
+    pub evidence: Evidence,
+    /// Things the user should know (fallbacks taken, ill-conditioned alignments, ...).
+    pub warnings: Vec<String>,
+    /// Model order.
+    pub order: usize,
+    /// Reference Hankel singular values.
+    pub hankel_singular_values: Vec<f64>,
+}
+
+/// Sets faer to sequential for the lifetime of the guard.
+struct SequentialFaer(faer::Par);
+
+impl SequentialFaer {
+    fn new() -> Self {
+        let previous = faer::get_global_parallelism();
+        faer::set_global_parallelism(faer::Par::Seq);
+        Self(previous)
+    }
+}
+
+impl Drop for SequentialFaer {
+    fn drop(&mut self) {
+        faer::set_global_parallelism(self.0);
+    }
+}
+
+/// Alignments above this condition number are reported.
+const CONDITION_WARNING: f64 = 1e8;
+
+/// One test reduced to what the rest of the pipeline needs.
+struct Reduced {
+    markov: MarkovParameters,
+    samples: usize,
+}
+
+impl Pipeline {
+    /// The settings.
+    pub fn config(&self) -> &PipelineConfig {
+        &self.config
+    }
+
+    /// Markov parameters of every test of `source`, in order.
+    fn reduce(
+        &self,
+        source: &dyn RecordSource,
+        which: &'static str,
+        progress: &dyn Progress,
+    ) -> Result<Vec<Reduced>> {
+        progress.start(&format!("{which} tests: Markov parameters"), source.len());
+        let count = self.config.markov_count();
+        let out = (0..source.len())
+            .into_par_iter()
+            .map(|k| {
+                let fail = |message: String| PipelineError::Record {
+                    which,
+                    index: k + 1,
+                    message,
+                };
+                let test = source.load(k).map_err(fail)?;
+                let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref())
+                    .map_err(|e| fail(e.to_string()))?;
+                let markov = match self.config.identification.markov {
+                    MarkovMethod::Okid => self.okid.estimate(&record).map(|e| e.markov),
+                    MarkovMethod::Impulse => {
+                        MarkovParameters::from_impulse_records(std::slice::from_ref(&record), count)
+                    }
+                }
+                .map_err(|e| fail(e.to_string()))?;
+                progress.advance();
+                Ok(Reduced {
+                    markov,
+                    samples: test.inputs.nrows(),
+                })
+            })
+            .collect::<Result<Vec<_>>>();
+        progress.finish();
+        let out = out?;
+        if let Some(first) = out.first() {
+            for (k, r) in out.iter().enumerate() {
+                let (a, b) = (&r.markov, &first.markov);
+                if a.n_inputs() != b.n_inputs() || a.n_outputs() != b.n_outputs() {
+                    return Err(PipelineError::Mismatch(format!(
+                        "{which} test {} has {} inputs and {} outputs, test 1 has {} and {}",
+                        k + 1,
+                        a.n_inputs(),
+                        a.n_outputs(),
+                        b.n_inputs(),
+                        b.n_outputs()
+                    )));
+                }
+                if (a.dt() - b.dt()).abs() > 1e-6 * b.dt() {
+                    return Err(PipelineError::Mismatch(format!(
+                        "{which} test {} has sample interval {} s, test 1 has {} s",
+                        k + 1,
+                        a.dt(),
+                        b.dt()
+                    )));
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Realizes, aligns and observes every test.
+    fn observe(
+        &self,
+        reduced: &[Reduced],
+        order: usize,
+        aligner: &Aligner,
+        which: &'static str,
+        progress: &dyn Progress,
+    ) -> Result<Vec<(Observation, f64)>> {
+        let era = self.config.era(fdi_era::OrderSelection::Fixed(order))?;
+        progress.start(&format!("{which} tests: realizations"), reduced.len());
+        let out = reduced
+            .par_iter()
+            .enumerate()
+            .map(|(k, r)| {
+                let fail = |e: &dyn std::fmt::Display| PipelineError::Record {
+                    which,
+                    index: k + 1,
+                    message: e.to_string(),
+                };
+                let realization = era.realize(&r.markov).map_err(|e| fail(&e))?;
+                let aligned = aligner.align(&realization).map_err(|e| fail(&e))?;
+                let modes = aligned.realization.modes().map_err(|e| fail(&e))?;
+                let observation = Observation::from_realization(
+                    &aligned.realization,
+                    &modes,
+                    aligner.reference_modes(),
+                    &self.config.matching,
+                    aligned.output_norm,
+                );
+                progress.advance();
+                Ok((observation, aligned.condition))
+            })
+            .collect::<Result<Vec<_>>>();
+        progress.finish();
+        out
+    }
+
+    /// Builds the baseline from the healthy tests.
+    pub fn baseline(
+        &self,
+        healthy: &dyn RecordSource,
+        progress: &dyn Progress,
+    ) -> Result<Baseline> {
+        let _seq = SequentialFaer::new();
+        if healthy.len() < 3 {
+            return Err(PipelineError::Mismatch(format!(
+                "{} healthy tests; at least 3 are needed for statistics",
+                healthy.len()
+            )));
+        }
+        let reduced = self.reduce(healthy, "healthy", progress)?;
+        let first = &reduced[0].markov;
+        let (inputs, outputs, dt) = (first.n_inputs(), first.n_outputs(), first.dt());
+        let reference_markov = match self.config.reference {
+            ReferenceChoice::Averaged => {
+                let all: Vec<MarkovParameters> = reduced.iter().map(|r| r.markov.clone()).collect();
+                MarkovParameters::average(&all)?
+            }
+            ReferenceChoice::Test(k) => reduced
+                .get(k - 1)
+                .ok_or_else(|| {
+                    PipelineError::Config(format!(
+                        "reference test {k} does not exist ({} healthy tests)",
+                        reduced.len()
+                    ))
+                })?
+                .markov
+                .clone(),
+        };
+        let selection =
+            self.config
+                .reference_order(&self.okid, outputs, reduced[0].samples, inputs);
+        let reference = self.config.era(selection)?.realize(&reference_markov)?;
+        let order = reference.order();
+        let order_rule = match selection {
+            fdi_era::OrderSelection::Fixed(_) => "as configured".to_string(),
+            _ => "largest drop of the reference's Hankel singular values (even orders)".to_string(),
+        };
+        let aligner = Aligner::new(&reference, self.config.alignment)?;
+        let observed = self.observe(&reduced, order, &aligner, "healthy", progress)?;
+        let (observations, conditions): (Vec<Observation>, Vec<f64>) = observed.into_iter().unzip();
+        let statistics = fdi_outlier::Baseline::fit(&observations, &self.config.statistics)?;
+        let reference_frequencies_hz = aligner
+            .reference_modes()
+            .iter()
+            .filter(|m| m.oscillatory)
+            .map(|m| m.frequency_hz)
+            .collect();
+        let (output_response, input_response) = responses(&reduced);
+        Ok(Baseline {
+            format_version: BASELINE_FORMAT_VERSION,
+            config: self.config.clone(),
+            dt,
+            inputs,
+            outputs,
+            order,
+            order_rule,
+            reference,
+            reference_frequencies_hz,
+            statistics,
+            output_response,
+            input_response,
+            conditions,
+            tests: reduced.len(),
+        })
+    }
+
+    /// Diagnoses the current tests against a baseline.
+    pub fn diagnose(
+        &self,
+        baseline: &Baseline,
+        current: &dyn RecordSource,
+        progress: &dyn Progress,
+    ) -> Result<Report> {
+        let _seq = SequentialFaer::new();
+        if baseline.format_version != BASELINE_FORMAT_VERSION {
+            return Err(PipelineError::Mismatch(format!(
+                "the baseline has format version {}, this program reads version {}",
+                baseline.format_version, BASELINE_FORMAT_VERSION
+            )));
+        }
+        if current.is_empty() {
+            return Err(PipelineError::Mismatch("no current tests".into()));
+        }
+        let reduced = self.reduce(current, "current", progress)?;
+        let first = &reduced[0].markov;
+        if first.n_inputs() != baseline.inputs || first.n_outputs() != baseline.outputs {
+            return Err(PipelineError::Mismatch(format!(
+                "the current tests have {} inputs and {} outputs, the baseline {} and {}",
+                first.n_inputs(),
+                first.n_outputs(),
+                baseline.inputs,
+                baseline.outputs
+            )));
+        }
+        if (first.dt() - baseline.dt).abs() > 1e-6 * baseline.dt {
+            return Err(PipelineError::Mismatch(format!(
+                "the current tests have sample interval {} s, the baseline {} s",
+                first.dt(),
+                baseline.dt
+            )));
+        }
+        let aligner = Aligner::new(&baseline.reference, self.config.alignment)?;
+        let observed = self.observe(&reduced, baseline.order, &aligner, "current", progress)?;
+        let (observations, conditions): (Vec<Observation>, Vec<f64>) = observed.into_iter().unzip();
+        let comparison = baseline.statistics.compare(&observations)?;
+        let (out_now, in_now) = responses(&reduced);
+        let ratio = |now: &[f64], then: &[f64]| -> Vec<f64> {
+            now.iter()
+                .zip(then)
+                .map(|(a, b)| if *b > 0.0 { a / b } else { 1.0 })
+                .collect()
+        };
+        let mut warnings = Vec::new();
+        let ill = conditions
+            .iter()
+            .filter(|c| **c > CONDITION_WARNING)
+            .count();
+        if ill > 0 {
+            let worst = conditions.iter().fold(0.0f64, |a, b| a.max(*b));
+            warnings.push(format!(
+                "{ill} of {} current alignments are ill-conditioned (condition up to {worst:.1e}): \
+                 their realizations do not resemble the reference",
+                conditions.len()
+            ));
+        }
+        let evidence = Evidence {
+            inputs: baseline.inputs,
+            output_gains: ratio(&out_now, &baseline.output_response),
+            input_gains: ratio(&in_now, &baseline.input_response),
+            notes: comparison.notes.clone(),
+        };
+        let diagnosis =
+            fdi_expert::diagnose(&comparison.coefficients, &evidence, &self.config.thresholds)?;
+        let frequencies = |obs: &[Observation]| -> Vec<Vec<Option<f64>>> {
+            (0..baseline.reference_frequencies_hz.len())
+                .map(|i| obs.iter().map(|o| o.frequencies[i]).collect())
+                .collect()
+        };
+        Ok(Report {
+            diagnosis,
+            healthy: baseline.statistics.healthy.clone(),
+            current_frequencies: frequencies(&observations),
+            healthy_frequencies: baseline.statistics.healthy_frequencies.clone(),
+            reference_frequencies_hz: baseline.reference_frequencies_hz.clone(),
+            comparison,
+            conditions,
+            evidence,
+            warnings,
+            order: baseline.order,
+            hankel_singular_values: baseline.reference.hankel_singular_values.clone(),
+        })
+    }
+}
+
+/// Mean over tests of each output's and each input's Markov-parameter norm (Y1.. only).
+fn responses(reduced: &[Reduced]) -> (Vec<f64>, Vec<f64>) {
+    let Some(first) = reduced.first() else {
+        return (Vec::new(), Vec::new());
+    };
+    let (m, r) = (first.markov.n_outputs(), first.markov.n_inputs());
+    let mut rows = vec![0.0; m];
+    let mut cols = vec![0.0; r];
+    for red in reduced {
+        let mut row_sq = vec![0.0; m];
+        let mut col_sq = vec![0.0; r];
+        for y in &red.markov.blocks()[1..] {
+            for i in 0..m {
+                for j in 0..r {
+                    let v = y[(i, j)] * y[(i, j)];
+                    row_sq[i] += v;
+                    col_sq[j] += v;
+                }
+            }
+        }
+        for i in 0..m {
+            rows[i] += row_sq[i].sqrt() / reduced.len() as f64;
+        }
+        for j in 0..r {
+            cols[j] += col_sq[j].sqrt() / reduced.len() as f64;
+        }
+    }
+    (rows, cols)
+}

@@ -1,0 +1,263 @@
+//! `cargo xtask reproduce-table2`: the paper's simulation study.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use fdi_expert::Class;
+use fdi_pipeline::Silent;
+use fdi_pipeline::study::{self, StudyConfig, StudyResult};
+use serde_json::json;
+
+use crate::workspace_root;
+
+/// Options of the task.
+pub struct Options {
+    pub seed: Option<u64>,
+    pub config: Option<PathBuf>,
+    pub json: Option<PathBuf>,
+    pub figures: Option<PathBuf>,
+    pub stats: Option<String>,
+    pub realizations: Option<usize>,
+}
+
+impl Options {
+    pub fn parse(args: &[String]) -> Result<Self> {
+        let mut o = Options {
+            seed: None,
+            config: None,
+            json: None,
+            figures: None,
+            stats: None,
+            realizations: None,
+        };
+        let mut it = args.iter();
+        while let Some(flag) = it.next() {
+            let mut value = || it.next().with_context(|| format!("{flag} needs a value"));
+            match flag.as_str() {
+                "--seed" => o.seed = Some(value()?.parse().context("--seed")?),
+                "--config" => o.config = Some(PathBuf::from(value()?)),
+                "--json" => o.json = Some(PathBuf::from(value()?)),
+                "--figures" => o.figures = Some(PathBuf::from(value()?)),
+                "--stats" => o.stats = Some(value()?.clone()),
+                "--realizations" => {
+                    o.realizations = Some(value()?.parse().context("--realizations")?)
+                }
+                other => bail!("unknown option '{other}' for reproduce-table2"),
+            }
+        }
+        Ok(o)
+    }
+}
+
+/// A row of the paper's Table 2.
+#[derive(Debug, Clone)]
+struct PaperRow {
+    values: [f64; 6],
+    diagnosis: String,
+}
+
+const KEYS: [&str; 6] = [
+    "a_dis_chg",
+    "b_dis_chg",
+    "c_dis_chg",
+    "n_cc",
+    "c_disrow_peak",
+    "f_chg",
+];
+
+fn paper_table(root: &Path) -> Result<BTreeMap<(String, String), PaperRow>> {
+    let path = root.join("fixtures/reference/table2.csv");
+    let mut reader = csv::Reader::from_path(&path).with_context(|| path.display().to_string())?;
+    let mut out = BTreeMap::new();
+    for row in reader.records() {
+        let row = row?;
+        let mut values = [0.0; 6];
+        for (i, v) in values.iter_mut().enumerate() {
+            *v = row[2 + i].parse()?;
+        }
+        out.insert(
+            (row[0].to_string(), row[1].to_string()),
+            PaperRow {
+                values,
+                diagnosis: row[8].to_string(),
+            },
+        );
+    }
+    Ok(out)
+}
+
+fn paper_row<'a>(
+    table: &'a BTreeMap<(String, String), PaperRow>,
+    system: &str,
+    case: &str,
+) -> Option<&'a PaperRow> {
+    if case == "healthy" {
+        table.get(&("none".to_string(), "healthy".to_string()))
+    } else {
+        table.get(&(system.to_string(), case.to_string()))
+    }
+}
+
+pub fn run(args: &[String]) -> Result<()> {
+    let o = Options::parse(args)?;
+    let root = workspace_root();
+    let path = o
+        .config
+        .clone()
+        .unwrap_or_else(|| root.join("fixtures/table2.toml"));
+    let mut config = StudyConfig::from_file(&path)?;
+    if let Some(n) = o.realizations {
+        config.realizations = n;
+    }
+    match o.stats.as_deref() {
+        None => {}
+        Some("paper") => config.pipeline.statistics = fdi_outlier::StatsParams::paper(),
+        Some("robust") => config.pipeline.statistics = fdi_outlier::StatsParams::robust(),
+        Some(other) => bail!("--stats takes paper or robust, not '{other}'"),
+    }
+    let seed = o.seed.unwrap_or(config.seed);
+    let result = study::run(&config, seed, &Silent)?;
+    let table = paper_table(&root)?;
+    print!("{}", render(&result, &table, &config));
+    if let Some(json_path) = &o.json {
+        let rows: Vec<_> = result
+            .cases
+            .iter()
+            .map(|c| {
+                let k = &c.report.comparison.coefficients;
+                let d = &c.report.diagnosis;
+                let paper = paper_row(&table, &c.system, &c.case);
+                json!({
+                    "system": c.system,
+                    "case": c.case,
+                    "coefficients": {
+                        "a_dis_chg": k.a_dis_chg, "b_dis_chg": k.b_dis_chg, "c_dis_chg": k.c_dis_chg,
+                        "n_cc": k.n_cc, "c_disrow_peak": k.c_disrow_peak, "f_chg": k.f_chg,
+                    },
+                    "n_cc_relative": k.n_cc_healthy.map(|h| k.n_cc / h),
+                    "diagnosis": {"class": d.class, "sensor": d.sensor.map(|s| s + 1), "detail": d.detail},
+                    "paper": paper.map(|p| {
+                        let mut m = serde_json::Map::new();
+                        for (key, v) in KEYS.iter().zip(p.values) {
+                            m.insert(key.to_string(), json!(v));
+                        }
+                        m.insert("diagnosis".into(), json!(p.diagnosis));
+                        m
+                    }),
+                })
+            })
+            .collect();
+        let value = json!({"seed": seed, "seconds": result.seconds, "rows": rows});
+        std::fs::write(json_path, serde_json::to_string_pretty(&value)?)
+            .with_context(|| format!("cannot write {}", json_path.display()))?;
+    }
+    if let Some(dir) = &o.figures {
+        crate::figures::write_all(&result, dir)?;
+    }
+    Ok(())
+}
+
+fn render(
+    result: &StudyResult,
+    table: &BTreeMap<(String, String), PaperRow>,
+    config: &StudyConfig,
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Table 2 reproduction: {} healthy + {} current realizations per scenario, seed {}, statistics {:?}/{:?}",
+        config.realizations,
+        config.realizations,
+        result.seed,
+        config.pipeline.statistics.covariance,
+        config.pipeline.statistics.healthy
+    );
+    let _ = writeln!(
+        s,
+        "each cell: measured / paper; n_cc is relative to the healthy baseline (paper: n_cc / 11.8)"
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{:<7} {:<17} {:>19} {:>19} {:>19} {:>19} {:>19} {:>19}  diagnosis",
+        "system",
+        "case",
+        "A_dis_chg",
+        "B_dis_chg",
+        "C_dis_chg",
+        "n_cc (rel.)",
+        "C_disrow_peak",
+        "f_chg"
+    );
+    let mut agree = 0;
+    for c in &result.cases {
+        let k = &c.report.comparison.coefficients;
+        let rel = k.n_cc_healthy.map_or(k.n_cc, |h| k.n_cc / h);
+        let measured = [
+            k.a_dis_chg,
+            k.b_dis_chg,
+            k.c_dis_chg,
+            rel,
+            k.c_disrow_peak,
+            k.f_chg,
+        ];
+        let paper = paper_row(table, &c.system, &c.case);
+        let _ = write!(s, "{:<7} {:<17}", c.system, c.case);
+        for (i, v) in measured.iter().enumerate() {
+            let p = paper.map(|p| {
+                if i == 3 {
+                    p.values[3] / 11.8
+                } else {
+                    p.values[i]
+                }
+            });
+            let cell = match p {
+                Some(p) => format!("{} / {}", sci(*v), sci(p)),
+                None => sci(*v),
+            };
+            let _ = write!(s, " {cell:>19}");
+        }
+        let d = &c.report.diagnosis;
+        let class = match d.class {
+            Class::Sensor => format!(
+                "sensor {}",
+                d.sensor.map_or("?".into(), |s| (s + 1).to_string())
+            ),
+            other => other.to_string(),
+        };
+        let expected = paper.map(|p| p.diagnosis.as_str());
+        let located = d.class != Class::Sensor || d.sensor == Some(0);
+        let ok = expected == Some(d.class.to_string().as_str()) && located;
+        if ok {
+            agree += 1;
+        }
+        let _ = writeln!(
+            s,
+            "  {} {class}{}",
+            if ok { "ok " } else { "XX " },
+            d.detail
+                .as_ref()
+                .map_or(String::new(), |x| format!(" ({x})"))
+        );
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{agree} of {} scenarios classified as in the paper",
+        result.cases.len()
+    );
+    let _ = writeln!(
+        s,
+        "wall time {:.2} s for {} realizations ({:.0} realizations/s)",
+        result.seconds,
+        result.realizations,
+        result.realizations as f64 / result.seconds
+    );
+    s
+}
+
+fn sci(v: f64) -> String {
+    format!("{v:.2e}")
+}
