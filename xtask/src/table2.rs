@@ -242,6 +242,25 @@ fn render(
                 .map_or(String::new(), |x| format!(" ({x})"))
         );
     }
+    let notes: Vec<String> = result
+        .cases
+        .iter()
+        .flat_map(|c| {
+            c.report
+                .comparison
+                .notes
+                .iter()
+                .chain(&c.report.warnings)
+                .map(move |n| format!("  {} {}: {n}", c.system, c.case))
+        })
+        .collect();
+    if !notes.is_empty() {
+        let _ = writeln!(s);
+        let _ = writeln!(s, "notes:");
+        for n in notes {
+            let _ = writeln!(s, "{n}");
+        }
+    }
     let _ = writeln!(s);
     let _ = writeln!(
         s,

@@ -18,7 +18,9 @@ fn fixtures() -> PathBuf {
 fn bench(c: &mut Criterion) {
     let config = StudyConfig::from_file(&fixtures().join("table2.toml")).unwrap();
     let mut group = c.benchmark_group("pipeline");
-    group.sample_size(10).measurement_time(Duration::from_secs(12));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(12));
     group.bench_function("table2/11-scenarios/1300-realizations", |b| {
         b.iter(|| study::run(&config, 1, &Silent).unwrap())
     });
@@ -33,7 +35,11 @@ fn bench(c: &mut Criterion) {
     let healthy = Simulator::new(&model, &[], params).unwrap();
     let pipeline = config.pipeline.clone().check().unwrap();
     group.bench_function("baseline/100-tests/2000x3x5", |b| {
-        b.iter(|| pipeline.baseline(&SimulatedSource::new(&healthy, 0, 100), &Silent).unwrap())
+        b.iter(|| {
+            pipeline
+                .baseline(&SimulatedSource::new(&healthy, 0, 100), &Silent)
+                .unwrap()
+        })
     });
     group.finish();
 }

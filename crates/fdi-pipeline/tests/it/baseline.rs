@@ -1,0 +1,100 @@
+use fdi_pipeline::{Baseline, PipelineConfig, Progress, Silent, SimulatedSource};
+use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+fn model() -> Model {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/models/five-dof.toml");
+    Model::from_file(path).unwrap()
+}
+
+fn simulator(faults: &[&str], samples: usize, dt: f64) -> Simulator {
+    let params = SimulationParams {
+        dt,
+        samples,
+        excitation: Excitation::WhiteNoise,
+        noise_level: 0.05,
+        seed: 2,
+    };
+    let faults: Vec<Fault> = faults.iter().map(|s| s.parse().unwrap()).collect();
+    Simulator::new(&model(), &faults, params).unwrap()
+}
+
+#[derive(Default)]
+struct Counter {
+    stages: AtomicUsize,
+    steps: AtomicUsize,
+}
+
+impl Progress for Counter {
+    fn start(&self, _stage: &str, _total: usize) {
+        self.stages.fetch_add(1, Ordering::Relaxed);
+    }
+    fn advance(&self) {
+        self.steps.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+#[test]
+fn a_stored_baseline_gives_the_same_diagnosis() {
+    let pipeline = PipelineConfig::default().check().unwrap();
+    let healthy = simulator(&[], 2000, 0.02);
+    let progress = Counter::default();
+    let baseline = pipeline
+        .baseline(&SimulatedSource::new(&healthy, 0, 30), &progress)
+        .unwrap();
+    // Markov parameters then realizations, one step per test each.
+    assert_eq!(progress.stages.load(Ordering::Relaxed), 2);
+    assert_eq!(progress.steps.load(Ordering::Relaxed), 60);
+    assert_eq!(
+        baseline.order, 10,
+        "the automatic order of the 5-DOF system"
+    );
+    assert_eq!(baseline.reference_frequencies_hz.len(), 5);
+    let text = serde_json::to_string(&baseline).unwrap();
+    let stored: Baseline = serde_json::from_str(&text).unwrap();
+    let faulty = simulator(&["sensor:3:gain=0.2"], 2000, 0.02);
+    let current = SimulatedSource::new(&faulty, 100, 30);
+    let direct = pipeline.diagnose(&baseline, &current, &Silent).unwrap();
+    let reloaded = pipeline.diagnose(&stored, &current, &Silent).unwrap();
+    assert_eq!(direct.diagnosis.class, fdi_expert::Class::Sensor);
+    assert_eq!(direct.diagnosis.sensor, Some(2));
+    assert_eq!(
+        serde_json::to_string(&direct.comparison).unwrap(),
+        serde_json::to_string(&reloaded.comparison).unwrap()
+    );
+}
+
+#[test]
+fn mismatched_current_data_are_rejected() {
+    let pipeline = PipelineConfig::default().check().unwrap();
+    let healthy = simulator(&[], 2000, 0.02);
+    let baseline = pipeline
+        .baseline(&SimulatedSource::new(&healthy, 0, 20), &Silent)
+        .unwrap();
+    let other_dt = simulator(&[], 2000, 0.01);
+    let err = pipeline
+        .diagnose(&baseline, &SimulatedSource::new(&other_dt, 0, 5), &Silent)
+        .unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("sample interval 0.01 s, the baseline 0.02 s"),
+        "{err}"
+    );
+    let mut old = baseline.clone();
+    old.format_version = 0;
+    let err = pipeline
+        .diagnose(&old, &SimulatedSource::new(&healthy, 50, 5), &Silent)
+        .unwrap_err();
+    assert!(err.to_string().contains("format version 0"), "{err}");
+    let err = pipeline
+        .baseline(&SimulatedSource::new(&healthy, 0, 2), &Silent)
+        .unwrap_err();
+    assert!(err.to_string().contains("at least 3"), "{err}");
+    let short = simulator(&[], 10, 0.02);
+    let err = pipeline
+        .baseline(&SimulatedSource::new(&short, 0, 5), &Silent)
+        .unwrap_err();
+    assert!(err.to_string().starts_with("healthy test 1:"), "{err}");
+}

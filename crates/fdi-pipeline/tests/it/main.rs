@@ -1,0 +1,5 @@
+//! Integration tests of `fdi-pipeline`: the Table 2 study at reduced size.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+mod baseline;
+mod study;

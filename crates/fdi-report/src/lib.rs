@@ -1,0 +1,42 @@
+//! Figures and reports of `fdi` diagnoses: the last, presentational stage.
+//!
+//! [`discordance_figure`] draws the discordance patterns of the paper's Figs. 2-5: one panel
+//! each for the rows of A, the columns of B, the rows of C and the modal frequencies, discordance
+//! on a log scale against trial number (healthy trials first, then current ones, the boundary
+//! marked), one series per row, column or mode. [`hankel_figure`] and [`frequency_figure`] show
+//! the Hankel singular values and the identified frequencies, healthy against current.
+//!
+//! Everything is SVG text made with plotters' SVG backend, which needs no system fonts (text is
+//! left to the viewer), so figures can be written to files or inlined into HTML.
+//!
+//! # Example
+//!
+//! ```
+//! use fdi_outlier::Discordances;
+//!
+//! let healthy = Discordances { a: vec![vec![1.0, 2.0]], b: vec![vec![1.0, 1.5]], c: vec![vec![0.5, 1.0]], f: vec![vec![Some(1.0), None]] };
+//! let current = Discordances { a: vec![vec![30.0, 40.0]], ..healthy.clone() };
+//! let svg = fdi_report::discordance_figure("example", &healthy, &current)?;
+//! assert!(svg.starts_with("<svg") && svg.contains("rows of A"));
+//! # Ok::<(), fdi_report::ReportError>(())
+//! ```
+
+mod plots;
+
+pub use plots::{discordance_figure, frequency_figure, hankel_figure};
+
+/// What can go wrong while drawing.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// The plotting library failed.
+    #[error("cannot draw {figure}: {message}")]
+    Plot {
+        /// Which figure.
+        figure: String,
+        /// What plotters reported.
+        message: String,
+    },
+}
+
+/// Result alias of this crate.
+pub type Result<T, E = ReportError> = std::result::Result<T, E>;

@@ -1,0 +1,263 @@
+//! SVG figures with plotters.
+
+use fdi_outlier::Discordances;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::{ReportError, Result};
+
+/// Tableau-like colours; series beyond them cycle.
+const PALETTE: [RGBColor; 12] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+    RGBColor(0, 0, 128),
+    RGBColor(128, 0, 0),
+];
+
+/// Series beyond this many get no legend entry.
+const LEGEND_LIMIT: usize = 12;
+
+fn plot_error<E: std::fmt::Debug>(figure: &str) -> impl Fn(E) -> ReportError + '_ {
+    move |e| ReportError::Plot {
+        figure: figure.to_string(),
+        message: format!("{e:?}"),
+    }
+}
+
+/// One panel: `series[s][k]` is the value of series s at trial k + 1 (`None` leaves a gap), on
+/// a log axis, with a vertical line after trial `boundary`.
+fn log_panel(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    title: &str,
+    labels: &[String],
+    series: &[Vec<Option<f64>>],
+    boundary: usize,
+    x_desc: &str,
+    y_desc: &str,
+) -> Result<()> {
+    let err = plot_error(title);
+    let trials = series.iter().map(Vec::len).max().unwrap_or(0).max(1);
+    let positive: Vec<f64> = series
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .collect();
+    let (lo, hi) = positive
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    let (lo, hi) = if positive.is_empty() {
+        (1e-2, 1e2)
+    } else {
+        (lo / 2.0, (hi * 2.0).max(lo * 10.0))
+    };
+    // Zero and non-finite values sit on the bottom of the axis rather than vanish.
+    let clamp = |v: f64| {
+        if v.is_finite() && v > lo {
+            v.min(hi)
+        } else {
+            lo
+        }
+    };
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(32)
+        .y_label_area_size(58)
+        .build_cartesian_2d(0.5f64..trials as f64 + 0.5, (lo..hi).log_scale())
+        .map_err(&err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(&err)?;
+    for (s, values) in series.iter().enumerate() {
+        let color = PALETTE[s % PALETTE.len()];
+        // Contiguous runs of present values become one line each.
+        let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for (k, v) in values.iter().enumerate() {
+            match v {
+                Some(v) => runs
+                    .last_mut()
+                    .map_or((), |r| r.push(((k + 1) as f64, clamp(*v)))),
+                None => runs.push(Vec::new()),
+            }
+        }
+        let mut first = true;
+        for run in runs.into_iter().filter(|r| !r.is_empty()) {
+            let drawn = chart
+                .draw_series(LineSeries::new(run, color.stroke_width(1)))
+                .map_err(&err)?;
+            if first && s < LEGEND_LIMIT {
+                let label = labels.get(s).cloned().unwrap_or_default();
+                drawn.label(label).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(2))
+                });
+            }
+            first = false;
+        }
+    }
+    if boundary > 0 && boundary < trials {
+        let x = boundary as f64 + 0.5;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(x, lo), (x, hi)],
+                BLACK.stroke_width(1),
+            )))
+            .map_err(&err)?;
+    }
+    if !labels.is_empty() {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font(("sans-serif", 10))
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(&err)?;
+    }
+    Ok(())
+}
+
+/// A panel's title, series labels and series.
+type Panel<'a> = (&'a str, Vec<String>, Vec<Vec<Option<f64>>>);
+
+fn join(healthy: &[Vec<f64>], current: &[Vec<f64>]) -> Vec<Vec<Option<f64>>> {
+    healthy
+        .iter()
+        .zip(current)
+        .map(|(h, c)| h.iter().chain(c).map(|v| Some(*v)).collect())
+        .collect()
+}
+
+/// The four discordance panels (rows of A, columns of B, rows of C, modes) of a healthy and a
+/// current set: trials 1..N healthy, N+1.. current.
+pub fn discordance_figure(
+    title: &str,
+    healthy: &Discordances,
+    current: &Discordances,
+) -> Result<String> {
+    let boundary = healthy.len();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1100, 820)).into_drawing_area();
+        let err = plot_error(title);
+        root.fill(&WHITE).map_err(&err)?;
+        let (top, body) = root.split_vertically(28);
+        top.titled(title, ("sans-serif", 18)).map_err(&err)?;
+        let panels = body.split_evenly((2, 2));
+        let names = |prefix: &str, count: usize| -> Vec<String> {
+            (1..=count).map(|i| format!("{prefix} {i}")).collect()
+        };
+        let f: Vec<Vec<Option<f64>>> = healthy
+            .f
+            .iter()
+            .zip(&current.f)
+            .map(|(h, c)| h.iter().chain(c).copied().collect())
+            .collect();
+        let specs: [Panel<'_>; 4] = [
+            (
+                "rows of A",
+                names("row", healthy.a.len()),
+                join(&healthy.a, &current.a),
+            ),
+            (
+                "columns of B",
+                names("column", healthy.b.len()),
+                join(&healthy.b, &current.b),
+            ),
+            (
+                "rows of C",
+                names("row", healthy.c.len()),
+                join(&healthy.c, &current.c),
+            ),
+            ("modal frequencies", names("mode", healthy.f.len()), f),
+        ];
+        for (panel, (name, labels, series)) in panels.iter().zip(specs.iter()) {
+            log_panel(
+                panel,
+                name,
+                labels,
+                series,
+                boundary,
+                "trial",
+                "discordance",
+            )?;
+        }
+        root.present().map_err(&err)?;
+    }
+    Ok(svg)
+}
+
+/// The Hankel singular values normalised to the first, the chosen order marked.
+pub fn hankel_figure(singular_values: &[f64], order: usize) -> Result<String> {
+    let title = "Hankel singular values (reference)";
+    let first = singular_values
+        .first()
+        .copied()
+        .filter(|v| *v > 0.0)
+        .unwrap_or(1.0);
+    let values: Vec<Option<f64>> = singular_values.iter().map(|v| Some(v / first)).collect();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (760, 420)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error(title))?;
+        log_panel(
+            &root,
+            title,
+            &[format!("sigma_k / sigma_1 (order {order} marked)")],
+            &[values],
+            order,
+            "index k",
+            "normalised singular value",
+        )?;
+        root.present().map_err(plot_error(title))?;
+    }
+    Ok(svg)
+}
+
+/// The identified frequency of each reference mode per trial, healthy then current (Hz).
+pub fn frequency_figure(
+    healthy: &[Vec<Option<f64>>],
+    current: &[Vec<Option<f64>>],
+) -> Result<String> {
+    let title = "identified frequencies (Hz)";
+    let boundary = healthy.first().map_or(0, Vec::len);
+    let series: Vec<Vec<Option<f64>>> = healthy
+        .iter()
+        .zip(current)
+        .map(|(h, c)| h.iter().chain(c).copied().collect())
+        .collect();
+    let labels: Vec<String> = (1..=series.len()).map(|i| format!("mode {i}")).collect();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (760, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error(title))?;
+        log_panel(
+            &root,
+            title,
+            &labels,
+            &series,
+            boundary,
+            "trial",
+            "frequency (Hz)",
+        )?;
+        root.present().map_err(plot_error(title))?;
+    }
+    Ok(svg)
+}
