@@ -6,6 +6,8 @@ use std::process::{Command, ExitCode};
 
 use anyhow::{Context, Result, bail};
 
+mod bench_numpy;
+mod examples;
 mod figures;
 mod table2;
 
@@ -14,13 +16,18 @@ const USAGE: &str = "usage: cargo xtask <task> [options]
 tasks:
   reproduce-table2 [--seed S] [--config FILE] [--json OUT] [--figures DIR] [--stats paper|robust]
                    the paper's simulation study (Table 2)
-  ci               run what CI runs: cargo fmt --check, clippy -D warnings, the test suite";
+  bench-numpy      time fdi diagnose's computation against a numpy/scipy implementation
+  examples         regenerate fixtures/examples/ with fdi simulate
+  ci               run what CI runs: cargo fmt --check, clippy -D warnings, the test suite,
+                   a build of the benchmarks";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("ci") => ci(),
         Some("reproduce-table2") => table2::run(&args[1..]),
+        Some("examples") => examples::run(),
+        Some("bench-numpy") => bench_numpy::run(),
         Some("-h" | "--help" | "help") | None => {
             println!("{USAGE}");
             Ok(())
@@ -44,7 +51,7 @@ pub(crate) fn workspace_root() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("."))
 }
 
-fn cargo(args: &[&str]) -> Result<()> {
+pub(crate) fn cargo(args: &[&str]) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     println!("$ cargo {}", args.join(" "));
     let status = Command::new(cargo)

@@ -13,7 +13,8 @@ use fdi_era::{
 use serde_json::json;
 
 use crate::output::write_atomic;
-use crate::records::{TestData, read_test};
+use fdi_pipeline::{Columns, read_test};
+use fdi_structure::TestRecord;
 
 /// Arguments of `fdi identify`.
 #[derive(Debug, Args)]
@@ -50,15 +51,16 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
     if args.order == Some(0) {
         bail!("--order must be at least 1");
     }
-    let data = read_test(&args.data)?;
+    let data = read_test(&args.data, &Columns::default(), 0)?;
+    let path = args.data.clone();
     let (alpha, beta) = match &args.hankel {
         None => (DEFAULT_HANKEL_BLOCKS, DEFAULT_HANKEL_BLOCKS),
         Some(text) => parse_pair(text).context("--hankel")?,
     };
     let count = alpha + beta + 1;
     let record = Record::new(data.dt, data.inputs.as_ref(), data.outputs.as_ref())
-        .with_context(|| data.path.display().to_string())?;
-    let (markov, source) = markov_parameters(&data, &record, args.observer_order, count)?;
+        .with_context(|| path.display().to_string())?;
+    let (markov, source) = markov_parameters(&path, &data, &record, args.observer_order, count)?;
     let max = match source {
         Source::Okid { observer_order, .. } => {
             Some(okid_order_limit(observer_order, record.n_outputs()))
@@ -76,11 +78,12 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
     .check()?;
     let realization = era
         .realize(&markov)
-        .with_context(|| format!("{}: ERA", data.path.display()))?;
+        .with_context(|| format!("{}: ERA", path.display()))?;
     let modes = realization.modes()?;
     print!(
         "{}",
         report(
+            &path,
             &data,
             &source,
             alpha,
@@ -135,7 +138,7 @@ fn parse_pair(text: &str) -> Result<(usize, usize)> {
 
 /// True when every input column is zero but for at most one pulse, and some input is pulsed:
 /// then the record is an impulse test (and must pulse every input).
-fn is_impulse(data: &TestData) -> bool {
+fn is_impulse(data: &TestRecord) -> bool {
     let counts: Vec<usize> = (0..data.inputs.ncols())
         .map(|j| data.inputs.col(j).iter().filter(|x| **x != 0.0).count())
         .collect();
@@ -143,12 +146,13 @@ fn is_impulse(data: &TestData) -> bool {
 }
 
 fn markov_parameters(
-    data: &TestData,
+    path: &std::path::Path,
+    data: &TestRecord,
     record: &Record<'_>,
     observer_order: Option<usize>,
     count: usize,
 ) -> Result<(MarkovParameters, Source)> {
-    let context = || data.path.display().to_string();
+    let context = || path.display().to_string();
     if is_impulse(data) {
         let markov = MarkovParameters::from_impulse_records(std::slice::from_ref(record), count)
             .with_context(context)?;
@@ -174,8 +178,10 @@ fn markov_parameters(
     ))
 }
 
+#[allow(clippy::too_many_arguments)]
 fn report(
-    data: &TestData,
+    path: &std::path::Path,
+    data: &TestRecord,
     source: &Source,
     alpha: usize,
     beta: usize,
@@ -187,7 +193,7 @@ fn report(
     let _ = writeln!(
         s,
         "{}: {} samples, {} inputs, {} outputs, dt {} s",
-        data.path.display(),
+        path.display(),
         data.inputs.nrows(),
         data.inputs.ncols(),
         data.outputs.ncols(),

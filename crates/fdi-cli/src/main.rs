@@ -1,7 +1,8 @@
 //! `fdi`: fault detection and classification for vibrating structures, from the command line.
 //!
 //! Exit codes: 0 success; 1 an error (bad input, unreadable file, failed computation), with a
-//! one-line message on stderr; 2 a usage error reported by the argument parser.
+//! one-line message on stderr; 2 a usage error reported by the argument parser; 3 a failure
+//! diagnosed by `fdi diagnose --fail-on-fault`.
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 use std::process::ExitCode;
@@ -9,9 +10,10 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod classify;
+mod diagnose;
 mod identify;
 mod output;
-mod records;
+mod progress;
 mod simulate;
 
 /// Fault detection and classification for vibrating structures.
@@ -28,6 +30,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Identify a state-space realization and its modes from one test record.
     Identify(identify::IdentifyArgs),
+    /// Build a baseline from a directory of healthy tests.
+    Baseline(diagnose::BaselineArgs),
+    /// Diagnose a directory of current tests against healthy tests or a stored baseline.
+    Diagnose(diagnose::DiagnoseArgs),
     /// Classify a failure from the six coefficients alone (the expert system of Fig. 6).
     Classify(classify::ClassifyArgs),
 }
@@ -38,6 +44,8 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Identify(args) => identify::run(args),
         Command::Classify(args) => classify::run(args),
+        Command::Baseline(args) => diagnose::run_baseline(args),
+        Command::Diagnose(args) => diagnose::run_diagnose(args),
     };
     match result {
         Ok(code) => code,

@@ -40,6 +40,9 @@ pub struct SimulateArgs {
     /// actuator:J:dead, mass:I:scale=F, spring:I:scale=F (1-based).
     #[arg(long = "fault", value_name = "SPEC")]
     faults: Vec<String>,
+    /// Significant digits of the written values (default: as many as round-trip exactly).
+    #[arg(long, value_name = "DIGITS")]
+    precision: Option<usize>,
     /// Output directory (created if missing).
     #[arg(long)]
     out: PathBuf,
@@ -57,6 +60,9 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     }
     if args.tests == 0 {
         bail!("--tests must be at least 1");
+    }
+    if args.precision.is_some_and(|p| !(1..=17).contains(&p)) {
+        bail!("--precision must be 1 to 17 significant digits");
     }
     let samples = (args.duration / args.dt).round();
     if !(2.0..=1e9).contains(&samples) {
@@ -86,7 +92,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     (0..args.tests).into_par_iter().try_for_each(|k| {
         let record = simulator.simulate(k as u64);
         let path = args.out.join(format!("test-{:0width$}.csv", k + 1));
-        write_atomic(&path, record_csv(&record).as_bytes())
+        write_atomic(&path, record_csv(&record, args.precision).as_bytes())
     })?;
     println!(
         "wrote {} test{} of {} samples ({} inputs, {} outputs, dt {} s) to {}",
@@ -101,8 +107,15 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The CSV text of a record: `time,u1..ur,y1..ym`, values in shortest round-trip form.
-pub fn record_csv(record: &TestRecord) -> String {
+/// The CSV text of a record: `time,u1..ur,y1..ym`, values in shortest round-trip form or with
+/// `digits` significant digits.
+pub fn record_csv(record: &TestRecord, digits: Option<usize>) -> String {
+    let value = |text: &mut String, v: f64| {
+        let _ = match digits {
+            Some(d) => write!(text, ",{:.*e}", d - 1, v),
+            None => write!(text, ",{v:e}"),
+        };
+    };
     let (n, r, m) = (
         record.inputs.nrows(),
         record.inputs.ncols(),
@@ -120,10 +133,10 @@ pub fn record_csv(record: &TestRecord) -> String {
     for k in 0..n {
         let _ = write!(text, "{}", k as f64 * record.dt);
         for j in 0..r {
-            let _ = write!(text, ",{:e}", record.inputs[(k, j)]);
+            value(&mut text, record.inputs[(k, j)]);
         }
         for i in 0..m {
-            let _ = write!(text, ",{:e}", record.outputs[(k, i)]);
+            value(&mut text, record.outputs[(k, i)]);
         }
         text.push('\n');
     }

@@ -9,13 +9,14 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use fdi_era::{EraParams, OkidParams, OkidSolver, OrderSelection, Record};
 use fdi_structure::{Excitation, Model, SimulationParams, Simulator};
 
-fn test_record() -> fdi_structure::TestRecord {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/models/five-dof.toml");
+fn test_record(model: &str, samples: usize) -> fdi_structure::TestRecord {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/models")
+        .join(model);
     let model = Model::from_file(path).unwrap();
     let params = SimulationParams {
         dt: 0.02,
-        samples: 2000,
+        samples,
         excitation: Excitation::WhiteNoise,
         noise_level: 0.05,
         seed: 1,
@@ -25,7 +26,7 @@ fn test_record() -> fdi_structure::TestRecord {
 
 fn bench(c: &mut Criterion) {
     faer::set_global_parallelism(faer::Par::Seq);
-    let test = test_record();
+    let test = test_record("five-dof.toml", 2000);
     let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap();
     for (name, solver) in [
         ("normal-equations", OkidSolver::NormalEquations),
@@ -62,6 +63,34 @@ fn bench(c: &mut Criterion) {
     });
     let realization = era.realize(&markov).unwrap();
     c.bench_function("modes/order10", |b| {
+        b.iter(|| black_box(&realization).modes().unwrap())
+    });
+
+    // The size of the `fdi diagnose` performance target: 3 inputs, 12 accelerometers.
+    let big = test_record("foundation-chain-12.toml", 4000);
+    let record = Record::new(big.dt, big.inputs.as_ref(), big.outputs.as_ref()).unwrap();
+    let okid = OkidParams {
+        observer_order: Some(5),
+        ..OkidParams::default()
+    }
+    .check()
+    .unwrap();
+    c.bench_function("okid/4000x3x12/p5/normal-equations", |b| {
+        b.iter(|| okid.estimate(black_box(&record)).unwrap())
+    });
+    let markov = okid.estimate(&record).unwrap().markov;
+    let era = EraParams {
+        alpha: Some(20),
+        beta: Some(20),
+        order: OrderSelection::Fixed(24),
+    }
+    .check()
+    .unwrap();
+    c.bench_function("era/hankel-20x20/12x3/order24", |b| {
+        b.iter(|| era.realize(black_box(&markov)).unwrap())
+    });
+    let realization = era.realize(&markov).unwrap();
+    c.bench_function("modes/order24", |b| {
         b.iter(|| black_box(&realization).modes().unwrap())
     });
 }

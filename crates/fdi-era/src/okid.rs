@@ -170,9 +170,13 @@ impl Okid {
                 });
             }
         }
-        let (coeffs, condition) = match self.params.solver {
+        let (coeffs, condition, residual_rms) = match self.params.solver {
             OkidSolver::NormalEquations => solve_normal(record, p, self.params.regularization)?,
-            OkidSolver::Qr => solve_qr(record, p, self.params.regularization)?,
+            OkidSolver::Qr => {
+                let (x, condition) = solve_qr(record, p, self.params.regularization)?;
+                let rms = residuals(record, p, &x);
+                (x, condition, rms)
+            }
         };
         // coeffs is q x m: row blocks [D'; Ybar_1'; ...; Ybar_p'].
         let d = coeffs.as_ref().submatrix(0, 0, r, m).transpose().to_owned();
@@ -192,7 +196,6 @@ impl Okid {
                 (yu, yy)
             })
             .collect();
-        let residual_rms = residuals(record, p, &d, &observer);
         let blocks = system_markov_from_observer(&d, &observer, self.params.markov_count);
         Ok(OkidEstimate {
             markov: MarkovParameters::new(record.dt, blocks)?,
@@ -334,7 +337,9 @@ pub fn regressor(record: &Record<'_>, p: usize) -> Mat<f64> {
     })
 }
 
-fn solve_normal(record: &Record<'_>, p: usize, lambda: f64) -> Result<(Mat<f64>, f64)> {
+/// Solves the normal equations; also returns the residual RMS per output, which follows from
+/// them without another pass over the record: RSS_j = y_j'y_j - 2 x_j'r_j + x_j'G x_j.
+fn solve_normal(record: &Record<'_>, p: usize, lambda: f64) -> Result<(Mat<f64>, f64, Vec<f64>)> {
     let (g, rhs) = normal_equations(record, p);
     let q = g.nrows();
     let scale = jacobi_scale(&g, p)?;
@@ -360,7 +365,17 @@ fn solve_normal(record: &Record<'_>, p: usize, lambda: f64) -> Result<(Mat<f64>,
     if !x.is_all_finite() {
         return Err(EraError::NumericalFailure("the OKID regression"));
     }
-    Ok((x, condition))
+    let rows = record.samples() - p;
+    let gx = &g * &x;
+    let rms = (0..x.ncols())
+        .map(|j| {
+            let yy: f64 = record.outputs.col(j).iter().skip(p).map(|v| v * v).sum();
+            let xr: f64 = (0..q).map(|i| x[(i, j)] * rhs[(i, j)]).sum();
+            let xgx: f64 = (0..q).map(|i| x[(i, j)] * gx[(i, j)]).sum();
+            ((yy - 2.0 * xr + xgx).max(0.0) / rows as f64).sqrt()
+        })
+        .collect();
+    Ok((x, condition, rms))
 }
 
 fn solve_qr(record: &Record<'_>, p: usize, lambda: f64) -> Result<(Mat<f64>, f64)> {
@@ -438,23 +453,12 @@ fn ratio_squared(d: &[f64]) -> f64 {
     }
 }
 
-fn residuals(
-    record: &Record<'_>,
-    p: usize,
-    d: &Mat<f64>,
-    observer: &[(Mat<f64>, Mat<f64>)],
-) -> Vec<f64> {
+/// RMS of the one-step prediction residual per output, from the explicit regressor.
+fn residuals(record: &Record<'_>, p: usize, coeffs: &Mat<f64>) -> Vec<f64> {
     let (m, n) = (record.n_outputs(), record.samples());
-    let inputs: MatRef<'_, f64> = record.inputs;
     let outputs: MatRef<'_, f64> = record.outputs;
-    // Predictions for all samples at once: Yhat = U D' + sum_i (U_i Yu_i' + Y_i Yy_i').
     let rows = n - p;
-    let mut pred = inputs.subrows(p, rows) * d.transpose();
-    for (i, (yu, yy)) in observer.iter().enumerate() {
-        let lag = i + 1;
-        pred += inputs.subrows(p - lag, rows) * yu.transpose();
-        pred += outputs.subrows(p - lag, rows) * yy.transpose();
-    }
+    let pred = regressor(record, p) * coeffs;
     (0..m)
         .map(|j| {
             let ss: f64 = (0..rows)

@@ -48,6 +48,7 @@
 //! ```
 
 mod error;
+mod fdist;
 mod slot;
 
 use faer::Mat;
@@ -71,8 +72,12 @@ pub struct StatsParams {
     pub healthy: HealthyScoring,
     /// A mode whose current frequency variance exceeds this multiple of its healthy variance
     /// is *poorly excited* (the data no longer drive it well), not shifted, and is left out of
-    /// f_chg.
+    /// f_chg; see also `excitation_false_alarm`.
     pub excitation_variance_ratio: f64,
+    /// For small sets the variance ratio scatters widely even for a healthy mode, so the limit
+    /// is raised to the (1 - this) quantile of the F distribution with the sets' degrees of
+    /// freedom when that is larger.
+    pub excitation_false_alarm: f64,
     /// A mode found in less than this fraction of the current realizations is *missing* and is
     /// left out of f_chg.
     pub min_present_fraction: f64,
@@ -91,6 +96,7 @@ impl StatsParams {
             covariance: CovarianceEstimator::Sample,
             healthy: HealthyScoring::InSample,
             excitation_variance_ratio: 4.0,
+            excitation_false_alarm: 1e-3,
             min_present_fraction: 0.5,
         }
     }
@@ -110,6 +116,12 @@ impl StatsParams {
             return Err(OutlierError::InvalidSetting(format!(
                 "excitation_variance_ratio must exceed 1, got {}",
                 self.excitation_variance_ratio
+            )));
+        }
+        if !(self.excitation_false_alarm > 0.0 && self.excitation_false_alarm < 1.0) {
+            return Err(OutlierError::InvalidSetting(format!(
+                "excitation_false_alarm must lie in (0, 1), got {}",
+                self.excitation_false_alarm
             )));
         }
         if !(0.0..=1.0).contains(&self.min_present_fraction) {
@@ -529,11 +541,21 @@ impl Baseline {
             (Some(c), Some(h)) if h > 0.0 => Some(c / h),
             _ => None,
         };
+        let limit = if now.len() > 1 && healthy.len() > 1 {
+            let f = fdist::f_quantile(
+                1.0 - self.params.excitation_false_alarm,
+                (now.len() - 1) as f64,
+                (healthy.len() - 1) as f64,
+            );
+            self.params.excitation_variance_ratio.max(f)
+        } else {
+            self.params.excitation_variance_ratio
+        };
         let status = if self.slots[3][i].is_none() {
             ModeStatus::Unusable
         } else if present_fraction < self.params.min_present_fraction || now.is_empty() {
             ModeStatus::Missing
-        } else if variance_ratio.is_some_and(|v| v > self.params.excitation_variance_ratio) {
+        } else if variance_ratio.is_some_and(|v| v > limit) {
             ModeStatus::PoorlyExcited
         } else {
             ModeStatus::Included

@@ -41,6 +41,35 @@ fn bench(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    // The performance target of `fdi diagnose`: 20 healthy and 20 current tests of 4000
+    // samples, 3 inputs, 12 accelerometers, order 24 (records in memory).
+    let plate = Model::from_file(fixtures().join("models/foundation-chain-12.toml")).unwrap();
+    let params = SimulationParams {
+        dt: 0.02,
+        samples: 4000,
+        excitation: Excitation::WhiteNoise,
+        noise_level: 0.05,
+        seed: 1,
+    };
+    let healthy: Vec<_> = Simulator::new(&plate, &[], params.clone())
+        .unwrap()
+        .simulate_batch(0, 20);
+    let faults = ["sensor:7:gain=0.2".parse().unwrap()];
+    let current: Vec<_> = Simulator::new(&plate, &faults, SimulationParams { seed: 2, ..params })
+        .unwrap()
+        .simulate_batch(0, 20);
+    let mut config = fdi_pipeline::PipelineConfig::default();
+    config.identification.order = Some(24);
+    let pipeline = config.check().unwrap();
+    group.bench_function(
+        "diagnose/foundation-chain-12/20+20/4000x3x12/order24",
+        |b| {
+            b.iter(|| {
+                let baseline = pipeline.baseline(&healthy, &Silent).unwrap();
+                pipeline.diagnose(&baseline, &current, &Silent).unwrap()
+            })
+        },
+    );
     group.finish();
 }
 

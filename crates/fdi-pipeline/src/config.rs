@@ -68,10 +68,39 @@ impl Default for IdentificationConfig {
     }
 }
 
+/// How test records become realizations.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Preparation {
+    /// Cut every test (healthy and current) into this many consecutive blocks of equal length,
+    /// each its own realization (the paper's "different time blocks of the same test").
+    pub segments: usize,
+    /// Replace every healthy test (or block) by this many copies with added output noise (the
+    /// paper's step 1b, for a baseline of few tests); 0 keeps the tests as they are.
+    pub augment: usize,
+    /// Standard deviation of that noise as a fraction of each output's RMS in the copied block.
+    pub augment_noise: f64,
+    /// Seed of that noise; copy j of block s of test k draws from stream (k S + s) N + j.
+    pub seed: u64,
+}
+
+impl Default for Preparation {
+    fn default() -> Self {
+        Self {
+            segments: 1,
+            augment: 0,
+            augment_noise: 0.0,
+            seed: 0,
+        }
+    }
+}
+
 /// All pipeline settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct PipelineConfig {
+    /// Segments and noisy copies.
+    pub preparation: Preparation,
     /// Markov parameters and ERA.
     pub identification: IdentificationConfig,
     /// The reference realization.
@@ -105,6 +134,22 @@ impl PipelineConfig {
             return Err(PipelineError::Config(
                 "the model order must be at least 1".into(),
             ));
+        }
+        let prep = &self.preparation;
+        if prep.segments == 0 {
+            return Err(PipelineError::Config("segments must be at least 1".into()));
+        }
+        if prep.augment > 0 && !(prep.augment_noise.is_finite() && prep.augment_noise > 0.0) {
+            return Err(PipelineError::Config(format!(
+                "noisy copies need a positive noise level, got {}",
+                prep.augment_noise
+            )));
+        }
+        if !(prep.augment_noise.is_finite() && prep.augment_noise >= 0.0) {
+            return Err(PipelineError::Config(format!(
+                "the copy noise level must be non-negative, got {}",
+                prep.augment_noise
+            )));
         }
         if self.reference == ReferenceChoice::Test(0) {
             return Err(PipelineError::Config(

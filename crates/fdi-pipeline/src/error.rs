@@ -3,16 +3,19 @@
 /// What can go wrong in the pipeline; each stage's error keeps its own message.
 #[derive(Debug, thiserror::Error)]
 pub enum PipelineError {
-    /// Reading or checking a record.
-    #[error("{which} test {index}: {message}")]
+    /// A test could not be processed.
+    #[error("{which} {name}: {message}")]
     Record {
         /// "healthy" or "current".
         which: &'static str,
-        /// 1-based test number.
-        index: usize,
+        /// The test ("test 3", or its file).
+        name: String,
         /// What went wrong.
         message: String,
     },
+    /// A data file is unreadable or malformed (the message names the file and line).
+    #[error("{0}")]
+    Data(String),
     /// Settings out of range.
     #[error("invalid settings: {0}")]
     Config(String),

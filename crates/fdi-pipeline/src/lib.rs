@@ -42,6 +42,8 @@
 
 mod config;
 mod error;
+pub mod files;
+mod prepare;
 pub mod study;
 
 use fdi_align::Aligner;
@@ -52,8 +54,11 @@ use fdi_structure::{Simulator, TestRecord};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-pub use config::{IdentificationConfig, MarkovMethod, PipelineConfig, ReferenceChoice};
+pub use config::{
+    IdentificationConfig, MarkovMethod, PipelineConfig, Preparation, ReferenceChoice,
+};
 pub use error::{PipelineError, Result};
+pub use files::{Columns, CsvDirectory, read_test};
 
 /// Version of the [`Baseline`] file format.
 pub const BASELINE_FORMAT_VERSION: u32 = 1;
@@ -68,6 +73,10 @@ pub trait RecordSource: Sync {
     }
     /// Test `index` (0-based); an error message names what went wrong (and the file).
     fn load(&self, index: usize) -> std::result::Result<TestRecord, String>;
+    /// How test `index` is named in messages.
+    fn name(&self, index: usize) -> String {
+        format!("test {}", index + 1)
+    }
 }
 
 impl RecordSource for [TestRecord] {
@@ -170,7 +179,7 @@ pub struct Baseline {
     pub input_response: Vec<f64>,
     /// Condition number of each healthy alignment.
     pub conditions: Vec<f64>,
-    /// Number of healthy tests.
+    /// Number of healthy realizations (tests times segments times copies).
     pub tests: usize,
 }
 
@@ -221,10 +230,102 @@ impl Drop for SequentialFaer {
 /// Alignments above this condition number are reported.
 const CONDITION_WARNING: f64 = 1e8;
 
-/// One test reduced to what the rest of the pipeline needs.
+/// One test (or segment, or noisy copy) reduced to what the rest of the pipeline needs.
 struct Reduced {
     markov: MarkovParameters,
     samples: usize,
+    /// Index of the source test it came from.
+    test: usize,
+}
+
+impl Baseline {
+    /// Checks that a baseline read from a file is consistent with itself, so that a truncated
+    /// or hand-edited file gives an error here rather than nonsense later.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |m: String| {
+            Err(PipelineError::Mismatch(format!(
+                "inconsistent baseline: {m}"
+            )))
+        };
+        if self.format_version != BASELINE_FORMAT_VERSION {
+            return bad(format!(
+                "format version {}, this program reads version {}",
+                self.format_version, BASELINE_FORMAT_VERSION
+            ));
+        }
+        let r = &self.reference;
+        if (r.order(), r.n_inputs(), r.n_outputs()) != (self.order, self.inputs, self.outputs)
+            || r.a.ncols() != self.order
+            || r.d.nrows() != self.outputs
+            || r.d.ncols() != self.inputs
+        {
+            return bad(
+                "the reference realization does not match the stated order and channels".into(),
+            );
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) || (r.dt - self.dt).abs() > 1e-9 * self.dt {
+            return bad(format!("sample interval {}", self.dt));
+        }
+        if !(r.a.is_all_finite()
+            && r.b.is_all_finite()
+            && r.c.is_all_finite()
+            && r.d.is_all_finite())
+        {
+            return bad("the reference realization holds non-finite values".into());
+        }
+        let modes = self.reference_frequencies_hz.len();
+        let st = &self.statistics;
+        if st.shape != (self.order, self.inputs, self.outputs, modes) {
+            return bad(format!("statistics of shape {:?}", st.shape));
+        }
+        let slots = [self.order, self.inputs, self.outputs, modes];
+        let variables = [self.order, self.order, self.order, 1];
+        for g in 0..4 {
+            if st.slots[g].len() != slots[g] {
+                return bad(format!(
+                    "{} slot models for {} slots",
+                    st.slots[g].len(),
+                    slots[g]
+                ));
+            }
+            for m in st.slots[g].iter().flatten() {
+                let p = m.kept.len();
+                let ok = m.mean.len() == p
+                    && m.factor.nrows() == p
+                    && m.factor.ncols() == p
+                    && m.kept.iter().all(|&j| j < variables[g])
+                    && m.mean.iter().all(|v| v.is_finite())
+                    && m.factor.is_all_finite()
+                    && (0..p).all(|i| m.factor[(i, i)] > 0.0);
+                if !ok {
+                    return bad("a slot model is malformed".into());
+                }
+            }
+        }
+        let n = st.healthy.len();
+        let groups = [&st.healthy.a, &st.healthy.b, &st.healthy.c];
+        for (g, group) in groups.iter().enumerate() {
+            if group.len() != slots[g]
+                || group
+                    .iter()
+                    .any(|v| v.len() != n || v.iter().any(|x| !x.is_finite()))
+            {
+                return bad("healthy discordances of the wrong shape".into());
+            }
+        }
+        if st.healthy.f.len() != modes
+            || st.healthy.f.iter().any(|v| v.len() != n)
+            || st.healthy_frequencies.len() != modes
+            || st.healthy_frequencies.iter().any(|v| v.len() != n)
+            || st.healthy_c_norms.len() != n
+            || self.output_response.len() != self.outputs
+            || self.input_response.len() != self.inputs
+        {
+            return bad("healthy summaries of the wrong length".into());
+        }
+        st.params.validate()?;
+        Ok(())
+    }
 }
 
 impl Pipeline {
@@ -233,7 +334,8 @@ impl Pipeline {
         &self.config
     }
 
-    /// Markov parameters of every test of `source`, in order.
+    /// Markov parameters of every test of `source` (each cut into segments, and for the
+    /// healthy set replaced by noisy copies when asked), in order.
     fn reduce(
         &self,
         source: &dyn RecordSource,
@@ -242,51 +344,72 @@ impl Pipeline {
     ) -> Result<Vec<Reduced>> {
         progress.start(&format!("{which} tests: Markov parameters"), source.len());
         let count = self.config.markov_count();
+        let prep = &self.config.preparation;
+        let augment = if which == "healthy" { prep.augment } else { 0 };
         let out = (0..source.len())
             .into_par_iter()
             .map(|k| {
                 let fail = |message: String| PipelineError::Record {
                     which,
-                    index: k + 1,
+                    name: source.name(k),
                     message,
                 };
-                let test = source.load(k).map_err(fail)?;
-                let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref())
-                    .map_err(|e| fail(e.to_string()))?;
-                let markov = match self.config.identification.markov {
-                    MarkovMethod::Okid => self.okid.estimate(&record).map(|e| e.markov),
-                    MarkovMethod::Impulse => {
-                        MarkovParameters::from_impulse_records(std::slice::from_ref(&record), count)
-                    }
-                }
-                .map_err(|e| fail(e.to_string()))?;
+                let test = source.load(k).map_err(PipelineError::Data)?;
+                let pieces = prepare::expand(
+                    &test,
+                    k,
+                    prep.segments,
+                    augment,
+                    prep.augment_noise,
+                    prep.seed,
+                )
+                .map_err(fail)?;
+                let reduced = pieces
+                    .iter()
+                    .map(|piece| {
+                        let record =
+                            Record::new(piece.dt, piece.inputs.as_ref(), piece.outputs.as_ref())
+                                .map_err(|e| fail(e.to_string()))?;
+                        let markov = match self.config.identification.markov {
+                            MarkovMethod::Okid => self.okid.estimate(&record).map(|e| e.markov),
+                            MarkovMethod::Impulse => MarkovParameters::from_impulse_records(
+                                std::slice::from_ref(&record),
+                                count,
+                            ),
+                        }
+                        .map_err(|e| fail(e.to_string()))?;
+                        Ok(Reduced {
+                            markov,
+                            samples: piece.inputs.nrows(),
+                            test: k,
+                        })
+                    })
+                    .collect::<Result<Vec<_>>>();
                 progress.advance();
-                Ok(Reduced {
-                    markov,
-                    samples: test.inputs.nrows(),
-                })
+                reduced
             })
-            .collect::<Result<Vec<_>>>();
+            .collect::<Result<Vec<Vec<Reduced>>>>();
         progress.finish();
-        let out = out?;
+        let out: Vec<Reduced> = out?.into_iter().flatten().collect();
         if let Some(first) = out.first() {
-            for (k, r) in out.iter().enumerate() {
+            for r in &out {
                 let (a, b) = (&r.markov, &first.markov);
+                let name = source.name(r.test);
                 if a.n_inputs() != b.n_inputs() || a.n_outputs() != b.n_outputs() {
                     return Err(PipelineError::Mismatch(format!(
-                        "{which} test {} has {} inputs and {} outputs, test 1 has {} and {}",
-                        k + 1,
+                        "{which} {name} has {} inputs and {} outputs, {} has {} and {}",
                         a.n_inputs(),
                         a.n_outputs(),
+                        source.name(first.test),
                         b.n_inputs(),
                         b.n_outputs()
                     )));
                 }
                 if (a.dt() - b.dt()).abs() > 1e-6 * b.dt() {
                     return Err(PipelineError::Mismatch(format!(
-                        "{which} test {} has sample interval {} s, test 1 has {} s",
-                        k + 1,
+                        "{which} {name} has sample interval {} s, {} has {} s",
                         a.dt(),
+                        source.name(first.test),
                         b.dt()
                     )));
                 }
@@ -312,7 +435,7 @@ impl Pipeline {
             .map(|(k, r)| {
                 let fail = |e: &dyn std::fmt::Display| PipelineError::Record {
                     which,
-                    index: k + 1,
+                    name: format!("realization {}", k + 1),
                     message: e.to_string(),
                 };
                 let realization = era.realize(&r.markov).map_err(|e| fail(&e))?;
@@ -340,13 +463,17 @@ impl Pipeline {
         progress: &dyn Progress,
     ) -> Result<Baseline> {
         let _seq = SequentialFaer::new();
-        if healthy.len() < 3 {
-            return Err(PipelineError::Mismatch(format!(
-                "{} healthy tests; at least 3 are needed for statistics",
-                healthy.len()
-            )));
+        if healthy.is_empty() {
+            return Err(PipelineError::Mismatch("no healthy tests".into()));
         }
         let reduced = self.reduce(healthy, "healthy", progress)?;
+        if reduced.len() < 3 {
+            return Err(PipelineError::Mismatch(format!(
+                "{} healthy realizations; at least 3 are needed for statistics (more tests, \
+                 --segments or --augment)",
+                reduced.len()
+            )));
+        }
         let first = &reduced[0].markov;
         let (inputs, outputs, dt) = (first.n_inputs(), first.n_outputs(), first.dt());
         let reference_markov = match self.config.reference {
@@ -372,7 +499,7 @@ impl Pipeline {
         let order = reference.order();
         let order_rule = match selection {
             fdi_era::OrderSelection::Fixed(_) => "as configured".to_string(),
-            _ => "largest drop of the reference's Hankel singular values (even orders)".to_string(),
+            _ => "automatic: even order at the largest drop of the reference's Hankel singular values".to_string(),
         };
         let aligner = Aligner::new(&reference, self.config.alignment)?;
         let observed = self.observe(&reduced, order, &aligner, "healthy", progress)?;
@@ -411,12 +538,7 @@ impl Pipeline {
         progress: &dyn Progress,
     ) -> Result<Report> {
         let _seq = SequentialFaer::new();
-        if baseline.format_version != BASELINE_FORMAT_VERSION {
-            return Err(PipelineError::Mismatch(format!(
-                "the baseline has format version {}, this program reads version {}",
-                baseline.format_version, BASELINE_FORMAT_VERSION
-            )));
-        }
+        baseline.validate()?;
         if current.is_empty() {
             return Err(PipelineError::Mismatch("no current tests".into()));
         }

@@ -6,6 +6,10 @@
 //! marked), one series per row, column or mode. [`hankel_figure`] and [`frequency_figure`] show
 //! the Hankel singular values and the identified frequencies, healthy against current.
 //!
+//! [`render_html`] assembles one self-contained HTML file (inline CSS and SVG, no scripts, no
+//! external assets) with the diagnosis, the coefficients against their thresholds, the rule
+//! trace, per-sensor and per-mode tables, the figures, and the data set and settings.
+//!
 //! Everything is SVG text made with plotters' SVG backend, which needs no system fonts (text is
 //! left to the viewer), so figures can be written to files or inlined into HTML.
 //!
@@ -21,8 +25,10 @@
 //! # Ok::<(), fdi_report::ReportError>(())
 //! ```
 
+mod html;
 mod plots;
 
+pub use html::{HtmlReport, escape, render_html};
 pub use plots::{discordance_figure, frequency_figure, hankel_figure};
 
 /// What can go wrong while drawing.

@@ -3,5 +3,6 @@
 
 mod classify;
 mod common;
+mod diagnose;
 mod identify;
 mod simulate;

@@ -212,3 +212,28 @@ fn default_observer_order_follows_its_rule() {
     let p = fdi_era::default_observer_order(3, 5, 300);
     assert!(300 >= p + 4 * (3 + 8 * p) && 300 < (p + 1) + 4 * (3 + 8 * (p + 1)));
 }
+
+#[test]
+fn both_solvers_report_the_same_residuals() {
+    // The normal-equation residual comes from the Gram matrix, the QR one from the regressor.
+    let model = five_dof();
+    let test = simulate(&model, 1500, 0.05, 8, 0);
+    let rec = record(&test);
+    let a = okid(6, 41, OkidSolver::NormalEquations)
+        .estimate(&rec)
+        .unwrap();
+    let b = okid(6, 41, OkidSolver::Qr).estimate(&rec).unwrap();
+    for (x, y) in a.residual_rms.iter().zip(&b.residual_rms) {
+        assert!((x - y).abs() < 1e-6 * y, "{x} vs {y}");
+    }
+    // With 5 % white measurement noise the one-step residual is at least that noise.
+    let clean = simulate(&model, 1500, 0.0, 8, 0);
+    for (i, r) in a.residual_rms.iter().enumerate() {
+        let sigma = 0.05 * fdi_structure::rms(clean.outputs.as_ref(), i);
+        assert!(
+            *r > 0.9 * sigma && *r < 2.0 * sigma,
+            "output {}: {r} vs noise {sigma}",
+            i + 1
+        );
+    }
+}

@@ -88,10 +88,27 @@ fn mismatched_current_data_are_rejected() {
         .diagnose(&old, &SimulatedSource::new(&healthy, 50, 5), &Silent)
         .unwrap_err();
     assert!(err.to_string().contains("format version 0"), "{err}");
+    let mut edited = baseline.clone();
+    edited.statistics.slots[0].pop();
+    assert!(
+        edited
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("inconsistent baseline")
+    );
+    let mut edited = baseline.clone();
+    edited.reference.a[(0, 0)] = f64::NAN;
+    assert!(edited.validate().is_err());
+    assert!(baseline.validate().is_ok());
     let err = pipeline
         .baseline(&SimulatedSource::new(&healthy, 0, 2), &Silent)
         .unwrap_err();
-    assert!(err.to_string().contains("at least 3"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("2 healthy realizations; at least 3"),
+        "{err}"
+    );
     let short = simulator(&[], 10, 0.02);
     let err = pipeline
         .baseline(&SimulatedSource::new(&short, 0, 5), &Silent)

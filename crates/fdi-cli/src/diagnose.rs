@@ -1,0 +1,570 @@
+//! `fdi baseline` and `fdi diagnose`: the method on a user's own test data.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use fdi_expert::{Class, Thresholds};
+use fdi_outlier::{ModeStatus, StatsParams};
+use fdi_pipeline::{Baseline, Columns, CsvDirectory, PipelineConfig, RecordSource, Report};
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+
+use crate::output::{ensure_dir, write_atomic};
+use crate::progress::Bar;
+
+/// Exit code of `fdi diagnose --fail-on-fault` when a failure is diagnosed.
+pub const EXIT_FAULT: u8 = 3;
+
+/// Column selection shared by both commands.
+#[derive(Debug, Args)]
+pub struct ColumnArgs {
+    /// Input columns, comma-separated, in input order (default: u1, u2, ... by number).
+    #[arg(long, value_delimiter = ',')]
+    inputs: Option<Vec<String>>,
+    /// Output columns, comma-separated, in output order (default: y1, y2, ... by number).
+    /// Sensor numbers in every result are positions in this list.
+    #[arg(long, value_delimiter = ',')]
+    outputs: Option<Vec<String>>,
+}
+
+impl ColumnArgs {
+    fn columns(&self) -> Columns {
+        Columns {
+            inputs: self.inputs.clone(),
+            outputs: self.outputs.clone(),
+        }
+    }
+}
+
+/// Analysis settings shared by both commands.
+#[derive(Debug, Args)]
+pub struct AnalysisArgs {
+    /// Model order (states). Default: the even order at the largest drop of the Hankel singular
+    /// values of the reference (the ERA of the averaged healthy Markov parameters).
+    #[arg(long)]
+    order: Option<usize>,
+    /// Cut every test into K consecutive blocks, each its own realization.
+    #[arg(long, value_name = "K")]
+    segments: Option<usize>,
+    /// Statistics: robust (Ledoit-Wolf shrinkage, leave-one-out healthy discordances; default)
+    /// or paper (the published estimator).
+    #[arg(long, value_name = "robust|paper")]
+    stats: Option<String>,
+    /// Full pipeline settings (TOML); the options above override it.
+    #[arg(long, value_name = "FILE.toml")]
+    config: Option<PathBuf>,
+}
+
+impl AnalysisArgs {
+    fn given(&self) -> bool {
+        self.order.is_some()
+            || self.segments.is_some()
+            || self.stats.is_some()
+            || self.config.is_some()
+    }
+
+    fn apply(&self, mut config: PipelineConfig) -> Result<PipelineConfig> {
+        if let Some(path) = &self.config {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            config =
+                PipelineConfig::from_toml_str(&text).with_context(|| path.display().to_string())?;
+        }
+        if let Some(n) = self.order {
+            config.identification.order = Some(n);
+        }
+        if let Some(k) = self.segments {
+            config.preparation.segments = k;
+        }
+        match self.stats.as_deref() {
+            None => {}
+            Some("robust") => config.statistics = StatsParams::robust(),
+            Some("paper") => config.statistics = StatsParams::paper(),
+            Some(other) => bail!("--stats takes robust or paper, not '{other}'"),
+        }
+        Ok(config)
+    }
+}
+
+/// Arguments of `fdi baseline`.
+#[derive(Debug, Args)]
+pub struct BaselineArgs {
+    /// Directory of healthy tests, one CSV file each.
+    #[arg(long)]
+    healthy: PathBuf,
+    #[command(flatten)]
+    columns: ColumnArgs,
+    #[command(flatten)]
+    analysis: AnalysisArgs,
+    /// Replace every healthy test by N copies with added output noise (for a baseline from few
+    /// tests).
+    #[arg(long, value_name = "N")]
+    augment: Option<usize>,
+    /// Noise of those copies, as a fraction of each output's RMS (e.g. 0.05).
+    #[arg(long, value_name = "LEVEL")]
+    noise: Option<f64>,
+    /// Seed of that noise.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Where to write the baseline (JSON).
+    #[arg(long)]
+    out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Arguments of `fdi diagnose`.
+#[derive(Debug, Args)]
+pub struct DiagnoseArgs {
+    /// Directory of healthy tests (the baseline is computed on the fly).
+    #[arg(
+        long,
+        conflicts_with = "baseline",
+        required_unless_present = "baseline"
+    )]
+    healthy: Option<PathBuf>,
+    /// A baseline written by `fdi baseline`.
+    #[arg(long)]
+    baseline: Option<PathBuf>,
+    /// Directory of current tests, one CSV file each.
+    #[arg(long)]
+    current: PathBuf,
+    #[command(flatten)]
+    columns: ColumnArgs,
+    #[command(flatten)]
+    analysis: AnalysisArgs,
+    /// Decision thresholds (TOML; missing keys keep the paper's Table 3 values).
+    #[arg(long, value_name = "FILE.toml")]
+    thresholds: Option<PathBuf>,
+    /// Write the result as JSON.
+    #[arg(long, value_name = "OUT.json")]
+    json: Option<PathBuf>,
+    /// Write a self-contained HTML report.
+    #[arg(long, value_name = "OUT.html")]
+    report: Option<PathBuf>,
+    /// Write SVG plots into this directory.
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
+    /// Exit with code 3 when a failure is diagnosed.
+    #[arg(long)]
+    fail_on_fault: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// A baseline as stored on disk: the pipeline's baseline and where its data came from.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaselineFile {
+    /// Program that wrote it.
+    pub created_by: String,
+    /// Healthy data directory.
+    pub healthy_directory: String,
+    /// Healthy files, in test order.
+    pub healthy_files: Vec<String>,
+    /// Columns read.
+    pub columns: Columns,
+    /// The baseline itself.
+    pub baseline: Baseline,
+}
+
+fn open(dir: &Path, columns: &Columns) -> Result<CsvDirectory> {
+    Ok(CsvDirectory::open(dir, columns.clone())?)
+}
+
+fn file_names(dir: &CsvDirectory) -> Vec<String> {
+    dir.files()
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect()
+}
+
+pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
+    let mut config = args.analysis.apply(PipelineConfig::default())?;
+    match (args.augment, args.noise) {
+        (Some(n), Some(level)) => {
+            config.preparation.augment = n;
+            config.preparation.augment_noise = level;
+            config.preparation.seed = args.seed;
+        }
+        (None, None) => {}
+        _ => bail!("--augment N and --noise LEVEL go together"),
+    }
+    let pipeline = config.check()?;
+    let columns = args.columns.columns();
+    let healthy = open(&args.healthy, &columns)?;
+    let bar = Bar::new(args.quiet);
+    let baseline = pipeline.baseline(&healthy, &bar)?;
+    let file = BaselineFile {
+        created_by: format!("fdi {}", env!("CARGO_PKG_VERSION")),
+        healthy_directory: args.healthy.display().to_string(),
+        healthy_files: file_names(&healthy),
+        columns,
+        baseline,
+    };
+    write_atomic(&args.out, serde_json::to_string(&file)?.as_bytes())?;
+    let b = &file.baseline;
+    println!(
+        "baseline of {} healthy realizations from {} files in {}: {} inputs, {} outputs, dt {} s",
+        b.tests,
+        file.healthy_files.len(),
+        file.healthy_directory,
+        b.inputs,
+        b.outputs,
+        b.dt
+    );
+    println!("order {} ({})", b.order, b.order_rule);
+    let freqs: Vec<String> = b
+        .reference_frequencies_hz
+        .iter()
+        .map(|f| format!("{f:.4}"))
+        .collect();
+    println!("reference frequencies (Hz): {}", freqs.join(", "));
+    println!("written to {}", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Reads and checks a baseline file.
+pub fn load_baseline(path: &Path) -> Result<BaselineFile> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let file: BaselineFile = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not a valid baseline file", path.display()))?;
+    file.baseline
+        .validate()
+        .with_context(|| format!("{}", path.display()))?;
+    Ok(file)
+}
+
+pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
+    let columns = args.columns.columns();
+    let thresholds = match &args.thresholds {
+        Some(p) => Some(Thresholds::from_file(p)?),
+        None => None,
+    };
+    // Check every output location before any computation.
+    for path in [&args.json, &args.report].into_iter().flatten() {
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+            && !parent.is_dir()
+        {
+            bail!(
+                "cannot write {}: directory {} does not exist",
+                path.display(),
+                parent.display()
+            );
+        }
+    }
+    let bar = Bar::new(args.quiet);
+    let (baseline, healthy_label, healthy_count) = match (&args.baseline, &args.healthy) {
+        (Some(path), _) => {
+            if args.analysis.given() {
+                bail!(
+                    "--order, --segments, --stats and --config are fixed by the baseline {}; \
+                     build a new baseline to change them",
+                    path.display()
+                );
+            }
+            let file = load_baseline(path)?;
+            if file.columns != columns {
+                bail!(
+                    "the baseline {} was built from columns {:?}, not {:?}",
+                    path.display(),
+                    file.columns,
+                    columns
+                );
+            }
+            let n = file.healthy_files.len();
+            (file.baseline, format!("baseline {}", path.display()), n)
+        }
+        (None, Some(dir)) => {
+            let pipeline = args.analysis.apply(PipelineConfig::default())?.check()?;
+            let healthy = open(dir, &columns)?;
+            let n = healthy.len();
+            (
+                pipeline.baseline(&healthy, &bar)?,
+                dir.display().to_string(),
+                n,
+            )
+        }
+        (None, None) => bail!("give --healthy DIR or --baseline FILE"),
+    };
+    let mut config = baseline.config.clone();
+    if let Some(t) = thresholds {
+        config.thresholds = t;
+    }
+    let pipeline = config.clone().check()?;
+    let current = open(&args.current, &columns)?;
+    let report = pipeline.diagnose(&baseline, &current, &bar)?;
+    print!("{}", render(&report, &baseline, &config.thresholds));
+
+    let settings = toml::to_string_pretty(&config).unwrap_or_else(|_| format!("{config:#?}"));
+    if let Some(path) = &args.json {
+        let value = json_report(
+            &report,
+            &baseline,
+            &config,
+            &healthy_label,
+            &args.current,
+            current.len(),
+        );
+        write_atomic(path, serde_json::to_string_pretty(&value)?.as_bytes())?;
+    }
+    let figures = if args.plots.is_some() || args.report.is_some() {
+        figures(&report)?
+    } else {
+        Vec::new()
+    };
+    if let Some(dir) = &args.plots {
+        ensure_dir(dir)?;
+        for (name, _, svg) in &figures {
+            write_atomic(&dir.join(name), svg.as_bytes())?;
+        }
+    }
+    if let Some(path) = &args.report {
+        let dataset = vec![
+            ("healthy data".to_string(), healthy_label.clone()),
+            ("healthy files".to_string(), healthy_count.to_string()),
+            (
+                "healthy realizations".to_string(),
+                baseline.tests.to_string(),
+            ),
+            (
+                "current data".to_string(),
+                args.current.display().to_string(),
+            ),
+            ("current files".to_string(), current.len().to_string()),
+            (
+                "current realizations".to_string(),
+                report.conditions.len().to_string(),
+            ),
+            (
+                "inputs / outputs".to_string(),
+                format!("{} / {}", baseline.inputs, baseline.outputs),
+            ),
+            ("sample interval".to_string(), format!("{} s", baseline.dt)),
+            (
+                "model order".to_string(),
+                format!("{} ({})", baseline.order, baseline.order_rule),
+            ),
+        ];
+        let html = fdi_report::render_html(&fdi_report::HtmlReport {
+            title: "fdi diagnosis",
+            report: &report,
+            thresholds: &config.thresholds,
+            dataset,
+            settings,
+            figures: figures
+                .into_iter()
+                .map(|(_, caption, svg)| (caption, svg))
+                .collect(),
+        });
+        write_atomic(path, html.as_bytes())?;
+    }
+    if args.fail_on_fault && report.diagnosis.class != Class::Healthy {
+        return Ok(ExitCode::from(EXIT_FAULT));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// File name, caption and SVG of each plot.
+fn figures(report: &Report) -> Result<Vec<(String, String, String)>> {
+    Ok(vec![
+        (
+            "discordances.svg".into(),
+            "Discordances of the healthy realizations, then of the current ones (log scale)".into(),
+            fdi_report::discordance_figure(
+                "discordance patterns",
+                &report.healthy,
+                &report.comparison.current,
+            )?,
+        ),
+        (
+            "hankel-singular-values.svg".into(),
+            "Hankel singular values of the reference realization".into(),
+            fdi_report::hankel_figure(&report.hankel_singular_values, report.order)?,
+        ),
+        (
+            "frequencies.svg".into(),
+            "Identified frequency of each reference mode, healthy realizations then current ones"
+                .into(),
+            fdi_report::frequency_figure(&report.healthy_frequencies, &report.current_frequencies)?,
+        ),
+    ])
+}
+
+fn status_name(s: ModeStatus) -> &'static str {
+    match s {
+        ModeStatus::Included => "compared",
+        ModeStatus::Missing => "missing",
+        ModeStatus::PoorlyExcited => "poorly excited",
+        ModeStatus::Unusable => "no healthy scatter",
+    }
+}
+
+/// The terminal report: the verdict first, then the coefficients, the trace and the modes.
+fn render(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
+    let mut s = String::new();
+    let d = &report.diagnosis;
+    let _ = writeln!(s, "diagnosis: {d}");
+    let _ = writeln!(s);
+    let k = &report.comparison.coefficients;
+    let _ = writeln!(s, "coefficient              value     rule");
+    let mut row = |name: &str, v: f64, rule: String, hit: bool| {
+        let _ = writeln!(
+            s,
+            "{name:<20} {v:>10.3e}     {rule}{}",
+            if hit { "   <- exceeded" } else { "" }
+        );
+    };
+    row(
+        "A_dis_chg",
+        k.a_dis_chg,
+        format!("> {:.0e} failure", t.a_dis_chg),
+        k.a_dis_chg > t.a_dis_chg,
+    );
+    row(
+        "B_dis_chg",
+        k.b_dis_chg,
+        format!("> {:.0e} failure", t.b_dis_chg),
+        k.b_dis_chg > t.b_dis_chg,
+    );
+    row(
+        "C_dis_chg",
+        k.c_dis_chg,
+        format!("> {:.0e} failure", t.c_dis_chg),
+        k.c_dis_chg > t.c_dis_chg,
+    );
+    row(
+        "C_disrow_peak",
+        k.c_disrow_peak,
+        format!("> {:.0e} sensor", t.c_disrow_peak),
+        k.c_disrow_peak > t.c_disrow_peak,
+    );
+    row(
+        "f_chg",
+        k.f_chg,
+        format!("> {:.0e} structural", t.f_chg),
+        k.f_chg > t.f_chg,
+    );
+    match k.n_cc_healthy {
+        Some(h) => row(
+            "n_cc / n_cc_healthy",
+            k.n_cc / h,
+            format!("< {:.0e} single-input actuator dead", t.n_cc_relative),
+            k.n_cc / h < t.n_cc_relative,
+        ),
+        None => row("n_cc", k.n_cc, format!("< {:.0e}", t.n_cc), k.n_cc < t.n_cc),
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "rule trace:");
+    for line in &d.trace {
+        let _ = writeln!(s, "  - {line}");
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "identified frequencies (Hz), healthy against current:");
+    let _ = writeln!(
+        s,
+        "mode      healthy mean ± sd           current mean ± sd   found  status"
+    );
+    for (i, m) in report.comparison.modes.iter().enumerate() {
+        let current = match (m.current_mean_hz, m.current_std_hz) {
+            (Some(c), Some(sd)) => format!("{c:>10.5} ± {sd:.2e}"),
+            (Some(c), None) => format!("{c:>10.5}"),
+            _ => "-".to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "{:>4}  {:>10.5} ± {:.2e}  {current:>24}  {:>4.0} %  {}",
+            i + 1,
+            m.healthy_mean_hz,
+            m.healthy_std_hz,
+            100.0 * m.present_fraction,
+            status_name(m.status)
+        );
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "order {} ({}); {} healthy and {} current realizations",
+        baseline.order,
+        baseline.order_rule,
+        baseline.tests,
+        report.conditions.len()
+    );
+    for w in &report.warnings {
+        let _ = writeln!(s, "warning: {w}");
+    }
+    s
+}
+
+fn json_report(
+    report: &Report,
+    baseline: &Baseline,
+    config: &PipelineConfig,
+    healthy: &str,
+    current: &Path,
+    current_files: usize,
+) -> serde_json::Value {
+    let d = &report.diagnosis;
+    let k = &report.comparison.coefficients;
+    let modes = &report.comparison.modes;
+    let missing: Vec<serde_json::Value> = modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| m.status != ModeStatus::Included)
+        .map(|(i, m)| {
+            json!({
+                "mode": i + 1,
+                "healthy_frequency_hz": m.healthy_mean_hz,
+                "status": m.status,
+                "present_fraction": m.present_fraction,
+                "variance_ratio": m.variance_ratio,
+            })
+        })
+        .collect();
+    let mut warnings = report.warnings.clone();
+    warnings.extend(report.comparison.notes.iter().cloned());
+    json!({
+        "diagnosis": {
+            "class": d.class,
+            "sensor": d.sensor.map(|s| s + 1),
+            "detail": d.detail,
+            "trace": d.trace,
+        },
+        "coefficients": {
+            "a_dis_chg": k.a_dis_chg,
+            "b_dis_chg": k.b_dis_chg,
+            "c_dis_chg": k.c_dis_chg,
+            "n_cc": k.n_cc,
+            "c_disrow_peak": k.c_disrow_peak,
+            "f_chg": k.f_chg,
+        },
+        "c_disrow_peak_row": k.c_disrow_peak_row.map(|r| r + 1),
+        "n_cc_healthy": k.n_cc_healthy,
+        "c_disrow": report.comparison.c_disrow,
+        "frequencies_hz": {
+            "healthy": modes.iter().map(|m| m.healthy_mean_hz).collect::<Vec<_>>(),
+            "current": modes.iter().map(|m| m.current_mean_hz).collect::<Vec<_>>(),
+        },
+        "missing_modes": missing,
+        "order": baseline.order,
+        "settings": {
+            "healthy": healthy,
+            "healthy_realizations": baseline.tests,
+            "current": current.display().to_string(),
+            "current_files": current_files,
+            "current_realizations": report.conditions.len(),
+            "inputs": baseline.inputs,
+            "outputs": baseline.outputs,
+            "dt": baseline.dt,
+            "order_rule": baseline.order_rule,
+            "pipeline": config,
+        },
+        "warnings": warnings,
+    })
+}

@@ -1,0 +1,144 @@
+//! Quantiles of the F distribution, for the variance-ratio test of mode excitation.
+
+/// ln Gamma(x) for x > 0 (Lanczos, g = 7, n = 9; relative error below 1e-14).
+fn ln_gamma(x: f64) -> f64 {
+    const G: f64 = 7.0;
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        // Reflection keeps the series in its accurate range.
+        let pi = std::f64::consts::PI;
+        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
+    }
+    let x = x - 1.0;
+    let mut a = C[0];
+    let t = x + G + 0.5;
+    for (i, c) in C.iter().enumerate().skip(1) {
+        a += c / (x + i as f64);
+    }
+    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+}
+
+/// Continued fraction of the incomplete beta function (modified Lentz).
+fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
+    const TINY: f64 = 1e-300;
+    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
+    let mut c = 1.0;
+    let mut d = 1.0 - qab * x / qap;
+    if d.abs() < TINY {
+        d = TINY;
+    }
+    d = 1.0 / d;
+    let mut h = d;
+    for m in 1..500 {
+        let m = m as f64;
+        let m2 = 2.0 * m;
+        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        h *= d * c;
+        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        let del = d * c;
+        h *= del;
+        if (del - 1.0).abs() < 1e-15 {
+            break;
+        }
+    }
+    h
+}
+
+/// The regularised incomplete beta function I_x(a, b).
+fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    if x >= 1.0 {
+        return 1.0;
+    }
+    let ln_front = ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (1.0 - x).ln();
+    let front = ln_front.exp();
+    if x < (a + 1.0) / (a + b + 2.0) {
+        front * beta_fraction(a, b, x) / a
+    } else {
+        1.0 - front * beta_fraction(b, a, 1.0 - x) / b
+    }
+}
+
+/// P(F <= f) for an F distribution with (d1, d2) degrees of freedom.
+pub fn f_cdf(f: f64, d1: f64, d2: f64) -> f64 {
+    if f <= 0.0 {
+        return 0.0;
+    }
+    incomplete_beta(d1 / 2.0, d2 / 2.0, d1 * f / (d1 * f + d2))
+}
+
+/// The p-quantile of the F distribution with (d1, d2) degrees of freedom, by bisection on a
+/// log scale (to a relative 1e-10).
+pub fn f_quantile(p: f64, d1: f64, d2: f64) -> f64 {
+    let (mut lo, mut hi) = (1e-12f64, 1e12f64);
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        if f_cdf(mid, d1, d2) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi / lo < 1.0 + 1e-10 {
+            break;
+        }
+    }
+    (lo * hi).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_match_published_tables() {
+        // Standard F tables (e.g. NIST/SEMATECH e-Handbook, section 1.3.6.7.3).
+        for (p, d1, d2, want) in [
+            (0.95, 1.0, 1.0, 161.448),
+            (0.95, 5.0, 10.0, 3.326),
+            (0.99, 10.0, 20.0, 3.368),
+            (0.95, 2.0, 30.0, 3.316),
+            (0.99, 1.0, 4.0, 21.198),
+        ] {
+            let got = f_quantile(p, d1, d2);
+            assert!(
+                (got - want).abs() < 2e-3 * want,
+                "F({p}; {d1}, {d2}) = {got}, table {want}"
+            );
+        }
+        // Closed form for d1 = d2 = 2: P(F <= f) = f / (1 + f).
+        for f in [0.1, 1.0, 7.0] {
+            assert!((f_cdf(f, 2.0, 2.0) - f / (1.0 + f)).abs() < 1e-12);
+        }
+        assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-13);
+    }
+}
