@@ -9,14 +9,19 @@ use anyhow::{Context, Result, bail};
 mod bench_numpy;
 mod examples;
 mod figures;
+mod scaling;
 mod table2;
+mod table4;
 
 const USAGE: &str = "usage: cargo xtask <task> [options]
 
 tasks:
   reproduce-table2 [--seed S] [--config FILE] [--json OUT] [--figures DIR] [--stats paper|robust]
                    the paper's simulation study (Table 2)
+  reproduce-table4 [--seed S] [--config FILE] [--json OUT] [--figures DIR] [--compare-stats] [--verbose]
+                   analogues of the paper's experiments (Table 4)
   bench-numpy      time fdi diagnose's computation against a numpy/scipy implementation
+  bench-scaling    time every stage against sensors, order, realizations and record length
   examples         regenerate fixtures/examples/ with fdi simulate
   ci               run what CI runs: cargo fmt --check, clippy -D warnings, the test suite,
                    a build of the benchmarks";
@@ -26,8 +31,11 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("ci") => ci(),
         Some("reproduce-table2") => table2::run(&args[1..]),
+        Some("reproduce-table4") => table4::run(&args[1..]),
         Some("examples") => examples::run(),
         Some("bench-numpy") => bench_numpy::run(),
+        Some("bench-scaling") => scaling::run(&args[1..]),
+        Some("bench-scaling-point") => scaling::point(&args[1..]),
         Some("-h" | "--help" | "help") | None => {
             println!("{USAGE}");
             Ok(())

@@ -58,7 +58,7 @@ struct PaperRow {
     diagnosis: String,
 }
 
-const KEYS: [&str; 6] = [
+pub(crate) const KEYS: [&str; 6] = [
     "a_dis_chg",
     "b_dis_chg",
     "c_dis_chg",
@@ -159,6 +159,20 @@ pub fn run(args: &[String]) -> Result<()> {
     Ok(())
 }
 
+/// The six coefficients of a report, n_cc relative to the healthy baseline.
+pub(crate) fn coefficient_values(report: &fdi_pipeline::Report) -> [f64; 6] {
+    let k = &report.comparison.coefficients;
+    let rel = k.n_cc_healthy.map_or(k.n_cc, |h| k.n_cc / h);
+    [
+        k.a_dis_chg,
+        k.b_dis_chg,
+        k.c_dis_chg,
+        rel,
+        k.c_disrow_peak,
+        k.f_chg,
+    ]
+}
+
 fn render(
     result: &StudyResult,
     table: &BTreeMap<(String, String), PaperRow>,
@@ -193,16 +207,7 @@ fn render(
     );
     let mut agree = 0;
     for c in &result.cases {
-        let k = &c.report.comparison.coefficients;
-        let rel = k.n_cc_healthy.map_or(k.n_cc, |h| k.n_cc / h);
-        let measured = [
-            k.a_dis_chg,
-            k.b_dis_chg,
-            k.c_dis_chg,
-            rel,
-            k.c_disrow_peak,
-            k.f_chg,
-        ];
+        let measured = coefficient_values(&c.report);
         let paper = paper_row(table, &c.system, &c.case);
         let _ = write!(s, "{:<7} {:<17}", c.system, c.case);
         for (i, v) in measured.iter().enumerate() {
@@ -277,6 +282,6 @@ fn render(
     s
 }
 
-fn sci(v: f64) -> String {
+pub(crate) fn sci(v: f64) -> String {
     format!("{v:.2e}")
 }

@@ -223,8 +223,7 @@ impl Aligner {
         let q2 = realization.controllability(self.blocks);
         let (t, t_inv) = match self.params.method {
             AlignmentMethod::Controllability => {
-                let (q2_pinv, _) = pinv(q2.as_ref())?;
-                let t = &self.q_ref * &q2_pinv;
+                let t = right_divide(self.q_ref.as_ref(), q2.as_ref())?;
                 let t_inv = invert(t.as_ref())?;
                 (t, t_inv)
             }
@@ -318,6 +317,30 @@ pub fn default_blocks(n: usize, channels: usize) -> usize {
 
 fn too_ill(condition: f64) -> bool {
     condition.is_nan() || condition >= MAX_CONDITION
+}
+
+/// X = Y Q^+ for a wide Q of full row rank: the least-squares solution of X Q = Y, from the
+/// Householder QR factorisation of Q' (a few times cheaper than an SVD). When Q is numerically
+/// rank deficient (its R factor's diagonal spans more than 1e12) it falls back to the SVD
+/// pseudo-inverse, which the least-squares solution is not defined without.
+fn right_divide(y: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<Mat<f64>> {
+    let (n, cols) = (q.nrows(), q.ncols());
+    if cols >= n {
+        let qr = q.transpose().qr();
+        let r = qr.R();
+        let diag: Vec<f64> = (0..n).map(|i| r[(i, i)].abs()).collect();
+        let (big, small) = diag
+            .iter()
+            .fold((0.0f64, f64::INFINITY), |(b, s), d| (b.max(*d), s.min(*d)));
+        if small > 0.0 && big / small < 1e12 {
+            let x = faer::linalg::solvers::SolveLstsq::solve_lstsq(&qr, y.transpose());
+            if x.is_all_finite() {
+                return Ok(x.transpose().to_owned());
+            }
+        }
+    }
+    let (q_pinv, _) = pinv(q)?;
+    Ok(y * &q_pinv)
 }
 
 /// Moore-Penrose pseudo-inverse from faer's thin SVD, and the condition number (largest over

@@ -46,7 +46,7 @@ pub fn run(args: ClassifyArgs) -> Result<ExitCode> {
         None => Thresholds::default(),
     };
     let diagnosis = diagnose(&coefficients, &Evidence::inputs(args.inputs), &thresholds)?;
-    print!("{}", render(&diagnosis));
+    out!("{}", render(&diagnosis));
     if let Some(out) = &args.json {
         let value = json!({ "diagnosis": diagnosis });
         write_atomic(out, serde_json::to_string_pretty(&value)?.as_bytes())?;

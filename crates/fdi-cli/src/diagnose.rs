@@ -209,7 +209,7 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
     };
     write_atomic(&args.out, serde_json::to_string(&file)?.as_bytes())?;
     let b = &file.baseline;
-    println!(
+    outln!(
         "baseline of {} healthy realizations from {} files in {}: {} inputs, {} outputs, dt {} s",
         b.tests,
         file.healthy_files.len(),
@@ -218,14 +218,14 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
         b.outputs,
         b.dt
     );
-    println!("order {} ({})", b.order, b.order_rule);
+    outln!("order {} ({})", b.order, b.order_rule);
     let freqs: Vec<String> = b
         .reference_frequencies_hz
         .iter()
         .map(|f| format!("{f:.4}"))
         .collect();
-    println!("reference frequencies (Hz): {}", freqs.join(", "));
-    println!("written to {}", args.out.display());
+    outln!("reference frequencies (Hz): {}", freqs.join(", "));
+    outln!("written to {}", args.out.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -300,7 +300,7 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     let pipeline = config.clone().check()?;
     let current = open(&args.current, &columns)?;
     let report = pipeline.diagnose(&baseline, &current, &bar)?;
-    print!("{}", render(&report, &baseline, &config.thresholds));
+    out!("{}", render(&report, &baseline, &config.thresholds));
 
     let settings = toml::to_string_pretty(&config).unwrap_or_else(|_| format!("{config:#?}"));
     if let Some(path) = &args.json {

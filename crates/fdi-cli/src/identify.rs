@@ -80,7 +80,7 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
         .realize(&markov)
         .with_context(|| format!("{}: ERA", path.display()))?;
     let modes = realization.modes()?;
-    print!(
+    out!(
         "{}",
         report(
             &path,

@@ -9,9 +9,21 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// `print!` that ends the program quietly when stdout is closed (`fdi ... | head`) instead of
+/// panicking.
+macro_rules! out {
+    ($($t:tt)*) => { $crate::output::emit(&format!($($t)*)) };
+}
+
+/// `println!` with the same behaviour.
+macro_rules! outln {
+    ($($t:tt)*) => { $crate::output::emit(&format!("{}\n", format_args!($($t)*))) };
+}
+
 mod classify;
 mod diagnose;
 mod identify;
+mod modal;
 mod output;
 mod progress;
 mod simulate;
@@ -28,6 +40,8 @@ struct Cli {
 enum Command {
     /// Simulate tests of a structural model, optionally with faults, and write one CSV per test.
     Simulate(simulate::SimulateArgs),
+    /// Print the natural frequencies and damping of a model.
+    Modal(modal::ModalArgs),
     /// Identify a state-space realization and its modes from one test record.
     Identify(identify::IdentifyArgs),
     /// Build a baseline from a directory of healthy tests.
@@ -43,6 +57,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(args),
         Command::Identify(args) => identify::run(args),
+        Command::Modal(args) => modal::run(args),
         Command::Classify(args) => classify::run(args),
         Command::Baseline(args) => diagnose::run_baseline(args),
         Command::Diagnose(args) => diagnose::run_diagnose(args),

@@ -94,7 +94,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         let path = args.out.join(format!("test-{:0width$}.csv", k + 1));
         write_atomic(&path, record_csv(&record, args.precision).as_bytes())
     })?;
-    println!(
+    outln!(
         "wrote {} test{} of {} samples ({} inputs, {} outputs, dt {} s) to {}",
         args.tests,
         if args.tests == 1 { "" } else { "s" },

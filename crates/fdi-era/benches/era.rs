@@ -37,6 +37,7 @@ fn bench(c: &mut Criterion) {
             markov_count: 41,
             regularization: 0.0,
             solver,
+            target_order: None,
         }
         .check()
         .unwrap();

@@ -24,6 +24,16 @@ pub struct ModeMatching {
     /// Candidates must be oscillatory and stable with at least this EMAC and MPC
     /// (0 accepts every oscillatory, stable mode).
     pub min_consistency: f64,
+    /// Reference modes need at least this EMAC and MPC to be compared at all: below it a
+    /// reference mode is computational (it fits noise, and its frequency scatters widely from
+    /// test to test), and averaging its discordance with those of the physical modes only
+    /// dilutes a real frequency shift.
+    #[serde(default = "default_reference_consistency")]
+    pub min_reference_consistency: f64,
+}
+
+fn default_reference_consistency() -> f64 {
+    0.5
 }
 
 impl Default for ModeMatching {
@@ -35,6 +45,7 @@ impl Default for ModeMatching {
             mac_weight: 1.0,
             max_cost: 3.5,
             min_consistency: 0.0,
+            min_reference_consistency: default_reference_consistency(),
         }
     }
 }
@@ -48,7 +59,8 @@ impl ModeMatching {
             && self.mac_weight >= 0.0
             && self.max_cost.is_finite()
             && self.max_cost > 0.0
-            && (0.0..=1.0).contains(&self.min_consistency);
+            && (0.0..=1.0).contains(&self.min_consistency)
+            && (0.0..=1.0).contains(&self.min_reference_consistency);
         if ok {
             Ok(self)
         } else {
@@ -69,6 +81,45 @@ impl ModeMatching {
             1.0
         };
         ratio / self.frequency_scale + self.mac_weight * shape
+    }
+
+    /// The reference modes that are compared: oscillatory, stable, and at least
+    /// `min_reference_consistency` in EMAC and MPC.
+    pub fn slots(&self, reference: &[Mode]) -> Vec<usize> {
+        (0..reference.len())
+            .filter(|&i| {
+                reference[i].is_consistent(
+                    self.min_reference_consistency,
+                    self.min_reference_consistency,
+                )
+            })
+            .collect()
+    }
+
+    /// For each of the reference modes `subset` (indices into `reference`), the index of its
+    /// partner in `modes`, or `None`; the assignment is made among those reference modes only.
+    pub fn pair_subset(
+        &self,
+        reference: &[Mode],
+        subset: &[usize],
+        modes: &[Mode],
+    ) -> Vec<Option<usize>> {
+        let candidates: Vec<usize> = (0..modes.len())
+            .filter(|&j| modes[j].is_consistent(self.min_consistency, self.min_consistency))
+            .collect();
+        let cost: Vec<Vec<f64>> = subset
+            .iter()
+            .map(|&i| {
+                candidates
+                    .iter()
+                    .map(|&j| self.cost(&reference[i], &modes[j]))
+                    .collect()
+            })
+            .collect();
+        assign(&cost, self.max_cost)
+            .into_iter()
+            .map(|a| a.map(|c| candidates[c]))
+            .collect()
     }
 
     /// For each reference mode, the index of its partner in `modes`, or `None` if it has none.

@@ -50,6 +50,11 @@ pub struct OkidParams {
     pub regularization: f64,
     /// Least-squares solver.
     pub solver: OkidSolver,
+    /// The model order the Markov parameters must support, when known: the default observer
+    /// order is raised to ceil(2 n / outputs), since OKID estimates have rank at most
+    /// p * outputs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_order: Option<usize>,
 }
 
 impl Default for OkidParams {
@@ -59,6 +64,7 @@ impl Default for OkidParams {
             markov_count: 41,
             regularization: 0.0,
             solver: OkidSolver::NormalEquations,
+            target_order: None,
         }
     }
 }
@@ -141,10 +147,14 @@ impl Okid {
     /// Estimates the system Markov parameters of one record.
     pub fn estimate(&self, record: &Record<'_>) -> Result<OkidEstimate> {
         let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
-        let p = self
-            .params
-            .observer_order
-            .unwrap_or_else(|| default_observer_order(r, m, n));
+        let p = self.params.observer_order.unwrap_or_else(|| {
+            let base = default_observer_order(r, m, n);
+            let needed = self
+                .params
+                .target_order
+                .map_or(0, |order| (2 * order).div_ceil(m));
+            base.max(needed)
+        });
         let w = r + m;
         let q = r + p * w;
         if n < p + q {

@@ -146,8 +146,8 @@ pub struct Observation {
     /// Aligned C (its rows are slots).
     #[serde(with = "fdi_era::serde_mat")]
     pub c: Mat<f64>,
-    /// Damped frequency (Hz) of the mode paired with each oscillatory reference mode, `None`
-    /// when no mode pairs with it.
+    /// Damped frequency (Hz) of the mode paired with each compared reference mode
+    /// ([`ModeMatching::slots`]), `None` when no mode pairs with it.
     pub frequencies: Vec<Option<f64>>,
     /// Frobenius norm of the realization's output map in reference coordinates (n_cc input).
     pub c_norm: f64,
@@ -180,12 +180,11 @@ impl Observation {
         matching: &ModeMatching,
         c_norm: f64,
     ) -> Self {
-        let paired = matching.pair(reference, modes);
-        let frequencies = reference
-            .iter()
-            .zip(paired)
-            .filter(|(r, _)| r.oscillatory)
-            .map(|(_, p)| p.map(|j| modes[j].frequency_hz))
+        let slots = matching.slots(reference);
+        let frequencies = matching
+            .pair_subset(reference, &slots, modes)
+            .into_iter()
+            .map(|p| p.map(|j| modes[j].frequency_hz))
             .collect();
         Self {
             a: aligned.a.clone(),
@@ -464,27 +463,14 @@ impl Baseline {
         let f_chg = match f_ratio(&included) {
             Some(v) if !included.is_empty() => v,
             _ => {
-                let present: Vec<usize> = (0..modes.len())
-                    .filter(|&i| modes[i].current_mean_hz.is_some() && self.slots[3][i].is_some())
-                    .collect();
-                match f_ratio(&present) {
-                    Some(v) if !present.is_empty() => {
-                        notes.push(
-                            "every mode was left out of f_chg; it is computed over all modes \
-                             found instead"
-                                .into(),
-                        );
-                        v
-                    }
-                    _ => {
-                        notes.push(
-                            "no mode of the current realizations pairs with the reference: \
-                             f_chg is set to 1 (no evidence of a frequency shift)"
-                                .into(),
-                        );
-                        1.0
-                    }
-                }
+                // No mode can be compared: the data no longer excite (or never matched) the
+                // reference modes. That is no evidence of a frequency shift.
+                notes.push(
+                    "no mode could be compared (all missing, poorly excited or unusable): \
+                     f_chg is set to 1, no evidence of a frequency shift"
+                        .into(),
+                );
+                1.0
             }
         };
         let n_cc_healthy = mean(&self.healthy_c_norms);

@@ -161,6 +161,7 @@ impl PipelineConfig {
             markov_count: self.markov_count(),
             regularization: id.regularization,
             solver: id.solver,
+            target_order: id.order,
         }
         .check()?;
         self.matching.validate()?;

@@ -418,7 +418,7 @@ impl Pipeline {
         Ok(out)
     }
 
-    /// Realizes, aligns and observes every test.
+    /// Realizes every test at the given order, then aligns it and reads its modes (two stages).
     fn observe(
         &self,
         reduced: &[Reduced],
@@ -428,19 +428,33 @@ impl Pipeline {
         progress: &dyn Progress,
     ) -> Result<Vec<(Observation, f64)>> {
         let era = self.config.era(fdi_era::OrderSelection::Fixed(order))?;
-        progress.start(&format!("{which} tests: realizations"), reduced.len());
-        let out = reduced
+        let fail = |k: usize, e: &dyn std::fmt::Display| PipelineError::Record {
+            which,
+            name: format!("realization {}", k + 1),
+            message: e.to_string(),
+        };
+        progress.start(&format!("{which} tests: ERA"), reduced.len());
+        let realizations = reduced
             .par_iter()
             .enumerate()
             .map(|(k, r)| {
-                let fail = |e: &dyn std::fmt::Display| PipelineError::Record {
-                    which,
-                    name: format!("realization {}", k + 1),
-                    message: e.to_string(),
-                };
-                let realization = era.realize(&r.markov).map_err(|e| fail(&e))?;
-                let aligned = aligner.align(&realization).map_err(|e| fail(&e))?;
-                let modes = aligned.realization.modes().map_err(|e| fail(&e))?;
+                let realization = era.realize(&r.markov).map_err(|e| fail(k, &e));
+                progress.advance();
+                realization
+            })
+            .collect::<Result<Vec<_>>>();
+        progress.finish();
+        let realizations = realizations?;
+        progress.start(
+            &format!("{which} tests: alignment and modes"),
+            reduced.len(),
+        );
+        let out = realizations
+            .par_iter()
+            .enumerate()
+            .map(|(k, realization)| {
+                let aligned = aligner.align(realization).map_err(|e| fail(k, &e))?;
+                let modes = aligned.realization.modes().map_err(|e| fail(k, &e))?;
                 let observation = Observation::from_realization(
                     &aligned.realization,
                     &modes,
@@ -504,12 +518,17 @@ impl Pipeline {
         let aligner = Aligner::new(&reference, self.config.alignment)?;
         let observed = self.observe(&reduced, order, &aligner, "healthy", progress)?;
         let (observations, conditions): (Vec<Observation>, Vec<f64>) = observed.into_iter().unzip();
-        let statistics = fdi_outlier::Baseline::fit(&observations, &self.config.statistics)?;
-        let reference_frequencies_hz = aligner
-            .reference_modes()
-            .iter()
-            .filter(|m| m.oscillatory)
-            .map(|m| m.frequency_hz)
+        progress.start("healthy statistics", 1);
+        let statistics = fdi_outlier::Baseline::fit(&observations, &self.config.statistics);
+        progress.advance();
+        progress.finish();
+        let statistics = statistics?;
+        let reference_frequencies_hz = self
+            .config
+            .matching
+            .slots(aligner.reference_modes())
+            .into_iter()
+            .map(|i| aligner.reference_modes()[i].frequency_hz)
             .collect();
         let (output_response, input_response) = responses(&reduced);
         Ok(Baseline {
@@ -563,7 +582,11 @@ impl Pipeline {
         let aligner = Aligner::new(&baseline.reference, self.config.alignment)?;
         let observed = self.observe(&reduced, baseline.order, &aligner, "current", progress)?;
         let (observations, conditions): (Vec<Observation>, Vec<f64>) = observed.into_iter().unzip();
-        let comparison = baseline.statistics.compare(&observations)?;
+        progress.start("current statistics", 1);
+        let comparison = baseline.statistics.compare(&observations);
+        progress.advance();
+        progress.finish();
+        let comparison = comparison?;
         let (out_now, in_now) = responses(&reduced);
         let ratio = |now: &[f64], then: &[f64]| -> Vec<f64> {
             now.iter()

@@ -9,11 +9,11 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use fdi_structure::{Actuator, Excitation, Fault, Model, SimulationParams, Simulator};
+use fdi_structure::{Actuator, Excitation, Fault, Model, SimulationParams, Simulator, TestRecord};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{PipelineError, Result};
-use crate::{Baseline, PipelineConfig, Progress, Report, SimulatedSource};
+use crate::{Baseline, PipelineConfig, Progress, RecordSource, Report, SimulatedSource};
 
 /// Simulation settings of a study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -29,12 +29,28 @@ pub struct SimulationSettings {
     pub noise: f64,
 }
 
-/// One input configuration of the model.
+/// One system of a study: a model (or the study's), its actuators, and what differs from the
+/// study's defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SystemSettings {
-    /// 1-based degrees of freedom that carry a point-force actuator.
-    pub actuators: Vec<usize>,
+    /// Model file, relative to the study file (default: the study's model).
+    #[serde(default)]
+    pub model: Option<PathBuf>,
+    /// 1-based degrees of freedom that carry a point-force actuator (default: the model's own
+    /// actuators).
+    #[serde(default)]
+    pub actuators: Option<Vec<usize>>,
+    /// Simulation settings (default: the study's).
+    #[serde(default)]
+    pub simulation: Option<SimulationSettings>,
+    /// Pipeline settings (default: the study's).
+    #[serde(default)]
+    pub pipeline: Option<PipelineConfig>,
+    /// Only the samples in [start, end) seconds of every simulated test become the test record
+    /// (the rest of the simulation sets up the initial state).
+    #[serde(default)]
+    pub window: Option<[f64; 2]>,
 }
 
 /// One scenario: a system and the faults of its current tests.
@@ -54,14 +70,16 @@ pub struct CaseSettings {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StudyConfig {
-    /// Model file, relative to the study file.
-    pub model: PathBuf,
+    /// Default model file, relative to the study file.
+    #[serde(default)]
+    pub model: Option<PathBuf>,
     /// Healthy and current tests per scenario.
     pub realizations: usize,
     /// Default seed.
     pub seed: u64,
-    /// Simulation settings.
-    pub simulation: SimulationSettings,
+    /// Default simulation settings.
+    #[serde(default)]
+    pub simulation: Option<SimulationSettings>,
     /// Input configurations by name.
     pub systems: BTreeMap<String, SystemSettings>,
     /// Scenarios, in report order.
@@ -84,10 +102,19 @@ impl StudyConfig {
                 e.to_string().trim_end().replace('\n', " ")
             ))
         })?;
-        if config.model.is_relative()
-            && let Some(dir) = path.parent()
-        {
-            config.model = dir.join(&config.model);
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let resolve = |m: &mut PathBuf| {
+            if m.is_relative() {
+                *m = dir.join(&*m);
+            }
+        };
+        if let Some(m) = config.model.as_mut() {
+            resolve(m);
+        }
+        for system in config.systems.values_mut() {
+            if let Some(m) = system.model.as_mut() {
+                resolve(m);
+            }
         }
         Ok(config)
     }
@@ -119,21 +146,51 @@ pub struct StudyResult {
     pub cases: Vec<CaseResult>,
 }
 
+/// A system ready to run: its model, simulation settings, pipeline and window.
+struct System {
+    model: Model,
+    params: SimulationParams,
+    pipeline: crate::Pipeline,
+    window: Option<(usize, usize)>,
+    baseline: Baseline,
+    inputs: usize,
+}
+
+/// The records of a simulator, cut to a window of samples.
+struct Windowed<'a> {
+    inner: SimulatedSource<'a>,
+    window: Option<(usize, usize)>,
+}
+
+impl RecordSource for Windowed<'_> {
+    fn len(&self) -> usize {
+        self.inner.len()
+    }
+
+    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
+        let test = self.inner.load(index)?;
+        let Some((a, b)) = self.window else {
+            return Ok(test);
+        };
+        let b = b.min(test.inputs.nrows());
+        if b <= a + 1 {
+            return Err(format!("the window holds {} samples", b.saturating_sub(a)));
+        }
+        Ok(TestRecord {
+            index: test.index,
+            dt: test.dt,
+            inputs: test.inputs.as_ref().subrows(a, b - a).to_owned(),
+            outputs: test.outputs.as_ref().subrows(a, b - a).to_owned(),
+        })
+    }
+}
+
 /// Runs every scenario: one healthy baseline per system (tests 0..N of the seed), and for each
 /// case the current tests N..2N with the case's faults.
 pub fn run(config: &StudyConfig, seed: u64, progress: &dyn Progress) -> Result<StudyResult> {
     let start = Instant::now();
-    let model = Model::from_file(&config.model)?;
     let n = config.realizations;
-    let pipeline = config.pipeline.clone().check()?;
-    let params = SimulationParams {
-        dt: config.simulation.dt,
-        samples: config.simulation.samples,
-        excitation: config.simulation.excitation.parse::<Excitation>()?,
-        noise_level: config.simulation.noise,
-        seed,
-    };
-    let mut systems: BTreeMap<&str, (Model, Baseline)> = BTreeMap::new();
+    let mut systems: BTreeMap<&str, System> = BTreeMap::new();
     let mut realizations = 0;
     let mut cases = Vec::with_capacity(config.cases.len());
     for case in &config.cases {
@@ -144,13 +201,11 @@ pub fn run(config: &StudyConfig, seed: u64, progress: &dyn Progress) -> Result<S
             ))
         })?;
         if !systems.contains_key(case.system.as_str()) {
-            let system = with_point_actuators(&model, &spec.actuators)?;
-            let healthy = Simulator::new(&system, &[], params.clone())?;
-            let baseline = pipeline.baseline(&SimulatedSource::new(&healthy, 0, n), progress)?;
+            let system = prepare(config, spec, &case.system, seed, progress)?;
             realizations += n;
-            systems.insert(case.system.as_str(), (system, baseline));
+            systems.insert(case.system.as_str(), system);
         }
-        let Some((system, baseline)) = systems.get(case.system.as_str()) else {
+        let Some(system) = systems.get(case.system.as_str()) else {
             continue;
         };
         let faults = case
@@ -158,17 +213,19 @@ pub fn run(config: &StudyConfig, seed: u64, progress: &dyn Progress) -> Result<S
             .iter()
             .map(|s| s.parse::<Fault>())
             .collect::<std::result::Result<Vec<_>, _>>()?;
-        let current = Simulator::new(system, &faults, params.clone())?;
-        let report = pipeline.diagnose(
-            baseline,
-            &SimulatedSource::new(&current, n as u64, n),
-            progress,
-        )?;
+        let current = Simulator::new(&system.model, &faults, system.params.clone())?;
+        let source = Windowed {
+            inner: SimulatedSource::new(&current, n as u64, n),
+            window: system.window,
+        };
+        let report = system
+            .pipeline
+            .diagnose(&system.baseline, &source, progress)?;
         realizations += n;
         cases.push(CaseResult {
             system: case.system.clone(),
             case: case.name.clone(),
-            inputs: spec.actuators.len(),
+            inputs: system.inputs,
             report,
         });
     }
@@ -177,6 +234,75 @@ pub fn run(config: &StudyConfig, seed: u64, progress: &dyn Progress) -> Result<S
         seconds: start.elapsed().as_secs_f64(),
         realizations,
         cases,
+    })
+}
+
+/// Builds a system and its healthy baseline.
+fn prepare(
+    config: &StudyConfig,
+    spec: &SystemSettings,
+    name: &str,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<System> {
+    let missing = |what: &str| {
+        PipelineError::Config(format!(
+            "system '{name}' has no {what} (and the study none)"
+        ))
+    };
+    let path = spec
+        .model
+        .as_ref()
+        .or(config.model.as_ref())
+        .ok_or_else(|| missing("model"))?;
+    let base = Model::from_file(path)?;
+    let model = match &spec.actuators {
+        Some(dofs) => with_point_actuators(&base, dofs)?,
+        None => base,
+    };
+    let sim = spec
+        .simulation
+        .as_ref()
+        .or(config.simulation.as_ref())
+        .ok_or_else(|| missing("simulation settings"))?;
+    let params = SimulationParams {
+        dt: sim.dt,
+        samples: sim.samples,
+        excitation: sim.excitation.parse::<Excitation>()?,
+        noise_level: sim.noise,
+        seed,
+    };
+    let pipeline = spec
+        .pipeline
+        .clone()
+        .unwrap_or_else(|| config.pipeline.clone())
+        .check()?;
+    let window = match spec.window {
+        None => None,
+        Some([a, b]) if a >= 0.0 && b > a => {
+            let at = |t: f64| (t / sim.dt - 1e-9).ceil() as usize;
+            Some((at(a), at(b)))
+        }
+        Some([a, b]) => {
+            return Err(PipelineError::Config(format!(
+                "system '{name}': window [{a}, {b}] is empty"
+            )));
+        }
+    };
+    let healthy = Simulator::new(&model, &[], params.clone())?;
+    let source = Windowed {
+        inner: SimulatedSource::new(&healthy, 0, config.realizations),
+        window,
+    };
+    let baseline = pipeline.baseline(&source, progress)?;
+    let inputs = model.actuators().len();
+    Ok(System {
+        model,
+        params,
+        pipeline,
+        window,
+        baseline,
+        inputs,
     })
 }
 

@@ -6,9 +6,26 @@ use std::str::FromStr;
 use crate::error::StructureError;
 use crate::model::StructuralChange;
 
+/// A time interval [start, end) in seconds during which a sensor or actuator fault acts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// Start (s), inclusive.
+    pub start: f64,
+    /// End (s), exclusive.
+    pub end: f64,
+}
+
+impl Window {
+    /// True if time `t` lies in the window.
+    pub fn contains(&self, t: f64) -> bool {
+        t >= self.start && t < self.end
+    }
+}
+
 /// One injected failure. Indices are 0-based; the text form is 1-based.
 ///
-/// Faults compose: a simulation can carry any number of them.
+/// Faults compose: a simulation can carry any number of them. Sensor and actuator faults act
+/// for the whole test unless given a [`Window`] (text form `...@START-END`, seconds).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Fault {
     /// The sensor reads `gain` times the true value (0.2 is an 80 % loss).
@@ -17,11 +34,15 @@ pub enum Fault {
         sensor: usize,
         /// Multiplier on the true signal.
         gain: f64,
+        /// When it acts (always if `None`).
+        window: Option<Window>,
     },
     /// The sensor reads measurement noise only.
     SensorDead {
         /// 0-based output.
         sensor: usize,
+        /// When it acts (always if `None`).
+        window: Option<Window>,
     },
     /// The actuator applies `gain` times the recorded command.
     ActuatorGain {
@@ -29,14 +50,22 @@ pub enum Fault {
         actuator: usize,
         /// Multiplier on the applied force.
         gain: f64,
+        /// When it acts (always if `None`).
+        window: Option<Window>,
     },
     /// The actuator applies no force while the command is still recorded.
     ActuatorDead {
         /// 0-based input.
         actuator: usize,
+        /// When it acts (always if `None`).
+        window: Option<Window>,
     },
     /// The structure itself changed.
     Structural(StructuralChange),
+}
+
+fn window_text(w: &Option<Window>) -> String {
+    w.map_or(String::new(), |w| format!("@{}-{}", w.start, w.end))
 }
 
 impl Fault {
@@ -49,12 +78,39 @@ impl Fault {
 impl fmt::Display for Fault {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Fault::SensorGain { sensor, gain } => write!(f, "sensor:{}:gain={gain}", sensor + 1),
-            Fault::SensorDead { sensor } => write!(f, "sensor:{}:dead", sensor + 1),
-            Fault::ActuatorGain { actuator, gain } => {
-                write!(f, "actuator:{}:gain={gain}", actuator + 1)
+            Fault::SensorGain {
+                sensor,
+                gain,
+                window,
+            } => {
+                write!(
+                    f,
+                    "sensor:{}:gain={gain}{}",
+                    sensor + 1,
+                    window_text(&window)
+                )
             }
-            Fault::ActuatorDead { actuator } => write!(f, "actuator:{}:dead", actuator + 1),
+            Fault::SensorDead { sensor, window } => {
+                write!(f, "sensor:{}:dead{}", sensor + 1, window_text(&window))
+            }
+            Fault::ActuatorGain {
+                actuator,
+                gain,
+                window,
+            } => {
+                write!(
+                    f,
+                    "actuator:{}:gain={gain}{}",
+                    actuator + 1,
+                    window_text(&window)
+                )
+            }
+            Fault::ActuatorDead { actuator, window } => {
+                write!(f, "actuator:{}:dead{}", actuator + 1, window_text(&window))
+            }
+            Fault::Structural(StructuralChange::Element { index, scale }) => {
+                write!(f, "element:{}:scale={scale}", index + 1)
+            }
             Fault::Structural(StructuralChange::Mass { index, scale }) => {
                 write!(f, "mass:{}:scale={scale}", index + 1)
             }
@@ -74,8 +130,9 @@ impl fmt::Display for Fault {
 impl FromStr for Fault {
     type Err = StructureError;
 
-    /// Parses `sensor:I:gain=G`, `sensor:I:dead`, `actuator:J:gain=G`, `actuator:J:dead`,
-    /// `mass:I:scale=F`, `spring:I:scale=F`, `mass:I,J:scale=F` or `stiffness:I,J:scale=F`
+    /// Parses `sensor:I:gain=G`, `sensor:I:dead`, `actuator:J:gain=G`, `actuator:J:dead` (each
+    /// optionally followed by `@START-END`, a window in seconds), `mass:I:scale=F`,
+    /// `spring:I:scale=F`, `element:I:scale=F`, `mass:I,J:scale=F` or `stiffness:I,J:scale=F`
     /// (1-based indices).
     fn from_str(spec: &str) -> Result<Self, Self::Err> {
         let fail = |reason: &str| StructureError::InvalidFault {
@@ -86,6 +143,22 @@ impl FromStr for Fault {
         let [kind, index, action] = parts[..] else {
             return Err(fail("expected KIND:INDEX:ACTION, e.g. sensor:1:gain=0.2"));
         };
+        let (action, window) = match action.split_once('@') {
+            None => (action, None),
+            Some((a, w)) => {
+                let bad = || fail("a window is @START-END in seconds, e.g. @10-12.5");
+                let (start, end) = w.split_once('-').ok_or_else(bad)?;
+                let start: f64 = start.trim().parse().map_err(|_| bad())?;
+                let end: f64 = end.trim().parse().map_err(|_| bad())?;
+                if !(start.is_finite() && end.is_finite() && start >= 0.0 && end > start) {
+                    return Err(bad());
+                }
+                (a, Some(Window { start, end }))
+            }
+        };
+        if window.is_some() && !matches!(kind.trim(), "sensor" | "actuator") {
+            return Err(fail("only sensor and actuator faults take a time window"));
+        }
         let one_based = |text: &str| -> Result<usize, StructureError> {
             match text.trim().parse::<usize>() {
                 Ok(0) => Err(fail("indices start at 1")),
@@ -113,14 +186,25 @@ impl FromStr for Fault {
                 let i = one_based(index)?;
                 let sensor = kind.trim() == "sensor";
                 match action.trim() {
-                    "dead" if sensor => Ok(Fault::SensorDead { sensor: i }),
-                    "dead" => Ok(Fault::ActuatorDead { actuator: i }),
+                    "dead" if sensor => Ok(Fault::SensorDead { sensor: i, window }),
+                    "dead" => Ok(Fault::ActuatorDead {
+                        actuator: i,
+                        window,
+                    }),
                     _ => {
                         let gain = value("gain")?;
                         Ok(if sensor {
-                            Fault::SensorGain { sensor: i, gain }
+                            Fault::SensorGain {
+                                sensor: i,
+                                gain,
+                                window,
+                            }
                         } else {
-                            Fault::ActuatorGain { actuator: i, gain }
+                            Fault::ActuatorGain {
+                                actuator: i,
+                                gain,
+                                window,
+                            }
                         })
                     }
                 }
@@ -139,6 +223,10 @@ impl FromStr for Fault {
                 index: one_based(index)?,
                 scale: value("scale")?,
             })),
+            "element" => Ok(Fault::Structural(StructuralChange::Element {
+                index: one_based(index)?,
+                scale: value("scale")?,
+            })),
             "stiffness" => {
                 let scale = value("scale")?;
                 let Some((row, col)) = pair(index)? else {
@@ -151,7 +239,7 @@ impl FromStr for Fault {
                 }))
             }
             other => Err(fail(&format!(
-                "unknown kind '{other}' (sensor, actuator, mass, spring, stiffness)"
+                "unknown kind '{other}' (sensor, actuator, mass, spring, element, stiffness)"
             ))),
         }
     }
@@ -172,6 +260,9 @@ mod tests {
             "spring:2:scale=0.5",
             "mass:1,2:scale=0.9",
             "stiffness:2,3:scale=0.7",
+            "element:12:scale=0.6",
+            "actuator:2:dead@10-12.5",
+            "sensor:20:gain=0.6@0-1",
         ] {
             let fault: Fault = spec.parse().unwrap();
             assert_eq!(fault.to_string(), spec);
@@ -180,7 +271,8 @@ mod tests {
             "sensor:1:gain=0.2".parse::<Fault>().unwrap(),
             Fault::SensorGain {
                 sensor: 0,
-                gain: 0.2
+                gain: 0.2,
+                window: None
             }
         );
     }
@@ -196,6 +288,9 @@ mod tests {
             "valve:1:dead",
             "mass:1:dead",
             "stiffness:1:scale=2",
+            "actuator:1:dead@5",
+            "actuator:1:dead@5-3",
+            "mass:1:scale=0.5@1-2",
             "",
         ] {
             let err = spec.parse::<Fault>().unwrap_err();

@@ -55,18 +55,26 @@
 mod error;
 mod expm;
 mod fault;
+mod frame;
 mod modal;
+mod modal_ss;
 mod model;
 mod simulate;
 mod state_space;
 
 pub use error::{Result, StructureError};
 pub use expm::expm;
-pub use fault::Fault;
-pub use modal::ModalAnalysis;
-pub use model::{
-    Actuator, ActuatorSpec, Damping, DampingSpec, Grounding, Model, ModelSpec, Quantity, Sensor,
-    SensorSpec, StructuralChange, Structure, StructureSpec,
+pub use fault::{Fault, Window};
+pub use frame::{
+    Direction, ElementKind, ElementSpec, FrameModel, MassModel, PointMass, Section, SupportSpec,
 };
-pub use simulate::{Excitation, SimulationParams, Simulator, TestRecord, rms};
+pub use modal::ModalAnalysis;
+pub use modal_ss::{ModalBlock, ModalStateSpace};
+pub use model::{
+    Actuator, ActuatorSpec, Damping, DampingSpec, FrameSpec, Grounding, Model, ModelSpec, Quantity,
+    Sensor, SensorSpec, StructuralChange, Structure, StructureSpec,
+};
+pub use simulate::{
+    Butterworth, Excitation, MODAL_ABOVE_DOF, SimulationParams, Simulator, TestRecord, rms,
+};
 pub use state_space::{DiscreteStateSpace, StateSpace};

@@ -32,6 +32,9 @@ use faer::Mat;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, StructureError};
+use crate::frame::{
+    Direction, ElementSpec, FrameModel, MassModel, PointMass, Section, SupportSpec,
+};
 
 /// Which ends of a chain are attached to ground by a spring.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -77,6 +80,31 @@ pub enum StructureSpec {
         /// Stiffness matrix rows.
         stiffness: Vec<Vec<f64>>,
     },
+    /// A 3-D frame of beam (and bar) elements, six DOF per node.
+    Frame(FrameSpec),
+    /// A 3-D pin-jointed truss of bar elements, three DOF per node.
+    Truss(FrameSpec),
+}
+
+/// Nodes, sections, elements, supports and point masses of a frame or truss.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameSpec {
+    /// Node coordinates (m), node 1 first.
+    pub nodes: Vec<[f64; 3]>,
+    /// Sections by name.
+    pub sections: std::collections::BTreeMap<String, Section>,
+    /// Elements.
+    pub elements: Vec<ElementSpec>,
+    /// Supported (fixed) degrees of freedom.
+    #[serde(default)]
+    pub supports: Vec<SupportSpec>,
+    /// Point masses.
+    #[serde(default)]
+    pub point_masses: Vec<PointMass>,
+    /// Mass model (`consistent` or `lumped`).
+    #[serde(default)]
+    pub mass: MassModel,
 }
 
 /// Damping description, before validation.
@@ -85,6 +113,8 @@ pub enum StructureSpec {
 pub enum DampingSpec {
     /// One critical-damping ratio per mode, modes in ascending frequency.
     Modal(Vec<f64>),
+    /// The same ratio on every mode.
+    Uniform(f64),
     /// Proportional damping C = mass * M + stiffness * K.
     Rayleigh {
         /// Mass-proportional coefficient (1/s).
@@ -104,6 +134,16 @@ pub struct ActuatorSpec {
     /// 1-based degree of freedom that receives the force.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dof: Option<usize>,
+    /// Node (1-based) of a frame or truss that receives the force, with `direction`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub node: Option<usize>,
+    /// Direction of the force at `node`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<Direction>,
+    /// A force vector [fx, fy, fz] at `node` (in place of `direction`): a hammer blow or shaker
+    /// at an angle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vector: Option<[f64; 3]>,
     /// Force distribution over all degrees of freedom.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub weights: Option<Vec<f64>>,
@@ -128,8 +168,15 @@ pub struct SensorSpec {
     /// Optional label.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
-    /// 1-based degree of freedom measured.
-    pub dof: usize,
+    /// 1-based degree of freedom measured (or `node` and `direction` for a frame or truss).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dof: Option<usize>,
+    /// Node (1-based) of a frame or truss.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub node: Option<usize>,
+    /// Direction at `node`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<Direction>,
     /// Measured quantity.
     pub quantity: Quantity,
 }
@@ -207,9 +254,19 @@ impl ModelSpec {
                     stiffness: k,
                 }
             }
+            StructureSpec::Frame(f) => Structure::Frame(build_frame(6, f)?),
+            StructureSpec::Truss(f) => Structure::Frame(build_frame(3, f)?),
         };
         let n_dof = structure.n_dof();
         let damping = match self.damping {
+            DampingSpec::Uniform(z) => {
+                if !(z.is_finite() && (0.0..1.0).contains(&z)) {
+                    return Err(invalid(format!(
+                        "the damping ratio is {z}; it must lie in [0, 1)"
+                    )));
+                }
+                Damping::Modal(vec![z; n_dof])
+            }
             DampingSpec::Modal(ratios) => {
                 if ratios.len() != n_dof {
                     return Err(invalid(format!(
@@ -238,11 +295,48 @@ impl ModelSpec {
         };
         let mut actuators = Vec::with_capacity(self.actuators.len());
         for (j, a) in self.actuators.into_iter().enumerate() {
-            let weights = match (a.dof, a.weights) {
-                (Some(dof), None) => {
+            if let (Some(node), Some(v), None, None) = (a.node, a.vector, a.direction, a.dof) {
+                if a.weights.is_some()
+                    || v.iter().any(|c| !c.is_finite())
+                    || v.iter().all(|c| *c == 0.0)
+                {
+                    return Err(invalid(format!(
+                        "actuator {}: a force vector must be finite and not zero, without weights",
+                        j + 1
+                    )));
+                }
+                let mut w = vec![0.0; n_dof];
+                for (c, dir) in v.iter().zip([Direction::X, Direction::Y, Direction::Z]) {
+                    if *c != 0.0 {
+                        w[node_dof(&structure, "actuator", j, node, dir)?] = *c;
+                    }
+                }
+                actuators.push(Actuator {
+                    name: a.name.unwrap_or_else(|| format!("u{}", j + 1)),
+                    weights: w,
+                });
+                continue;
+            }
+            let point = match (a.dof, a.node, a.direction) {
+                (Some(dof), None, None) => {
                     check_dof("actuator", j, dof, n_dof)?;
+                    Some(dof - 1)
+                }
+                (None, Some(node), Some(dir)) => {
+                    Some(node_dof(&structure, "actuator", j, node, dir)?)
+                }
+                (None, None, None) => None,
+                _ => {
+                    return Err(invalid(format!(
+                        "actuator {} needs `dof`, or `node` with `direction`, or `weights`",
+                        j + 1
+                    )));
+                }
+            };
+            let weights = match (point, a.weights) {
+                (Some(dof), None) => {
                     let mut w = vec![0.0; n_dof];
-                    w[dof - 1] = 1.0;
+                    w[dof] = 1.0;
                     w
                 }
                 (None, Some(w)) => {
@@ -263,7 +357,8 @@ impl ModelSpec {
                 }
                 _ => {
                     return Err(invalid(format!(
-                        "actuator {} needs exactly one of `dof` or `weights`",
+                        "actuator {} needs exactly one of `dof` (or `node` and `direction`) or \
+                         `weights`",
                         j + 1
                     )));
                 }
@@ -275,10 +370,22 @@ impl ModelSpec {
         }
         let mut sensors = Vec::with_capacity(self.sensors.len());
         for (i, s) in self.sensors.into_iter().enumerate() {
-            check_dof("sensor", i, s.dof, n_dof)?;
+            let dof = match (s.dof, s.node, s.direction) {
+                (Some(dof), None, None) => {
+                    check_dof("sensor", i, dof, n_dof)?;
+                    dof - 1
+                }
+                (None, Some(node), Some(dir)) => node_dof(&structure, "sensor", i, node, dir)?,
+                _ => {
+                    return Err(invalid(format!(
+                        "sensor {} needs `dof`, or `node` with `direction`",
+                        i + 1
+                    )));
+                }
+            };
             sensors.push(Sensor {
                 name: s.name.unwrap_or_else(|| format!("y{}", i + 1)),
-                dof: s.dof - 1,
+                dof,
                 quantity: s.quantity,
             });
         }
@@ -293,6 +400,47 @@ impl ModelSpec {
         model.modal()?;
         Ok(model)
     }
+}
+
+fn build_frame(dofs_per_node: usize, f: FrameSpec) -> Result<FrameModel> {
+    FrameModel::new(
+        dofs_per_node,
+        f.mass,
+        f.nodes,
+        &f.sections,
+        &f.elements,
+        &f.supports,
+        &f.point_masses,
+    )
+}
+
+/// The global DOF of `node` (1-based) in `direction` for a frame or truss.
+fn node_dof(
+    structure: &Structure,
+    what: &str,
+    index: usize,
+    node: usize,
+    dir: Direction,
+) -> Result<usize> {
+    let Structure::Frame(frame) = structure else {
+        return Err(invalid(format!(
+            "{what} {} is placed by node, which only frames and trusses have; use `dof`",
+            index + 1
+        )));
+    };
+    if node == 0 || node > frame.nodes.len() {
+        return Err(invalid(format!(
+            "{what} {} is at node {node}; nodes are numbered 1..{}",
+            index + 1,
+            frame.nodes.len()
+        )));
+    }
+    frame.dof(node - 1, dir).ok_or_else(|| {
+        invalid(format!(
+            "{what} {} is at node {node} direction {dir:?}, which is supported or does not exist",
+            index + 1
+        ))
+    })
 }
 
 fn grounding_name(g: Grounding) -> &'static str {
@@ -402,6 +550,8 @@ pub enum Structure {
         /// Stiffness matrix (N/m).
         stiffness: Mat<f64>,
     },
+    /// Finite elements.
+    Frame(FrameModel),
 }
 
 impl Structure {
@@ -410,6 +560,7 @@ impl Structure {
         match self {
             Structure::Chain { masses, .. } => masses.len(),
             Structure::Matrices { mass, .. } => mass.nrows(),
+            Structure::Frame(f) => f.n_dof,
         }
     }
 
@@ -420,6 +571,7 @@ impl Structure {
                 if i == j { masses[i] } else { 0.0 }
             }),
             Structure::Matrices { mass, .. } => mass.clone(),
+            Structure::Frame(f) => f.mass(),
         }
     }
 
@@ -461,6 +613,7 @@ impl Structure {
                 k
             }
             Structure::Matrices { stiffness, .. } => stiffness.clone(),
+            Structure::Frame(f) => f.stiffness(),
         }
     }
 }
@@ -646,6 +799,14 @@ pub enum StructuralChange {
         /// Factor.
         scale: f64,
     },
+    /// Scale the stiffness of element `index` (0-based) of a frame or truss, e.g. a brace whose
+    /// bolted connection loosened.
+    Element {
+        /// 0-based element.
+        index: usize,
+        /// Factor.
+        scale: f64,
+    },
     /// Scale entry (row, col) and its mirror of a full stiffness matrix.
     StiffnessEntry {
         /// 0-based row.
@@ -696,6 +857,22 @@ impl StructuralChange {
                 check_scale(scale, false)?;
                 range("spring", index, springs.len())?;
                 springs[index] *= scale;
+            }
+            (StructuralChange::Element { index, scale }, Structure::Frame(f)) => {
+                check_scale(scale, false)?;
+                range("element", index, f.elements.len())?;
+                f.elements[index].3 *= scale;
+            }
+            (StructuralChange::Element { .. }, _) => {
+                return Err(invalid("only frames and trusses have elements"));
+            }
+            (
+                StructuralChange::Mass { .. } | StructuralChange::Spring { .. },
+                Structure::Frame(_),
+            ) => {
+                return Err(invalid(
+                    "a frame or truss has elements, not masses and springs: scale an element",
+                ));
             }
             (StructuralChange::Spring { .. }, Structure::Matrices { .. }) => {
                 return Err(invalid(

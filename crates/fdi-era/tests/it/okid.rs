@@ -12,6 +12,7 @@ fn okid(p: usize, count: usize, solver: OkidSolver) -> fdi_era::Okid {
         markov_count: count,
         regularization: 0.0,
         solver,
+        target_order: None,
     }
     .check()
     .unwrap()
@@ -236,4 +237,36 @@ fn both_solvers_report_the_same_residuals() {
             i + 1
         );
     }
+}
+
+#[test]
+fn a_known_order_raises_the_default_observer_order() {
+    // 5 outputs: the default p = 10 spans 50 states; an order of 40 needs p >= 2 * 40 / 5 = 16.
+    let model = five_dof();
+    let test = simulate(&model, 3000, 0.05, 4, 0);
+    let rec = record(&test);
+    let plain = OkidParams {
+        markov_count: 41,
+        ..OkidParams::default()
+    }
+    .check()
+    .unwrap();
+    assert_eq!(plain.estimate(&rec).unwrap().observer_order, 10);
+    let raised = OkidParams {
+        markov_count: 41,
+        target_order: Some(40),
+        ..OkidParams::default()
+    }
+    .check()
+    .unwrap();
+    assert_eq!(raised.estimate(&rec).unwrap().observer_order, 16);
+    // An explicit observer order wins.
+    let fixed = OkidParams {
+        observer_order: Some(3),
+        target_order: Some(40),
+        ..OkidParams::default()
+    }
+    .check()
+    .unwrap();
+    assert_eq!(fixed.estimate(&rec).unwrap().observer_order, 3);
 }

@@ -92,7 +92,22 @@ fn shifted_frequencies_raise_f_chg_but_scattered_ones_are_set_aside() {
         .collect();
     let cmp = base.compare(&none).unwrap();
     assert_eq!(cmp.coefficients.f_chg, 1.0);
-    assert!(cmp.notes.iter().any(|n| n.contains("no mode")));
+    assert!(
+        cmp.notes
+            .iter()
+            .any(|n| n.contains("no mode could be compared"))
+    );
+    // Every mode poorly excited: still no evidence of a shift.
+    let scattered: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0; 3], [0.05, -0.05], [30.0, 30.0], [true; 2]))
+        .collect();
+    let cmp = base.compare(&scattered).unwrap();
+    assert!(
+        cmp.modes
+            .iter()
+            .all(|m| m.status == ModeStatus::PoorlyExcited)
+    );
+    assert_eq!(cmp.coefficients.f_chg, 1.0);
 }
 
 #[test]

@@ -44,9 +44,9 @@ fn a_stored_baseline_gives_the_same_diagnosis() {
     let baseline = pipeline
         .baseline(&SimulatedSource::new(&healthy, 0, 30), &progress)
         .unwrap();
-    // Markov parameters then realizations, one step per test each.
-    assert_eq!(progress.stages.load(Ordering::Relaxed), 2);
-    assert_eq!(progress.steps.load(Ordering::Relaxed), 60);
+    // Markov parameters, ERA, alignment (one step per test each), then the statistics.
+    assert_eq!(progress.stages.load(Ordering::Relaxed), 4);
+    assert_eq!(progress.steps.load(Ordering::Relaxed), 91);
     assert_eq!(
         baseline.order, 10,
         "the automatic order of the 5-DOF system"

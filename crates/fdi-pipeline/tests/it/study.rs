@@ -76,3 +76,25 @@ fn results_do_not_depend_on_the_thread_count() {
     let (one, two) = (run(1), run(2));
     assert!(one == two, "the study differs between 1 and 2 threads");
 }
+
+#[test]
+fn table4_analogues_are_classified_as_in_the_paper() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/table4.toml");
+    let mut config = StudyConfig::from_file(&path).unwrap();
+    config.realizations = 25;
+    let result = study::run(&config, 2, &Silent).unwrap();
+    let expected = [
+        ("frame", "healthy", Class::Healthy, None),
+        ("frame", "structurally_damaged", Class::Structural, None),
+        ("frame", "sensor_damaged", Class::Sensor, Some(19)),
+        ("truss", "healthy", Class::Healthy, None),
+        ("truss", "actuator_damaged", Class::Actuator, None),
+    ];
+    assert_eq!(result.cases.len(), expected.len());
+    for (case, (system, name, class, sensor)) in result.cases.iter().zip(expected) {
+        assert_eq!((case.system.as_str(), case.case.as_str()), (system, name));
+        let d = &case.report.diagnosis;
+        assert_eq!(d.class, class, "{system} {name}: {:?}", d.trace);
+        assert_eq!(d.sensor, sensor, "{system} {name}");
+    }
+}

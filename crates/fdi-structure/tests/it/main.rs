@@ -3,6 +3,7 @@
 
 mod common;
 mod faults;
+mod frames;
 mod modal;
 mod models;
 mod properties;

@@ -1,0 +1,184 @@
+use faer::Mat;
+use fdi_structure::{
+    Butterworth, Direction, Excitation, Fault, Model, SimulationParams, Simulator, StructuralChange,
+};
+
+use crate::common::*;
+
+#[test]
+fn butterworth_filters_have_the_bilinear_butterworth_response() {
+    // For the bilinear transform with prewarping, |H|^2 = 1 / (1 + (tan(w/2) / tan(w0/2))^2N).
+    let dt = 1e-3;
+    for (cutoff, order) in [(50.0, 2), (250.0, 4), (100.0, 8)] {
+        let f = Butterworth::low_pass(cutoff, order, dt);
+        let w0 = std::f64::consts::PI * cutoff * dt;
+        for freq in [0.0, 10.0, cutoff, 1.5 * cutoff, 400.0] {
+            let w = std::f64::consts::PI * freq * dt;
+            let want = 1.0 / (1.0 + (w.tan() / w0.tan()).powi(2 * order as i32)).sqrt();
+            let got = f.gain(freq, dt);
+            assert!(
+                (got - want).abs() < 1e-10,
+                "order {order} cutoff {cutoff} at {freq} Hz: {got} vs {want}"
+            );
+        }
+        // Unit DC gain: a long run of ones filters to one.
+        let y = f.apply(&vec![1.0; 20_000]);
+        assert!((y[19_999] - 1.0).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn modal_and_dense_simulations_agree() {
+    for model in [
+        five_dof(),
+        Model::from_file(fixture("models/foundation-chain-12.toml")).unwrap(),
+    ] {
+        let dt = 0.02;
+        let dense = model.state_space().unwrap().discretize(dt).unwrap();
+        let modal = model.modal_state_space(dt).unwrap();
+        let r = model.actuators().len();
+        let u = Mat::from_fn(800, r, |k, j| ((k * (j + 3)) as f64 * 0.37).sin());
+        let (a, b) = (dense.simulate(u.as_ref()), modal.simulate(u.as_ref()));
+        let err = (&a - &b).norm_max() / a.norm_max();
+        assert!(err < 1e-10, "{}: relative difference {err:e}", model.name());
+    }
+}
+
+#[test]
+fn steel_frame_fixture_is_what_it_says() {
+    let model = Model::from_file(fixture("models/steel-frame-32.toml")).unwrap();
+    assert_eq!(
+        (
+            model.n_dof(),
+            model.actuators().len(),
+            model.sensors().len()
+        ),
+        (36, 1, 32)
+    );
+    let modal = model.modal().unwrap();
+    assert!(
+        modal
+            .damping_ratios
+            .iter()
+            .all(|z| (*z - 0.01).abs() < 1e-15)
+    );
+    let f = &modal.natural_frequencies_hz;
+    assert!(f[0] > 30.0 && f[35] < 660.0, "{} .. {}", f[0], f[35]);
+    // Sensor 20 is the x accelerometer of node 14 (counting x, y and corner z per node from 7).
+    let fdi_structure::Structure::Frame(frame) = model.structure() else {
+        panic!("not a frame")
+    };
+    assert_eq!(
+        model.sensors()[19].dof,
+        frame.dof(13, Direction::X).unwrap()
+    );
+    // The hammer acts along [0.7, 0.7, 0] at node 18.
+    let w = &model.actuators()[0].weights;
+    assert_eq!(w[frame.dof(17, Direction::X).unwrap()], 0.7);
+    assert_eq!(w[frame.dof(17, Direction::Y).unwrap()], 0.7);
+    assert_eq!(w.iter().filter(|x| **x != 0.0).count(), 2);
+    // A loosened brace lowers frequencies and never raises them.
+    let loose = model
+        .with_changes(&[StructuralChange::Element {
+            index: 26,
+            scale: 0.625,
+        }])
+        .unwrap();
+    let g = loose.modal().unwrap().natural_frequencies_hz;
+    assert!(g.iter().zip(f).all(|(a, b)| *a <= *b * (1.0 + 1e-12)));
+    assert!(g.iter().zip(f).any(|(a, b)| (b - a) / b > 0.01));
+}
+
+#[test]
+fn truss_fixture_and_a_windowed_actuator_fault() {
+    let model = Model::from_file(fixture("models/truss-4m.toml")).unwrap();
+    assert_eq!(
+        (
+            model.n_dof(),
+            model.actuators().len(),
+            model.sensors().len()
+        ),
+        (63, 2, 12)
+    );
+    let params = SimulationParams {
+        dt: 1e-3,
+        samples: 3000,
+        excitation: Excitation::LowPass {
+            cutoff_hz: 250.0,
+            order: 4,
+        },
+        noise_level: 0.0,
+        seed: 3,
+    };
+    let healthy = Simulator::new(&model, &[], params.clone())
+        .unwrap()
+        .simulate(0);
+    let fault: Fault = "actuator:2:dead@1-2".parse().unwrap();
+    let faulty = Simulator::new(&model, &[fault], params)
+        .unwrap()
+        .simulate(0);
+    assert!(
+        faulty.inputs == healthy.inputs,
+        "the command is still recorded"
+    );
+    // Identical before the window, different inside it.
+    let tol = 1e-12 * healthy.outputs.norm_max();
+    for k in 0..1000 {
+        for i in 0..12 {
+            assert!((faulty.outputs[(k, i)] - healthy.outputs[(k, i)]).abs() <= tol);
+        }
+    }
+    let inside = (1000..2000)
+        .map(|k| (faulty.outputs[(k, 0)] - healthy.outputs[(k, 0)]).abs())
+        .fold(0.0, f64::max);
+    assert!(inside > 1e-3 * healthy.outputs.norm_max());
+}
+
+#[test]
+fn frame_toml_errors_are_named() {
+    let text = std::fs::read_to_string(fixture("models/truss-4m.toml")).unwrap();
+    let cases = [
+        (
+            text.replacen("nodes = [1, 2]", "nodes = [1, 99]", 1),
+            "nodes are numbered 1..27",
+        ),
+        (
+            text.replacen("section = \"tube\"", "section = \"pipe\"", 1),
+            "unknown section 'pipe'",
+        ),
+        (
+            text.replacen("direction = \"z\"", "direction = \"rz\"", 1),
+            "supported or does not exist",
+        ),
+        (
+            text.replacen("area = 8.72e-5", "area = -1.0", 1),
+            "area is -1",
+        ),
+        (
+            text.replacen("uniform = 0.01", "uniform = 1.5", 1),
+            "[0, 1)",
+        ),
+    ];
+    for (t, needle) in cases {
+        let e = Model::from_toml_str(&t).unwrap_err().to_string();
+        assert!(e.contains(needle), "expected '{needle}' in: {e}");
+    }
+    let model = Model::from_toml_str(&text).unwrap();
+    let err = model
+        .with_changes(&[StructuralChange::Element {
+            index: 200,
+            scale: 0.5,
+        }])
+        .unwrap_err();
+    assert!(
+        err.to_string().contains("element 201 is out of range"),
+        "{err}"
+    );
+    let err = model
+        .with_changes(&[StructuralChange::Mass {
+            index: 0,
+            scale: 0.5,
+        }])
+        .unwrap_err();
+    assert!(err.to_string().contains("scale an element"), "{err}");
+}

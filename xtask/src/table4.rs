@@ -1,0 +1,319 @@
+//! `cargo xtask reproduce-table4`: analogues of the paper's experiments.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use fdi_expert::Class;
+use fdi_outlier::{CovarianceEstimator, HealthyScoring, StatsParams};
+use fdi_pipeline::Silent;
+use fdi_pipeline::study::{self, StudyConfig, StudyResult};
+use serde_json::json;
+
+use crate::table2::{KEYS, coefficient_values, sci};
+use crate::workspace_root;
+
+struct Options {
+    seed: Option<u64>,
+    json: Option<PathBuf>,
+    figures: Option<PathBuf>,
+    compare_stats: bool,
+    verbose: bool,
+    config: Option<PathBuf>,
+}
+
+fn parse(args: &[String]) -> Result<Options> {
+    let mut o = Options {
+        seed: None,
+        json: None,
+        figures: None,
+        compare_stats: false,
+        verbose: false,
+        config: None,
+    };
+    let mut it = args.iter();
+    while let Some(flag) = it.next() {
+        let mut value = || it.next().with_context(|| format!("{flag} needs a value"));
+        match flag.as_str() {
+            "--seed" => o.seed = Some(value()?.parse().context("--seed")?),
+            "--json" => o.json = Some(PathBuf::from(value()?)),
+            "--figures" => o.figures = Some(PathBuf::from(value()?)),
+            "--compare-stats" => o.compare_stats = true,
+            "--verbose" => o.verbose = true,
+            "--config" => o.config = Some(PathBuf::from(value()?)),
+            other => bail!("unknown option '{other}' for reproduce-table4"),
+        }
+    }
+    Ok(o)
+}
+
+/// Paper values of Table 4 by case: six coefficients and the diagnosis.
+fn paper() -> Result<BTreeMap<String, ([f64; 6], String)>> {
+    let path = workspace_root().join("fixtures/reference/table4.csv");
+    let mut reader = csv::Reader::from_path(&path).with_context(|| path.display().to_string())?;
+    let mut out = BTreeMap::new();
+    for row in reader.records() {
+        let row = row?;
+        let mut v = [0.0; 6];
+        for (i, x) in v.iter_mut().enumerate() {
+            *x = row[1 + i].parse()?;
+        }
+        out.insert(row[0].to_string(), (v, row[7].to_string()));
+    }
+    Ok(out)
+}
+
+/// The sensor each case's fault is on (1-based), for the agreement check.
+fn expected_sensor(case: &str) -> Option<usize> {
+    (case == "sensor_damaged").then_some(20)
+}
+
+pub fn run(args: &[String]) -> Result<()> {
+    let o = parse(args)?;
+    let root = workspace_root();
+    let path = o
+        .config
+        .clone()
+        .unwrap_or_else(|| root.join("fixtures/table4.toml"));
+    let config = StudyConfig::from_file(&path)?;
+    let seed = o.seed.unwrap_or(config.seed);
+    let result = study::run(&config, seed, &Silent)?;
+    let table = paper()?;
+    print!("{}", render(&result, &table));
+    if o.verbose {
+        print!("{}", modes(&result));
+    }
+    if let Some(path) = &o.json {
+        let rows: Vec<_> = result
+            .cases
+            .iter()
+            .filter(|c| table.contains_key(&c.case))
+            .map(|c| {
+                let k = &c.report.comparison.coefficients;
+                let d = &c.report.diagnosis;
+                let (values, diagnosis) = &table[&c.case];
+                let mut p = serde_json::Map::new();
+                for (key, v) in KEYS.iter().zip(values) {
+                    p.insert(key.to_string(), json!(v));
+                }
+                p.insert("diagnosis".into(), json!(diagnosis));
+                json!({
+                    "case": c.case,
+                    "coefficients": {
+                        "a_dis_chg": k.a_dis_chg, "b_dis_chg": k.b_dis_chg, "c_dis_chg": k.c_dis_chg,
+                        "n_cc": k.n_cc, "c_disrow_peak": k.c_disrow_peak, "f_chg": k.f_chg,
+                    },
+                    "diagnosis": {"class": d.class, "sensor": d.sensor.map(|s| s + 1), "detail": d.detail},
+                    "paper": p,
+                })
+            })
+            .collect();
+        let healthy: Vec<_> = result
+            .cases
+            .iter()
+            .filter(|c| c.case == "healthy")
+            .map(|c| json!({"system": c.system, "diagnosis": c.report.diagnosis.class}))
+            .collect();
+        let value = json!({"seed": seed, "seconds": result.seconds, "rows": rows, "healthy_checks": healthy});
+        std::fs::write(path, serde_json::to_string_pretty(&value)?)
+            .with_context(|| path.display().to_string())?;
+    }
+    if let Some(dir) = &o.figures {
+        crate::figures::write_all(&result, dir)?;
+    }
+    if o.compare_stats {
+        print!("{}", compare_stats(&config, seed)?);
+    }
+    Ok(())
+}
+
+fn render(result: &StudyResult, table: &BTreeMap<String, ([f64; 6], String)>) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Table 4 analogues: {} healthy + {} current realizations, seed {}",
+        result.cases.first().map_or(0, |c| c.report.healthy.len()),
+        result
+            .cases
+            .first()
+            .map_or(0, |c| c.report.conditions.len()),
+        result.seed
+    );
+    let _ = writeln!(
+        s,
+        "each cell: measured / paper; n_cc here relative to the healthy baseline, the paper's absolute"
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{:<7} {:<21} {:>21} {:>21} {:>21} {:>21} {:>21} {:>21}  diagnosis",
+        "system", "case", "A_dis_chg", "B_dis_chg", "C_dis_chg", "n_cc", "C_disrow_peak", "f_chg"
+    );
+    let (mut agree, mut total) = (0, 0);
+    for c in &result.cases {
+        let measured = coefficient_values(&c.report);
+        let paper = table.get(&c.case);
+        let _ = write!(s, "{:<7} {:<21}", c.system, c.case);
+        for (i, v) in measured.iter().enumerate() {
+            let cell = paper.map_or(sci(*v), |(p, _)| format!("{} / {}", sci(*v), sci(p[i])));
+            let _ = write!(s, " {cell:>21}");
+        }
+        let d = &c.report.diagnosis;
+        let expected = paper.map_or("healthy", |(_, diag)| diag.as_str());
+        let located =
+            d.class != Class::Sensor || d.sensor.map(|x| x + 1) == expected_sensor(&c.case);
+        let ok = d.class.to_string() == expected && located;
+        total += 1;
+        if ok {
+            agree += 1;
+        }
+        let class = match d.class {
+            Class::Sensor => format!(
+                "sensor {}",
+                d.sensor.map_or("?".into(), |x| (x + 1).to_string())
+            ),
+            other => other.to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "  {} {class}{}",
+            if ok { "ok " } else { "XX " },
+            d.detail
+                .as_ref()
+                .map_or(String::new(), |x| format!(" ({x})"))
+        );
+    }
+    let notes: Vec<String> = result
+        .cases
+        .iter()
+        .flat_map(|c| {
+            c.report
+                .comparison
+                .notes
+                .iter()
+                .chain(&c.report.warnings)
+                .map(move |n| format!("  {} {}: {n}", c.system, c.case))
+        })
+        .collect();
+    if !notes.is_empty() {
+        let _ = writeln!(s);
+        let _ = writeln!(s, "notes:");
+        for n in notes {
+            let _ = writeln!(s, "{n}");
+        }
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{agree} of {total} cases classified as expected (the paper's three, and healthy for the healthy checks)"
+    );
+    let _ = writeln!(
+        s,
+        "wall time {:.2} s for {} realizations",
+        result.seconds, result.realizations
+    );
+    s
+}
+
+/// Per case, the frequency comparison of every reference mode.
+fn modes(result: &StudyResult) -> String {
+    let mut s = String::new();
+    for c in &result.cases {
+        let _ = writeln!(
+            s,
+            "\n{} {}: mode, healthy mean (Hz) and sd, current mean and sd, found, discordance ratio, status",
+            c.system, c.case
+        );
+        for (i, m) in c.report.comparison.modes.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "  {:>3} {:>11.4} {:>9.2e} {:>11.4} {:>9.2e} {:>5.0}% {:>10} {:?}",
+                i + 1,
+                m.healthy_mean_hz,
+                m.healthy_std_hz,
+                m.current_mean_hz.unwrap_or(0.0),
+                m.current_std_hz.unwrap_or(0.0),
+                100.0 * m.present_fraction,
+                m.discordance_ratio.map_or("-".into(), sci),
+                m.status
+            );
+        }
+    }
+    s
+}
+
+/// The four estimator combinations on the frame at order 40 and 60: the healthy check and the
+/// two faults, as decision and the largest healthy coefficient.
+fn compare_stats(config: &StudyConfig, seed: u64) -> Result<String> {
+    let mut s = String::new();
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "statistics options on the 32-sensor frame (50 + 50 realizations):"
+    );
+    let _ = writeln!(
+        s,
+        "{:<6} {:<13} {:<15} {:<34} {:<22} {:<22}",
+        "order",
+        "covariance",
+        "healthy",
+        "healthy vs healthy",
+        "structurally damaged",
+        "sensor 20 damaged"
+    );
+    for order in [40usize, 60] {
+        for covariance in [CovarianceEstimator::Sample, CovarianceEstimator::LedoitWolf] {
+            for healthy in [HealthyScoring::InSample, HealthyScoring::LeaveOneOut] {
+                let mut c = config.clone();
+                c.cases.retain(|k| k.system == "frame");
+                let frame = c.systems.get_mut("frame").context("no frame system")?;
+                let mut pipeline = frame.pipeline.clone().unwrap_or_default();
+                pipeline.identification.order = Some(order);
+                pipeline.statistics = StatsParams {
+                    covariance,
+                    healthy,
+                    ..StatsParams::robust()
+                };
+                frame.pipeline = Some(pipeline);
+                let cells: Vec<String> = match study::run(&c, seed, &Silent) {
+                    Ok(r) => r
+                        .cases
+                        .iter()
+                        .map(|k| {
+                            let d = &k.report.diagnosis;
+                            let v = coefficient_values(&k.report);
+                            let worst = [v[0], v[1], v[2]].into_iter().fold(0.0f64, f64::max);
+                            let class = match d.class {
+                                Class::Sensor => {
+                                    format!("sensor {}", d.sensor.map_or(0, |x| x + 1))
+                                }
+                                other => other.to_string(),
+                            };
+                            format!("{class} (max ABC {worst:.1e})")
+                        })
+                        .collect(),
+                    Err(e) => {
+                        let short = if e.to_string().contains("singular") {
+                            "error: singular covariance".to_string()
+                        } else {
+                            format!("error: {e}")
+                        };
+                        vec![short; 3]
+                    }
+                };
+                let _ = writeln!(
+                    s,
+                    "{:<6} {:<13} {:<15} {:<34} {:<22} {:<22}",
+                    order,
+                    format!("{covariance:?}"),
+                    format!("{healthy:?}"),
+                    cells.first().cloned().unwrap_or_default(),
+                    cells.get(1).cloned().unwrap_or_default(),
+                    cells.get(2).cloned().unwrap_or_default()
+                );
+            }
+        }
+    }
+    Ok(s)
+}
