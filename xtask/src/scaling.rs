@@ -353,7 +353,10 @@ fn plot(curves: &[Curve]) -> Result<String> {
                 .configure_mesh()
                 .x_desc(name.as_str())
                 .y_desc("seconds")
+                .x_labels(5)
+                .x_label_formatter(&|v| format!("{v:.0}"))
                 .y_label_formatter(&|v| format!("{v:.0e}"))
+                .light_line_style(WHITE.mix(0.0))
                 .draw()
                 .map_err(|e| anyhow::anyhow!("{e:?}"))?;
             for (s, stage) in STAGES.iter().enumerate() {

@@ -1,16 +1,19 @@
 //! Structural models and their simulation: the first stage of the `fdi` pipeline.
 //!
-//! `fdi-structure` turns a description of a vibrating structure (a lumped spring-mass chain or
-//! full mass and stiffness matrices, a damping model, actuators and sensors) into
+//! `fdi-structure` turns a description of a vibrating structure (a lumped spring-mass chain, full
+//! mass and stiffness matrices, or a 3-D frame or truss of beam and bar elements; a damping
+//! model; actuators and sensors) into
 //!
 //! - a modal analysis (natural and damped frequencies, damping ratios, mass-normalised mode
 //!   shapes), see [`Model::modal`];
 //! - a continuous state-space model and its exact zero-order-hold discretisation through a
 //!   Padé scaling-and-squaring matrix exponential ([`expm`]);
 //! - simulated test records with faults injected (sensor gain or death, actuator gain or death,
-//!   changed masses or springs) and measurement noise whose level is fixed by the healthy
-//!   structure, every record drawn from its own random stream so that results never depend on
-//!   thread count ([`Simulator`]).
+//!   for a whole test or a time window; changed masses, springs or elements) under white,
+//!   band-limited or impulse excitation, with measurement noise whose level is fixed by the
+//!   healthy structure, every record drawn from its own random stream so that results never
+//!   depend on thread count ([`Simulator`]). Large models are simulated in modal coordinates
+//!   ([`ModalStateSpace`]), exactly and in O(n) per sample.
 //!
 //! Later stages (`fdi-era`, `fdi-align`, `fdi-outlier`, `fdi-expert`) never depend on this crate:
 //! they work on records, whatever produced them. `fdi-pipeline` and the `fdi simulate` command use
@@ -55,7 +58,7 @@
 mod error;
 mod expm;
 mod fault;
-mod frame;
+pub mod frame;
 mod modal;
 mod modal_ss;
 mod model;

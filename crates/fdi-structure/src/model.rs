@@ -23,8 +23,14 @@
 //! ```
 //!
 //! Instead of a chain, `kind = "matrices"` takes full `mass` and `stiffness` matrices (rows of
-//! numbers, SI units). Instead of modal ratios, `rayleigh = { mass = a, stiffness = b }` gives
-//! C = a M + b K.
+//! numbers, SI units), and `kind = "frame"` or `"truss"` a finite-element model: `nodes`
+//! (coordinates in m), `[structure.sections.NAME]` (e, g, density, area, iy, iz, j),
+//! `[[structure.elements]]` (`kind = "beam"` or `"bar"`, `nodes = [i, j]`, `section`),
+//! `[[structure.supports]]` (`node`, optional `fixed` directions), `[[structure.point_masses]]`
+//! and `mass = "consistent"` or `"lumped"` (see [`crate::frame`]); its sensors and actuators are
+//! placed by `node` and `direction` (`x`, `y`, `z`, `rx`, `ry`, `rz`), actuators also by a force
+//! `vector = [fx, fy, fz]`. Instead of modal ratios, `uniform = z` puts the same ratio on every
+//! mode and `rayleigh = { mass = a, stiffness = b }` gives C = a M + b K.
 
 use std::path::Path;
 
