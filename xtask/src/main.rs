@@ -9,6 +9,7 @@ use anyhow::{Context, Result, bail};
 mod bench_numpy;
 mod examples;
 mod figures;
+mod large_csv;
 mod scaling;
 mod table2;
 mod table4;
@@ -22,6 +23,8 @@ tasks:
                    analogues of the paper's experiments (Table 4)
   bench-numpy      time fdi diagnose's computation against a numpy/scipy implementation
   bench-scaling    time every stage against sensors, order, realizations and record length
+  bench-large-csv [--rows N]
+                   peak memory and speed of reading a 1,000,000-row test file
   examples         regenerate fixtures/examples/ with fdi simulate
   ci               run what CI runs: cargo fmt --check, clippy -D warnings, the test suite,
                    a build of the benchmarks";
@@ -36,6 +39,8 @@ fn main() -> ExitCode {
         Some("bench-numpy") => bench_numpy::run(),
         Some("bench-scaling") => scaling::run(&args[1..]),
         Some("bench-scaling-point") => scaling::point(&args[1..]),
+        Some("bench-large-csv") => large_csv::run(&args[1..]),
+        Some("bench-large-csv-child") => large_csv::child(&args[1..]),
         Some("-h" | "--help" | "help") | None => {
             println!("{USAGE}");
             Ok(())

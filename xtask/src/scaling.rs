@@ -194,7 +194,7 @@ fn measure(m: usize, n: usize, count: usize, samples: usize) -> Result<([f64; 5]
 }
 
 /// Peak resident set size of this process (VmHWM), MB.
-fn peak_memory_mb() -> f64 {
+pub(crate) fn peak_memory_mb() -> f64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
         .and_then(|s| {

@@ -12,7 +12,7 @@ use fdi_pipeline::{Baseline, Columns, CsvDirectory, PipelineConfig, RecordSource
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use crate::output::{ensure_dir, write_atomic};
+use crate::output::{ensure_dir, write_all_atomic, write_atomic};
 use crate::progress::Bar;
 
 /// Exit code of `fdi diagnose --fail-on-fault` when a failure is diagnosed.
@@ -196,6 +196,7 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
         _ => bail!("--augment N and --noise LEVEL go together"),
     }
     let pipeline = config.check()?;
+    check_parent(&args.out)?;
     let columns = args.columns.columns();
     let healthy = open(&args.healthy, &columns)?;
     let bar = Bar::new(args.quiet);
@@ -229,6 +230,20 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Fails unless the directory `path` is to be written in exists.
+fn check_parent(path: &Path) -> Result<()> {
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+        && !parent.is_dir()
+    {
+        bail!(
+            "cannot write {}: directory {} does not exist",
+            path.display(),
+            parent.display()
+        );
+    }
+    Ok(())
+}
+
 /// Reads and checks a baseline file.
 pub fn load_baseline(path: &Path) -> Result<BaselineFile> {
     let text =
@@ -249,15 +264,7 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     };
     // Check every output location before any computation.
     for path in [&args.json, &args.report].into_iter().flatten() {
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
-            && !parent.is_dir()
-        {
-            bail!(
-                "cannot write {}: directory {} does not exist",
-                path.display(),
-                parent.display()
-            );
-        }
+        check_parent(path)?;
     }
     let bar = Bar::new(args.quiet);
     let (baseline, healthy_label, healthy_count) = match (&args.baseline, &args.healthy) {
@@ -300,7 +307,9 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     let pipeline = config.clone().check()?;
     let current = open(&args.current, &columns)?;
     let report = pipeline.diagnose(&baseline, &current, &bar)?;
-    out!("{}", render(&report, &baseline, &config.thresholds));
+    // Every output is rendered before any is written, so a failure leaves the previous set of
+    // files as it was rather than a new JSON next to an old report.
+    let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
 
     let settings = toml::to_string_pretty(&config).unwrap_or_else(|_| format!("{config:#?}"));
     if let Some(path) = &args.json {
@@ -312,7 +321,10 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
             &args.current,
             current.len(),
         );
-        write_atomic(path, serde_json::to_string_pretty(&value)?.as_bytes())?;
+        outputs.push((
+            path.clone(),
+            serde_json::to_string_pretty(&value)?.into_bytes(),
+        ));
     }
     let figures = if args.plots.is_some() || args.report.is_some() {
         figures(&report)?
@@ -320,9 +332,8 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         Vec::new()
     };
     if let Some(dir) = &args.plots {
-        ensure_dir(dir)?;
         for (name, _, svg) in &figures {
-            write_atomic(&dir.join(name), svg.as_bytes())?;
+            outputs.push((dir.join(name), svg.clone().into_bytes()));
         }
     }
     if let Some(path) = &args.report {
@@ -363,8 +374,13 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
                 .map(|(_, caption, svg)| (caption, svg))
                 .collect(),
         });
-        write_atomic(path, html.as_bytes())?;
+        outputs.push((path.clone(), html.into_bytes()));
     }
+    if let Some(dir) = &args.plots {
+        ensure_dir(dir)?;
+    }
+    write_all_atomic(&outputs)?;
+    out!("{}", render(&report, &baseline, &config.thresholds));
     if args.fail_on_fault && report.diagnosis.class != Class::Healthy {
         return Ok(ExitCode::from(EXIT_FAULT));
     }

@@ -21,6 +21,40 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     result.with_context(|| format!("cannot write {}", path.display()))
 }
 
+/// Writes several files as one: every file goes to a temporary file first, and only when all
+/// are written are they renamed into place. A failure while writing leaves every target as it
+/// was and removes the temporary files.
+pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    if let Some((path, _)) = files.iter().find(|(p, _)| p.is_dir()) {
+        anyhow::bail!("cannot write {}: it is a directory", path.display());
+    }
+    let mut written: Vec<PathBuf> = Vec::with_capacity(files.len());
+    for (path, contents) in files {
+        let tmp = temporary_path(path);
+        let result = (|| -> std::io::Result<()> {
+            let mut file = fs::File::create(&tmp)?;
+            written.push(tmp.clone());
+            file.write_all(contents)?;
+            file.sync_all()
+        })();
+        if let Err(e) = result {
+            for t in &written {
+                let _ = fs::remove_file(t);
+            }
+            return Err(e).with_context(|| format!("cannot write {}", path.display()));
+        }
+    }
+    for (k, (path, _)) in files.iter().enumerate() {
+        if let Err(e) = fs::rename(&written[k], path) {
+            for t in &written[k..] {
+                let _ = fs::remove_file(t);
+            }
+            return Err(e).with_context(|| format!("cannot write {}", path.display()));
+        }
+    }
+    Ok(())
+}
+
 fn temporary_path(path: &Path) -> PathBuf {
     let name = path
         .file_name()

@@ -127,11 +127,18 @@ impl Era {
     pub fn realize(&self, markov: &MarkovParameters) -> Result<Realization> {
         let (alpha, beta) = self.hankel_size(markov)?;
         let (m, r) = (markov.n_outputs(), markov.n_inputs());
-        let h0 = hankel(markov, alpha, beta, 0);
+        let mut h0 = hankel(markov, alpha, beta, 0);
+        if !h0.is_all_finite() {
+            return Err(EraError::NumericalFailure("the Markov parameters"));
+        }
+        // Scaling by a power of two is exact and keeps the SVD's sums of squares in range
+        // whatever the units of the data; the singular values are scaled back.
+        let scale = crate::binary_scale(h0.norm_max());
+        h0 /= scale;
         let svd = h0
             .thin_svd()
             .map_err(|_| EraError::Decomposition("the Hankel singular value decomposition"))?;
-        let sigma: Vec<f64> = svd.S().column_vector().iter().copied().collect();
+        let sigma: Vec<f64> = svd.S().column_vector().iter().map(|s| s * scale).collect();
         let rank = numerical_rank(&sigma, alpha * m, beta * r);
         let n = select_order(&sigma, rank, self.params.order)?;
         if n > alpha * m || n > beta * r {

@@ -39,6 +39,33 @@ pub enum EraError {
         /// 1-based column.
         column: usize,
     },
+    /// A channel holds the same nonzero value throughout (a stuck sensor or an unexcited input).
+    #[error(
+        "{what} {column} is constant ({value}) over the record; a constant carries no dynamic \
+         information"
+    )]
+    ConstantChannel {
+        /// "input" or "output".
+        what: &'static str,
+        /// 1-based column.
+        column: usize,
+        /// The value it holds.
+        value: f64,
+    },
+    /// Two channels are proportional, so the regression cannot separate them.
+    #[error(
+        "{first} and {second} are proportional (the same signal up to a factor), so their \
+         effects cannot be told apart; remove one or drive the inputs independently"
+    )]
+    ProportionalChannels {
+        /// The first channel ("input 1").
+        first: String,
+        /// The second channel.
+        second: String,
+    },
+    /// A channel that no regression can use (one spike, or values lost to underflow).
+    #[error("{0}")]
+    Degenerate(String),
     /// An option is out of range.
     #[error("invalid setting: {0}")]
     InvalidSetting(String),

@@ -56,8 +56,8 @@ pub use markov::MarkovParameters;
 pub use matching::{ModeMatching, assign};
 pub use modal::{ModalDecomposition, Mode, mac, mpc};
 pub use okid::{
-    Okid, OkidEstimate, OkidParams, OkidSolver, default_observer_order, okid_order_limit,
-    system_markov_from_observer,
+    DroppedChannels, Okid, OkidEstimate, OkidParams, OkidSolver, check_channels,
+    default_observer_order, okid_order_limit, system_markov_from_observer,
 };
 pub use realization::{EmacBlocks, Realization};
 pub use record::Record;
@@ -70,3 +70,31 @@ pub mod internals {
 }
 
 mod testing;
+
+/// The power of two at or below `peak` (1 for zero or a non-finite value): dividing by it is
+/// exact in floating point and brings the peak into [1, 2). The exponent is clamped so that the
+/// scale itself stays a normal number.
+pub(crate) fn binary_scale(peak: f64) -> f64 {
+    if peak > 0.0 && peak.is_finite() {
+        2f64.powi((peak.log2().floor() as i32).clamp(-1022, 1023))
+    } else {
+        1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn binary_scale_is_a_power_of_two_bringing_the_peak_to_one_or_two() {
+        for peak in [1e-300, 2.5e-7, 1.0, 3.0, 1023.9, 1024.0, 1e300, f64::MAX] {
+            let s = super::binary_scale(peak);
+            assert_eq!(s.log2().fract(), 0.0, "{peak}: {s}");
+            assert!((1.0..2.0).contains(&(peak / s)), "{peak}: {s}");
+        }
+        // Subnormal peaks keep a normal scale; zero and non-finite values are left alone.
+        assert_eq!(super::binary_scale(5e-324), 2f64.powi(-1022));
+        for peak in [0.0, f64::INFINITY, f64::NAN] {
+            assert_eq!(super::binary_scale(peak), 1.0);
+        }
+    }
+}

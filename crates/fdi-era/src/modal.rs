@@ -192,7 +192,10 @@ impl Realization {
             } else {
                 (1.0 - radius.powi(horizon as i32)) / (1.0 - radius)
             };
-            let contribution = norm_c * norm_b * geometric * if oscillatory { 2.0 } else { 1.0 };
+            // An unstable pole's geometric sum can overflow: saturate, so that a report never
+            // shows inf (f64::min also maps a NaN to the bound).
+            let contribution =
+                (norm_c * norm_b * geometric * if oscillatory { 2.0 } else { 1.0 }).min(f64::MAX);
             let (emac_output, emac_input) = match (&self.emac_blocks, &observed_last) {
                 (Some(e), Some(obs)) => {
                     let out_id: Vec<c64> = (0..m).map(|k| obs[(k, i)]).collect();

@@ -145,18 +145,129 @@ impl Okid {
     }
 
     /// Estimates the system Markov parameters of one record.
+    ///
+    /// Every channel must carry information: an input or output that is constant over the
+    /// record (zero included) is an error, and when the regression turns out singular because
+    /// two channels are proportional, the error names them.
     pub fn estimate(&self, record: &Record<'_>) -> Result<OkidEstimate> {
+        let p = self.observer_order_for(record);
+        let stats = ChannelStats::of(record);
+        self.check_record(record, &stats, p)?;
+        stats.check_constant(record)?;
+        self.solve(record, &stats, p)
+            .map_err(|e| explain_failure(e, record))
+    }
+
+    /// Like [`Okid::estimate`], but a channel that is constant over the record (a stuck or
+    /// disconnected sensor, a dead actuator whose force is measured) is left out of the
+    /// regression and given zero Markov parameters, so that the failure shows up downstream
+    /// instead of stopping the estimate. The channels left out are returned (0-based). The
+    /// observer order is the one the full record would get, so estimates stay comparable.
+    pub fn estimate_dropping_constant(
+        &self,
+        record: &Record<'_>,
+    ) -> Result<(OkidEstimate, DroppedChannels)> {
+        let p = self.observer_order_for(record);
+        let stats = ChannelStats::of(record);
+        self.check_record(record, &stats, p)?;
+        let constant = |list: &[Stat]| -> Vec<usize> {
+            (0..list.len()).filter(|&j| list[j].is_constant()).collect()
+        };
+        let dropped = DroppedChannels {
+            inputs: constant(&stats.inputs),
+            outputs: constant(&stats.outputs),
+        };
+        if dropped.is_empty() {
+            let estimate = self
+                .solve(record, &stats, p)
+                .map_err(|e| explain_failure(e, record))?;
+            return Ok((estimate, dropped));
+        }
+        if dropped.inputs.len() == record.n_inputs() {
+            return Err(EraError::Shape(
+                "every input is constant over the record: nothing excites the structure".into(),
+            ));
+        }
+        if dropped.outputs.len() == record.n_outputs() {
+            return Err(EraError::Shape(
+                "every output is constant over the record: nothing was measured".into(),
+            ));
+        }
+        let keep_u: Vec<usize> = (0..record.n_inputs())
+            .filter(|j| !dropped.inputs.contains(j))
+            .collect();
+        let keep_y: Vec<usize> = (0..record.n_outputs())
+            .filter(|i| !dropped.outputs.contains(i))
+            .collect();
+        let n = record.samples();
+        let u = Mat::from_fn(n, keep_u.len(), |k, j| record.inputs[(k, keep_u[j])]);
+        let y = Mat::from_fn(n, keep_y.len(), |k, i| record.outputs[(k, keep_y[i])]);
+        let sub = Record::new(record.dt, u.as_ref(), y.as_ref())?;
+        let sub_stats = ChannelStats {
+            inputs: keep_u.iter().map(|&j| stats.inputs[j]).collect(),
+            outputs: keep_y.iter().map(|&i| stats.outputs[i]).collect(),
+        };
+        let estimate = self
+            .solve(&sub, &sub_stats, p)
+            .map_err(|e| explain_failure(e, &sub))?;
+        let (m, r) = (record.n_outputs(), record.n_inputs());
+        let blocks = estimate
+            .markov
+            .blocks()
+            .iter()
+            .map(|b| {
+                let mut full = Mat::<f64>::zeros(m, r);
+                for (bi, &i) in keep_y.iter().enumerate() {
+                    for (bj, &j) in keep_u.iter().enumerate() {
+                        full[(i, j)] = b[(bi, bj)];
+                    }
+                }
+                full
+            })
+            .collect();
+        let mut residual_rms = vec![0.0; m];
+        for (bi, &i) in keep_y.iter().enumerate() {
+            residual_rms[i] = estimate.residual_rms[bi];
+        }
+        Ok((
+            OkidEstimate {
+                markov: MarkovParameters::new(record.dt, blocks)?,
+                observer_order: p,
+                condition: estimate.condition,
+                residual_rms,
+            },
+            dropped,
+        ))
+    }
+
+    fn observer_order_for(&self, record: &Record<'_>) -> usize {
         let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
-        let p = self.params.observer_order.unwrap_or_else(|| {
+        self.params.observer_order.unwrap_or_else(|| {
             let base = default_observer_order(r, m, n);
             let needed = self
                 .params
                 .target_order
                 .map_or(0, |order| (2 * order).div_ceil(m));
             base.max(needed)
-        });
-        let w = r + m;
-        let q = r + p * w;
+        })
+    }
+
+    /// Values lost to underflow, or too few samples for the observer.
+    fn check_record(&self, record: &Record<'_>, stats: &ChannelStats, p: usize) -> Result<()> {
+        for (what, list) in [("input", &stats.inputs), ("output", &stats.outputs)] {
+            for (j, st) in list.iter().enumerate() {
+                if st.peak > 0.0 && st.peak < 1e-290 {
+                    return Err(EraError::Degenerate(format!(
+                        "{what} {} peaks at {:.1e}: values this small lose their precision; \
+                         record it in other units",
+                        j + 1,
+                        st.peak
+                    )));
+                }
+            }
+        }
+        let n = record.samples();
+        let q = record.n_inputs() + p * (record.n_inputs() + record.n_outputs());
         if n < p + q {
             return Err(EraError::TooShort(format!(
                 "{n} samples cannot determine an observer of order {p}: the regression has {q} \
@@ -164,30 +275,58 @@ impl Okid {
                 p + q
             )));
         }
-        for j in 0..r {
-            if record.inputs.col(j).iter().all(|x| *x == 0.0) {
-                return Err(EraError::SilentChannel {
-                    what: "input",
-                    column: j + 1,
-                });
+        Ok(())
+    }
+
+    fn solve(&self, record: &Record<'_>, stats: &ChannelStats, p: usize) -> Result<OkidEstimate> {
+        let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
+        let w = r + m;
+        // Every channel is scaled by a power of two to a peak magnitude in [1, 2): exact in
+        // floating point, so the estimate is unchanged, but sums of squares can no longer
+        // overflow (forces in kN and accelerations in micro-g alike).
+        let su: Vec<f64> = stats.inputs.iter().map(Stat::scale).collect();
+        let sy: Vec<f64> = stats.outputs.iter().map(Stat::scale).collect();
+        let scales: Vec<f64> = su.iter().chain(&sy).copied().collect();
+        let (mut coeffs, condition, mut residual_rms) = match self.params.solver {
+            OkidSolver::NormalEquations => {
+                solve_normal(record, &scales, p, self.params.regularization)?
             }
-        }
-        for i in 0..m {
-            if record.outputs.col(i).iter().all(|x| *x == 0.0) {
-                return Err(EraError::SilentChannel {
-                    what: "output",
-                    column: i + 1,
-                });
-            }
-        }
-        let (coeffs, condition, residual_rms) = match self.params.solver {
-            OkidSolver::NormalEquations => solve_normal(record, p, self.params.regularization)?,
             OkidSolver::Qr => {
-                let (x, condition) = solve_qr(record, p, self.params.regularization)?;
-                let rms = residuals(record, p, &x);
+                let u = Mat::from_fn(n, r, |k, j| record.inputs[(k, j)] / su[j]);
+                let y = Mat::from_fn(n, m, |k, i| record.outputs[(k, i)] / sy[i]);
+                let scaled = Record {
+                    dt: record.dt,
+                    inputs: u.as_ref(),
+                    outputs: y.as_ref(),
+                };
+                let (x, condition) = solve_qr(&scaled, p, self.params.regularization)?;
+                let rms = residuals(&scaled, p, &x);
                 (x, condition, rms)
             }
         };
+        // Row c of coeffs multiplies regressor c (an input or output at some lag), column i
+        // predicts output i: undo both scalings.
+        let regressor_scale = |c: usize| {
+            if c < r {
+                su[c]
+            } else {
+                let within = (c - r) % w;
+                if within < r {
+                    su[within]
+                } else {
+                    sy[within - r]
+                }
+            }
+        };
+        for i in 0..m {
+            for c in 0..coeffs.nrows() {
+                coeffs[(c, i)] *= sy[i] / regressor_scale(c);
+            }
+            residual_rms[i] *= sy[i];
+        }
+        if !coeffs.is_all_finite() {
+            return Err(EraError::NumericalFailure("the OKID regression"));
+        }
         // coeffs is q x m: row blocks [D'; Ybar_1'; ...; Ybar_p'].
         let d = coeffs.as_ref().submatrix(0, 0, r, m).transpose().to_owned();
         let observer: Vec<(Mat<f64>, Mat<f64>)> = (0..p)
@@ -214,6 +353,170 @@ impl Okid {
             residual_rms,
         })
     }
+}
+
+/// Channels [`Okid::estimate_dropping_constant`] left out (0-based indices).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct DroppedChannels {
+    /// Constant inputs.
+    pub inputs: Vec<usize>,
+    /// Constant outputs.
+    pub outputs: Vec<usize>,
+}
+
+impl DroppedChannels {
+    /// No channel was left out.
+    pub fn is_empty(&self) -> bool {
+        self.inputs.is_empty() && self.outputs.is_empty()
+    }
+}
+
+/// Fails with [`EraError::SilentChannel`] or [`EraError::ConstantChannel`] for the first input
+/// or output of `record` that is constant over the record.
+pub fn check_channels(record: &Record<'_>) -> Result<()> {
+    ChannelStats::of(record).check_constant(record)
+}
+
+/// Range of one channel, from a single pass over it.
+#[derive(Debug, Clone, Copy)]
+struct Stat {
+    lo: f64,
+    hi: f64,
+    peak: f64,
+}
+
+impl Stat {
+    fn of(m: MatRef<'_, f64>, j: usize) -> Self {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut visit = |x: f64| {
+            if x < lo {
+                lo = x;
+            }
+            if x > hi {
+                hi = x;
+            }
+        };
+        match m.col(j).try_as_col_major() {
+            Some(col) => col.as_slice().iter().for_each(|&x| visit(x)),
+            None => m.col(j).iter().for_each(|&x| visit(x)),
+        }
+        Self {
+            lo,
+            hi,
+            peak: lo.abs().max(hi.abs()),
+        }
+    }
+
+    /// All samples agree to 1e-12 of the largest magnitude: a constant carries no dynamic
+    /// information and makes every lag of it the same regressor.
+    fn is_constant(&self) -> bool {
+        self.hi - self.lo <= 1e-12 * self.peak
+    }
+
+    /// The power of two at or below the peak (1 for a silent channel).
+    fn scale(&self) -> f64 {
+        crate::binary_scale(self.peak)
+    }
+}
+
+/// [`Stat`] of every input and output.
+struct ChannelStats {
+    inputs: Vec<Stat>,
+    outputs: Vec<Stat>,
+}
+
+impl ChannelStats {
+    fn of(record: &Record<'_>) -> Self {
+        Self {
+            inputs: (0..record.n_inputs())
+                .map(|j| Stat::of(record.inputs, j))
+                .collect(),
+            outputs: (0..record.n_outputs())
+                .map(|i| Stat::of(record.outputs, i))
+                .collect(),
+        }
+    }
+
+    fn check_constant(&self, record: &Record<'_>) -> Result<()> {
+        for (what, list, m) in [
+            ("input", &self.inputs, record.inputs),
+            ("output", &self.outputs, record.outputs),
+        ] {
+            if let Some(j) = list.iter().position(Stat::is_constant) {
+                return Err(constant_error(what, m, j));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn constant_error(what: &'static str, m: MatRef<'_, f64>, j: usize) -> EraError {
+    let value = m.col(j).iter().next().copied().unwrap_or(0.0);
+    if value == 0.0 {
+        EraError::SilentChannel {
+            what,
+            column: j + 1,
+        }
+    } else {
+        EraError::ConstantChannel {
+            what,
+            column: j + 1,
+            value,
+        }
+    }
+}
+
+/// Replaces a rank-deficiency or overflow error by a more specific one when a channel is to
+/// blame: values lost to underflow, a single spike that dwarfs the rest of the channel, or two
+/// proportional channels (cosine within 1e-9 of one). No observer order fixes those.
+fn explain_failure(err: EraError, record: &Record<'_>) -> EraError {
+    if !matches!(
+        err,
+        EraError::RankDeficient { .. } | EraError::NumericalFailure(_)
+    ) {
+        return err;
+    }
+    let (r, m) = (record.n_inputs(), record.n_outputs());
+    for (what, mat) in [("input", record.inputs), ("output", record.outputs)] {
+        for j in 0..mat.ncols() {
+            let col = mat.col(j);
+            let (at, peak) = col.iter().enumerate().fold((0, 0.0f64), |(i, p), (k, x)| {
+                if x.abs() > p { (k, x.abs()) } else { (i, p) }
+            });
+            let energy: f64 = col.iter().map(|x| (x / peak).powi(2)).sum();
+            if peak > 0.0 && energy < 1.0 / 0.999 {
+                return EraError::Degenerate(format!(
+                    "{what} {} is one spike: sample {} ({:e}) holds over 99.9 % of its energy \
+                     (a glitch or an overflow marker in the recording?)",
+                    j + 1,
+                    at + 1,
+                    col[at]
+                ));
+            }
+        }
+    }
+    let channel = |c: usize| {
+        if c < r {
+            ("input", c + 1, record.inputs.col(c))
+        } else {
+            ("output", c - r + 1, record.outputs.col(c - r))
+        }
+    };
+    for a in 0..r + m {
+        for b in a + 1..r + m {
+            let (wa, ia, ca) = channel(a);
+            let (wb, ib, cb) = channel(b);
+            let dot: f64 = ca.iter().zip(cb.iter()).map(|(x, y)| x * y).sum();
+            let cosine = dot / (ca.norm_l2() * cb.norm_l2());
+            if cosine.abs() > 1.0 - 1e-9 {
+                return EraError::ProportionalChannels {
+                    first: format!("{wa} {ia}"),
+                    second: format!("{wb} {ib}"),
+                };
+            }
+        }
+    }
+    err
 }
 
 /// System Markov parameters from observer Markov parameters.
@@ -245,29 +548,49 @@ pub fn system_markov_from_observer(
     y
 }
 
-/// Samples as columns: v(k) = [u(k); y(k)], a w x N matrix with contiguous columns.
-fn stacked(record: &Record<'_>) -> Mat<f64> {
-    let (r, m) = (record.n_inputs(), record.n_outputs());
-    Mat::from_fn(r + m, record.samples(), |i, k| {
-        if i < r {
-            record.inputs[(k, i)]
+/// Samples as columns: v(k) = [u(k); y(k)] / scale, a w x N matrix with contiguous columns.
+fn stacked(record: &Record<'_>, scales: &[f64]) -> Mat<f64> {
+    let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
+    let channel = |c: usize| {
+        if c < r {
+            record.inputs.col(c)
         } else {
-            record.outputs[(k, i - r)]
+            record.outputs.col(c - r)
         }
-    })
+    };
+    // Records are column-major in practice: read the channels as slices.
+    let owned: Vec<Vec<f64>> = (0..r + m)
+        .map(|c| match channel(c).try_as_col_major() {
+            Some(_) => Vec::new(),
+            None => channel(c).iter().copied().collect(),
+        })
+        .collect();
+    let slices: Vec<&[f64]> = (0..r + m)
+        .map(|c| match channel(c).try_as_col_major() {
+            Some(col) => col.as_slice(),
+            None => owned[c].as_slice(),
+        })
+        .collect();
+    let inv: Vec<f64> = scales.iter().map(|s| 1.0 / s).collect();
+    Mat::from_fn(r + m, n, |c, k| slices[c][k] * inv[c])
 }
 
 /// The normal equations G X = R of the regression, with G (q x q) and R (q x m).
 ///
-/// With S(s, l) = sum_{k=p}^{N-1} v(k-s) v(k-s-l)', the blocks are G[u,u] = S(0,0)[u,u],
-/// G[u, v_j] = S(0,j)[u,:], G[v_i, v_j] = S(i, j-i) for i <= j, R[u] = S(0,0)[u,y],
-/// R[v_j] = S(0,j)[y,:]'. Only S(0, .) is summed over the record; S(s, l) follows from
+/// With `S(s, l) = sum_{k=p}^{N-1} v(k-s) v(k-s-l)'`, the blocks are `G[u,u] = S(0,0)[u,u]`,
+/// `G[u, v_j] = S(0,j)[u,:]`, `G[v_i, v_j] = S(i, j-i)` for i <= j, `R[u] = S(0,0)[u,y]`,
+/// `R[v_j] = S(0,j)[y,:]'`. Only S(0, .) is summed over the record; S(s, l) follows from
 /// S(s-1, l) by adding the term that enters the window and removing the one that leaves.
 pub fn normal_equations(record: &Record<'_>, p: usize) -> (Mat<f64>, Mat<f64>) {
-    let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
-    let w = r + m;
+    let ones = vec![1.0; record.n_inputs() + record.n_outputs()];
+    normal_equations_of(&stacked(record, &ones), record.n_inputs(), p)
+}
+
+/// [`normal_equations`] from the stacked samples of `r` inputs and the outputs.
+fn normal_equations_of(v: &Mat<f64>, r: usize, p: usize) -> (Mat<f64>, Mat<f64>) {
+    let (w, n) = (v.nrows(), v.ncols());
+    let m = w - r;
     let q = r + p * w;
-    let v = stacked(record);
     let head = v.as_ref().subcols(p, n - p);
     // s_table[s][l] = S(s, l) for l <= p - s (s >= 1), l <= p (s = 0).
     let mut s_table: Vec<Vec<Mat<f64>>> = Vec::with_capacity(p + 1);
@@ -349,8 +672,17 @@ pub fn regressor(record: &Record<'_>, p: usize) -> Mat<f64> {
 
 /// Solves the normal equations; also returns the residual RMS per output, which follows from
 /// them without another pass over the record: RSS_j = y_j'y_j - 2 x_j'r_j + x_j'G x_j.
-fn solve_normal(record: &Record<'_>, p: usize, lambda: f64) -> Result<(Mat<f64>, f64, Vec<f64>)> {
-    let (g, rhs) = normal_equations(record, p);
+/// `scales` divide the channels (inputs, then outputs) before anything is summed; the
+/// coefficients and residuals returned are those of the scaled channels.
+fn solve_normal(
+    record: &Record<'_>,
+    scales: &[f64],
+    p: usize,
+    lambda: f64,
+) -> Result<(Mat<f64>, f64, Vec<f64>)> {
+    let r = record.n_inputs();
+    let v = stacked(record, scales);
+    let (g, rhs) = normal_equations_of(&v, r, p);
     let q = g.nrows();
     let scale = jacobi_scale(&g, p)?;
     let mut gs = Mat::from_fn(q, q, |i, j| g[(i, j)] * scale[i] * scale[j]);
@@ -379,7 +711,7 @@ fn solve_normal(record: &Record<'_>, p: usize, lambda: f64) -> Result<(Mat<f64>,
     let gx = &g * &x;
     let rms = (0..x.ncols())
         .map(|j| {
-            let yy: f64 = record.outputs.col(j).iter().skip(p).map(|v| v * v).sum();
+            let yy: f64 = (p..v.ncols()).map(|k| v[(r + j, k)].powi(2)).sum();
             let xr: f64 = (0..q).map(|i| x[(i, j)] * rhs[(i, j)]).sum();
             let xgx: f64 = (0..q).map(|i| x[(i, j)] * gx[(i, j)]).sum();
             ((yy - 2.0 * xr + xgx).max(0.0) / rows as f64).sqrt()

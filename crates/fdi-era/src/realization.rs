@@ -7,7 +7,7 @@ use crate::error::{EraError, Result};
 use crate::markov::MarkovParameters;
 use crate::serde_mat;
 
-/// x[k+1] = A x[k] + B u[k], y[k] = C x[k] + D u[k], in the state coordinates of whoever made
+/// `x[k+1] = A x[k] + B u[k]`, `y[k] = C x[k] + D u[k]`, in the state coordinates of whoever made
 /// it (ERA gives balanced-like coordinates; `fdi-align` moves it into a reference's).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Realization {

@@ -175,8 +175,8 @@ impl Thresholds {
     /// Reads thresholds from TOML (missing keys keep the Table 3 defaults; unknown keys are
     /// errors) and validates them.
     pub fn from_toml_str(text: &str) -> Result<Self> {
-        let t: Thresholds = toml::from_str(text)
-            .map_err(|e| ExpertError::Parse(e.to_string().trim_end().replace('\n', " ")))?;
+        let t: Thresholds =
+            toml::from_str(text).map_err(|e| ExpertError::Parse(toml_error(text, &e)))?;
         t.validate()
     }
 
@@ -319,7 +319,7 @@ pub fn diagnose(c: &Coefficients, evidence: &Evidence, t: &Thresholds) -> Result
                 if *g < t.dead_gain {
                     format!("dead (response {:.1} % of healthy)", 100.0 * g)
                 } else {
-                    format!("damaged (gain {g:.2})")
+                    format!("damaged (gain {})", gain_text(*g))
                 }
             });
         return Ok(Diagnosis {
@@ -401,8 +401,34 @@ fn actuator_detail(evidence: &Evidence, t: &Thresholds) -> Option<String> {
     Some(if g < t.dead_gain {
         format!("{which} dead (response {:.1} % of healthy)", 100.0 * g)
     } else {
-        format!("{which} damaged (gain {g:.2})")
+        format!("{which} damaged (gain {})", gain_text(g))
     })
+}
+
+/// The TOML reader's error on one line, "line L, column C: what" (as `fdi-structure` reports
+/// model files; this crate does not depend on it).
+fn toml_error(text: &str, error: &toml::de::Error) -> String {
+    match error.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            format!(
+                "line {line}, column {column}: {}",
+                error.message().trim_end()
+            )
+        }
+        None => error.message().trim_end().replace('\n', " "),
+    }
+}
+
+/// Two decimals for ordinary gains, scientific notation once they stop being readable.
+fn gain_text(g: f64) -> String {
+    if g < 1e4 {
+        format!("{g:.2}")
+    } else {
+        format!("{g:.2e}")
+    }
 }
 
 fn dev(g: f64) -> f64 {

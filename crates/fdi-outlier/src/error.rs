@@ -9,7 +9,7 @@ pub enum OutlierError {
          {realizations} realizations); use the robust statistics (shrinkage covariance)"
     )]
     SingularCovariance {
-        /// "row of A", "column of B", "row of C" or "mode".
+        /// "A row", "B column", "C row" or "mode".
         group: &'static str,
         /// 1-based slot.
         slot: usize,

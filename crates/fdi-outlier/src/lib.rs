@@ -60,7 +60,7 @@ pub use error::{OutlierError, Result};
 pub use slot::{CovarianceEstimator, HealthyScoring, SlotModel};
 
 /// The four observation groups.
-pub const GROUPS: [&str; 4] = ["row of A", "column of B", "row of C", "mode"];
+pub const GROUPS: [&str; 4] = ["A row", "B column", "C row", "mode"];
 
 /// Statistics settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -396,7 +396,7 @@ impl Baseline {
             for (s, model) in self.slots[g].iter().enumerate() {
                 let scores: Vec<f64> = per
                     .iter()
-                    .map(|o| model.as_ref().map_or(0.0, |m| m.discordance(&o[s])))
+                    .map(|o| capped(model.as_ref().map_or(0.0, |m| m.discordance(&o[s]))))
                     .collect();
                 check_finite(&scores)?;
                 group_mut(&mut disc, g).push(scores);
@@ -408,10 +408,14 @@ impl Baseline {
                     .iter()
                     .map(|o| {
                         let m = model.as_ref()?;
-                        o.frequencies[i].map(|f| m.discordance(&[f]))
+                        o.frequencies[i].map(|f| capped(m.discordance(&[f])))
                     })
                     .collect(),
             );
+        }
+        let frequencies_finite = disc.f.iter().flatten().flatten().all(|x| x.is_finite());
+        if !frequencies_finite {
+            return Err(OutlierError::NonFinite("a frequency discordance"));
         }
         Ok(disc)
     }
@@ -427,6 +431,19 @@ impl Baseline {
         let c_disrow: Vec<f64> = disc.c.iter().map(|row| mean(row)).collect();
         let (c_disrow_peak, peak_row) = peak_ratio(&c_disrow);
         let mut notes = Vec::new();
+        let capped_count = [&disc.a, &disc.b, &disc.c]
+            .iter()
+            .flat_map(|g| g.iter().flatten())
+            .chain(disc.f.iter().flatten().flatten())
+            .filter(|x| **x >= DISCORDANCE_CAP)
+            .count();
+        if capped_count > 0 {
+            notes.push(format!(
+                "{capped_count} current discordances exceeded {DISCORDANCE_CAP:.0e} and were \
+                 capped there: those realizations are numerically unrelated to the healthy ones \
+                 (a channel off by many orders of magnitude?)"
+            ));
+        }
         let modes: Vec<ModeComparison> = (0..self.shape.3)
             .map(|i| self.mode_comparison(i, current, &disc))
             .collect();
@@ -591,6 +608,21 @@ fn check_shapes(obs: &[Observation], shape: (usize, usize, usize, usize)) -> Res
         }
     }
     Ok(())
+}
+
+/// The largest discordance reported. Thresholds are O(10); a realization this far from the
+/// healthy population is off by orders of magnitude, and capping keeps the coefficients (means
+/// of sums of discordances) finite where the squared distance itself would overflow.
+pub const DISCORDANCE_CAP: f64 = 1e100;
+
+/// A discordance, with overflow (and anything beyond the cap) set to the cap; NaN stays NaN
+/// so that [`check_finite`] reports it.
+fn capped(d: f64) -> f64 {
+    if d.is_nan() {
+        d
+    } else {
+        d.min(DISCORDANCE_CAP)
+    }
 }
 
 fn check_finite(v: &[f64]) -> Result<()> {

@@ -265,7 +265,7 @@ mod tests {
             })
             .collect();
         for estimator in [CovarianceEstimator::Sample, CovarianceEstimator::LedoitWolf] {
-            let (model, fitted) = SlotModel::fit(&samples, estimator, "row of A", 0).unwrap();
+            let (model, fitted) = SlotModel::fit(&samples, estimator, "A row", 0).unwrap();
             let loo = fitted.healthy(&model, HealthyScoring::LeaveOneOut);
             for k in 0..samples.len() {
                 let rest: Vec<Vec<f64>> = samples
@@ -275,7 +275,7 @@ mod tests {
                     .map(|(_, s)| s.clone())
                     .collect();
                 let (mut refit, _) =
-                    SlotModel::fit(&rest, CovarianceEstimator::Sample, "row of A", 0).unwrap();
+                    SlotModel::fit(&rest, CovarianceEstimator::Sample, "A row", 0).unwrap();
                 if estimator == CovarianceEstimator::LedoitWolf {
                     // Same intensity and target as the full fit, as the downdate assumes.
                     let p = 3;
@@ -312,16 +312,16 @@ mod tests {
         let samples: Vec<Vec<f64>> = (0..4)
             .map(|k| (0..6).map(|j| ((k * 7 + j * 3) % 5) as f64).collect())
             .collect();
-        let err = SlotModel::fit(&samples, CovarianceEstimator::Sample, "row of C", 2)
+        let err = SlotModel::fit(&samples, CovarianceEstimator::Sample, "C row", 2)
             .err()
             .unwrap();
         assert!(
             err.to_string()
-                .contains("row of C 3 is singular (6 variables from 4"),
+                .contains("C row 3 is singular (6 variables from 4"),
             "{err}"
         );
         let (model, _) =
-            SlotModel::fit(&samples, CovarianceEstimator::LedoitWolf, "row of C", 2).unwrap();
+            SlotModel::fit(&samples, CovarianceEstimator::LedoitWolf, "C row", 2).unwrap();
         assert!(model.shrinkage > 0.0 && model.shrinkage <= 1.0);
         assert!(model.discordance(&samples[0]).is_finite());
     }
@@ -331,8 +331,7 @@ mod tests {
         let samples: Vec<Vec<f64>> = (0..10)
             .map(|k| vec![k as f64, 3.0, (k * k) as f64])
             .collect();
-        let (model, _) =
-            SlotModel::fit(&samples, CovarianceEstimator::Sample, "row of A", 0).unwrap();
+        let (model, _) = SlotModel::fit(&samples, CovarianceEstimator::Sample, "A row", 0).unwrap();
         assert_eq!(model.kept, vec![0, 2]);
     }
 }

@@ -119,7 +119,7 @@ impl PipelineConfig {
     /// Parses settings from TOML (unknown keys are errors).
     pub fn from_toml_str(text: &str) -> Result<Self> {
         toml::from_str(text)
-            .map_err(|e| PipelineError::Config(e.to_string().trim_end().replace('\n', " ")))
+            .map_err(|e| PipelineError::Config(fdi_structure::describe_toml_error(text, &e)))
     }
 
     /// Validates the settings.

@@ -34,6 +34,9 @@ pub enum PipelineError {
     /// The expert system rejected its input.
     #[error(transparent)]
     Expert(#[from] fdi_expert::ExpertError),
+    /// A result came out NaN or infinite; it is reported instead of being written.
+    #[error("the {0} came out non-finite (NaN or infinite); please report this with the data")]
+    NonFinite(String),
     /// Simulation settings or model.
     #[error(transparent)]
     Structure(#[from] fdi_structure::StructureError),

@@ -19,6 +19,9 @@ pub struct Columns {
     pub outputs: Option<Vec<String>>,
 }
 
+/// Rows read before the column vectors are sized for the whole file.
+const SIZING_ROWS: usize = 256;
+
 /// Relative tolerance on the spacing of the time column.
 pub const TIME_TOLERANCE: f64 = 1e-3;
 
@@ -59,8 +62,15 @@ fn locate(
                     .collect();
                 match hits[..] {
                     [i] => Ok(i),
-                    [] => Err(err(format!("no column `{n}` (named as an {what})"))),
-                    _ => Err(err(format!("column `{n}` appears {} times", hits.len()))),
+                    [] => Err(err(format!(
+                        "no column `{}` (named as an {what})",
+                        shown(n)
+                    ))),
+                    _ => Err(err(format!(
+                        "column `{}` appears {} times",
+                        shown(n),
+                        hits.len()
+                    ))),
                 }
             })
             .collect()
@@ -102,7 +112,7 @@ fn locate(
     if let Some(c) = inputs.iter().chain(&outputs).find(|c| **c == time) {
         return Err(err(format!(
             "column `{}` cannot be both time and a channel",
-            &headers[*c]
+            shown(&headers[*c])
         )));
     }
     let mut all: Vec<usize> = inputs.iter().chain(&outputs).copied().collect();
@@ -110,55 +120,103 @@ fn locate(
     if let Some(w) = all.windows(2).find(|w| w[0] == w[1]) {
         return Err(err(format!(
             "column `{}` is both an input and an output",
-            &headers[w[0]]
+            shown(&headers[w[0]])
         )));
     }
     Ok((time, inputs, outputs))
 }
 
 /// Reads one test. The sample interval comes from the time column, which must increase
-/// uniformly (within 0.1 % of the mean step). A UTF-8 byte-order mark and CRLF line ends are
-/// accepted; every cell used must be a finite number.
+/// uniformly (every step within 0.1 % of the median step). A UTF-8 byte-order mark, CRLF line
+/// ends, blank lines and quoted header names are accepted; every cell used must be a finite
+/// number. Errors name the file, and the line where there is one.
+///
+/// The file is streamed: rows are parsed as they are read into one vector per column (sized
+/// from the bytes per row of the first rows), and the vectors are moved into the matrices one
+/// column at a time. Peak memory is the record plus its time column, about 1.14 times the
+/// record for 8 channels (`cargo xtask bench-large-csv`), whatever the length of the file.
 pub fn read_test(path: &Path, columns: &Columns, index: u64) -> Result<TestRecord> {
-    let bytes =
-        std::fs::read(path).map_err(|e| data_error(path, None, format!("cannot read: {e}")))?;
-    let body = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
-    let text = std::str::from_utf8(body).map_err(|e| {
-        data_error(
+    use std::io::{BufRead, BufReader};
+    let file = std::fs::File::open(path)
+        .map_err(|e| data_error(path, None, format!("cannot read: {e}")))?;
+    let file_len = file.metadata().map_or(0, |m| m.len());
+    let mut buffered = BufReader::with_capacity(1 << 16, file);
+    let head = buffered
+        .fill_buf()
+        .map_err(|e| data_error(path, None, format!("cannot read: {e}")))?;
+    if head.is_empty() {
+        return Err(data_error(path, None, "the file is empty"));
+    }
+    if head.contains(&0) {
+        return Err(data_error(
             path,
             None,
-            format!(
-                "not UTF-8 text (invalid byte at offset {})",
-                e.valid_up_to()
-            ),
-        )
-    })?;
-    if text.trim().is_empty() {
-        return Err(data_error(path, None, "the file is empty"));
+            "the file holds binary data (NUL bytes), not CSV text",
+        ));
+    }
+    if head.contains(&b'\r') && !head.contains(&b'\n') {
+        return Err(data_error(
+            path,
+            None,
+            "lines end in a bare CR (old Mac style); convert them to LF or CRLF",
+        ));
+    }
+    if head.starts_with(b"\xEF\xBB\xBF") {
+        buffered.consume(3);
     }
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    let headers = reader
-        .headers()
-        .map_err(|e| data_error(path, Some(1), format!("cannot read the header: {e}")))?
-        .clone();
+        .flexible(true)
+        // Records end at LF only; the CR of a CRLF end is trimmed as whitespace. With the
+        // default terminator the reader reports CRLF files' line numbers one line early.
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_reader(buffered);
+    let headers = match reader.headers() {
+        Ok(h) => h.clone(),
+        Err(e) => {
+            let reason = match e.kind() {
+                csv::ErrorKind::Utf8 { .. } => {
+                    "the header is not UTF-8 text (is this a CSV file?)".to_string()
+                }
+                _ => format!("cannot read the header: {e}"),
+            };
+            return Err(data_error(path, Some(1), reason));
+        }
+    };
+    // `"u1"` stays quoted when a space precedes the quote; such names are meant unquoted.
+    let headers: csv::StringRecord = headers
+        .iter()
+        .map(|h| {
+            h.strip_prefix('"')
+                .and_then(|h| h.strip_suffix('"'))
+                .map_or(h, str::trim)
+        })
+        .collect();
+    if headers.iter().all(|h| h.is_empty()) {
+        return Err(data_error(path, None, "the file is empty"));
+    }
     let (time_col, inputs, outputs) = locate(path, &headers, columns)?;
-    let (r, m) = (inputs.len(), outputs.len());
     let mut time = Vec::new();
-    let mut u = Vec::new();
-    let mut y = Vec::new();
-    let mut record = csv::StringRecord::new();
-    let mut row: u64 = 0;
+    let mut u: Vec<Vec<f64>> = vec![Vec::new(); inputs.len()];
+    let mut y: Vec<Vec<f64>> = vec![Vec::new(); outputs.len()];
+    let mut record = csv::ByteRecord::new();
+    let mut line: u64 = 1;
+    // Data row k sits on line k + 2 unless blank lines or quoted line breaks come before it;
+    // each such shift is kept as (first row, extra lines) so the uniformity check, which needs
+    // the whole time column, can still name a line without storing one per row.
+    let mut shifts: Vec<(usize, u64)> = Vec::new();
     loop {
-        let line = row + 2;
-        match reader.read_record(&mut record) {
+        match reader.read_byte_record(&mut record) {
             Ok(true) => {}
             Ok(false) => break,
-            Err(e) => return Err(data_error(path, Some(line), csv_reason(&e))),
+            Err(e) => return Err(data_error(path, Some(line + 1), csv_reason(&e))),
         }
-        row += 1;
+        line = record.position().map_or(line + 1, |p| p.line());
+        if record.len() == 1 && record[0].is_empty() {
+            // A blank line.
+            continue;
+        }
         if record.len() != headers.len() {
             return Err(data_error(
                 path,
@@ -171,12 +229,26 @@ pub fn read_test(path: &Path, columns: &Columns, index: u64) -> Result<TestRecor
             ));
         }
         let cell = |col: usize| -> Result<f64> {
-            let text = &record[col];
+            let bytes = &record[col];
+            let text = std::str::from_utf8(bytes).map_err(|_| {
+                data_error(
+                    path,
+                    Some(line),
+                    format!(
+                        "column `{}` holds bytes that are not text",
+                        shown(&headers[col])
+                    ),
+                )
+            })?;
             let value: f64 = text.parse().map_err(|_| {
                 data_error(
                     path,
                     Some(line),
-                    format!("column `{}` holds '{text}', not a number", &headers[col]),
+                    format!(
+                        "column `{}` holds '{}', not a number",
+                        shown(&headers[col]),
+                        shown(text)
+                    ),
                 )
             })?;
             if value.is_finite() {
@@ -185,16 +257,44 @@ pub fn read_test(path: &Path, columns: &Columns, index: u64) -> Result<TestRecor
                 Err(data_error(
                     path,
                     Some(line),
-                    format!("column `{}` holds {text}", &headers[col]),
+                    format!("column `{}` holds {}", shown(&headers[col]), shown(text)),
                 ))
             }
         };
-        time.push(cell(time_col)?);
-        for &c in &inputs {
-            u.push(cell(c)?);
+        let t = cell(time_col)?;
+        if let Some(&previous) = time.last()
+            && t <= previous
+        {
+            return Err(data_error(
+                path,
+                Some(line),
+                format!("the time column does not increase: {t} s after {previous} s"),
+            ));
         }
-        for &c in &outputs {
-            y.push(cell(c)?);
+        if time.len() == SIZING_ROWS {
+            // Reserve for the whole file from the bytes per row so far, so that the columns do
+            // not grow by doubling (which would need up to twice the record's memory).
+            if let Some(pos) = record.position() {
+                let per_row = pos.byte() as f64 / SIZING_ROWS as f64;
+                let rows = (file_len as f64 / per_row * 1.02) as usize;
+                let more = rows.saturating_sub(time.len());
+                // A failed reservation (an absurd estimate) only means growing as usual.
+                let _ = time.try_reserve_exact(more);
+                for column in u.iter_mut().chain(y.iter_mut()) {
+                    let _ = column.try_reserve_exact(more);
+                }
+            }
+        }
+        let extra = line.saturating_sub(time.len() as u64 + 2);
+        if extra != shifts.last().map_or(0, |s| s.1) {
+            shifts.push((time.len(), extra));
+        }
+        time.push(t);
+        for (dst, &c) in u.iter_mut().zip(&inputs) {
+            dst.push(cell(c)?);
+        }
+        for (dst, &c) in y.iter_mut().zip(&outputs) {
+            dst.push(cell(c)?);
         }
     }
     let n = time.len();
@@ -205,31 +305,60 @@ pub fn read_test(path: &Path, columns: &Columns, index: u64) -> Result<TestRecor
             format!("{n} data rows; a test needs at least 2 samples"),
         ));
     }
-    let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
-    if dt.is_nan() || dt <= 0.0 {
-        return Err(data_error(path, None, "the time column does not increase"));
-    }
+    // The median step is the reference, so one gap or doubled sample is reported where it
+    // is rather than shifting the mean and condemning every row. Up to 65,536 evenly spread
+    // steps give the median without another column's worth of memory on long files.
+    let stride = (n - 1).div_ceil(1 << 16);
+    let mut steps: Vec<f64> = (1..n)
+        .step_by(stride)
+        .map(|k| time[k] - time[k - 1])
+        .collect();
+    let middle = steps.len() / 2;
+    let median = *steps.select_nth_unstable_by(middle, f64::total_cmp).1;
+    drop(steps);
     for k in 1..n {
         let step = time[k] - time[k - 1];
-        if (step - dt).abs() > TIME_TOLERANCE * dt {
-            let what = if step <= 0.0 {
-                "does not increase"
-            } else {
-                "is not uniform"
-            };
+        if (step - median).abs() > TIME_TOLERANCE * median {
+            let extra = shifts.iter().rev().find(|s| s.0 <= k).map_or(0, |s| s.1);
             return Err(data_error(
                 path,
-                Some(k as u64 + 2),
-                format!("the time column {what}: step {step} s to this row, {dt} s on average"),
+                Some(k as u64 + 2 + extra),
+                format!(
+                    "the time column is not uniform: a step of {step} s where the median step is {median} s"
+                ),
             ));
         }
     }
+    let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+    drop(time);
+    // Column by column, each vector freed once copied: the peak stays one column above the
+    // record's size.
+    let to_matrix = |columns: Vec<Vec<f64>>| {
+        // Reserved, not zeroed: a column's pages are touched only when it is filled.
+        let mut mat = Mat::<f64>::with_capacity(n, columns.len());
+        mat.resize_with(n, 0, |_, _| 0.0);
+        for (j, column) in columns.into_iter().enumerate() {
+            mat.resize_with(n, j + 1, |k, _| column[k]);
+        }
+        mat
+    };
+    let inputs = to_matrix(u);
+    let outputs = to_matrix(y);
     Ok(TestRecord {
         index,
         dt,
-        inputs: Mat::from_fn(n, r, |k, j| u[k * r + j]),
-        outputs: Mat::from_fn(n, m, |k, i| y[k * m + i]),
+        inputs,
+        outputs,
     })
+}
+
+/// A cell as an error message shows it: on one line, at most 40 characters.
+fn shown(text: &str) -> String {
+    let mut out: String = text.chars().take(40).flat_map(char::escape_debug).collect();
+    if text.chars().count() > 40 {
+        out.push_str("...");
+    }
+    out
 }
 
 fn csv_reason(e: &csv::Error) -> String {

@@ -227,6 +227,9 @@ impl Drop for SequentialFaer {
     }
 }
 
+/// Appended to a constant-channel error in healthy data, where no fallback applies.
+const HEALTHY_CHANNELS: &str = "; a baseline needs every channel working";
+
 /// Alignments above this condition number are reported.
 const CONDITION_WARNING: f64 = 1e8;
 
@@ -236,6 +239,10 @@ struct Reduced {
     samples: usize,
     /// Index of the source test it came from.
     test: usize,
+    /// The test's name, with the segment or copy when there are several.
+    label: String,
+    /// Constant channels given zero response (current tests only).
+    dropped: fdi_era::DroppedChannels,
 }
 
 impl Baseline {
@@ -323,6 +330,29 @@ impl Baseline {
         {
             return bad("healthy summaries of the wrong length".into());
         }
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !(finite(&self.reference_frequencies_hz)
+            && finite(&self.output_response)
+            && finite(&self.input_response)
+            && finite(&self.conditions)
+            && finite(&st.healthy_c_norms)
+            && finite(&self.reference.hankel_singular_values)
+            && st
+                .healthy_frequencies
+                .iter()
+                .flatten()
+                .flatten()
+                .all(|x| x.is_finite())
+            && st
+                .healthy
+                .f
+                .iter()
+                .flatten()
+                .flatten()
+                .all(|x| x.is_finite()))
+        {
+            return bad("non-finite healthy summaries".into());
+        }
         st.params.validate()?;
         Ok(())
     }
@@ -355,6 +385,14 @@ impl Pipeline {
                     message,
                 };
                 let test = source.load(k).map_err(PipelineError::Data)?;
+                let okid = self.config.identification.markov == MarkovMethod::Okid;
+                if okid && augment > 0 {
+                    // Noisy copies would hide a stuck channel: check the test itself.
+                    let raw = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref())
+                        .map_err(|e| fail(e.to_string()))?;
+                    fdi_era::check_channels(&raw)
+                        .map_err(|e| fail(format!("{e}{HEALTHY_CHANNELS}")))?;
+                }
                 let pieces = prepare::expand(
                     &test,
                     k,
@@ -364,33 +402,59 @@ impl Pipeline {
                     prep.seed,
                 )
                 .map_err(fail)?;
+                let several = pieces.len() > 1;
                 let reduced = pieces
                     .iter()
-                    .map(|piece| {
+                    .enumerate()
+                    .map(|(i, piece)| {
+                        let label = if several {
+                            format!("{} (part {} of {})", source.name(k), i + 1, pieces.len())
+                        } else {
+                            source.name(k)
+                        };
+                        let fail = |message: String| PipelineError::Record {
+                            which,
+                            name: label.clone(),
+                            message,
+                        };
                         let record =
                             Record::new(piece.dt, piece.inputs.as_ref(), piece.outputs.as_ref())
                                 .map_err(|e| fail(e.to_string()))?;
-                        let markov = match self.config.identification.markov {
-                            MarkovMethod::Okid => self.okid.estimate(&record).map(|e| e.markov),
+                        let (markov, dropped) = match self.config.identification.markov {
+                            MarkovMethod::Okid if which == "current" => self
+                                .okid
+                                .estimate_dropping_constant(&record)
+                                .map(|(e, d)| (e.markov, d)),
+                            MarkovMethod::Okid => match self.okid.estimate(&record) {
+                                Ok(e) => Ok((e.markov, Default::default())),
+                                Err(
+                                    e @ (fdi_era::EraError::SilentChannel { .. }
+                                    | fdi_era::EraError::ConstantChannel { .. }),
+                                ) => return Err(fail(format!("{e}{HEALTHY_CHANNELS}"))),
+                                Err(e) => Err(e),
+                            },
                             MarkovMethod::Impulse => MarkovParameters::from_impulse_records(
                                 std::slice::from_ref(&record),
                                 count,
-                            ),
+                            )
+                            .map(|m| (m, Default::default())),
                         }
                         .map_err(|e| fail(e.to_string()))?;
                         Ok(Reduced {
                             markov,
                             samples: piece.inputs.nrows(),
                             test: k,
+                            label,
+                            dropped,
                         })
                     })
                     .collect::<Result<Vec<_>>>();
                 progress.advance();
                 reduced
             })
-            .collect::<Result<Vec<Vec<Reduced>>>>();
+            .collect::<Vec<Result<Vec<Reduced>>>>();
         progress.finish();
-        let out: Vec<Reduced> = out?.into_iter().flatten().collect();
+        let out: Vec<Reduced> = in_order(out)?.into_iter().flatten().collect();
         if let Some(first) = out.first() {
             for r in &out {
                 let (a, b) = (&r.markov, &first.markov);
@@ -430,7 +494,7 @@ impl Pipeline {
         let era = self.config.era(fdi_era::OrderSelection::Fixed(order))?;
         let fail = |k: usize, e: &dyn std::fmt::Display| PipelineError::Record {
             which,
-            name: format!("realization {}", k + 1),
+            name: reduced[k].label.clone(),
             message: e.to_string(),
         };
         progress.start(&format!("{which} tests: ERA"), reduced.len());
@@ -442,9 +506,9 @@ impl Pipeline {
                 progress.advance();
                 realization
             })
-            .collect::<Result<Vec<_>>>();
+            .collect::<Vec<_>>();
         progress.finish();
-        let realizations = realizations?;
+        let realizations = in_order(realizations)?;
         progress.start(
             &format!("{which} tests: alignment and modes"),
             reduced.len(),
@@ -465,9 +529,9 @@ impl Pipeline {
                 progress.advance();
                 Ok((observation, aligned.condition))
             })
-            .collect::<Result<Vec<_>>>();
+            .collect::<Vec<_>>();
         progress.finish();
-        out
+        in_order(out)
     }
 
     /// Builds the baseline from the healthy tests.
@@ -531,7 +595,7 @@ impl Pipeline {
             .map(|i| aligner.reference_modes()[i].frequency_hz)
             .collect();
         let (output_response, input_response) = responses(&reduced);
-        Ok(Baseline {
+        let baseline = Baseline {
             format_version: BASELINE_FORMAT_VERSION,
             config: self.config.clone(),
             dt,
@@ -546,7 +610,11 @@ impl Pipeline {
             input_response,
             conditions,
             tests: reduced.len(),
-        })
+        };
+        // What a stored baseline is checked for on reading holds for a new one too: this
+        // catches a non-finite statistic before it is written anywhere.
+        baseline.validate()?;
+        Ok(baseline)
     }
 
     /// Diagnoses the current tests against a baseline.
@@ -588,13 +656,20 @@ impl Pipeline {
         progress.finish();
         let comparison = comparison?;
         let (out_now, in_now) = responses(&reduced);
+        // Capped like the discordances: beyond 1e100 a gain only says "orders of magnitude".
         let ratio = |now: &[f64], then: &[f64]| -> Vec<f64> {
             now.iter()
                 .zip(then)
-                .map(|(a, b)| if *b > 0.0 { a / b } else { 1.0 })
+                .map(|(a, b)| {
+                    if *b > 0.0 {
+                        (a / b).min(fdi_outlier::DISCORDANCE_CAP)
+                    } else {
+                        1.0
+                    }
+                })
                 .collect()
         };
-        let mut warnings = Vec::new();
+        let mut warnings = dropped_channel_warnings(&reduced);
         let ill = conditions
             .iter()
             .filter(|c| **c > CONDITION_WARNING)
@@ -620,7 +695,7 @@ impl Pipeline {
                 .map(|i| obs.iter().map(|o| o.frequencies[i]).collect())
                 .collect()
         };
-        Ok(Report {
+        let report = Report {
             diagnosis,
             healthy: baseline.statistics.healthy.clone(),
             current_frequencies: frequencies(&observations),
@@ -632,11 +707,141 @@ impl Pipeline {
             warnings,
             order: baseline.order,
             hankel_singular_values: baseline.reference.hankel_singular_values.clone(),
-        })
+        };
+        match report.first_non_finite() {
+            Some(field) => Err(PipelineError::NonFinite(field)),
+            None => Ok(report),
+        }
     }
 }
 
+impl Report {
+    /// The first number of the report that is NaN or infinite, by name; `None` when every
+    /// number is finite (the pipeline never returns a report for which this is `Some`).
+    pub fn first_non_finite(&self) -> Option<String> {
+        fn scan<'a>(name: &str, values: impl IntoIterator<Item = &'a f64>) -> Option<String> {
+            values
+                .into_iter()
+                .position(|v| !v.is_finite())
+                .map(|i| format!("{name} [{}]", i + 1))
+        }
+        fn scan_opt<'a>(
+            name: &str,
+            values: impl IntoIterator<Item = &'a Option<f64>>,
+        ) -> Option<String> {
+            scan(name, values.into_iter().flatten())
+        }
+        let c = &self.comparison.coefficients;
+        let named = [
+            ("A_dis_chg", c.a_dis_chg),
+            ("B_dis_chg", c.b_dis_chg),
+            ("C_dis_chg", c.c_dis_chg),
+            ("n_cc", c.n_cc),
+            ("C_disrow_peak", c.c_disrow_peak),
+            ("f_chg", c.f_chg),
+            ("healthy n_cc", c.n_cc_healthy.unwrap_or(0.0)),
+        ];
+        if let Some((name, _)) = named.iter().find(|(_, v)| !v.is_finite()) {
+            return Some((*name).to_string());
+        }
+        let discordances = |which: &str, d: &Discordances| {
+            scan(&format!("{which} A discordances"), d.a.iter().flatten())
+                .or_else(|| scan(&format!("{which} B discordances"), d.b.iter().flatten()))
+                .or_else(|| scan(&format!("{which} C discordances"), d.c.iter().flatten()))
+                .or_else(|| scan_opt(&format!("{which} mode discordances"), d.f.iter().flatten()))
+        };
+        let modes = self.comparison.modes.iter().flat_map(|m| {
+            [
+                Some(m.healthy_mean_hz),
+                Some(m.healthy_std_hz),
+                m.current_mean_hz,
+                m.current_std_hz,
+                Some(m.present_fraction),
+                m.variance_ratio,
+                m.discordance_ratio,
+            ]
+        });
+        let modes: Vec<Option<f64>> = modes.collect();
+        scan("C_disrow", &self.comparison.c_disrow)
+            .or_else(|| scan_opt("mode comparison", &modes))
+            .or_else(|| discordances("current", &self.comparison.current))
+            .or_else(|| discordances("healthy", &self.healthy))
+            .or_else(|| {
+                scan_opt(
+                    "current frequencies",
+                    self.current_frequencies.iter().flatten(),
+                )
+            })
+            .or_else(|| {
+                scan_opt(
+                    "healthy frequencies",
+                    self.healthy_frequencies.iter().flatten(),
+                )
+            })
+            .or_else(|| scan("reference frequencies", &self.reference_frequencies_hz))
+            .or_else(|| scan("alignment conditions", &self.conditions))
+            .or_else(|| scan("output gains", &self.evidence.output_gains))
+            .or_else(|| scan("input gains", &self.evidence.input_gains))
+            .or_else(|| scan("Hankel singular values", &self.hankel_singular_values))
+    }
+}
+
+/// The values, or the error of the first test that failed: a parallel `collect` into a
+/// `Result` reports whichever failure a thread met first, which would make the message depend
+/// on the thread count.
+fn in_order<T>(results: Vec<Result<T>>) -> Result<Vec<T>> {
+    results.into_iter().collect()
+}
+
+/// One warning per constant channel of the current tests, listing where it was constant.
+fn dropped_channel_warnings(reduced: &[Reduced]) -> Vec<String> {
+    let Some(first) = reduced.first() else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    let channels = [
+        ("input", first.markov.n_inputs()),
+        ("output", first.markov.n_outputs()),
+    ];
+    for (what, count) in channels {
+        for channel in 0..count {
+            let hits: Vec<&str> = reduced
+                .iter()
+                .filter(|r| {
+                    let list = if what == "input" {
+                        &r.dropped.inputs
+                    } else {
+                        &r.dropped.outputs
+                    };
+                    list.contains(&channel)
+                })
+                .map(|r| r.label.as_str())
+                .collect();
+            if hits.is_empty() {
+                continue;
+            }
+            let cause = if what == "output" {
+                "a stuck or disconnected sensor"
+            } else {
+                "an actuator that does not act, or a channel that is not recorded"
+            };
+            let shown = if hits.len() > 3 {
+                format!("{}, ... ({} in all)", hits[..3].join(", "), hits.len())
+            } else {
+                hits.join(", ")
+            };
+            out.push(format!(
+                "current {what} {} is constant in {shown} ({cause}?); its response was taken \
+                 as zero",
+                channel + 1
+            ));
+        }
+    }
+    out
+}
+
 /// Mean over tests of each output's and each input's Markov-parameter norm (Y1.. only).
+/// Norms are accumulated relative to the largest entry, so data in any units stay finite.
 fn responses(reduced: &[Reduced]) -> (Vec<f64>, Vec<f64>) {
     let Some(first) = reduced.first() else {
         return (Vec::new(), Vec::new());
@@ -645,22 +850,28 @@ fn responses(reduced: &[Reduced]) -> (Vec<f64>, Vec<f64>) {
     let mut rows = vec![0.0; m];
     let mut cols = vec![0.0; r];
     for red in reduced {
+        let blocks = &red.markov.blocks()[1..];
+        let peak = blocks.iter().fold(0.0f64, |a, y| a.max(y.norm_max()));
+        if peak == 0.0 {
+            continue;
+        }
         let mut row_sq = vec![0.0; m];
         let mut col_sq = vec![0.0; r];
-        for y in &red.markov.blocks()[1..] {
+        for y in blocks {
             for i in 0..m {
                 for j in 0..r {
-                    let v = y[(i, j)] * y[(i, j)];
+                    let v = (y[(i, j)] / peak).powi(2);
                     row_sq[i] += v;
                     col_sq[j] += v;
                 }
             }
         }
+        let share = peak / reduced.len() as f64;
         for i in 0..m {
-            rows[i] += row_sq[i].sqrt() / reduced.len() as f64;
+            rows[i] += row_sq[i].sqrt() * share;
         }
         for j in 0..r {
-            cols[j] += col_sq[j].sqrt() / reduced.len() as f64;
+            cols[j] += col_sq[j].sqrt() * share;
         }
     }
     (rows, cols)

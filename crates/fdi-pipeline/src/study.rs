@@ -91,18 +91,22 @@ pub struct StudyConfig {
 }
 
 impl StudyConfig {
-    /// Reads a study file; the model path is resolved against the file's directory.
+    /// Reads a study file; the model path is resolved against the file's directory. The
+    /// settings are validated ([`StudyConfig::validate`]); errors name the file.
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| PipelineError::Config(format!("cannot read {}: {e}", path.display())))?;
-        let mut config: StudyConfig = toml::from_str(&text).map_err(|e| {
-            PipelineError::Config(format!(
-                "{}: {}",
-                path.display(),
-                e.to_string().trim_end().replace('\n', " ")
-            ))
-        })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::from_toml_str(&text, &dir).map_err(|e| match e {
+            PipelineError::Config(m) => PipelineError::Config(format!("{}: {m}", path.display())),
+            other => other,
+        })
+    }
+
+    /// Parses and validates a study; relative model paths are resolved against `dir`.
+    pub fn from_toml_str(text: &str, dir: &Path) -> Result<Self> {
+        let mut config: StudyConfig = toml::from_str(text)
+            .map_err(|e| PipelineError::Config(fdi_structure::describe_toml_error(text, &e)))?;
         let resolve = |m: &mut PathBuf| {
             if m.is_relative() {
                 *m = dir.join(&*m);
@@ -116,7 +120,97 @@ impl StudyConfig {
                 resolve(m);
             }
         }
+        config.validate()?;
         Ok(config)
+    }
+
+    /// Checks everything that can be checked without reading the models: counts, simulation
+    /// settings, windows, faults, pipeline settings and that every case names a system.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |m: String| Err(PipelineError::Config(m));
+        if self.realizations < 3 {
+            return bad(format!(
+                "realizations is {}; the statistics need at least 3",
+                self.realizations
+            ));
+        }
+        if self.cases.is_empty() {
+            return bad("the study has no [[case]]".into());
+        }
+        let check_sim = |what: &str, sim: &SimulationSettings| -> Result<()> {
+            if !(sim.dt.is_finite() && sim.dt > 0.0) {
+                return bad(format!("{what}: dt must be positive, got {}", sim.dt));
+            }
+            if sim.samples < 2 {
+                return bad(format!(
+                    "{what}: samples must be at least 2, got {}",
+                    sim.samples
+                ));
+            }
+            if !(sim.noise.is_finite() && sim.noise >= 0.0) {
+                return bad(format!(
+                    "{what}: noise must be finite and non-negative, got {}",
+                    sim.noise
+                ));
+            }
+            sim.excitation
+                .parse::<Excitation>()
+                .map_err(|e| PipelineError::Config(format!("{what}: excitation: {e}")))?;
+            Ok(())
+        };
+        if let Some(sim) = &self.simulation {
+            check_sim("[simulation]", sim)?;
+        }
+        self.pipeline
+            .clone()
+            .check()
+            .map_err(|e| PipelineError::Config(format!("[pipeline]: {e}")))?;
+        for (name, system) in &self.systems {
+            let what = format!("system '{name}'");
+            match (&system.simulation, &self.simulation) {
+                (Some(sim), _) => check_sim(&what, sim)?,
+                (None, Some(_)) => {}
+                (None, None) => {
+                    return bad(format!(
+                        "{what} has no simulation settings (and the study none)"
+                    ));
+                }
+            }
+            if system.model.is_none() && self.model.is_none() {
+                return bad(format!("{what} has no model (and the study none)"));
+            }
+            if let Some(dofs) = &system.actuators
+                && (dofs.is_empty() || dofs.contains(&0))
+            {
+                return bad(format!(
+                    "{what}: actuators are 1-based degrees of freedom, at least one"
+                ));
+            }
+            if let Some([a, b]) = system.window
+                && !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a)
+            {
+                return bad(format!("{what}: window [{a}, {b}] is empty"));
+            }
+            if let Some(p) = &system.pipeline {
+                p.clone()
+                    .check()
+                    .map_err(|e| PipelineError::Config(format!("{what}: pipeline: {e}")))?;
+            }
+        }
+        for case in &self.cases {
+            if !self.systems.contains_key(&case.system) {
+                return bad(format!(
+                    "case {} uses unknown system '{}'",
+                    case.name, case.system
+                ));
+            }
+            for f in &case.faults {
+                f.parse::<Fault>().map_err(|e| {
+                    PipelineError::Config(format!("case {}: fault '{f}': {e}", case.name))
+                })?;
+            }
+        }
+        Ok(())
     }
 }
 

@@ -65,7 +65,7 @@ mod model;
 mod simulate;
 mod state_space;
 
-pub use error::{Result, StructureError};
+pub use error::{Result, StructureError, describe_toml_error};
 pub use expm::expm;
 pub use fault::{Fault, Window};
 pub use frame::{

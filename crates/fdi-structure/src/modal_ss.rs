@@ -12,7 +12,7 @@ use crate::error::Result;
 use crate::expm::expm;
 use crate::model::{Model, Quantity};
 
-/// One mode's discrete dynamics: z[k+1] = a z[k] + gamma (b . u[k]).
+/// One mode's discrete dynamics: `z[k+1] = a z[k] + gamma (b . u[k])`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModalBlock {
     /// 2 x 2 transition matrix (row-major).

@@ -691,7 +691,7 @@ impl Model {
         ModelSpec::from_toml_str(text)
             .map_err(|e| StructureError::Parse {
                 path: "<string>".into(),
-                message: e.to_string().trim_end().replace('\n', " "),
+                message: crate::error::describe_toml_error(text, &e),
             })?
             .build()
     }

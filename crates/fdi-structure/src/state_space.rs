@@ -22,7 +22,7 @@ pub struct StateSpace {
     pub d: Mat<f64>,
 }
 
-/// A discrete-time model x[k+1] = A x[k] + B u[k], y[k] = C x[k] + D u[k].
+/// A discrete-time model `x[k+1] = A x[k] + B u[k]`, `y[k] = C x[k] + D u[k]`.
 #[derive(Debug, Clone)]
 pub struct DiscreteStateSpace {
     /// State matrix.
@@ -152,7 +152,7 @@ impl DiscreteStateSpace {
         out
     }
 
-    /// The response to `inputs` (samples x inputs) from x[0] = 0, as samples x outputs.
+    /// The response to `inputs` (samples x inputs) from `x[0] = 0`, as samples x outputs.
     ///
     /// The recurrence runs on plain row-major slices: with tens of states, a library
     /// matrix-vector call per sample costs more in dispatch than in arithmetic.

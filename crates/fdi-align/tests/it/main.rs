@@ -1,4 +1,4 @@
 //! Integration tests of `fdi-align`.
-#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod properties;

@@ -23,8 +23,8 @@ pub fn stderr(out: &Output) -> String {
 
 /// Asserts a failed run with exactly one line of error text on stderr naming `needle`.
 pub fn assert_one_line_error(out: &Output, needle: &str) {
-    assert!(!out.status.success(), "expected failure");
     let text = stderr(out);
+    assert_eq!(out.status.code(), Some(1), "exit code 1 expected: {text}");
     assert_eq!(
         text.trim_end().lines().count(),
         1,

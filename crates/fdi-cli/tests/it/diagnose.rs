@@ -412,6 +412,36 @@ fn bad_inputs_give_one_clear_error() {
         None,
     );
     assert_one_line_error(&out, "format version 7");
+    // Hand edits: a stated order that the stored matrices do not have, a number out of range.
+    for (edit, needle) in [
+        (
+            text.replacen("\"order\":10", "\"order\":12", 1),
+            "inconsistent baseline: the reference realization does not match",
+        ),
+        (
+            text.replacen("\"dt\":0.02", "\"dt\":1e999", 1),
+            "not a valid baseline file",
+        ),
+        (
+            text.replacen("\"dt\":0.02", "\"dt\":-0.02", 1),
+            "inconsistent baseline: sample interval -0.02",
+        ),
+    ] {
+        assert_ne!(edit, text, "the edit for '{needle}' changed nothing");
+        let edited = dir.path().join("edited.json");
+        fs::write(&edited, edit).unwrap();
+        let out = fdi(
+            &[
+                "diagnose",
+                "--baseline",
+                edited.to_str().unwrap(),
+                "--current",
+                h,
+            ],
+            None,
+        );
+        assert_one_line_error(&out, needle);
+    }
     // Options that a stored baseline fixes, and options that go together.
     let out = fdi(
         &["diagnose", "--baseline", b, "--current", h, "--order", "12"],
@@ -485,4 +515,143 @@ fn bad_inputs_give_one_clear_error() {
         None,
     );
     assert_one_line_error(&out, "no column `y9`");
+}
+
+/// Copies every CSV file of `from` into `to`, with column `column` (header name) replaced by
+/// `value` on every row, or by a copy of column `value` if that names a column.
+fn rewrite_column(from: &Path, to: &Path, column: &str, value: &str) {
+    fs::create_dir_all(to).unwrap();
+    for entry in fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        let text = fs::read_to_string(&path).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let at = header.iter().position(|h| *h == column).unwrap();
+        let source = header.iter().position(|h| *h == value);
+        let mut out = header.join(",");
+        out.push('\n');
+        for line in lines {
+            let mut cells: Vec<&str> = line.split(',').collect();
+            cells[at] = source.map_or(value, |s| cells[s]);
+            out.push_str(&cells.join(","));
+            out.push('\n');
+        }
+        fs::write(to.join(path.file_name().unwrap()), out).unwrap();
+    }
+}
+
+#[test]
+fn degenerate_channels_are_diagnosed_or_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let (healthy, current) = (dir.path().join("h"), dir.path().join("c"));
+    simulate("models/five-dof.toml", &healthy, 12, 1, "40", &[]);
+    simulate("models/five-dof.toml", &current, 12, 2, "40", &[]);
+    let base = dir.path().join("b.json");
+    baseline(&healthy, &base, &[]);
+    // In current data a stuck or silent sensor, or an actuator whose measured force is zero,
+    // is a failure to diagnose, with a warning saying what was done.
+    for (column, value, class, sensor, warning) in [
+        ("y3", "0", "sensor", Some(3), "current output 3 is constant"),
+        (
+            "y3",
+            "2.5",
+            "sensor",
+            Some(3),
+            "current output 3 is constant",
+        ),
+        ("u2", "0", "actuator", None, "current input 2 is constant"),
+    ] {
+        let broken = dir.path().join(format!("{column}-{value}"));
+        rewrite_column(&current, &broken, column, value);
+        let v = diagnose(&base, &broken, &dir.path().join("r.json"));
+        assert_eq!(v["diagnosis"]["class"], class, "{column}={value}");
+        assert_eq!(
+            v["diagnosis"]["sensor"].as_u64(),
+            sensor,
+            "{column}={value}"
+        );
+        let warnings = v["warnings"].as_array().unwrap();
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.as_str().unwrap().starts_with(warning)),
+            "{warnings:?}"
+        );
+        for (name, c) in v["coefficients"].as_object().unwrap() {
+            assert!(c.as_f64().is_some_and(f64::is_finite), "{name} = {c}");
+        }
+    }
+    // In healthy data the same channels make no baseline; nor do two proportional inputs,
+    // anywhere.
+    let h = healthy.to_str().unwrap();
+    for (column, value, needle) in [
+        ("y3", "0", "output 3 is identically zero"),
+        ("y3", "2.5", "output 3 is constant (2.5)"),
+        ("u2", "u1", "input 1 and input 2 are proportional"),
+    ] {
+        let broken = dir.path().join(format!("healthy-{column}-{value}"));
+        rewrite_column(&healthy, &broken, column, value);
+        let out = fdi(
+            &[
+                "baseline",
+                "--healthy",
+                broken.to_str().unwrap(),
+                "--out",
+                dir.path().join("x.json").to_str().unwrap(),
+            ],
+            None,
+        );
+        assert_one_line_error(&out, needle);
+        let out = fdi(
+            &[
+                "diagnose",
+                "--healthy",
+                h,
+                "--current",
+                broken.to_str().unwrap(),
+            ],
+            None,
+        );
+        if column == "u2" {
+            assert_one_line_error(&out, needle);
+        } else {
+            assert!(out.status.success(), "{}", stderr(&out));
+        }
+    }
+    // Noisy copies would make a stuck channel look alive: the test itself is checked.
+    let stuck = dir.path().join("healthy-y3-2.5");
+    let out = fdi(
+        &[
+            "baseline",
+            "--healthy",
+            stuck.to_str().unwrap(),
+            "--augment",
+            "3",
+            "--noise",
+            "0.05",
+            "--out",
+            dir.path().join("x.json").to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_one_line_error(&out, "output 3 is constant (2.5)");
+    assert!(!dir.path().join("x.json").exists());
+    // Every input silent: nothing to diagnose from.
+    let quiet = dir.path().join("quiet");
+    rewrite_column(&current, &quiet, "u1", "0");
+    let quieter = dir.path().join("quieter");
+    rewrite_column(&quiet, &quieter, "u2", "0");
+    let quietest = dir.path().join("quietest");
+    rewrite_column(&quieter, &quietest, "u3", "0");
+    let out = fdi(
+        &[
+            "diagnose",
+            "--baseline",
+            base.to_str().unwrap(),
+            "--current",
+            quietest.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_one_line_error(&out, "every input is constant over the record");
 }

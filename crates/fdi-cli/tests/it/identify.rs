@@ -200,8 +200,53 @@ fn malformed_records_give_one_clear_error() {
     }
     let cases = [
         (
-            write("gap.csv", &good.replace("\n0.5,", "\n0.52,")),
+            write(
+                "gap.csv",
+                &good
+                    .lines()
+                    .filter(|l| !l.starts_with("0.5,"))
+                    .collect::<Vec<_>>()
+                    .join("\n"),
+            ),
             "gap.csv:52: the time column is not uniform",
+        ),
+        (
+            write("back.csv", &good.replace("\n0.5,", "\n0.52,")),
+            "back.csv:53: the time column does not increase: 0.51 s after 0.52 s",
+        ),
+        (
+            write(
+                "blank.csv",
+                &good
+                    .replace("\n0.3,", "\n\n0.3,")
+                    .replace("\n0.5,", "\n0.55,"),
+            ),
+            "blank.csv:54: the time column does not increase",
+        ),
+        (
+            write(
+                "blankgap.csv",
+                &good
+                    .replace("\n0.3,", "\n\n\n0.3,")
+                    .lines()
+                    .filter(|l| !l.starts_with("0.5,"))
+                    .collect::<Vec<_>>()
+                    .join("\n"),
+            ),
+            "blankgap.csv:54: the time column is not uniform",
+        ),
+        (write("empty.csv", ""), "empty.csv: the file is empty"),
+        (
+            write("dup.csv", &good.replace("time,u1,y1", "time,u1,u1")),
+            "column u1 appears twice",
+        ),
+        (
+            write("twotime.csv", &good.replace("time,u1,y1", "time,t,y1")),
+            "two time columns",
+        ),
+        (
+            write("binary.csv", "\u{0}\u{1}\u{7f}PNG\r\n\u{1a}\n\u{0}\u{0}"),
+            "binary.csv: the file holds binary data",
         ),
         (
             write("nan.csv", &replace_line(&good, "0.1,", "0.1,NaN,0.5")),

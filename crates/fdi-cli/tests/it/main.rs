@@ -1,8 +1,9 @@
 //! Integration tests of the `fdi` binary, one test binary with a module per command.
-#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod classify;
 mod common;
 mod diagnose;
 mod identify;
+mod reliability;
 mod simulate;

@@ -27,12 +27,7 @@ fn records_with_bad_values_or_shapes_are_rejected() {
 #[test]
 fn okid_needs_enough_samples_and_excitation() {
     let model = five_dof();
-    let okid = OkidParams {
-        observer_order: Some(10),
-        ..OkidParams::default()
-    }
-    .check()
-    .unwrap();
+    let okid = observer_order_10();
     let test = simulate(&model, 80, 0.05, 1, 0);
     let err = okid.estimate(&record(&test)).unwrap_err();
     assert!(matches!(err, EraError::TooShort(_)), "{err}");
@@ -52,7 +47,70 @@ fn okid_needs_enough_samples_and_excitation() {
         twins.inputs[(k, 2)] = twins.inputs[(k, 0)];
     }
     let err = okid.estimate(&record(&twins)).unwrap_err();
-    assert!(matches!(err, EraError::RankDeficient { .. }), "{err}");
+    assert_eq!(
+        err.to_string(),
+        "input 1 and input 3 are proportional (the same signal up to a factor), so their \
+         effects cannot be told apart; remove one or drive the inputs independently"
+    );
+    // So do an output that copies an input with a gain, and a constant input.
+    let mut echo = simulate(&model, 2000, 0.05, 1, 0);
+    for k in 0..2000 {
+        echo.outputs[(k, 3)] = -2.0 * echo.inputs[(k, 1)];
+    }
+    let err = okid.estimate(&record(&echo)).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("input 2 and output 4 are proportional"),
+        "{err}"
+    );
+    let mut stuck = simulate(&model, 2000, 0.05, 1, 0);
+    for k in 0..2000 {
+        stuck.inputs[(k, 0)] = 1.5;
+    }
+    let err = okid.estimate(&record(&stuck)).unwrap_err();
+    assert!(
+        matches!(err, EraError::ConstantChannel { what: "input", column: 1, value } if value == 1.5),
+        "{err}"
+    );
+    // A glitch that dwarfs the rest of its channel, and a channel lost to underflow.
+    let mut glitch = simulate(&model, 2000, 0.05, 1, 0);
+    glitch.outputs[(700, 1)] = 1e308;
+    let err = okid.estimate(&record(&glitch)).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "output 2 is one spike: sample 701 (1e308) holds over 99.9 % of its energy (a glitch \
+         or an overflow marker in the recording?)"
+    );
+    let mut faint = simulate(&model, 2000, 0.05, 1, 0);
+    for k in 0..2000 {
+        faint.outputs[(k, 4)] *= 1e-312;
+    }
+    let err = okid.estimate(&record(&faint)).unwrap_err();
+    assert!(
+        err.to_string().starts_with("output 5 peaks at") && err.to_string().contains("e-3"),
+        "{err}"
+    );
+    // Units do not matter: channels scaled by 1e-120 and 1e120 give the same estimate, scaled.
+    let plain = okid.estimate(&record(&twins_free(&model))).unwrap();
+    let mut units = twins_free(&model);
+    for k in 0..2000 {
+        units.inputs[(k, 0)] *= 1e-120;
+        units.outputs[(k, 2)] *= 1e120;
+    }
+    let scaled = okid.estimate(&record(&units)).unwrap();
+    for (a, b) in plain.markov.blocks().iter().zip(scaled.markov.blocks()) {
+        for i in 0..5 {
+            for j in 0..3 {
+                let factor = if i == 2 { 1e120 } else { 1.0 } / if j == 0 { 1e-120 } else { 1.0 };
+                let want = a[(i, j)] * factor;
+                assert!(
+                    (b[(i, j)] - want).abs() <= 1e-9 * want.abs().max(1e-300 * factor),
+                    "{i},{j}: {} vs {want}",
+                    b[(i, j)]
+                );
+            }
+        }
+    }
     // Noise-free data with more observer lags than states: singular too, unless regularised.
     let clean = simulate(&model, 2000, 0.0, 1, 0);
     let err = okid.estimate(&record(&clean)).unwrap_err();
@@ -177,4 +235,90 @@ fn markov_parameters_reject_inconsistent_blocks() {
     let a = MarkovParameters::new(0.02, vec![Mat::zeros(2, 1); 3]).unwrap();
     let b = MarkovParameters::new(0.02, vec![Mat::zeros(2, 1); 4]).unwrap();
     assert!(MarkovParameters::average(&[a, b]).is_err());
+}
+
+/// A record with independent inputs (another seed than the tests above edit).
+fn twins_free(model: &fdi_structure::Model) -> fdi_structure::TestRecord {
+    simulate(model, 2000, 0.05, 4, 0)
+}
+
+fn observer_order_10() -> fdi_era::Okid {
+    OkidParams {
+        observer_order: Some(10),
+        ..OkidParams::default()
+    }
+    .check()
+    .unwrap()
+}
+
+#[test]
+fn constant_channels_can_be_dropped_with_zero_response() {
+    let model = five_dof();
+    let okid = observer_order_10();
+    let (_, truth) = true_markov(&model, 41);
+    let clean = simulate(&model, 4000, 0.01, 3, 0);
+    let (reference, none) = okid.estimate_dropping_constant(&record(&clean)).unwrap();
+    assert!(none.is_empty());
+    let full_error = reference.markov.relative_difference(&truth);
+    // A sensor stuck at 2.5 and another reading exactly zero: both rows come out zero and the
+    // others keep the accuracy of the full estimate (the remaining three sensors still observe
+    // all five modes at observer order 10).
+    let mut broken = clean.clone();
+    for k in 0..4000 {
+        broken.outputs[(k, 1)] = 2.5;
+        broken.outputs[(k, 4)] = 0.0;
+    }
+    assert!(okid.estimate(&record(&broken)).is_err());
+    let (est, dropped) = okid.estimate_dropping_constant(&record(&broken)).unwrap();
+    assert_eq!(dropped.outputs, vec![1, 4]);
+    assert!(dropped.inputs.is_empty());
+    assert_eq!(est.observer_order, 10);
+    let mut worst = 0.0f64;
+    for (k, (y, t)) in est.markov.blocks().iter().zip(truth.blocks()).enumerate() {
+        for j in 0..3 {
+            assert_eq!(y[(1, j)], 0.0, "block {k}");
+            assert_eq!(y[(4, j)], 0.0, "block {k}");
+            for i in [0, 2, 3] {
+                worst = worst.max((y[(i, j)] - t[(i, j)]).abs());
+            }
+        }
+    }
+    let scale = truth
+        .blocks()
+        .iter()
+        .map(|b| b.norm_max())
+        .fold(0.0f64, f64::max);
+    assert!(
+        worst / scale < 3.0 * full_error.max(1e-3),
+        "kept rows: max error {:.2e} of the peak {scale:.2e} (full estimate {full_error:.2e})",
+        worst
+    );
+    assert_eq!(est.residual_rms[1], 0.0);
+    // A dead actuator whose measured force is zero: its column is zero.
+    let mut dead = clean.clone();
+    for k in 0..4000 {
+        dead.inputs[(k, 2)] = 0.0;
+    }
+    let (est, dropped) = okid.estimate_dropping_constant(&record(&dead)).unwrap();
+    assert_eq!(dropped.inputs, vec![2]);
+    assert!(
+        est.markov
+            .blocks()
+            .iter()
+            .all(|y| (0..5).all(|i| y[(i, 2)] == 0.0))
+    );
+    // Nothing left to regress on is still an error.
+    let mut silent = clean.clone();
+    for k in 0..4000 {
+        for i in 0..5 {
+            silent.outputs[(k, i)] = 0.0;
+        }
+    }
+    let err = okid
+        .estimate_dropping_constant(&record(&silent))
+        .unwrap_err();
+    assert!(
+        err.to_string().starts_with("every output is constant"),
+        "{err}"
+    );
 }

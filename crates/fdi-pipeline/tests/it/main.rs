@@ -1,5 +1,7 @@
 //! Integration tests of `fdi-pipeline`: the Table 2 study at reduced size.
-#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod baseline;
+mod inputs;
+mod properties;
 mod study;

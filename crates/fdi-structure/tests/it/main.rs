@@ -1,5 +1,5 @@
 //! Integration tests of `fdi-structure`, one binary with a module per topic.
-#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
 mod faults;
