@@ -247,6 +247,29 @@ fn render(
                 .map_or(String::new(), |x| format!(" ({x})"))
         );
     }
+    write_notes(&mut s, result);
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{agree} of {} scenarios classified as in the paper",
+        result.cases.len()
+    );
+    let _ = writeln!(
+        s,
+        "wall time {:.2} s for {} realizations ({:.0} realizations/s)",
+        result.seconds,
+        result.realizations,
+        result.realizations as f64 / result.seconds
+    );
+    s
+}
+
+pub(crate) fn sci(v: f64) -> String {
+    format!("{v:.2e}")
+}
+
+/// The statistics' remarks and the pipeline's warnings of every case, under "notes:".
+pub(crate) fn write_notes(s: &mut String, result: &StudyResult) {
     let notes: Vec<String> = result
         .cases
         .iter()
@@ -266,22 +289,4 @@ fn render(
             let _ = writeln!(s, "{n}");
         }
     }
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "{agree} of {} scenarios classified as in the paper",
-        result.cases.len()
-    );
-    let _ = writeln!(
-        s,
-        "wall time {:.2} s for {} realizations ({:.0} realizations/s)",
-        result.seconds,
-        result.realizations,
-        result.realizations as f64 / result.seconds
-    );
-    s
-}
-
-pub(crate) fn sci(v: f64) -> String {
-    format!("{v:.2e}")
 }

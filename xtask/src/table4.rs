@@ -184,25 +184,7 @@ fn render(result: &StudyResult, table: &BTreeMap<String, ([f64; 6], String)>) ->
                 .map_or(String::new(), |x| format!(" ({x})"))
         );
     }
-    let notes: Vec<String> = result
-        .cases
-        .iter()
-        .flat_map(|c| {
-            c.report
-                .comparison
-                .notes
-                .iter()
-                .chain(&c.report.warnings)
-                .map(move |n| format!("  {} {}: {n}", c.system, c.case))
-        })
-        .collect();
-    if !notes.is_empty() {
-        let _ = writeln!(s);
-        let _ = writeln!(s, "notes:");
-        for n in notes {
-            let _ = writeln!(s, "{n}");
-        }
-    }
+    crate::table2::write_notes(&mut s, result);
     let _ = writeln!(s);
     let _ = writeln!(
         s,
