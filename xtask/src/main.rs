@@ -29,8 +29,25 @@ tasks:
   ci               run what CI runs: cargo fmt --check, clippy -D warnings, the test suite,
                    a build of the benchmarks";
 
+/// Tasks that time or reproduce numerical runs: they run in an optimised build, like a user's.
+const OPTIMISED: [&str; 5] = [
+    "reproduce-table2",
+    "reproduce-table4",
+    "bench-numpy",
+    "bench-scaling",
+    "bench-large-csv",
+];
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    // `cargo xtask` builds in the dev profile; its times would be those of unoptimised code.
+    if cfg!(debug_assertions)
+        && args
+            .first()
+            .is_some_and(|task| OPTIMISED.contains(&task.as_str()))
+    {
+        return rerun_optimised(&args);
+    }
     let result = match args.first().map(String::as_str) {
         Some("ci") => ci(),
         Some("reproduce-table2") => table2::run(&args[1..]),
@@ -51,6 +68,24 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Runs this task again from a release build of xtask and passes its exit status on.
+fn rerun_optimised(args: &[String]) -> ExitCode {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    let status = Command::new(cargo)
+        .args(["run", "--release", "--quiet", "--package", "xtask", "--"])
+        .args(args)
+        .current_dir(workspace_root())
+        .status();
+    match status {
+        Ok(s) if s.success() => ExitCode::SUCCESS,
+        Ok(s) => ExitCode::from(u8::try_from(s.code().unwrap_or(1)).unwrap_or(1)),
+        Err(e) => {
+            eprintln!("error: cannot run the release build of xtask: {e}");
             ExitCode::from(1)
         }
     }
