@@ -56,8 +56,8 @@ pub use markov::MarkovParameters;
 pub use matching::{ModeMatching, assign};
 pub use modal::{ModalDecomposition, Mode, mac, mpc};
 pub use okid::{
-    DroppedChannels, Okid, OkidEstimate, OkidParams, OkidSolver, check_channels,
-    default_observer_order, okid_order_limit, system_markov_from_observer,
+    DroppedChannels, Okid, OkidEstimate, OkidParams, OkidSolver, check_channels, check_outputs,
+    constant_outputs, default_observer_order, okid_order_limit, system_markov_from_observer,
 };
 pub use realization::{EmacBlocks, Realization};
 pub use record::Record;

@@ -377,6 +377,23 @@ pub fn check_channels(record: &Record<'_>) -> Result<()> {
     ChannelStats::of(record).check_constant(record)
 }
 
+/// Like [`check_channels`] for the outputs only (an impulse record's inputs are zero but for
+/// their pulses).
+pub fn check_outputs(record: &Record<'_>) -> Result<()> {
+    match (0..record.n_outputs()).find(|&i| Stat::of(record.outputs, i).is_constant()) {
+        Some(i) => Err(constant_error("output", record.outputs, i)),
+        None => Ok(()),
+    }
+}
+
+/// The outputs of `record` that are constant over it (0-based): what a stuck or disconnected
+/// sensor looks like.
+pub fn constant_outputs(record: &Record<'_>) -> Vec<usize> {
+    (0..record.n_outputs())
+        .filter(|&i| Stat::of(record.outputs, i).is_constant())
+        .collect()
+}
+
 /// Range of one channel, from a single pass over it.
 #[derive(Debug, Clone, Copy)]
 struct Stat {

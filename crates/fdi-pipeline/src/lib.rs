@@ -386,12 +386,17 @@ impl Pipeline {
                 };
                 let test = source.load(k).map_err(PipelineError::Data)?;
                 let okid = self.config.identification.markov == MarkovMethod::Okid;
-                if okid && augment > 0 {
-                    // Noisy copies would hide a stuck channel: check the test itself.
+                if which == "healthy" && (augment > 0 || !okid) {
+                    // Noisy copies would hide a stuck channel, and impulse records are not
+                    // checked by OKID: check the test itself.
                     let raw = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref())
                         .map_err(|e| fail(e.to_string()))?;
-                    fdi_era::check_channels(&raw)
-                        .map_err(|e| fail(format!("{e}{HEALTHY_CHANNELS}")))?;
+                    let checked = if okid {
+                        fdi_era::check_channels(&raw)
+                    } else {
+                        fdi_era::check_outputs(&raw)
+                    };
+                    checked.map_err(|e| fail(format!("{e}{HEALTHY_CHANNELS}")))?;
                 }
                 let pieces = prepare::expand(
                     &test,
@@ -437,7 +442,21 @@ impl Pipeline {
                                 std::slice::from_ref(&record),
                                 count,
                             )
-                            .map(|m| (m, Default::default())),
+                            .and_then(|m| {
+                                // As with OKID, a stuck sensor of the current data has no
+                                // response (its constant reading would pass for one).
+                                let stuck = if which == "current" {
+                                    fdi_era::constant_outputs(&record)
+                                } else {
+                                    Vec::new()
+                                };
+                                let m = zero_outputs(m, &stuck)?;
+                                let dropped = fdi_era::DroppedChannels {
+                                    inputs: Vec::new(),
+                                    outputs: stuck,
+                                };
+                                Ok((m, dropped))
+                            }),
                         }
                         .map_err(|e| fail(e.to_string()))?;
                         Ok(Reduced {
@@ -784,6 +803,28 @@ impl Report {
             .or_else(|| scan("input gains", &self.evidence.input_gains))
             .or_else(|| scan("Hankel singular values", &self.hankel_singular_values))
     }
+}
+
+/// `markov` with the rows of `outputs` set to zero.
+fn zero_outputs(
+    markov: MarkovParameters,
+    outputs: &[usize],
+) -> std::result::Result<MarkovParameters, fdi_era::EraError> {
+    if outputs.is_empty() {
+        return Ok(markov);
+    }
+    let blocks = markov
+        .blocks()
+        .iter()
+        .map(|b| {
+            let mut b = b.clone();
+            for &i in outputs {
+                b.row_mut(i).fill(0.0);
+            }
+            b
+        })
+        .collect();
+    MarkovParameters::new(markov.dt(), blocks)
 }
 
 /// The values, or the error of the first test that failed: a parallel `collect` into a

@@ -321,3 +321,66 @@ fn pipeline_settings_reject_unknown_keys_and_bad_values() {
         .to_string();
     assert!(err.contains("b_dis"), "{err}");
 }
+
+#[test]
+fn stuck_sensors_in_impulse_tests_are_diagnosed_in_current_data_and_refused_in_healthy() {
+    use fdi_structure::{Actuator, Excitation, Model, SimulationParams, Simulator, TestRecord};
+    let five = Model::from_file(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/models/five-dof.toml"),
+    )
+    .unwrap();
+    // One impulse input at mass 1, as in the paper's frame experiment.
+    let model = five
+        .with_actuators(vec![Actuator {
+            name: "f1".into(),
+            weights: vec![1.0, 0.0, 0.0, 0.0, 0.0],
+        }])
+        .unwrap();
+    let params = SimulationParams {
+        dt: 0.02,
+        samples: 200,
+        excitation: Excitation::Impulse { actuator: None },
+        noise_level: 0.02,
+        seed: 3,
+    };
+    let simulator = Simulator::new(&model, &[], params).unwrap();
+    let tests = |first: u64| -> Vec<TestRecord> {
+        (first..first + 8).map(|k| simulator.simulate(k)).collect()
+    };
+    let stuck = |mut records: Vec<TestRecord>, value: f64| {
+        for r in &mut records {
+            r.outputs.col_mut(2).fill(value);
+        }
+        records
+    };
+    let mut config = PipelineConfig::default();
+    config.identification.markov = fdi_pipeline::MarkovMethod::Impulse;
+    let pipeline = config.check().unwrap();
+    let baseline = pipeline.baseline(&tests(0), &Silent).unwrap();
+    let healthy = pipeline.diagnose(&baseline, &tests(100), &Silent).unwrap();
+    assert_eq!(healthy.diagnosis.class, fdi_expert::Class::Healthy);
+    for value in [0.0, 2.5] {
+        let report = pipeline
+            .diagnose(&baseline, &stuck(tests(100), value), &Silent)
+            .unwrap();
+        assert_eq!(report.diagnosis.class, fdi_expert::Class::Sensor, "{value}");
+        assert_eq!(report.diagnosis.sensor, Some(2), "{value}");
+        assert!(
+            report
+                .warnings
+                .iter()
+                .any(|w| w.starts_with("current output 3 is constant")),
+            "{:?}",
+            report.warnings
+        );
+    }
+    let err = pipeline
+        .baseline(&stuck(tests(0), 0.0), &Silent)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("output 3 is identically zero")
+            && err.contains("a baseline needs every channel working"),
+        "{err}"
+    );
+}
