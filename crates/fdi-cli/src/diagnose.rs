@@ -437,36 +437,16 @@ fn render(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
             if hit { "   <- exceeded" } else { "" }
         );
     };
-    row(
-        "A_dis_chg",
-        k.a_dis_chg,
-        format!("> {:.0e} failure", t.a_dis_chg),
-        k.a_dis_chg > t.a_dis_chg,
-    );
-    row(
-        "B_dis_chg",
-        k.b_dis_chg,
-        format!("> {:.0e} failure", t.b_dis_chg),
-        k.b_dis_chg > t.b_dis_chg,
-    );
-    row(
-        "C_dis_chg",
-        k.c_dis_chg,
-        format!("> {:.0e} failure", t.c_dis_chg),
-        k.c_dis_chg > t.c_dis_chg,
-    );
-    row(
-        "C_disrow_peak",
-        k.c_disrow_peak,
-        format!("> {:.0e} sensor", t.c_disrow_peak),
-        k.c_disrow_peak > t.c_disrow_peak,
-    );
-    row(
-        "f_chg",
-        k.f_chg,
-        format!("> {:.0e} structural", t.f_chg),
-        k.f_chg > t.f_chg,
-    );
+    // The four "greater than" tests share one layout; n_cc tests "less than".
+    for (name, v, limit, what) in [
+        ("A_dis_chg", k.a_dis_chg, t.a_dis_chg, "failure"),
+        ("B_dis_chg", k.b_dis_chg, t.b_dis_chg, "failure"),
+        ("C_dis_chg", k.c_dis_chg, t.c_dis_chg, "failure"),
+        ("C_disrow_peak", k.c_disrow_peak, t.c_disrow_peak, "sensor"),
+        ("f_chg", k.f_chg, t.f_chg, "structural"),
+    ] {
+        row(name, v, format!("> {limit:.0e} {what}"), v > limit);
+    }
     match k.n_cc_healthy {
         Some(h) => row(
             "n_cc / n_cc_healthy",
