@@ -8,33 +8,25 @@ use anyhow::{Context, Result};
 
 /// Writes `contents` to a temporary file next to `path`, then renames it into place.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    let tmp = temporary_path(path);
-    let result = (|| -> std::io::Result<()> {
-        let mut file = fs::File::create(&tmp)?;
-        file.write_all(contents)?;
-        file.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result.with_context(|| format!("cannot write {}", path.display()))
+    write_all_atomic(&[(path, contents)])
 }
 
 /// Writes several files as one: every file goes to a temporary file first, and only when all
 /// are written are they renamed into place. A failure while writing leaves every target as it
 /// was and removes the temporary files.
-pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
-    if let Some((path, _)) = files.iter().find(|(p, _)| p.is_dir()) {
+pub fn write_all_atomic<P: AsRef<Path>, C: AsRef<[u8]>>(files: &[(P, C)]) -> Result<()> {
+    if let Some((path, _)) = files.iter().find(|(p, _)| p.as_ref().is_dir()) {
+        let path = path.as_ref();
         anyhow::bail!("cannot write {}: it is a directory", path.display());
     }
     let mut written: Vec<PathBuf> = Vec::with_capacity(files.len());
     for (path, contents) in files {
+        let path = path.as_ref();
         let tmp = temporary_path(path);
         let result = (|| -> std::io::Result<()> {
             let mut file = fs::File::create(&tmp)?;
             written.push(tmp.clone());
-            file.write_all(contents)?;
+            file.write_all(contents.as_ref())?;
             file.sync_all()
         })();
         if let Err(e) = result {
@@ -45,6 +37,7 @@ pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
         }
     }
     for (k, (path, _)) in files.iter().enumerate() {
+        let path = path.as_ref();
         if let Err(e) = fs::rename(&written[k], path) {
             for t in &written[k..] {
                 let _ = fs::remove_file(t);
