@@ -126,28 +126,12 @@ impl ModeMatching {
     ///
     /// Only oscillatory reference modes are paired; real reference modes get `None`.
     pub fn pair(&self, reference: &[Mode], modes: &[Mode]) -> Vec<Option<usize>> {
-        let candidates: Vec<usize> = (0..modes.len())
-            .filter(|&j| {
-                let m = &modes[j];
-                m.is_consistent(self.min_consistency, self.min_consistency)
-            })
-            .collect();
         let refs: Vec<usize> = (0..reference.len())
             .filter(|&i| reference[i].oscillatory)
             .collect();
-        let cost: Vec<Vec<f64>> = refs
-            .iter()
-            .map(|&i| {
-                candidates
-                    .iter()
-                    .map(|&j| self.cost(&reference[i], &modes[j]))
-                    .collect()
-            })
-            .collect();
-        let assigned = assign(&cost, self.max_cost);
         let mut out = vec![None; reference.len()];
-        for (k, a) in assigned.into_iter().enumerate() {
-            out[refs[k]] = a.map(|c| candidates[c]);
+        for (&i, partner) in refs.iter().zip(self.pair_subset(reference, &refs, modes)) {
+            out[i] = partner;
         }
         out
     }
