@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_expert::{Class, Thresholds};
+use fdi_expert::{Class, RuleTests, Thresholds};
 use fdi_outlier::{ModeStatus, StatsParams};
 use fdi_pipeline::{Baseline, Columns, CsvDirectory, PipelineConfig, RecordSource, Report};
 use serde::{Deserialize, Serialize};
@@ -430,31 +430,20 @@ fn render(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
     let _ = writeln!(s);
     let k = &report.comparison.coefficients;
     let _ = writeln!(s, "coefficient              value     rule");
-    let mut row = |name: &str, v: f64, rule: String, hit: bool| {
+    for test in RuleTests::new(k, t).all() {
+        let rule = format!(
+            "{} {:.0e} {}",
+            if test.above { ">" } else { "<" },
+            test.limit,
+            test.role
+        );
         let _ = writeln!(
             s,
-            "{name:<20} {v:>10.3e}     {rule}{}",
-            if hit { "   <- exceeded" } else { "" }
+            "{:<20} {:>10.3e}     {rule}{}",
+            test.name,
+            test.value,
+            if test.exceeded { "   <- exceeded" } else { "" }
         );
-    };
-    // The four "greater than" tests share one layout; n_cc tests "less than".
-    for (name, v, limit, what) in [
-        ("A_dis_chg", k.a_dis_chg, t.a_dis_chg, "failure"),
-        ("B_dis_chg", k.b_dis_chg, t.b_dis_chg, "failure"),
-        ("C_dis_chg", k.c_dis_chg, t.c_dis_chg, "failure"),
-        ("C_disrow_peak", k.c_disrow_peak, t.c_disrow_peak, "sensor"),
-        ("f_chg", k.f_chg, t.f_chg, "structural"),
-    ] {
-        row(name, v, format!("> {limit:.0e} {what}"), v > limit);
-    }
-    match k.n_cc_healthy {
-        Some(h) => row(
-            "n_cc / n_cc_healthy",
-            k.n_cc / h,
-            format!("< {:.0e} single-input actuator dead", t.n_cc_relative),
-            k.n_cc / h < t.n_cc_relative,
-        ),
-        None => row("n_cc", k.n_cc, format!("< {:.0e}", t.n_cc), k.n_cc < t.n_cc),
     }
     let _ = writeln!(s);
     let _ = writeln!(s, "rule trace:");

@@ -263,15 +263,119 @@ impl fmt::Display for Diagnosis {
     }
 }
 
-fn compare(name: &str, value: f64, limit: f64, above: bool) -> (bool, String) {
-    let hit = if above { value > limit } else { value < limit };
-    let sign = match (above, hit) {
-        (true, true) => ">",
-        (true, false) => "<=",
-        (false, true) => "<",
-        (false, false) => ">=",
-    };
-    (hit, format!("{name} = {value:.3e} {sign} {limit:.3e}"))
+/// One coefficient tested against its threshold, as the rules of [`diagnose`] test it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RuleTest {
+    /// The coefficient's name as the paper writes it (`A_dis_chg`, `n_cc / n_cc_healthy`, ...).
+    pub name: &'static str,
+    /// The value tested.
+    pub value: f64,
+    /// The threshold.
+    pub limit: f64,
+    /// `true` when the test fires above the limit, `false` when it fires below (n_cc).
+    pub above: bool,
+    /// Whether the test fired.
+    pub exceeded: bool,
+    /// What the rules use the test for, in a few words.
+    pub role: &'static str,
+}
+
+impl RuleTest {
+    fn new(name: &'static str, value: f64, limit: f64, above: bool, role: &'static str) -> Self {
+        let exceeded = if above { value > limit } else { value < limit };
+        Self {
+            name,
+            value,
+            limit,
+            above,
+            exceeded,
+            role,
+        }
+    }
+}
+
+/// `A_dis_chg = 4.517e4 > 1.000e1`: the value, the comparison that held, the limit.
+impl fmt::Display for RuleTest {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let sign = match (self.above, self.exceeded) {
+            (true, true) => ">",
+            (true, false) => "<=",
+            (false, true) => "<",
+            (false, false) => ">=",
+        };
+        write!(
+            f,
+            "{} = {:.3e} {sign} {:.3e}",
+            self.name, self.value, self.limit
+        )
+    }
+}
+
+/// The six threshold tests of Fig. 6 for one set of coefficients. Reports show them all; the
+/// rules of [`diagnose`] consult them in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RuleTests {
+    /// A_dis_chg above its limit: a failure is present.
+    pub a_dis_chg: RuleTest,
+    /// B_dis_chg above its limit: a failure is present.
+    pub b_dis_chg: RuleTest,
+    /// C_dis_chg above its limit: a failure is present.
+    pub c_dis_chg: RuleTest,
+    /// C_disrow_peak above its limit (with f_chg below): a sensor failure.
+    pub c_disrow_peak: RuleTest,
+    /// f_chg above its limit: structural damage; below: an actuator failure.
+    pub f_chg: RuleTest,
+    /// n_cc (relative to the healthy value when known) below its limit: in a single-input
+    /// system the only actuator is dead.
+    pub n_cc: RuleTest,
+}
+
+impl RuleTests {
+    /// Tests `c` against `t`.
+    pub fn new(c: &Coefficients, t: &Thresholds) -> Self {
+        let failure = "failure present";
+        Self {
+            a_dis_chg: RuleTest::new("A_dis_chg", c.a_dis_chg, t.a_dis_chg, true, failure),
+            b_dis_chg: RuleTest::new("B_dis_chg", c.b_dis_chg, t.b_dis_chg, true, failure),
+            c_dis_chg: RuleTest::new("C_dis_chg", c.c_dis_chg, t.c_dis_chg, true, failure),
+            c_disrow_peak: RuleTest::new(
+                "C_disrow_peak",
+                c.c_disrow_peak,
+                t.c_disrow_peak,
+                true,
+                "sensor failure",
+            ),
+            f_chg: RuleTest::new(
+                "f_chg",
+                c.f_chg,
+                t.f_chg,
+                true,
+                "structural if exceeded, else actuator",
+            ),
+            n_cc: match c.n_cc_healthy {
+                Some(h) => RuleTest::new(
+                    "n_cc / n_cc_healthy",
+                    c.n_cc / h,
+                    t.n_cc_relative,
+                    false,
+                    "single-input actuator dead",
+                ),
+                None => RuleTest::new("n_cc", c.n_cc, t.n_cc, false, "single-input actuator dead"),
+            },
+        }
+    }
+
+    /// The six tests in the order of Table 1.
+    pub fn all(&self) -> [&RuleTest; 6] {
+        [
+            &self.a_dis_chg,
+            &self.b_dis_chg,
+            &self.c_dis_chg,
+            &self.c_disrow_peak,
+            &self.f_chg,
+            &self.n_cc,
+        ]
+    }
 }
 
 /// Applies the Fig. 6 logic.
@@ -283,10 +387,9 @@ pub fn diagnose(c: &Coefficients, evidence: &Evidence, t: &Thresholds) -> Result
         ));
     }
     let mut trace = evidence.notes.clone();
-    let (a, ta) = compare("A_dis_chg", c.a_dis_chg, t.a_dis_chg, true);
-    let (b, tb) = compare("B_dis_chg", c.b_dis_chg, t.b_dis_chg, true);
-    let (cc, tc) = compare("C_dis_chg", c.c_dis_chg, t.c_dis_chg, true);
-    let failure = a || b || cc;
+    let tests = RuleTests::new(c, t);
+    let (ta, tb, tc) = (&tests.a_dis_chg, &tests.b_dis_chg, &tests.c_dis_chg);
+    let failure = ta.exceeded || tb.exceeded || tc.exceeded;
     trace.push(format!(
         "failure test: {ta}, {tb}, {tc}: {}",
         if failure {
@@ -303,8 +406,8 @@ pub fn diagnose(c: &Coefficients, evidence: &Evidence, t: &Thresholds) -> Result
             trace,
         });
     }
-    let (peak, tp) = compare("C_disrow_peak", c.c_disrow_peak, t.c_disrow_peak, true);
-    let (freq, tf) = compare("f_chg", c.f_chg, t.f_chg, true);
+    let (tp, tf) = (&tests.c_disrow_peak, &tests.f_chg);
+    let (peak, freq) = (tp.exceeded, tf.exceeded);
     let row = c
         .c_disrow_peak_row
         .map_or(String::new(), |r| format!(" at row {}", r + 1));
@@ -352,11 +455,8 @@ pub fn diagnose(c: &Coefficients, evidence: &Evidence, t: &Thresholds) -> Result
         "actuator test: {tf}: the identified frequencies moved"
     ));
     if evidence.inputs == 1 {
-        let (small, tn) = match c.n_cc_healthy {
-            Some(h) => compare("n_cc / n_cc_healthy", c.n_cc / h, t.n_cc_relative, false),
-            None => compare("n_cc", c.n_cc, t.n_cc, false),
-        };
-        if small {
+        let tn = &tests.n_cc;
+        if tn.exceeded {
             trace.push(format!(
                 "single-input test: {tn}: the output carries no response to the only input"
             ));

@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use fdi_expert::{Class, Thresholds};
+use fdi_expert::{Class, RuleTests, Thresholds};
 use fdi_outlier::ModeStatus;
 use fdi_pipeline::Report;
 
@@ -80,66 +80,16 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
         h,
         "<h2>Coefficients</h2><table><tr><th class=\"l\">coefficient</th><th>value</th><th>rule</th><th class=\"l\">used for</th></tr>"
     );
-    let rel = k.n_cc_healthy.map(|hv| k.n_cc / hv);
-    let rows: Vec<(&str, f64, String, bool, &str)> = vec![
-        (
-            "A_dis_chg",
-            k.a_dis_chg,
-            format!("&gt; {}", sci(t.a_dis_chg)),
-            k.a_dis_chg > t.a_dis_chg,
-            "failure present",
-        ),
-        (
-            "B_dis_chg",
-            k.b_dis_chg,
-            format!("&gt; {}", sci(t.b_dis_chg)),
-            k.b_dis_chg > t.b_dis_chg,
-            "failure present",
-        ),
-        (
-            "C_dis_chg",
-            k.c_dis_chg,
-            format!("&gt; {}", sci(t.c_dis_chg)),
-            k.c_dis_chg > t.c_dis_chg,
-            "failure present",
-        ),
-        (
-            "C_disrow_peak",
-            k.c_disrow_peak,
-            format!("&gt; {}", sci(t.c_disrow_peak)),
-            k.c_disrow_peak > t.c_disrow_peak,
-            "sensor failure",
-        ),
-        (
-            "f_chg",
-            k.f_chg,
-            format!("&gt; {}", sci(t.f_chg)),
-            k.f_chg > t.f_chg,
-            "structural (exceeded) or actuator (not exceeded)",
-        ),
-        match rel {
-            Some(v) => (
-                "n_cc / n_cc_healthy",
-                v,
-                format!("&lt; {}", sci(t.n_cc_relative)),
-                v < t.n_cc_relative,
-                "dead actuator of a single-input system",
-            ),
-            None => (
-                "n_cc",
-                k.n_cc,
-                format!("&lt; {}", sci(t.n_cc)),
-                k.n_cc < t.n_cc,
-                "dead actuator of a single-input system",
-            ),
-        },
-    ];
-    for (name, value, rule, hit, used) in rows {
+    for test in RuleTests::new(k, t).all() {
         let _ = writeln!(
             h,
-            "<tr><td class=\"l\">{name}</td><td{}>{}</td><td>{rule}</td><td class=\"l\">{used}</td></tr>",
-            if hit { " class=\"hit\"" } else { "" },
-            sci(value)
+            "<tr><td class=\"l\">{}</td><td{}>{}</td><td>{} {}</td><td class=\"l\">{}</td></tr>",
+            escape(test.name),
+            if test.exceeded { " class=\"hit\"" } else { "" },
+            sci(test.value),
+            if test.above { "&gt;" } else { "&lt;" },
+            sci(test.limit),
+            escape(test.role)
         );
     }
     let _ = writeln!(

@@ -170,3 +170,45 @@ fn bad_coefficients_are_errors_not_verdicts() {
     assert!(Coefficients::from_json_str(r#"{"a_dis_chg": 1.0}"#).is_err());
     assert!(Coefficients::from_json_str(r#"{"a_dis_chg": 1, "b_dis_chg": 1, "c_dis_chg": 1, "n_cc": 1, "c_disrow_peak": 1, "f_chg": 1, "extra": 2}"#).is_err());
 }
+
+#[test]
+fn rule_tests_report_each_comparison_on_both_sides_of_its_limit() {
+    use fdi_expert::RuleTests;
+    let t = Thresholds::default();
+    let mut c = healthy();
+    c.a_dis_chg = ABOVE;
+    c.n_cc_healthy = Some(12.0);
+    let tests = RuleTests::new(&c, &t);
+    assert!(tests.a_dis_chg.exceeded);
+    assert_eq!(tests.a_dis_chg.to_string(), "A_dis_chg = 1.000e1 > 1.000e1");
+    assert!(!tests.b_dis_chg.exceeded);
+    assert_eq!(
+        tests.b_dis_chg.to_string(),
+        "B_dis_chg = 1.000e0 <= 1.000e1"
+    );
+    // n_cc fires below its limit, and uses the healthy ratio when the healthy value is known.
+    assert_eq!(tests.n_cc.name, "n_cc / n_cc_healthy");
+    assert_eq!(tests.n_cc.value, 1.0);
+    assert!(!tests.n_cc.exceeded);
+    c.n_cc = 0.5 * t.n_cc_relative * 12.0;
+    let tests = RuleTests::new(&c, &t);
+    assert!(tests.n_cc.exceeded);
+    assert!(tests.n_cc.to_string().contains(" < "));
+    c.n_cc_healthy = None;
+    c.n_cc = t.n_cc;
+    let tests = RuleTests::new(&c, &t);
+    assert_eq!(tests.n_cc.name, "n_cc");
+    assert!(!tests.n_cc.exceeded, "at the limit: not below it");
+    let names: Vec<&str> = tests.all().iter().map(|r| r.name).collect();
+    assert_eq!(
+        names,
+        [
+            "A_dis_chg",
+            "B_dis_chg",
+            "C_dis_chg",
+            "C_disrow_peak",
+            "f_chg",
+            "n_cc"
+        ]
+    );
+}
