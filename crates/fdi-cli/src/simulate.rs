@@ -17,8 +17,11 @@ pub struct SimulateArgs {
     /// Model file (TOML), e.g. fixtures/models/five-dof.toml.
     #[arg(long)]
     model: PathBuf,
-    /// Commanded input: white (unit-variance Gaussian on every actuator), impulse (unit pulse at
-    /// t = 0 on every actuator) or impulse:J (on actuator J only).
+    /// Commanded input: white (unit-variance Gaussian on every actuator), lowpass:F[:N]
+    /// (white noise through an order-N Butterworth low-pass at F Hz, N = 4 by default),
+    /// sweep:F0-F1 (unit-RMS linear sine sweeps from F0 to F1 Hz on actuators 1, 3, ... and from
+    /// F1 to F0 on actuators 2, 4, ..., random start phases), impulse (unit pulse at t = 0 on
+    /// every actuator) or impulse:J (on actuator J only).
     #[arg(long, default_value = "white")]
     excitation: String,
     /// Length of each test (s).
@@ -30,6 +33,10 @@ pub struct SimulateArgs {
     /// Measurement noise as a fraction of each channel's healthy RMS (0.05 = 5 %).
     #[arg(long, default_value_t = 0.0)]
     noise: f64,
+    /// Measurement noise on the recorded inputs as a fraction of each command's RMS; the
+    /// structure still feels the command itself.
+    #[arg(long, default_value_t = 0.0, value_name = "LEVEL")]
+    input_noise: f64,
     /// Number of tests to write.
     #[arg(long, default_value_t = 1)]
     tests: usize,
@@ -37,7 +44,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Fault to inject (repeatable): sensor:I:gain=G, sensor:I:dead, actuator:J:gain=G,
-    /// actuator:J:dead, mass:I:scale=F, spring:I:scale=F (1-based).
+    /// actuator:J:dead, mass:I:scale=F, spring:I:scale=F, element:I:scale=F (1-based).
     #[arg(long = "fault", value_name = "SPEC")]
     faults: Vec<String>,
     /// Significant digits of the written values (default: as many as round-trip exactly).
@@ -86,7 +93,9 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         noise_level: args.noise,
         seed: args.seed,
     };
-    let simulator = Simulator::new(&model, &faults, params)?;
+    let simulator = Simulator::new(&model, &faults, params)?
+        .with_input_noise(args.input_noise)
+        .context("--input-noise")?;
     ensure_dir(&args.out)?;
     let width = args.tests.to_string().len().max(3);
     (0..args.tests).into_par_iter().try_for_each(|k| {

@@ -3,8 +3,8 @@
 use std::fmt;
 use std::str::FromStr;
 
+use crate::change::StructuralChange;
 use crate::error::StructureError;
-use crate::model::StructuralChange;
 
 /// A time interval [start, end) in seconds during which a sensor or actuator fault acts.
 #[derive(Debug, Clone, Copy, PartialEq)]

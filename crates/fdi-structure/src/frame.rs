@@ -3,12 +3,18 @@
 //!
 //! A *frame* has six degrees of freedom per node (ux, uy, uz, rx, ry, rz) and may mix beams and
 //! bars (braces); a *truss* has three (ux, uy, uz) and only bars. Supported degrees of freedom are
-//! removed; the remaining ones are numbered node by node, in the order above.
+//! removed; the remaining ones are numbered node by node, in the order above. A free degree of
+//! freedom may rest on a spring to ground (`[[structure.springs]]`, [`SpringSpec`]), added
+//! before the rotations of a lumped-mass frame are condensed.
 
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, StructureError};
+
+mod springs;
+
+pub use springs::SpringSpec;
 
 /// A translational or rotational direction at a node.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -138,6 +144,8 @@ pub struct FrameModel {
     pub elements: Vec<(ElementKind, [usize; 2], Section, f64)>,
     /// Point masses (0-based node, kg).
     pub point_masses: Vec<(usize, f64)>,
+    /// Springs to ground: free DOF index (before condensation) and stiffness (N/m, N m/rad).
+    pub springs: Vec<(usize, f64)>,
     /// For every node and direction, the index among all free DOFs, or `None` if supported.
     pub dof_map: Vec<[Option<usize>; 6]>,
     /// Number of free degrees of freedom before condensation.
@@ -280,6 +288,7 @@ impl FrameModel {
             nodes,
             elements: out,
             point_masses: masses,
+            springs: Vec::new(),
             dof_map,
             n_free,
             n_dof: kept.len(),
@@ -385,7 +394,11 @@ impl FrameModel {
                 }
             }
         }
-        if !stiffness {
+        if stiffness {
+            for &(g, k) in &self.springs {
+                global[(g, g)] += k;
+            }
+        } else {
             for &(node, m) in &self.point_masses {
                 for d in 0..3 {
                     if let Some(g) = self.dof_map[node][d] {
@@ -537,268 +550,4 @@ fn beam_mass(s: &Section, l: f64) -> Mat<f64> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use std::collections::BTreeMap;
-
-    fn steel() -> Section {
-        Section {
-            e: 2.0e11,
-            g: 8.0e10,
-            density: 7850.0,
-            area: 1e-3,
-            iy: 2e-7,
-            iz: 3e-7,
-            j: 4e-7,
-        }
-    }
-
-    fn cantilever(segments: usize, kind: ElementKind) -> FrameModel {
-        let l = 2.0;
-        let nodes: Vec<[f64; 3]> = (0..=segments)
-            .map(|i| [l * i as f64 / segments as f64, 0.0, 0.0])
-            .collect();
-        let mut sections = BTreeMap::new();
-        sections.insert("s".to_string(), steel());
-        let elements: Vec<ElementSpec> = (0..segments)
-            .map(|i| ElementSpec {
-                kind,
-                nodes: [i + 1, i + 2],
-                section: "s".into(),
-                name: None,
-            })
-            .collect();
-        // A bar line has no lateral stiffness: hold its nodes laterally.
-        let mut supports = vec![SupportSpec {
-            node: 1,
-            fixed: vec![],
-        }];
-        if kind == ElementKind::Bar {
-            for n in 2..=segments + 1 {
-                supports.push(SupportSpec {
-                    node: n,
-                    fixed: vec![Direction::Y, Direction::Z],
-                });
-            }
-        }
-        let dofs = if kind == ElementKind::Beam { 6 } else { 3 };
-        FrameModel::new(
-            dofs,
-            MassModel::Consistent,
-            nodes,
-            &sections,
-            &elements,
-            &supports,
-            &[],
-        )
-        .unwrap()
-    }
-
-    /// Tip deflection under a unit tip load: K u = f.
-    fn tip(model: &FrameModel, direction: Direction) -> f64 {
-        let k = model.stiffness();
-        let tip = model.nodes.len() - 1;
-        let g = model.dof(tip, direction).unwrap();
-        let f = Mat::from_fn(model.n_dof, 1, |i, _| if i == g { 1.0 } else { 0.0 });
-        let u = faer::linalg::solvers::Solve::solve(&k.partial_piv_lu(), &f);
-        u[(g, 0)]
-    }
-
-    #[test]
-    fn beam_tip_deflections_match_beam_theory() {
-        let s = steel();
-        let model = cantilever(4, ElementKind::Beam);
-        // Axial L / EA; bending L^3 / 3EI about each axis (exact for cubic elements). The local
-        // y axis of a horizontal member is vertical, so a global-Z deflection bends about Iz and
-        // a global-Y one about Iy.
-        assert!(
-            (tip(&model, Direction::X) - 2.0 / (s.e * s.area)).abs() < 1e-12 * 2.0 / (s.e * s.area)
-        );
-        let wz = 8.0 / (3.0 * s.e * s.iz);
-        assert!((tip(&model, Direction::Z) - wz).abs() < 1e-9 * wz);
-        let wy = 8.0 / (3.0 * s.e * s.iy);
-        assert!((tip(&model, Direction::Y) - wy).abs() < 1e-9 * wy);
-        let twist = 2.0 / (s.g * s.j);
-        assert!((tip(&model, Direction::Rx) - twist).abs() < 1e-9 * twist);
-    }
-
-    #[test]
-    fn beam_mass_sums_to_the_member_mass_and_frequencies_converge() {
-        let model = cantilever(10, ElementKind::Beam);
-        let m = model.mass();
-        // Rigid translation along y of all nodes (with the fixed root) carries the free mass.
-        let s = steel();
-        let total = s.density * s.area * 2.0;
-        let y: Vec<usize> = (1..model.nodes.len())
-            .map(|n| model.dof(n, Direction::Y).unwrap())
-            .collect();
-        let mut sum = 0.0;
-        for &i in &y {
-            for &j in &y {
-                sum += m[(i, j)];
-            }
-        }
-        // The fixed root drops M_rr = 156 f and twice M_r2 = 54 f, f = element mass / 420.
-        let root_share = total / 10.0 * (156.0 + 2.0 * 54.0) / 420.0;
-        assert!(
-            (sum - (total - root_share)).abs() < 1e-9 * total,
-            "{sum} vs {}",
-            total - root_share
-        );
-        // First bending frequency of a cantilever: (1.8751^2 / 2 pi) sqrt(EI / (rho A L^4)).
-        let k = model.stiffness();
-        let llt = m.llt(faer::Side::Lower).unwrap();
-        let mut x = k.clone();
-        llt.L().solve_lower_triangular_in_place(&mut x);
-        let mut kt = x.transpose().to_owned();
-        llt.L().solve_lower_triangular_in_place(&mut kt);
-        let n = kt.nrows();
-        let sym = Mat::from_fn(n, n, |i, j| 0.5 * (kt[(i, j)] + kt[(j, i)]));
-        let eig = sym.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
-        let f1 = eig[0].sqrt() / (2.0 * std::f64::consts::PI);
-        let exact = 1.875_104_f64.powi(2) / (2.0 * std::f64::consts::PI)
-            * (s.e * s.iy.min(s.iz) / (s.density * s.area * 16.0)).sqrt();
-        assert!((f1 - exact).abs() < 1e-4 * exact, "{f1} vs {exact}");
-    }
-
-    #[test]
-    fn lumped_mass_condenses_rotations_exactly() {
-        // Static condensation keeps the static response of the translations: the tip deflection
-        // of a lumped-mass cantilever is still L^3 / 3EI.
-        let s = steel();
-        let mut sections = BTreeMap::new();
-        sections.insert("s".to_string(), s);
-        let nodes: Vec<[f64; 3]> = (0..=4).map(|i| [0.5 * i as f64, 0.0, 0.0]).collect();
-        let elements: Vec<ElementSpec> = (0..4)
-            .map(|i| ElementSpec {
-                kind: ElementKind::Beam,
-                nodes: [i + 1, i + 2],
-                section: "s".into(),
-                name: None,
-            })
-            .collect();
-        let supports = [SupportSpec {
-            node: 1,
-            fixed: vec![],
-        }];
-        let model = FrameModel::new(
-            6,
-            MassModel::Lumped,
-            nodes,
-            &sections,
-            &elements,
-            &supports,
-            &[],
-        )
-        .unwrap();
-        assert_eq!(model.n_dof, 12);
-        assert!(model.dof(4, Direction::Rz).is_none());
-        let wz = 8.0 / (3.0 * s.e * s.iz);
-        assert!((tip(&model, Direction::Z) - wz).abs() < 1e-9 * wz);
-        // Lumped mass: half of each element at its ends.
-        let m = model.mass();
-        let each = s.density * s.area * 0.5;
-        let tip_z = model.dof(4, Direction::Z).unwrap();
-        assert!((m[(tip_z, tip_z)] - 0.5 * each).abs() < 1e-12);
-        let mid_z = model.dof(2, Direction::Z).unwrap();
-        assert!((m[(mid_z, mid_z)] - each).abs() < 1e-12);
-    }
-
-    #[test]
-    fn bars_carry_axial_load_only() {
-        let s = steel();
-        let model = cantilever(3, ElementKind::Bar);
-        assert!(
-            (tip(&model, Direction::X) - 2.0 / (s.e * s.area)).abs() < 1e-12 * 2.0 / (s.e * s.area)
-        );
-        // A bar rotated in space has the same axial stiffness along its own axis.
-        let mut sections = BTreeMap::new();
-        sections.insert("s".to_string(), s);
-        let dir = [1.0, 2.0, 2.0];
-        let nodes = vec![[0.0; 3], dir];
-        let el = [ElementSpec {
-            kind: ElementKind::Bar,
-            nodes: [1, 2],
-            section: "s".into(),
-            name: None,
-        }];
-        let supports = [SupportSpec {
-            node: 1,
-            fixed: vec![],
-        }];
-        let m = FrameModel::new(
-            3,
-            MassModel::Consistent,
-            nodes,
-            &sections,
-            &el,
-            &supports,
-            &[],
-        )
-        .unwrap();
-        let k = m.stiffness();
-        let e = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
-        let axial: f64 = (0..3)
-            .map(|i| (0..3).map(|j| e[i] * k[(i, j)] * e[j]).sum::<f64>())
-            .sum();
-        assert!((axial - s.e * s.area / 3.0).abs() < 1e-9 * axial);
-    }
-
-    #[test]
-    fn invalid_frames_are_rejected() {
-        let mut sections = BTreeMap::new();
-        sections.insert("s".to_string(), steel());
-        let nodes = vec![[0.0; 3], [1.0, 0.0, 0.0]];
-        let el = |a, b, section: &str| ElementSpec {
-            kind: ElementKind::Beam,
-            nodes: [a, b],
-            section: section.into(),
-            name: None,
-        };
-        let fixed = [SupportSpec {
-            node: 1,
-            fixed: vec![],
-        }];
-        let cases = [
-            (vec![el(1, 3, "s")], "nodes are numbered 1..2"),
-            (vec![el(1, 1, "s")], "must differ"),
-            (vec![el(1, 2, "t")], "unknown section 't'"),
-        ];
-        for (els, needle) in cases {
-            let e = FrameModel::new(
-                6,
-                MassModel::Consistent,
-                nodes.clone(),
-                &sections,
-                &els,
-                &fixed,
-                &[],
-            )
-            .unwrap_err();
-            assert!(e.to_string().contains(needle), "{e}");
-        }
-        let e = FrameModel::new(
-            3,
-            MassModel::Consistent,
-            nodes.clone(),
-            &sections,
-            &[el(1, 2, "s")],
-            &fixed,
-            &[],
-        )
-        .unwrap_err();
-        assert!(e.to_string().contains("a truss has no rotations"), "{e}");
-        let same = vec![[0.0; 3], [0.0; 3]];
-        let e = FrameModel::new(
-            6,
-            MassModel::Consistent,
-            same,
-            &sections,
-            &[el(1, 2, "s")],
-            &fixed,
-            &[],
-        )
-        .unwrap_err();
-        assert!(e.to_string().contains("zero length"), "{e}");
-    }
-}
+mod tests;

@@ -1,8 +1,10 @@
 //! Structural models and their simulation: the first stage of the `fdi` pipeline.
 //!
 //! `fdi-structure` turns a description of a vibrating structure (a lumped spring-mass chain, full
-//! mass and stiffness matrices, or a 3-D frame or truss of beam and bar elements; a damping
-//! model; actuators and sensors) into
+//! mass and stiffness matrices, a mass matrix with stiffness elements (springs, rank-one
+//! elements such as the column lines of a rigid-diaphragm floor), or a 3-D frame or truss of beam
+//! and bar elements, optionally on spring supports; a damping model; actuators and sensors, each
+//! at one degree of freedom or a weighted combination of them) into
 //!
 //! - a modal analysis (natural and damped frequencies, damping ratios, mass-normalised mode
 //!   shapes), see [`Model::modal`];
@@ -10,9 +12,10 @@
 //!   Padé scaling-and-squaring matrix exponential ([`expm`]);
 //! - simulated test records with faults injected (sensor gain or death, actuator gain or death,
 //!   for a whole test or a time window; changed masses, springs or elements) under white,
-//!   band-limited or impulse excitation, with measurement noise whose level is fixed by the
-//!   healthy structure, every record drawn from its own random stream so that results never
-//!   depend on thread count ([`Simulator`]). Large models are simulated in modal coordinates
+//!   band-limited, swept-sine or impulse excitation ([`Excitation`]), with measurement noise
+//!   whose level is fixed by the healthy structure and optional noise on the recorded inputs,
+//!   every record drawn from its own random stream so that results never depend on thread count
+//!   ([`Simulator`]). Large models are simulated in modal coordinates
 //!   ([`ModalStateSpace`]), exactly and in O(n) per sample.
 //!
 //! Later stages (`fdi-era`, `fdi-align`, `fdi-outlier`, `fdi-expert`) never depend on this crate:
@@ -55,7 +58,11 @@
 //! # Ok::<(), fdi_structure::StructureError>(())
 //! ```
 
+mod build;
+mod change;
+mod elements;
 mod error;
+pub mod excitation;
 mod expm;
 mod fault;
 pub mod frame;
@@ -65,19 +72,21 @@ mod model;
 mod simulate;
 mod state_space;
 
+pub use change::StructuralChange;
+pub use elements::{ElementsModel, ElementsSpec, StiffnessElement, StiffnessElementSpec};
 pub use error::{Result, StructureError, describe_toml_error};
+pub use excitation::{Butterworth, Excitation, sweep};
 pub use expm::expm;
 pub use fault::{Fault, Window};
 pub use frame::{
-    Direction, ElementKind, ElementSpec, FrameModel, MassModel, PointMass, Section, SupportSpec,
+    Direction, ElementKind, ElementSpec, FrameModel, MassModel, PointMass, Section, SpringSpec,
+    SupportSpec,
 };
 pub use modal::ModalAnalysis;
 pub use modal_ss::{ModalBlock, ModalStateSpace};
 pub use model::{
     Actuator, ActuatorSpec, Damping, DampingSpec, FrameSpec, Grounding, Model, ModelSpec, Quantity,
-    Sensor, SensorSpec, StructuralChange, Structure, StructureSpec,
+    Sensor, SensorSpec, Structure, StructureSpec,
 };
-pub use simulate::{
-    Butterworth, Excitation, MODAL_ABOVE_DOF, SimulationParams, Simulator, TestRecord, rms,
-};
+pub use simulate::{MODAL_ABOVE_DOF, SimulationParams, Simulator, TestRecord, rms};
 pub use state_space::{DiscreteStateSpace, StateSpace};

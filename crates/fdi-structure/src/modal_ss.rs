@@ -74,7 +74,7 @@ impl Model {
         let mut d = Mat::<f64>::zeros(m, r);
         for (row, s) in self.sensors.iter().enumerate() {
             for i in 0..n {
-                let shape = phi[(s.dof, i)];
+                let shape = s.read(|k| phi[(k, i)]);
                 let (w, z) = (omegas[i], modal.damping_ratios[i]);
                 match s.quantity {
                     Quantity::Displacement => c[(row, 2 * i)] = shape,

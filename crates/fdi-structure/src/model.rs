@@ -26,20 +26,49 @@
 //! numbers, SI units), and `kind = "frame"` or `"truss"` a finite-element model: `nodes`
 //! (coordinates in m), `[structure.sections.NAME]` (e, g, density, area, iy, iz, j),
 //! `[[structure.elements]]` (`kind = "beam"` or `"bar"`, `nodes = [i, j]`, `section`),
-//! `[[structure.supports]]` (`node`, optional `fixed` directions), `[[structure.point_masses]]`
+//! `[[structure.supports]]` (`node`, optional `fixed` directions), `[[structure.springs]]`
+//! (`node`, `direction`, `stiffness`: a spring to ground), `[[structure.point_masses]]`
 //! and `mass = "consistent"` or `"lumped"` (see [`crate::frame`]); its sensors and actuators are
 //! placed by `node` and `direction` (`x`, `y`, `z`, `rx`, `ry`, `rz`), actuators also by a force
 //! `vector = [fx, fy, fz]`. Instead of modal ratios, `uniform = z` puts the same ratio on every
 //! mode and `rayleigh = { mass = a, stiffness = b }` gives C = a M + b K.
+//!
+//! `kind = "elements"` builds K from stiffness elements over a mass matrix (`mass = [[...]]`, or
+//! a diagonal `masses = [...]`), for spring networks and rigid-diaphragm floor models:
+//!
+//! ```toml
+//! [structure]
+//! kind = "elements"
+//! masses = [2.0e4, 2.0e4]
+//! [[structure.elements]]
+//! name = "storey 1"            # optional
+//! stiffness = 3.2e7            # N/m (or N m/rad)
+//! dofs = [1]                   # a spring to ground: k e1 e1'
+//! [[structure.elements]]
+//! stiffness = 2.5e7
+//! dofs = [2, 1]                # a spring between dofs 2 and 1: k w w', w = e2 - e1
+//! [[structure.elements]]
+//! stiffness = 1.0e6
+//! weights = [0.5, -1.0]        # any rank-one element k w w' (one weight per dof)
+//! [[structure.elements]]
+//! dofs = [1, 2]                # a symmetric positive semi-definite matrix over those dofs,
+//! matrix = [[1e5, -1e5], [-1e5, 1e5]]   # times `stiffness` (default 1)
+//! ```
+//!
+//! Sensors may also read a combination of the degrees of freedom, `weights = [...]` (one per
+//! dof) with a `quantity`: a corner accelerometer of a rigid floor reads u_x - y theta.
 
 use std::path::Path;
 
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
+use crate::build::check_weights;
+use crate::change::StructuralChange;
+use crate::elements::{ElementsModel, ElementsSpec};
 use crate::error::{Result, StructureError};
 use crate::frame::{
-    Direction, ElementSpec, FrameModel, MassModel, PointMass, Section, SupportSpec,
+    Direction, ElementSpec, FrameModel, MassModel, PointMass, Section, SpringSpec, SupportSpec,
 };
 
 /// Which ends of a chain are attached to ground by a spring.
@@ -57,7 +86,7 @@ pub enum Grounding {
 }
 
 impl Grounding {
-    fn spring_count(self, masses: usize) -> usize {
+    pub(crate) fn spring_count(self, masses: usize) -> usize {
         match self {
             Grounding::Both => masses + 1,
             Grounding::Left | Grounding::Right => masses,
@@ -90,6 +119,8 @@ pub enum StructureSpec {
     Frame(FrameSpec),
     /// A 3-D pin-jointed truss of bar elements, three DOF per node.
     Truss(FrameSpec),
+    /// A mass matrix and stiffness elements (springs, rank-one elements, element matrices).
+    Elements(ElementsSpec),
 }
 
 /// Nodes, sections, elements, supports and point masses of a frame or truss.
@@ -105,6 +136,9 @@ pub struct FrameSpec {
     /// Supported (fixed) degrees of freedom.
     #[serde(default)]
     pub supports: Vec<SupportSpec>,
+    /// Springs to ground on free degrees of freedom.
+    #[serde(default)]
+    pub springs: Vec<SpringSpec>,
     /// Point masses.
     #[serde(default)]
     pub point_masses: Vec<PointMass>,
@@ -167,7 +201,8 @@ pub enum Quantity {
     Acceleration,
 }
 
-/// A sensor, before validation.
+/// A sensor, before validation: a point sensor at `dof` (or `node` and `direction`), or a
+/// combination `weights` of the degrees of freedom.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorSpec {
@@ -183,6 +218,9 @@ pub struct SensorSpec {
     /// Direction at `node`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub direction: Option<Direction>,
+    /// The measured combination of the degrees of freedom, one weight per dof.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights: Option<Vec<f64>>,
     /// Measured quantity.
     pub quantity: Quantity,
 }
@@ -215,326 +253,6 @@ impl ModelSpec {
     pub fn from_toml_str(text: &str) -> std::result::Result<Self, toml::de::Error> {
         toml::from_str(text)
     }
-
-    /// Validates the description and builds the model.
-    pub fn build(self) -> Result<Model> {
-        let structure = match self.structure {
-            StructureSpec::Chain {
-                masses,
-                springs,
-                grounded,
-            } => {
-                if masses.is_empty() {
-                    return Err(invalid("a chain needs at least one mass"));
-                }
-                check_positive("mass", &masses)?;
-                let expected = grounded.spring_count(masses.len());
-                if springs.len() != expected {
-                    return Err(invalid(format!(
-                        "a chain of {} masses grounded '{}' needs {} springs, found {}",
-                        masses.len(),
-                        grounding_name(grounded),
-                        expected,
-                        springs.len()
-                    )));
-                }
-                check_non_negative("spring", &springs)?;
-                Structure::Chain {
-                    masses,
-                    springs,
-                    grounded,
-                }
-            }
-            StructureSpec::Matrices { mass, stiffness } => {
-                let m = square_symmetric("mass", &mass)?;
-                let k = square_symmetric("stiffness", &stiffness)?;
-                if m.nrows() != k.nrows() {
-                    return Err(invalid(format!(
-                        "mass matrix is {0}x{0} but stiffness matrix is {1}x{1}",
-                        m.nrows(),
-                        k.nrows()
-                    )));
-                }
-                Structure::Matrices {
-                    mass: m,
-                    stiffness: k,
-                }
-            }
-            StructureSpec::Frame(f) => Structure::Frame(build_frame(6, f)?),
-            StructureSpec::Truss(f) => Structure::Frame(build_frame(3, f)?),
-        };
-        let n_dof = structure.n_dof();
-        let damping = match self.damping {
-            DampingSpec::Uniform(z) => {
-                if !(z.is_finite() && (0.0..1.0).contains(&z)) {
-                    return Err(invalid(format!(
-                        "the damping ratio is {z}; it must lie in [0, 1)"
-                    )));
-                }
-                Damping::Modal(vec![z; n_dof])
-            }
-            DampingSpec::Modal(ratios) => {
-                if ratios.len() != n_dof {
-                    return Err(invalid(format!(
-                        "modal damping needs one ratio per mode ({n_dof}), found {}",
-                        ratios.len()
-                    )));
-                }
-                for (i, z) in ratios.iter().enumerate() {
-                    if !(z.is_finite() && (0.0..1.0).contains(z)) {
-                        return Err(invalid(format!(
-                            "damping ratio of mode {} is {z}; it must lie in [0, 1)",
-                            i + 1
-                        )));
-                    }
-                }
-                Damping::Modal(ratios)
-            }
-            DampingSpec::Rayleigh { mass, stiffness } => {
-                if !(mass.is_finite() && stiffness.is_finite() && mass >= 0.0 && stiffness >= 0.0) {
-                    return Err(invalid(
-                        "Rayleigh coefficients must be finite and non-negative",
-                    ));
-                }
-                Damping::Rayleigh { mass, stiffness }
-            }
-        };
-        let mut actuators = Vec::with_capacity(self.actuators.len());
-        for (j, a) in self.actuators.into_iter().enumerate() {
-            if let (Some(node), Some(v), None, None) = (a.node, a.vector, a.direction, a.dof) {
-                if a.weights.is_some()
-                    || v.iter().any(|c| !c.is_finite())
-                    || v.iter().all(|c| *c == 0.0)
-                {
-                    return Err(invalid(format!(
-                        "actuator {}: a force vector must be finite and not zero, without weights",
-                        j + 1
-                    )));
-                }
-                let mut w = vec![0.0; n_dof];
-                for (c, dir) in v.iter().zip([Direction::X, Direction::Y, Direction::Z]) {
-                    if *c != 0.0 {
-                        w[node_dof(&structure, "actuator", j, node, dir)?] = *c;
-                    }
-                }
-                actuators.push(Actuator {
-                    name: a.name.unwrap_or_else(|| format!("u{}", j + 1)),
-                    weights: w,
-                });
-                continue;
-            }
-            let point = match (a.dof, a.node, a.direction) {
-                (Some(dof), None, None) => {
-                    check_dof("actuator", j, dof, n_dof)?;
-                    Some(dof - 1)
-                }
-                (None, Some(node), Some(dir)) => {
-                    Some(node_dof(&structure, "actuator", j, node, dir)?)
-                }
-                (None, None, None) => None,
-                _ => {
-                    return Err(invalid(format!(
-                        "actuator {} needs `dof`, or `node` with `direction`, or `weights`",
-                        j + 1
-                    )));
-                }
-            };
-            let weights = match (point, a.weights) {
-                (Some(dof), None) => {
-                    let mut w = vec![0.0; n_dof];
-                    w[dof] = 1.0;
-                    w
-                }
-                (None, Some(w)) => {
-                    if w.len() != n_dof {
-                        return Err(invalid(format!(
-                            "actuator {} has {} weights; the model has {n_dof} degrees of freedom",
-                            j + 1,
-                            w.len()
-                        )));
-                    }
-                    if w.iter().any(|x| !x.is_finite()) || w.iter().all(|x| *x == 0.0) {
-                        return Err(invalid(format!(
-                            "actuator {} weights must be finite and not all zero",
-                            j + 1
-                        )));
-                    }
-                    w
-                }
-                _ => {
-                    return Err(invalid(format!(
-                        "actuator {} needs exactly one of `dof` (or `node` and `direction`) or \
-                         `weights`",
-                        j + 1
-                    )));
-                }
-            };
-            actuators.push(Actuator {
-                name: a.name.unwrap_or_else(|| format!("u{}", j + 1)),
-                weights,
-            });
-        }
-        let mut sensors = Vec::with_capacity(self.sensors.len());
-        for (i, s) in self.sensors.into_iter().enumerate() {
-            let dof = match (s.dof, s.node, s.direction) {
-                (Some(dof), None, None) => {
-                    check_dof("sensor", i, dof, n_dof)?;
-                    dof - 1
-                }
-                (None, Some(node), Some(dir)) => node_dof(&structure, "sensor", i, node, dir)?,
-                _ => {
-                    return Err(invalid(format!(
-                        "sensor {} needs `dof`, or `node` with `direction`",
-                        i + 1
-                    )));
-                }
-            };
-            sensors.push(Sensor {
-                name: s.name.unwrap_or_else(|| format!("y{}", i + 1)),
-                dof,
-                quantity: s.quantity,
-            });
-        }
-        let model = Model {
-            name: self.name.unwrap_or_else(|| "model".to_string()),
-            structure,
-            damping,
-            actuators,
-            sensors,
-        };
-        // Catch an indefinite mass or stiffness now rather than at first use.
-        model.modal()?;
-        Ok(model)
-    }
-}
-
-fn build_frame(dofs_per_node: usize, f: FrameSpec) -> Result<FrameModel> {
-    FrameModel::new(
-        dofs_per_node,
-        f.mass,
-        f.nodes,
-        &f.sections,
-        &f.elements,
-        &f.supports,
-        &f.point_masses,
-    )
-}
-
-/// The global DOF of `node` (1-based) in `direction` for a frame or truss.
-fn node_dof(
-    structure: &Structure,
-    what: &str,
-    index: usize,
-    node: usize,
-    dir: Direction,
-) -> Result<usize> {
-    let Structure::Frame(frame) = structure else {
-        return Err(invalid(format!(
-            "{what} {} is placed by node, which only frames and trusses have; use `dof`",
-            index + 1
-        )));
-    };
-    if node == 0 || node > frame.nodes.len() {
-        return Err(invalid(format!(
-            "{what} {} is at node {node}; nodes are numbered 1..{}",
-            index + 1,
-            frame.nodes.len()
-        )));
-    }
-    frame.dof(node - 1, dir).ok_or_else(|| {
-        invalid(format!(
-            "{what} {} is at node {node} direction {dir:?}, which is supported or does not exist",
-            index + 1
-        ))
-    })
-}
-
-fn grounding_name(g: Grounding) -> &'static str {
-    match g {
-        Grounding::Both => "both",
-        Grounding::Left => "left",
-        Grounding::Right => "right",
-        Grounding::None => "none",
-    }
-}
-
-fn invalid(msg: impl Into<String>) -> StructureError {
-    StructureError::InvalidModel(msg.into())
-}
-
-fn check_positive(what: &str, values: &[f64]) -> Result<()> {
-    for (i, v) in values.iter().enumerate() {
-        if !(v.is_finite() && *v > 0.0) {
-            return Err(invalid(format!(
-                "{what} {} is {v}; it must be positive",
-                i + 1
-            )));
-        }
-    }
-    Ok(())
-}
-
-fn check_non_negative(what: &str, values: &[f64]) -> Result<()> {
-    for (i, v) in values.iter().enumerate() {
-        if !(v.is_finite() && *v >= 0.0) {
-            return Err(invalid(format!(
-                "{what} {} is {v}; it must be non-negative",
-                i + 1
-            )));
-        }
-    }
-    Ok(())
-}
-
-fn check_dof(what: &str, index: usize, dof: usize, n_dof: usize) -> Result<()> {
-    if dof == 0 || dof > n_dof {
-        return Err(invalid(format!(
-            "{what} {} is at dof {dof}; dofs are numbered 1..{n_dof}",
-            index + 1
-        )));
-    }
-    Ok(())
-}
-
-fn square_symmetric(what: &str, rows: &[Vec<f64>]) -> Result<Mat<f64>> {
-    let n = rows.len();
-    if n == 0 {
-        return Err(invalid(format!("the {what} matrix is empty")));
-    }
-    for (i, r) in rows.iter().enumerate() {
-        if r.len() != n {
-            return Err(invalid(format!(
-                "the {what} matrix has {n} rows but row {} has {} entries",
-                i + 1,
-                r.len()
-            )));
-        }
-        if let Some(j) = r.iter().position(|x| !x.is_finite()) {
-            return Err(invalid(format!(
-                "the {what} matrix entry ({}, {}) is not finite",
-                i + 1,
-                j + 1
-            )));
-        }
-    }
-    let m = Mat::from_fn(n, n, |i, j| rows[i][j]);
-    let scale = m.norm_max().max(f64::MIN_POSITIVE);
-    for i in 0..n {
-        for j in 0..i {
-            if (m[(i, j)] - m[(j, i)]).abs() > 1e-12 * scale {
-                return Err(invalid(format!(
-                    "the {what} matrix is not symmetric: entry ({}, {}) = {} but ({}, {}) = {}",
-                    i + 1,
-                    j + 1,
-                    m[(i, j)],
-                    j + 1,
-                    i + 1,
-                    m[(j, i)]
-                )));
-            }
-        }
-    }
-    Ok(m)
 }
 
 /// The mass and stiffness description of a validated model.
@@ -558,6 +276,8 @@ pub enum Structure {
     },
     /// Finite elements.
     Frame(FrameModel),
+    /// Mass matrix and stiffness elements.
+    Elements(ElementsModel),
 }
 
 impl Structure {
@@ -567,6 +287,7 @@ impl Structure {
             Structure::Chain { masses, .. } => masses.len(),
             Structure::Matrices { mass, .. } => mass.nrows(),
             Structure::Frame(f) => f.n_dof,
+            Structure::Elements(e) => e.mass.nrows(),
         }
     }
 
@@ -578,6 +299,7 @@ impl Structure {
             }),
             Structure::Matrices { mass, .. } => mass.clone(),
             Structure::Frame(f) => f.mass(),
+            Structure::Elements(e) => e.mass.clone(),
         }
     }
 
@@ -620,6 +342,7 @@ impl Structure {
             }
             Structure::Matrices { stiffness, .. } => stiffness.clone(),
             Structure::Frame(f) => f.stiffness(),
+            Structure::Elements(e) => e.stiffness(),
         }
     }
 }
@@ -648,15 +371,52 @@ pub struct Actuator {
     pub weights: Vec<f64>,
 }
 
-/// A measured output.
+/// A measured output: `quantity` of the combination `weights` of the degrees of freedom.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sensor {
     /// Label (`y1`, ... when the file gives none).
     pub name: String,
-    /// 0-based degree of freedom.
-    pub dof: usize,
+    /// The measured combination of the degrees of freedom, one weight per dof; a point sensor
+    /// is a unit vector.
+    pub weights: Vec<f64>,
     /// What is measured.
     pub quantity: Quantity,
+}
+
+impl Sensor {
+    /// A sensor of `quantity` at degree of freedom `dof` (0-based) of a model with `n_dof`.
+    pub fn point(name: impl Into<String>, dof: usize, n_dof: usize, quantity: Quantity) -> Self {
+        Self {
+            name: name.into(),
+            weights: (0..n_dof)
+                .map(|i| if i == dof { 1.0 } else { 0.0 })
+                .collect(),
+            quantity,
+        }
+    }
+
+    /// The degree of freedom (0-based) of a point sensor, `None` for a combination.
+    pub fn dof(&self) -> Option<usize> {
+        let mut nonzero = self.weights.iter().enumerate().filter(|(_, w)| **w != 0.0);
+        match (nonzero.next(), nonzero.next()) {
+            (Some((i, w)), None) => (*w == 1.0).then_some(i),
+            _ => None,
+        }
+    }
+
+    /// The weighted sum of `value(dof)` over the nonzero weights.
+    ///
+    /// The sum starts from its first term rather than from zero so that a point sensor reads
+    /// its degree of freedom bit for bit (signed zeros included), as before sensors had weights.
+    pub(crate) fn read(&self, value: impl Fn(usize) -> f64) -> f64 {
+        self.weights
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| **w != 0.0)
+            .map(|(i, w)| w * value(i))
+            .reduce(|a, b| a + b)
+            .unwrap_or(0.0)
+    }
 }
 
 /// A validated structural model: structure, damping, actuators and sensors.
@@ -740,7 +500,7 @@ impl Model {
     pub fn with_actuators(&self, actuators: Vec<Actuator>) -> Result<Self> {
         for (j, a) in actuators.iter().enumerate() {
             if a.weights.len() != self.n_dof() || a.weights.iter().any(|w| !w.is_finite()) {
-                return Err(invalid(format!(
+                return Err(StructureError::InvalidModel(format!(
                     "actuator {} must have {} finite weights",
                     j + 1,
                     self.n_dof()
@@ -756,7 +516,7 @@ impl Model {
     /// The same structure with another set of sensors.
     pub fn with_sensors(&self, sensors: Vec<Sensor>) -> Result<Self> {
         for (i, s) in sensors.iter().enumerate() {
-            check_dof("sensor", i, s.dof + 1, self.n_dof())?;
+            check_weights("sensor", i, &s.weights, self.n_dof())?;
         }
         Ok(Self {
             sensors,
@@ -776,142 +536,5 @@ impl Model {
         };
         model.modal()?;
         Ok(model)
-    }
-}
-
-/// A change of the structure itself: the paper's "structural damage".
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum StructuralChange {
-    /// Scale mass `index` (0-based) of a chain, or diagonal entry (index, index) of a full M.
-    Mass {
-        /// 0-based mass or dof.
-        index: usize,
-        /// Factor (0.5 halves it).
-        scale: f64,
-    },
-    /// Scale spring `index` (0-based, file order) of a chain.
-    Spring {
-        /// 0-based spring.
-        index: usize,
-        /// Factor.
-        scale: f64,
-    },
-    /// Scale entry (row, col) and its mirror of a full mass matrix.
-    MassEntry {
-        /// 0-based row.
-        row: usize,
-        /// 0-based column.
-        col: usize,
-        /// Factor.
-        scale: f64,
-    },
-    /// Scale the stiffness of element `index` (0-based) of a frame or truss, e.g. a brace whose
-    /// bolted connection loosened.
-    Element {
-        /// 0-based element.
-        index: usize,
-        /// Factor.
-        scale: f64,
-    },
-    /// Scale entry (row, col) and its mirror of a full stiffness matrix.
-    StiffnessEntry {
-        /// 0-based row.
-        row: usize,
-        /// 0-based column.
-        col: usize,
-        /// Factor.
-        scale: f64,
-    },
-}
-
-impl StructuralChange {
-    fn apply(&self, structure: &mut Structure) -> Result<()> {
-        let check_scale = |scale: f64, positive: bool| -> Result<()> {
-            if !scale.is_finite() || scale < 0.0 || (positive && scale == 0.0) {
-                Err(invalid(format!(
-                    "scale factor {scale} must be finite and {}",
-                    if positive { "positive" } else { "non-negative" }
-                )))
-            } else {
-                Ok(())
-            }
-        };
-        let n = structure.n_dof();
-        let range = |what: &'static str, index: usize, count: usize| -> Result<()> {
-            if index >= count {
-                Err(StructureError::IndexOutOfRange {
-                    what,
-                    index: index + 1,
-                    count,
-                })
-            } else {
-                Ok(())
-            }
-        };
-        match (*self, structure) {
-            (StructuralChange::Mass { index, scale }, Structure::Chain { masses, .. }) => {
-                check_scale(scale, true)?;
-                range("mass", index, masses.len())?;
-                masses[index] *= scale;
-            }
-            (StructuralChange::Mass { index, scale }, Structure::Matrices { mass, .. }) => {
-                check_scale(scale, true)?;
-                range("mass", index, n)?;
-                mass[(index, index)] *= scale;
-            }
-            (StructuralChange::Spring { index, scale }, Structure::Chain { springs, .. }) => {
-                check_scale(scale, false)?;
-                range("spring", index, springs.len())?;
-                springs[index] *= scale;
-            }
-            (StructuralChange::Element { index, scale }, Structure::Frame(f)) => {
-                check_scale(scale, false)?;
-                range("element", index, f.elements.len())?;
-                f.elements[index].3 *= scale;
-            }
-            (StructuralChange::Element { .. }, _) => {
-                return Err(invalid("only frames and trusses have elements"));
-            }
-            (
-                StructuralChange::Mass { .. } | StructuralChange::Spring { .. },
-                Structure::Frame(_),
-            ) => {
-                return Err(invalid(
-                    "a frame or truss has elements, not masses and springs: scale an element",
-                ));
-            }
-            (StructuralChange::Spring { .. }, Structure::Matrices { .. }) => {
-                return Err(invalid(
-                    "a matrix model has no springs: scale a stiffness entry instead",
-                ));
-            }
-            (StructuralChange::MassEntry { row, col, scale }, Structure::Matrices { mass, .. }) => {
-                check_scale(scale, true)?;
-                range("mass matrix row", row, n)?;
-                range("mass matrix column", col, n)?;
-                mass[(row, col)] *= scale;
-                if row != col {
-                    mass[(col, row)] *= scale;
-                }
-            }
-            (
-                StructuralChange::StiffnessEntry { row, col, scale },
-                Structure::Matrices { stiffness, .. },
-            ) => {
-                check_scale(scale, false)?;
-                range("stiffness matrix row", row, n)?;
-                range("stiffness matrix column", col, n)?;
-                stiffness[(row, col)] *= scale;
-                if row != col {
-                    stiffness[(col, row)] *= scale;
-                }
-            }
-            (StructuralChange::MassEntry { .. } | StructuralChange::StiffnessEntry { .. }, _) => {
-                return Err(invalid(
-                    "matrix entries can be scaled only in a matrix model; scale a mass or spring",
-                ));
-            }
-        }
-        Ok(())
     }
 }

@@ -69,14 +69,23 @@ impl Model {
         let mut d = Mat::<f64>::zeros(p, r);
         for (row, s) in self.sensors.iter().enumerate() {
             match s.quantity {
-                Quantity::Displacement => c[(row, s.dof)] = 1.0,
-                Quantity::Velocity => c[(row, n + s.dof)] = 1.0,
+                Quantity::Displacement => {
+                    for (j, w) in s.weights.iter().enumerate() {
+                        c[(row, j)] = *w;
+                    }
+                }
+                Quantity::Velocity => {
+                    for (j, w) in s.weights.iter().enumerate() {
+                        c[(row, n + j)] = *w;
+                    }
+                }
+                // The weighted sum of the rows of q'' = A_vel x + B_vel u.
                 Quantity::Acceleration => {
                     for j in 0..2 * n {
-                        c[(row, j)] = a[(n + s.dof, j)];
+                        c[(row, j)] = s.read(|i| a[(n + i, j)]);
                     }
                     for j in 0..r {
-                        d[(row, j)] = b[(n + s.dof, j)];
+                        d[(row, j)] = s.read(|i| b[(n + i, j)]);
                     }
                 }
             }

@@ -68,10 +68,7 @@ fn steel_frame_fixture_is_what_it_says() {
     let fdi_structure::Structure::Frame(frame) = model.structure() else {
         panic!("not a frame")
     };
-    assert_eq!(
-        model.sensors()[19].dof,
-        frame.dof(13, Direction::X).unwrap()
-    );
+    assert_eq!(model.sensors()[19].dof(), frame.dof(13, Direction::X));
     // The hammer acts along [0.7, 0.7, 0] at node 18.
     let w = &model.actuators()[0].weights;
     assert_eq!(w[frame.dof(17, Direction::X).unwrap()], 0.7);

@@ -2,9 +2,14 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 mod common;
+mod elements;
 mod faults;
 mod frames;
 mod modal;
 mod models;
 mod properties;
 mod response;
+mod robustness;
+mod sensors;
+mod springs;
+mod sweep;

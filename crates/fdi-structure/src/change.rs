@@ -1,0 +1,211 @@
+//! Structural changes: the paper's "structural damage", applied to a validated structure.
+
+use faer::Mat;
+
+use crate::build::invalid;
+use crate::elements::ElementsModel;
+use crate::error::{Result, StructureError};
+use crate::frame::FrameModel;
+use crate::model::Structure;
+
+/// A change of the structure itself: the paper's "structural damage".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StructuralChange {
+    /// Scale mass `index` (0-based) of a chain, or diagonal entry (index, index) of a full M (a
+    /// matrix or elements model).
+    Mass {
+        /// 0-based mass or dof.
+        index: usize,
+        /// Factor (0.5 halves it).
+        scale: f64,
+    },
+    /// Scale spring `index` (0-based, file order) of a chain, or support spring `index` of a
+    /// frame or truss.
+    Spring {
+        /// 0-based spring.
+        index: usize,
+        /// Factor.
+        scale: f64,
+    },
+    /// Scale entry (row, col) and its mirror of a full mass matrix (a matrix or elements model).
+    MassEntry {
+        /// 0-based row.
+        row: usize,
+        /// 0-based column.
+        col: usize,
+        /// Factor.
+        scale: f64,
+    },
+    /// Scale the stiffness of element `index` (0-based) of a frame, truss or elements model, e.g.
+    /// a brace whose bolted connection loosened or a column line that cracked.
+    Element {
+        /// 0-based element.
+        index: usize,
+        /// Factor.
+        scale: f64,
+    },
+    /// Scale entry (row, col) and its mirror of a full stiffness matrix.
+    StiffnessEntry {
+        /// 0-based row.
+        row: usize,
+        /// 0-based column.
+        col: usize,
+        /// Factor.
+        scale: f64,
+    },
+}
+
+impl StructuralChange {
+    pub(crate) fn apply(&self, structure: &mut Structure) -> Result<()> {
+        match structure {
+            Structure::Chain {
+                masses, springs, ..
+            } => self.apply_chain(masses, springs),
+            Structure::Matrices { mass, stiffness } => self.apply_matrices(mass, stiffness),
+            Structure::Frame(f) => self.apply_frame(f),
+            Structure::Elements(e) => self.apply_elements(e),
+        }
+    }
+
+    fn apply_chain(&self, masses: &mut [f64], springs: &mut [f64]) -> Result<()> {
+        match *self {
+            StructuralChange::Mass { index, scale } => {
+                check_scale(scale, true)?;
+                range("mass", index, masses.len())?;
+                masses[index] *= scale;
+            }
+            StructuralChange::Spring { index, scale } => {
+                check_scale(scale, false)?;
+                range("spring", index, springs.len())?;
+                springs[index] *= scale;
+            }
+            StructuralChange::Element { .. } => return Err(no_elements()),
+            StructuralChange::MassEntry { .. } | StructuralChange::StiffnessEntry { .. } => {
+                return Err(no_entries());
+            }
+        }
+        Ok(())
+    }
+
+    fn apply_matrices(&self, mass: &mut Mat<f64>, stiffness: &mut Mat<f64>) -> Result<()> {
+        match *self {
+            StructuralChange::Mass { index, scale } => {
+                check_scale(scale, true)?;
+                range("mass", index, mass.nrows())?;
+                mass[(index, index)] *= scale;
+            }
+            StructuralChange::Spring { .. } => {
+                return Err(invalid(
+                    "a matrix model has no springs: scale a stiffness entry instead",
+                ));
+            }
+            StructuralChange::MassEntry { row, col, scale } => {
+                check_scale(scale, true)?;
+                scale_entry(mass, "mass", row, col, scale)?;
+            }
+            StructuralChange::StiffnessEntry { row, col, scale } => {
+                check_scale(scale, false)?;
+                scale_entry(stiffness, "stiffness", row, col, scale)?;
+            }
+            StructuralChange::Element { .. } => return Err(no_elements()),
+        }
+        Ok(())
+    }
+
+    fn apply_frame(&self, f: &mut FrameModel) -> Result<()> {
+        match *self {
+            StructuralChange::Element { index, scale } => {
+                check_scale(scale, false)?;
+                range("element", index, f.elements.len())?;
+                f.elements[index].3 *= scale;
+            }
+            StructuralChange::Spring { index, scale } if !f.springs.is_empty() => {
+                check_scale(scale, false)?;
+                range("spring", index, f.springs.len())?;
+                f.springs[index].1 *= scale;
+            }
+            StructuralChange::Mass { .. } | StructuralChange::Spring { .. } => {
+                return Err(invalid(
+                    "a frame or truss has elements, not masses and springs: scale an element",
+                ));
+            }
+            StructuralChange::MassEntry { .. } | StructuralChange::StiffnessEntry { .. } => {
+                return Err(no_entries());
+            }
+        }
+        Ok(())
+    }
+
+    fn apply_elements(&self, e: &mut ElementsModel) -> Result<()> {
+        match *self {
+            StructuralChange::Element { index, scale } => {
+                check_scale(scale, false)?;
+                range("element", index, e.elements.len())?;
+                e.elements[index].stiffness *= scale;
+            }
+            StructuralChange::Mass { index, scale } => {
+                check_scale(scale, true)?;
+                range("mass", index, e.mass.nrows())?;
+                e.mass[(index, index)] *= scale;
+            }
+            StructuralChange::MassEntry { row, col, scale } => {
+                check_scale(scale, true)?;
+                scale_entry(&mut e.mass, "mass", row, col, scale)?;
+            }
+            StructuralChange::Spring { .. } | StructuralChange::StiffnessEntry { .. } => {
+                return Err(invalid(
+                    "an elements model has stiffness elements, not springs or stiffness \
+                     entries: scale an element",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn check_scale(scale: f64, positive: bool) -> Result<()> {
+    if !scale.is_finite() || scale < 0.0 || (positive && scale == 0.0) {
+        Err(invalid(format!(
+            "scale factor {scale} must be finite and {}",
+            if positive { "positive" } else { "non-negative" }
+        )))
+    } else {
+        Ok(())
+    }
+}
+
+fn range(what: &'static str, index: usize, count: usize) -> Result<()> {
+    if index >= count {
+        Err(StructureError::IndexOutOfRange {
+            what,
+            index: index + 1,
+            count,
+        })
+    } else {
+        Ok(())
+    }
+}
+
+/// Scales entry (row, col) of a symmetric matrix and its mirror.
+fn scale_entry(m: &mut Mat<f64>, what: &str, row: usize, col: usize, scale: f64) -> Result<()> {
+    let n = m.nrows();
+    let (row_what, col_what) = match what {
+        "mass" => ("mass matrix row", "mass matrix column"),
+        _ => ("stiffness matrix row", "stiffness matrix column"),
+    };
+    range(row_what, row, n)?;
+    range(col_what, col, n)?;
+    m[(row, col)] *= scale;
+    if row != col {
+        m[(col, row)] *= scale;
+    }
+    Ok(())
+}
+
+fn no_elements() -> StructureError {
+    invalid("only frames, trusses and elements models have elements")
+}
+
+fn no_entries() -> StructureError {
+    invalid("matrix entries can be scaled only in a matrix model; scale a mass or spring")
+}

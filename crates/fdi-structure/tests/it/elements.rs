@@ -1,0 +1,244 @@
+//! The `kind = "elements"` structure: springs, rank-one elements and element matrices.
+
+use fdi_structure::{Model, StructuralChange};
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+/// Two masses between three springs (ground-1, 1-2, 2-ground), as elements.
+const ELEMENTS: &str = r#"
+[structure]
+kind = "elements"
+masses = [2.0, 1.0]
+[[structure.elements]]
+name = "left wall"
+stiffness = 10.0
+dofs = [1]
+[[structure.elements]]
+stiffness = 20.0
+dofs = [2, 1]
+[[structure.elements]]
+stiffness = 30.0
+dofs = [2]
+[damping]
+uniform = 0.01
+[[actuators]]
+dof = 1
+[[sensors]]
+dof = 2
+quantity = "velocity"
+"#;
+
+fn err(text: &str) -> String {
+    Model::from_toml_str(text).unwrap_err().to_string()
+}
+
+fn with_elements(body: &str) -> String {
+    format!(
+        "[structure]\nkind = \"elements\"\nmasses = [2.0, 1.0]\n{body}\n[damping]\nuniform = \
+         0.01\n[[actuators]]\ndof = 1\n[[sensors]]\ndof = 2\nquantity = \"velocity\"\n"
+    )
+}
+
+#[test]
+fn springs_as_elements_match_the_chain_and_the_closed_form() {
+    let elements = Model::from_toml_str(ELEMENTS).unwrap();
+    let chain = Model::from_toml_str(&ELEMENTS.replace(
+        "kind = \"elements\"\nmasses = [2.0, 1.0]\n[[structure.elements]]\nname = \"left \
+             wall\"\nstiffness = 10.0\ndofs = [1]\n[[structure.elements]]\nstiffness = 20.0\ndofs \
+             = [2, 1]\n[[structure.elements]]\nstiffness = 30.0\ndofs = [2]",
+        "kind = \"chain\"\nmasses = [2.0, 1.0]\nsprings = [10.0, 20.0, 30.0]\ngrounded = \
+             \"both\"",
+    ))
+    .unwrap();
+    assert_eq!(elements.stiffness_matrix(), chain.stiffness_matrix());
+    assert_eq!(elements.mass_matrix(), chain.mass_matrix());
+    // det(K - w^2 M) = (30 - 2 w^2)(50 - w^2) - 400 = 0: w^2 = 10 and 55.
+    let f = elements.modal().unwrap().natural_frequencies_hz;
+    assert!((f[0] - 10f64.sqrt() / TWO_PI).abs() < 1e-12, "{}", f[0]);
+    assert!((f[1] - 55f64.sqrt() / TWO_PI).abs() < 1e-12, "{}", f[1]);
+}
+
+#[test]
+fn weights_and_matrices_are_the_same_spring() {
+    let spring = "[[structure.elements]]\nstiffness = 10.0\ndofs = [1]\n[[structure.elements]]\n\
+                  stiffness = 30.0\ndofs = [2]\n";
+    let forms = [
+        "[[structure.elements]]\nstiffness = 20.0\ndofs = [1, 2]",
+        "[[structure.elements]]\nstiffness = 20.0\nweights = [-1.0, 1.0]",
+        "[[structure.elements]]\nstiffness = 20.0\ndofs = [1, 2]\nmatrix = [[1.0, -1.0], [-1.0, \
+         1.0]]",
+        "[[structure.elements]]\ndofs = [2, 1]\nmatrix = [[20.0, -20.0], [-20.0, 20.0]]",
+    ];
+    // K = [[30, -20], [-20, 50]], written out by hand.
+    let want = [[30.0, -20.0], [-20.0, 50.0]];
+    for form in forms {
+        let k = Model::from_toml_str(&with_elements(&format!("{spring}{form}")))
+            .unwrap()
+            .stiffness_matrix();
+        for (i, row) in want.iter().enumerate() {
+            for (j, w) in row.iter().enumerate() {
+                assert_eq!(k[(i, j)], *w, "{form}: entry ({i}, {j})");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_symmetric_rigid_floor_separates_into_x_y_and_torsion() {
+    // One rigid floor, DOFs (u_x, u_y, theta) at its centre of mass; x column lines at
+    // y = -3 and +3 m (k each), y lines at x = -5 and +5 m (k' each). Each line is k w w' on
+    // its drift: w = e_x - y e_theta for an x line, e_y + x e_theta for a y line.
+    let (m, j, k, kp) = (1.0e5f64, 2.0e6f64, 2.0e7f64, 3.0e7f64);
+    let text = format!(
+        r#"
+[structure]
+kind = "elements"
+mass = [[{m}, 0.0, 0.0], [0.0, {m}, 0.0], [0.0, 0.0, {j}]]
+[[structure.elements]]
+stiffness = {k}
+weights = [1.0, 0.0, 3.0]
+[[structure.elements]]
+stiffness = {k}
+weights = [1.0, 0.0, -3.0]
+[[structure.elements]]
+stiffness = {kp}
+weights = [0.0, 1.0, -5.0]
+[[structure.elements]]
+stiffness = {kp}
+weights = [0.0, 1.0, 5.0]
+[damping]
+uniform = 0.01
+"#
+    );
+    let model = Model::from_toml_str(&text).unwrap();
+    let mut want = [
+        (2.0 * k / m).sqrt(),
+        (2.0 * kp / m).sqrt(),
+        ((2.0 * k * 9.0 + 2.0 * kp * 25.0) / j).sqrt(),
+    ];
+    want.sort_by(f64::total_cmp);
+    let f = model.modal().unwrap().natural_frequencies_hz;
+    for (got, w) in f.iter().zip(want) {
+        assert!(
+            (got - w / TWO_PI).abs() < 1e-10 * w,
+            "{got} vs {}",
+            w / TWO_PI
+        );
+    }
+}
+
+#[test]
+fn element_faults_scale_one_element() {
+    // One mass on two ground springs (300 and 100 N/m): halving the second leaves 350 N/m.
+    let text = r#"
+[structure]
+kind = "elements"
+masses = [1.0]
+[[structure.elements]]
+stiffness = 300.0
+dofs = [1]
+[[structure.elements]]
+name = "weak"
+stiffness = 100.0
+weights = [1.0]
+[damping]
+uniform = 0.02
+"#;
+    let model = Model::from_toml_str(text).unwrap();
+    let fault: fdi_structure::Fault = "element:2:scale=0.5".parse().unwrap();
+    let fdi_structure::Fault::Structural(change) = fault else {
+        panic!("not structural")
+    };
+    let f = model.with_changes(&[change]).unwrap().modal().unwrap();
+    assert!((f.natural_frequencies_hz[0] - 350f64.sqrt() / TWO_PI).abs() < 1e-12);
+    // A mass change of an elements model scales the diagonal of M: 400 N/m on 2 kg.
+    let heavier = model
+        .with_changes(&[StructuralChange::Mass {
+            index: 0,
+            scale: 2.0,
+        }])
+        .unwrap();
+    let f = heavier.modal().unwrap().natural_frequencies_hz[0];
+    assert!((f - 200f64.sqrt() / TWO_PI).abs() < 1e-12);
+    for (change, needle) in [
+        (
+            StructuralChange::Element {
+                index: 2,
+                scale: 0.5,
+            },
+            "element 3 is out of range: the model has 2",
+        ),
+        (
+            StructuralChange::Spring {
+                index: 0,
+                scale: 0.5,
+            },
+            "scale an element",
+        ),
+    ] {
+        let e = model.with_changes(&[change]).unwrap_err().to_string();
+        assert!(e.contains(needle), "{e}");
+    }
+}
+
+#[test]
+fn invalid_elements_are_rejected_by_number() {
+    let cases = [
+        (
+            "[[structure.elements]]\nstiffness = 1.0\ndofs = [1, 3]",
+            "element 1 is at dof 3; dofs are numbered 1..2",
+        ),
+        (
+            "[[structure.elements]]\nname = \"brace\"\nstiffness = 1.0\ndofs = [2, 2]",
+            "element 1 ('brace') lists dof 2 twice",
+        ),
+        (
+            "[[structure.elements]]\nstiffness = 1.0\nweights = [1.0]",
+            "element 1 has 1 weights; the model has 2 degrees of freedom",
+        ),
+        (
+            "[[structure.elements]]\nstiffness = 0.0\ndofs = [1]",
+            "element 1 has stiffness 0; it must be positive",
+        ),
+        (
+            "[[structure.elements]]\ndofs = [1]",
+            "element 1 needs a `stiffness`",
+        ),
+        (
+            "[[structure.elements]]\nstiffness = 1.0\ndofs = [1]\nweights = [1.0, 0.0]",
+            "element 1 needs exactly one of",
+        ),
+        (
+            "[[structure.elements]]\nstiffness = 1.0\ndofs = [1]\n[[structure.elements]]\ndofs = \
+             [1, 2]\nmatrix = [[1.0, 2.0], [0.0, 1.0]]",
+            "element 2 matrix is not symmetric",
+        ),
+        (
+            "[[structure.elements]]\ndofs = [1, 2]\nmatrix = [[1.0, 2.0], [2.0, 1.0]]",
+            "element 1 matrix is not positive semi-definite",
+        ),
+        (
+            "[[structure.elements]]\ndofs = [1, 2]\nmatrix = [[1.0]]",
+            "element 1 has 2 dofs but its matrix has 1 rows",
+        ),
+        (
+            "[[structure.elements]]\nstiffness = 1.0\ndofs = [1, 2]\ncolour = 3",
+            "colour",
+        ),
+    ];
+    for (body, needle) in cases {
+        let e = err(&with_elements(body));
+        assert!(e.contains(needle), "expected '{needle}' in: {e}");
+    }
+    let both = with_elements("[[structure.elements]]\nstiffness = 1.0\ndofs = [1]")
+        .replace("masses = [2.0, 1.0]", "masses = [2.0, 1.0]\nmass = [[2.0]]");
+    assert!(err(&both).contains("exactly one of `mass`"));
+    // A spring network may still leave a mechanism; only a negative K is rejected.
+    let free = Model::from_toml_str(&with_elements(
+        "[[structure.elements]]\nstiffness = 6.0\ndofs = [1, 2]",
+    ))
+    .unwrap();
+    let f = free.modal().unwrap().natural_frequencies_hz;
+    // Free-free pair: w^2 = k (1/m1 + 1/m2) = 6 * 1.5.
+    assert!(f[0].abs() < 1e-6 && (f[1] - 9f64.sqrt() / TWO_PI).abs() < 1e-12);
+}
