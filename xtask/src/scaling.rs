@@ -153,8 +153,8 @@ fn measure(m: usize, n: usize, count: usize, samples: usize) -> Result<([f64; 5]
     };
     let blocks = (n.div_ceil(INPUTS) + 10).max(20);
     let mut config = PipelineConfig::default();
-    config.identification.alpha = blocks;
-    config.identification.beta = blocks;
+    config.identification.alpha = Some(blocks);
+    config.identification.beta = Some(blocks);
     config.identification.order = Some(n);
     let pipeline = config.check()?;
     let mut runs: Vec<[f64; 5]> = Vec::new();

@@ -138,6 +138,8 @@ pub fn run(args: &[String]) -> Result<()> {
                     },
                     "n_cc_relative": k.n_cc_healthy.map(|h| k.n_cc / h),
                     "diagnosis": {"class": d.class, "sensor": d.sensor.map(|s| s + 1), "detail": d.detail},
+                    "evidence": c.report.gains,
+                    "trace": d.trace,
                     "paper": paper.map(|p| {
                         let mut m = serde_json::Map::new();
                         for (key, v) in KEYS.iter().zip(p.values) {

@@ -82,6 +82,17 @@ pub fn run(args: &[String]) -> Result<()> {
     let table = paper()?;
     print!("{}", render(&result, &table));
     if o.verbose {
+        let mut seen = std::collections::BTreeSet::new();
+        for c in &result.cases {
+            if seen.insert(c.system.clone()) {
+                println!(
+                    "{}: {}; {}",
+                    c.system,
+                    c.sizes.describe_observer(),
+                    c.sizes.describe_hankel(c.dt)
+                );
+            }
+        }
         print!("{}", modes(&result));
     }
     if let Some(path) = &o.json {

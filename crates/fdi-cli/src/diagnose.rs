@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_expert::{Class, RuleTests, Thresholds};
+use fdi_expert::{Class, RuleTests, Rules, Thresholds};
 use fdi_outlier::{ModeStatus, StatsParams};
 use fdi_pipeline::{Baseline, Columns, CsvDirectory, PipelineConfig, RecordSource, Report};
 use serde::{Deserialize, Serialize};
@@ -53,6 +53,14 @@ pub struct AnalysisArgs {
     /// or paper (the published estimator).
     #[arg(long, value_name = "robust|paper")]
     stats: Option<String>,
+    /// OKID observer order. Default: the minimum of the information criterion (BIC) of the
+    /// one-step prediction residual on a few healthy tests.
+    #[arg(long = "observer-order", value_name = "P")]
+    observer_order: Option<usize>,
+    /// Hankel block rows and columns. Default: chosen from the healthy tests (several periods
+    /// of the slowest mode, within the decay of the Markov parameters).
+    #[arg(long, value_name = "ALPHA,BETA")]
+    hankel: Option<String>,
     /// Full pipeline settings (TOML); the options above override it.
     #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
@@ -64,6 +72,8 @@ impl AnalysisArgs {
             || self.segments.is_some()
             || self.stats.is_some()
             || self.config.is_some()
+            || self.observer_order.is_some()
+            || self.hankel.is_some()
     }
 
     fn apply(&self, mut config: PipelineConfig) -> Result<PipelineConfig> {
@@ -78,6 +88,15 @@ impl AnalysisArgs {
         }
         if let Some(k) = self.segments {
             config.preparation.segments = k;
+        }
+        if let Some(p) = self.observer_order {
+            config.identification.observer_order = Some(p);
+        }
+        if let Some(text) = &self.hankel {
+            let (alpha, beta) = crate::identify::parse_pair(text).context("--hankel")?;
+            config.identification.alpha = Some(alpha);
+            config.identification.beta = Some(beta);
+            config.identification.stride = None;
         }
         match self.stats.as_deref() {
             None => {}
@@ -140,6 +159,10 @@ pub struct DiagnoseArgs {
     /// Decision thresholds (TOML; missing keys keep the paper's Table 3 values).
     #[arg(long, value_name = "FILE.toml")]
     thresholds: Option<PathBuf>,
+    /// Decision rules: improved (default: frequencies in the failure test, coordinate-free
+    /// gains first) or paper (the published Fig. 6 exactly).
+    #[arg(long, value_name = "improved|paper")]
+    rules: Option<Rules>,
     /// Write the result as JSON.
     #[arg(long, value_name = "OUT.json")]
     json: Option<PathBuf>,
@@ -219,6 +242,8 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
         b.outputs,
         b.dt
     );
+    outln!("{}", b.sizes.describe_observer());
+    outln!("{}", b.sizes.describe_hankel(b.dt));
     outln!("order {} ({})", b.order, b.order_rule);
     let freqs: Vec<String> = b
         .reference_frequencies_hz
@@ -226,6 +251,9 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
         .map(|f| format!("{f:.4}"))
         .collect();
     outln!("reference frequencies (Hz): {}", freqs.join(", "));
+    for w in &b.warnings {
+        outln!("warning: {w}");
+    }
     outln!("written to {}", args.out.display());
     Ok(ExitCode::SUCCESS)
 }
@@ -271,8 +299,8 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         (Some(path), _) => {
             if args.analysis.given() {
                 bail!(
-                    "--order, --segments, --stats and --config are fixed by the baseline {}; \
-                     build a new baseline to change them",
+                    "--order, --segments, --stats, --observer-order, --hankel and --config are \
+                     fixed by the baseline {}; build a new baseline to change them",
                     path.display()
                 );
             }
@@ -303,6 +331,9 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     let mut config = baseline.config.clone();
     if let Some(t) = thresholds {
         config.thresholds = t;
+    }
+    if let Some(rules) = args.rules {
+        config.rules = rules;
     }
     let pipeline = config.clone().check()?;
     let current = open(&args.current, &columns)?;
@@ -413,15 +444,6 @@ fn figures(report: &Report) -> Result<Vec<(String, String, String)>> {
     ])
 }
 
-fn status_name(s: ModeStatus) -> &'static str {
-    match s {
-        ModeStatus::Included => "compared",
-        ModeStatus::Missing => "missing",
-        ModeStatus::PoorlyExcited => "poorly excited",
-        ModeStatus::Unusable => "no healthy scatter",
-    }
-}
-
 /// The terminal report: the verdict first, then the coefficients, the trace and the modes.
 fn render(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
     let mut s = String::new();
@@ -430,7 +452,7 @@ fn render(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
     let _ = writeln!(s);
     let k = &report.comparison.coefficients;
     let _ = writeln!(s, "coefficient              value     rule");
-    for test in RuleTests::new(k, t).all() {
+    for test in RuleTests::new(k, &report.evidence, t, report.rules).all() {
         let rule = format!(
             "{} {:.0e} {}",
             if test.above { ">" } else { "<" },
@@ -469,7 +491,7 @@ fn render(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
             m.healthy_mean_hz,
             m.healthy_std_hz,
             100.0 * m.present_fraction,
-            status_name(m.status)
+            m.status.label()
         );
     }
     let _ = writeln!(s);
@@ -481,6 +503,9 @@ fn render(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
         baseline.tests,
         report.conditions.len()
     );
+    let _ = writeln!(s, "{}", baseline.sizes.describe_observer());
+    let _ = writeln!(s, "{}", baseline.sizes.describe_hankel(baseline.dt));
+    let _ = writeln!(s, "rules: {}", report.rules);
     for w in &report.warnings {
         let _ = writeln!(s, "warning: {w}");
     }

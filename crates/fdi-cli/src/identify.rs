@@ -6,15 +6,12 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_era::{
-    DEFAULT_HANKEL_BLOCKS, EraParams, MarkovParameters, OkidParams, OrderSelection, Realization,
-    Record, default_observer_order, okid_order_limit, serde_mat,
-};
+use fdi_era::{MarkovParameters, Realization, Record, serde_mat};
+use fdi_pipeline::{Columns, MarkovMethod, PipelineConfig, Sizes, read_test};
+use fdi_structure::TestRecord;
 use serde_json::json;
 
 use crate::output::write_atomic;
-use fdi_pipeline::{Columns, read_test};
-use fdi_structure::TestRecord;
 
 /// Arguments of `fdi identify`.
 #[derive(Debug, Args)]
@@ -26,11 +23,12 @@ pub struct IdentifyArgs {
     /// Hankel singular values.
     #[arg(long)]
     order: Option<usize>,
-    /// OKID observer order. Default: ceil(50 / outputs), clamped to 4..50 and to what the record
-    /// length supports.
+    /// OKID observer order. Default: the minimum of the information criterion (BIC) of the
+    /// one-step prediction residual, as `fdi baseline` chooses it.
     #[arg(long = "observer-order")]
     observer_order: Option<usize>,
-    /// Hankel block rows and columns, ALPHA,BETA. Default: 20,20.
+    /// Hankel block rows and columns, ALPHA,BETA. Default: chosen from the data, as `fdi
+    /// baseline` chooses it (several periods of the slowest mode).
     #[arg(long, value_name = "ALPHA,BETA")]
     hankel: Option<String>,
     /// Write the realization and modes as JSON.
@@ -42,41 +40,41 @@ pub struct IdentifyArgs {
 enum Source {
     Impulse,
     Okid {
-        observer_order: usize,
         condition: f64,
+        deficient: Option<(usize, usize)>,
     },
 }
 
 pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
-    if args.order == Some(0) {
-        bail!("--order must be at least 1");
-    }
     let data = read_test(&args.data, &Columns::default(), 0)?;
     let path = args.data.clone();
-    let (alpha, beta) = match &args.hankel {
-        None => (DEFAULT_HANKEL_BLOCKS, DEFAULT_HANKEL_BLOCKS),
-        Some(text) => parse_pair(text).context("--hankel")?,
-    };
-    let count = alpha + beta + 1;
+    let mut config = PipelineConfig::default();
+    config.identification.order = args.order;
+    config.identification.observer_order = args.observer_order;
+    if let Some(text) = &args.hankel {
+        let (alpha, beta) = parse_pair(text).context("--hankel")?;
+        config.identification.alpha = Some(alpha);
+        config.identification.beta = Some(beta);
+    }
+    if is_impulse(&data) {
+        config.identification.markov = MarkovMethod::Impulse;
+    }
+    // The same rules as a baseline: the sizes come from this one record.
+    let pipeline = config.check()?;
     let record = Record::new(data.dt, data.inputs.as_ref(), data.outputs.as_ref())
         .with_context(|| path.display().to_string())?;
-    let (markov, source) = markov_parameters(&path, &data, &record, args.observer_order, count)?;
-    let max = match source {
-        Source::Okid { observer_order, .. } => {
-            Some(okid_order_limit(observer_order, record.n_outputs()))
-        }
-        Source::Impulse => None,
-    };
-    let era = EraParams {
-        alpha: Some(alpha),
-        beta: Some(beta),
-        order: match args.order {
-            Some(n) => OrderSelection::Fixed(n),
-            None => OrderSelection::LargestGap { even: true, max },
-        },
-    }
-    .check()?;
-    let realization = era
+    let sizes = pipeline
+        .choose_sizes(&vec![data.clone()])
+        .with_context(|| path.display().to_string())?;
+    let (markov, source) = markov_parameters(&pipeline, &sizes, &record)
+        .with_context(|| path.display().to_string())?;
+    let selection = pipeline
+        .config()
+        .reference_order(sizes.observer_order, record.n_outputs());
+    let realization = sizes
+        .hankel
+        .era(selection)
+        .check()?
         .realize(&markov)
         .with_context(|| format!("{}: ERA", path.display()))?;
     let modes = realization.modes()?;
@@ -86,8 +84,7 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
             &path,
             &data,
             &source,
-            alpha,
-            beta,
+            &sizes,
             args.order,
             &realization,
             &modes
@@ -97,6 +94,10 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
         let value = json!({
             "order": realization.order(),
             "dt": realization.dt,
+            "observer_order": sizes.observer_order,
+            "observer_scan": sizes.observer_scan,
+            "hankel": sizes.hankel,
+            "hankel_choice": sizes.hankel_choice,
             "modes": modes.iter().map(|m| json!({
                 "frequency_hz": m.frequency_hz,
                 "natural_frequency_hz": m.natural_frequency_hz,
@@ -123,7 +124,7 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn parse_pair(text: &str) -> Result<(usize, usize)> {
+pub(crate) fn parse_pair(text: &str) -> Result<(usize, usize)> {
     let parse = |s: &str| -> Result<usize> {
         match s.trim().parse::<usize>() {
             Ok(v) if v >= 1 => Ok(v),
@@ -146,45 +147,30 @@ fn is_impulse(data: &TestRecord) -> bool {
 }
 
 fn markov_parameters(
-    path: &std::path::Path,
-    data: &TestRecord,
+    pipeline: &fdi_pipeline::Pipeline,
+    sizes: &Sizes,
     record: &Record<'_>,
-    observer_order: Option<usize>,
-    count: usize,
 ) -> Result<(MarkovParameters, Source)> {
-    let context = || path.display().to_string();
-    if is_impulse(data) {
-        let markov = MarkovParameters::from_impulse_records(std::slice::from_ref(record), count)
-            .with_context(context)?;
+    let count = sizes.markov_count();
+    let Some(p) = sizes.observer_order else {
+        let markov = MarkovParameters::from_impulse_records(std::slice::from_ref(record), count)?;
         return Ok((markov, Source::Impulse));
-    }
-    let p = observer_order.unwrap_or_else(|| {
-        default_observer_order(record.n_inputs(), record.n_outputs(), record.samples())
-    });
-    let estimate = OkidParams {
-        observer_order: Some(p),
-        markov_count: count,
-        ..OkidParams::default()
-    }
-    .check()?
-    .estimate(record)
-    .with_context(context)?;
+    };
+    let estimate = pipeline.config().okid(Some(p), count)?.estimate(record)?;
     Ok((
         estimate.markov,
         Source::Okid {
-            observer_order: estimate.observer_order,
             condition: estimate.condition,
+            deficient: estimate.deficient_rank.map(|r| (r, estimate.unknowns)),
         },
     ))
 }
 
-#[allow(clippy::too_many_arguments)]
 fn report(
     path: &std::path::Path,
     data: &TestRecord,
     source: &Source,
-    alpha: usize,
-    beta: usize,
+    sizes: &Sizes,
     order: Option<usize>,
     realization: &Realization,
     modes: &[fdi_era::Mode],
@@ -204,18 +190,28 @@ fn report(
             let _ = writeln!(s, "Markov parameters: read from the impulse response");
         }
         Source::Okid {
-            observer_order,
             condition,
+            deficient,
         } => {
             let _ = writeln!(
                 s,
-                "Markov parameters: OKID, observer order {observer_order} (condition {condition:.1e})"
+                "Markov parameters: OKID, {} (condition {condition:.1e})",
+                sizes.describe_observer()
             );
+            if let Some((rank, unknowns)) = deficient {
+                let _ = writeln!(
+                    s,
+                    "warning: the regression has no unique solution (rank {rank} of {unknowns} \
+                     unknowns: noise-free data, or more lags than the data support); the \
+                     minimum-norm solution was used"
+                );
+            }
         }
     }
+    let _ = writeln!(s, "ERA: {}", sizes.describe_hankel(data.dt));
     let _ = writeln!(
         s,
-        "ERA: {alpha} x {beta} block Hankel, order {} ({})",
+        "order {} ({})",
         realization.order(),
         if order.is_some() {
             "as requested"

@@ -53,6 +53,7 @@ fn bench(c: &mut Criterion) {
     .unwrap();
     let markov = okid.estimate(&record).unwrap().markov;
     let era = EraParams {
+        stride: 1,
         alpha: Some(20),
         beta: Some(20),
         order: OrderSelection::Fixed(10),
@@ -81,6 +82,7 @@ fn bench(c: &mut Criterion) {
     });
     let markov = okid.estimate(&record).unwrap().markov;
     let era = EraParams {
+        stride: 1,
         alpha: Some(20),
         beta: Some(20),
         order: OrderSelection::Fixed(24),

@@ -4,7 +4,7 @@ use faer::Mat;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{EraError, Result};
-use crate::hankel::hankel;
+use crate::hankel::hankel_strided;
 use crate::markov::MarkovParameters;
 use crate::realization::{EmacBlocks, Realization};
 
@@ -45,13 +45,17 @@ impl Default for OrderSelection {
 }
 
 /// ERA settings as a caller states them; [`EraParams::check`] validates them.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EraParams {
     /// Block rows of the Hankel matrix. `None`: min(20, (L - 1) / 2) for L Markov parameters.
     pub alpha: Option<usize>,
     /// Block columns of the Hankel matrix. `None`: as `alpha`.
     pub beta: Option<usize>,
+    /// Samples between consecutive block rows and columns (1: the classical Hankel matrix;
+    /// see [`hankel_strided`](crate::hankel_strided)).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub stride: usize,
     /// Order selection.
     pub order: OrderSelection,
 }
@@ -59,9 +63,39 @@ pub struct EraParams {
 /// Default number of block rows and columns when the caller gives none.
 pub const DEFAULT_HANKEL_BLOCKS: usize = 20;
 
+impl Default for EraParams {
+    fn default() -> Self {
+        Self {
+            alpha: None,
+            beta: None,
+            stride: 1,
+            order: OrderSelection::default(),
+        }
+    }
+}
+
+fn one() -> usize {
+    1
+}
+
+fn is_one(v: &usize) -> bool {
+    *v == 1
+}
+
+/// Markov parameters Y0..Y(count - 1) that an alpha x beta block Hankel pair with the given
+/// stride reads: H(1)'s last block is Y((alpha + beta - 2) stride + 2).
+pub fn hankel_markov_count(alpha: usize, beta: usize, stride: usize) -> usize {
+    (alpha + beta).saturating_sub(2) * stride + 3
+}
+
 impl EraParams {
     /// Validates the settings.
     pub fn check(self) -> Result<Era> {
+        if self.stride == 0 {
+            return Err(EraError::InvalidSetting(
+                "the Hankel stride must be at least 1 sample".into(),
+            ));
+        }
         if self.alpha == Some(0) || self.beta == Some(0) {
             return Err(EraError::InvalidSetting(
                 "the Hankel matrix needs at least one block row and one block column".into(),
@@ -111,11 +145,17 @@ impl Era {
                 markov.len()
             )));
         }
-        if alpha + beta > available {
+        let needed = hankel_markov_count(alpha, beta, self.params.stride);
+        if needed > markov.len() {
             return Err(EraError::TooShort(format!(
-                "a {alpha} x {beta} block Hankel pair needs Markov parameters Y0..Y{}, but only \
+                "a {alpha} x {beta} block Hankel pair{} needs Markov parameters Y0..Y{}, but only \
                  Y0..Y{available} are available",
-                alpha + beta
+                if self.params.stride > 1 {
+                    format!(" with stride {}", self.params.stride)
+                } else {
+                    String::new()
+                },
+                needed - 1
             )));
         }
         Ok((alpha, beta))
@@ -127,7 +167,8 @@ impl Era {
     pub fn realize(&self, markov: &MarkovParameters) -> Result<Realization> {
         let (alpha, beta) = self.hankel_size(markov)?;
         let (m, r) = (markov.n_outputs(), markov.n_inputs());
-        let mut h0 = hankel(markov, alpha, beta, 0);
+        let stride = self.params.stride;
+        let mut h0 = hankel_strided(markov, alpha, beta, stride, 0);
         if !h0.is_all_finite() {
             return Err(EraError::NumericalFailure("the Markov parameters"));
         }
@@ -151,7 +192,7 @@ impl Era {
         if n > rank {
             return Err(EraError::OrderTooHigh { requested: n, rank });
         }
-        let h1 = hankel(markov, alpha, beta, 1);
+        let h1 = hankel_strided(markov, alpha, beta, stride, 1);
         let u = svd.U().subcols(0, n);
         let v = svd.V().subcols(0, n);
         let sqrt_s: Vec<f64> = sigma[..n].iter().map(|s| s.sqrt()).collect();
@@ -163,6 +204,7 @@ impl Era {
         let emac_blocks = EmacBlocks {
             alpha,
             beta,
+            stride,
             observability_last: Mat::from_fn(m, n, |i, j| u[((alpha - 1) * m + i, j)] * sqrt_s[j]),
             controllability_last: Mat::from_fn(n, r, |i, j| sqrt_s[i] * v[((beta - 1) * r + j, i)]),
         };

@@ -46,21 +46,28 @@ mod okid;
 mod realization;
 mod record;
 pub mod serde_mat;
+mod sizing;
 
 pub use era::{
-    DEFAULT_HANKEL_BLOCKS, Era, EraParams, OrderSelection, numerical_rank, select_order,
+    DEFAULT_HANKEL_BLOCKS, Era, EraParams, OrderSelection, hankel_markov_count, numerical_rank,
+    select_order,
 };
 pub use error::{EraError, Result};
-pub use hankel::hankel;
+pub use hankel::{hankel, hankel_strided};
 pub use markov::MarkovParameters;
 pub use matching::{ModeMatching, assign};
 pub use modal::{ModalDecomposition, Mode, mac, mpc};
 pub use okid::{
-    DroppedChannels, Okid, OkidEstimate, OkidParams, OkidSolver, check_channels, check_outputs,
-    constant_outputs, default_observer_order, okid_order_limit, system_markov_from_observer,
+    DroppedChannels, MAX_OBSERVER_ORDER, ObserverOrderScan, Okid, OkidEstimate, OkidParams,
+    OkidSolver, check_channels, check_outputs, constant_outputs, max_observer_order,
+    okid_order_limit, scan_observer_order, system_markov_from_observer,
 };
 pub use realization::{EmacBlocks, Realization};
 pub use record::Record;
+pub use sizing::{
+    HankelChoice, HankelSize, MIN_DIMENSION, PERIODS, SVD_BUDGET, SpanLimit, choose_hankel,
+    sizing_markov_count,
+};
 
 #[doc(hidden)]
 pub mod internals {

@@ -166,7 +166,10 @@ impl Realization {
             return Err(EraError::NumericalFailure("the modal decomposition"));
         }
         let two_pi = 2.0 * std::f64::consts::PI;
-        let horizon = self.emac_blocks.as_ref().map_or(1000, |e| e.alpha + e.beta);
+        let horizon = self
+            .emac_blocks
+            .as_ref()
+            .map_or(1000, |e| (e.alpha + e.beta) * e.stride);
         let m = self.n_outputs();
         let mut modes = Vec::new();
         let mut columns = Vec::new();
@@ -199,10 +202,10 @@ impl Realization {
             let (emac_output, emac_input) = match (&self.emac_blocks, &observed_last) {
                 (Some(e), Some(obs)) => {
                     let out_id: Vec<c64> = (0..m).map(|k| obs[(k, i)]).collect();
-                    let grow_a = lambda.powu((e.alpha - 1) as u32);
+                    let grow_a = lambda.powu(((e.alpha - 1) * e.stride) as u32);
                     let out_pred: Vec<c64> = shape.iter().map(|z| z * grow_a).collect();
                     let in_id: Vec<c64> = (0..r).map(|j| left[(i, r + j)]).collect();
-                    let grow_b = lambda.powu((e.beta - 1) as u32);
+                    let grow_b = lambda.powu(((e.beta - 1) * e.stride) as u32);
                     let in_pred: Vec<c64> = participation.iter().map(|z| z * grow_b).collect();
                     (
                         Some(coherence(&out_id, &out_pred)),

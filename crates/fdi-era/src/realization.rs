@@ -42,12 +42,19 @@ pub struct EmacBlocks {
     pub alpha: usize,
     /// Block columns of the controllability factor (beta).
     pub beta: usize,
+    /// Samples between consecutive blocks: the last block row is C A^((alpha - 1) stride).
+    #[serde(default = "one")]
+    pub stride: usize,
     /// Rows (alpha-1)m..alpha m of U_n S_n^(1/2) (m x n).
     #[serde(with = "serde_mat")]
     pub observability_last: Mat<f64>,
     /// Columns (beta-1)r..beta r of S_n^(1/2) V_n' (n x r).
     #[serde(with = "serde_mat")]
     pub controllability_last: Mat<f64>,
+}
+
+fn one() -> usize {
+    1
 }
 
 impl Realization {
@@ -179,6 +186,7 @@ impl Realization {
             emac_blocks: self.emac_blocks.as_ref().map(|e| EmacBlocks {
                 alpha: e.alpha,
                 beta: e.beta,
+                stride: e.stride,
                 observability_last: &e.observability_last * t_inv,
                 controllability_last: t * &e.controllability_last,
             }),

@@ -49,14 +49,16 @@
 
 mod error;
 mod fdist;
+mod modes;
+mod observation;
 mod slot;
 
-use faer::Mat;
-use fdi_era::{Mode, ModeMatching};
 use fdi_expert::Coefficients;
 use serde::{Deserialize, Serialize};
 
 pub use error::{OutlierError, Result};
+pub use modes::{ModeComparison, ModeStatus};
+pub use observation::{Discordances, Observation};
 pub use slot::{CovarianceEstimator, HealthyScoring, SlotModel};
 
 /// The four observation groups.
@@ -81,6 +83,15 @@ pub struct StatsParams {
     /// A mode found in less than this fraction of the current realizations is *missing* and is
     /// left out of f_chg.
     pub min_present_fraction: f64,
+    /// A mode to which the working inputs and sensors give less than this fraction of its
+    /// healthy excitation is *unexcited* and left out of f_chg.
+    pub unexcited_fraction: f64,
+    /// A scattered mode is *poorly excited* only while its excitation (when known) is below
+    /// this fraction of the healthy one: a fully excited mode that scatters has changed.
+    pub excited_fraction: f64,
+    /// ... and only while its mean moved by at most this many current standard deviations: a
+    /// shift moves the mean beyond the scatter.
+    pub shift_scatter: f64,
 }
 
 impl Default for StatsParams {
@@ -98,6 +109,9 @@ impl StatsParams {
             excitation_variance_ratio: 4.0,
             excitation_false_alarm: 1e-3,
             min_present_fraction: 0.5,
+            unexcited_fraction: 0.1,
+            excited_fraction: 0.9,
+            shift_scatter: 1.0,
         }
     }
 
@@ -124,6 +138,21 @@ impl StatsParams {
                 self.excitation_false_alarm
             )));
         }
+        if !(0.0 < self.unexcited_fraction
+            && self.unexcited_fraction < self.excited_fraction
+            && self.excited_fraction <= 1.0)
+        {
+            return Err(OutlierError::InvalidSetting(format!(
+                "need 0 < unexcited_fraction < excited_fraction <= 1, got {} and {}",
+                self.unexcited_fraction, self.excited_fraction
+            )));
+        }
+        if !(self.shift_scatter.is_finite() && self.shift_scatter > 0.0) {
+            return Err(OutlierError::InvalidSetting(format!(
+                "shift_scatter must be positive, got {}",
+                self.shift_scatter
+            )));
+        }
         if !(0.0..=1.0).contains(&self.min_present_fraction) {
             return Err(OutlierError::InvalidSetting(format!(
                 "min_present_fraction must lie in [0, 1], got {}",
@@ -132,166 +161,6 @@ impl StatsParams {
         }
         Ok(())
     }
-}
-
-/// What one aligned realization contributes to the statistics.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Observation {
-    /// Aligned A (its rows are slots).
-    #[serde(with = "fdi_era::serde_mat")]
-    pub a: Mat<f64>,
-    /// Aligned B (its columns are slots).
-    #[serde(with = "fdi_era::serde_mat")]
-    pub b: Mat<f64>,
-    /// Aligned C (its rows are slots).
-    #[serde(with = "fdi_era::serde_mat")]
-    pub c: Mat<f64>,
-    /// Damped frequency (Hz) of the mode paired with each compared reference mode
-    /// ([`ModeMatching::slots`]), `None` when no mode pairs with it.
-    pub frequencies: Vec<Option<f64>>,
-    /// Frobenius norm of the realization's output map in reference coordinates (n_cc input).
-    pub c_norm: f64,
-}
-
-impl Observation {
-    /// An observation from its parts.
-    pub fn new(
-        a: Mat<f64>,
-        b: Mat<f64>,
-        c: Mat<f64>,
-        frequencies: Vec<Option<f64>>,
-        c_norm: f64,
-    ) -> Self {
-        Self {
-            a,
-            b,
-            c,
-            frequencies,
-            c_norm,
-        }
-    }
-
-    /// The observation of an aligned realization: `modes` are its modes, `reference` the
-    /// reference's, paired by `matching`; `c_norm` the norm of its output map.
-    pub fn from_realization(
-        aligned: &fdi_era::Realization,
-        modes: &[Mode],
-        reference: &[Mode],
-        matching: &ModeMatching,
-        c_norm: f64,
-    ) -> Self {
-        let slots = matching.slots(reference);
-        let frequencies = matching
-            .pair_subset(reference, &slots, modes)
-            .into_iter()
-            .map(|p| p.map(|j| modes[j].frequency_hz))
-            .collect();
-        Self {
-            a: aligned.a.clone(),
-            b: aligned.b.clone(),
-            c: aligned.c.clone(),
-            frequencies,
-            c_norm,
-        }
-    }
-
-    fn slots(&self, group: usize) -> Vec<Vec<f64>> {
-        match group {
-            0 => (0..self.a.nrows())
-                .map(|i| self.a.row(i).iter().copied().collect())
-                .collect(),
-            1 => (0..self.b.ncols())
-                .map(|j| self.b.col(j).iter().copied().collect())
-                .collect(),
-            2 => (0..self.c.nrows())
-                .map(|i| self.c.row(i).iter().copied().collect())
-                .collect(),
-            _ => Vec::new(),
-        }
-    }
-
-    fn shape(&self) -> (usize, usize, usize, usize) {
-        (
-            self.a.nrows(),
-            self.b.ncols(),
-            self.c.nrows(),
-            self.frequencies.len(),
-        )
-    }
-}
-
-/// Discordances of a set of realizations: `group[slot][realization]`.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct Discordances {
-    /// Rows of A.
-    pub a: Vec<Vec<f64>>,
-    /// Columns of B.
-    pub b: Vec<Vec<f64>>,
-    /// Rows of C.
-    pub c: Vec<Vec<f64>>,
-    /// Modes (`None` where the mode is missing in that realization).
-    pub f: Vec<Vec<Option<f64>>>,
-}
-
-impl Discordances {
-    /// Number of realizations scored.
-    pub fn len(&self) -> usize {
-        self.a.first().map_or(0, Vec::len)
-    }
-
-    /// True when no realization was scored.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// Per realization, the sum over the slots of group `g` (0 = A, 1 = B, 2 = C).
-    pub fn sums(&self, g: usize) -> Vec<f64> {
-        let group = match g {
-            0 => &self.a,
-            1 => &self.b,
-            _ => &self.c,
-        };
-        (0..self.len())
-            .map(|k| group.iter().map(|slot| slot[k]).sum())
-            .collect()
-    }
-}
-
-/// Why a mode is or is not part of f_chg.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ModeStatus {
-    /// Compared.
-    Included,
-    /// Found in too few current realizations.
-    Missing,
-    /// Found, but its current scatter is so much larger than the healthy one that the data no
-    /// longer excite it well.
-    PoorlyExcited,
-    /// Its healthy frequency does not vary (or is found in too few healthy realizations), so it
-    /// has no discordance scale.
-    Unusable,
-}
-
-/// The frequency comparison of one reference mode.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct ModeComparison {
-    /// Mean healthy frequency (Hz).
-    pub healthy_mean_hz: f64,
-    /// Healthy standard deviation (Hz).
-    pub healthy_std_hz: f64,
-    /// Mean current frequency (Hz), where found.
-    pub current_mean_hz: Option<f64>,
-    /// Current standard deviation (Hz), where found twice or more.
-    pub current_std_hz: Option<f64>,
-    /// Fraction of current realizations in which the mode was found.
-    pub present_fraction: f64,
-    /// Current variance over healthy variance.
-    pub variance_ratio: Option<f64>,
-    /// Mean current discordance over mean healthy discordance of this mode.
-    pub discordance_ratio: Option<f64>,
-    /// Whether it entered f_chg.
-    pub status: ModeStatus,
 }
 
 /// Current against healthy: the coefficients and what they were made of.
@@ -422,6 +291,19 @@ impl Baseline {
 
     /// Scores the current realizations and forms the coefficients of Table 1.
     pub fn compare(&self, current: &[Observation]) -> Result<Comparison> {
+        self.compare_with_excitation(current, &[])
+    }
+
+    /// [`Baseline::compare`] with, per compared mode, the fraction of its healthy excitation
+    /// that the current tests still give it (`excitation[i]`, 1 = as healthy; from the gains of
+    /// the inputs and sensors and the input spectra, see `fdi-pipeline`). A mode whose
+    /// excitation has nearly gone is left out of f_chg whatever its estimates do, and one that
+    /// is still fully excited is never called poorly excited. An empty slice means unknown.
+    pub fn compare_with_excitation(
+        &self,
+        current: &[Observation],
+        excitation: &[Option<f64>],
+    ) -> Result<Comparison> {
         if current.is_empty() {
             return Err(OutlierError::Shape("no current realizations".into()));
         }
@@ -444,52 +326,7 @@ impl Baseline {
                  (a channel off by many orders of magnitude?)"
             ));
         }
-        let modes: Vec<ModeComparison> = (0..self.shape.3)
-            .map(|i| self.mode_comparison(i, current, &disc))
-            .collect();
-        let included: Vec<usize> = (0..modes.len())
-            .filter(|&i| modes[i].status == ModeStatus::Included)
-            .collect();
-        for (i, m) in modes.iter().enumerate() {
-            let what = match m.status {
-                ModeStatus::Included => continue,
-                ModeStatus::Missing => format!(
-                    "found in {:.0} % of the current realizations",
-                    100.0 * m.present_fraction
-                ),
-                ModeStatus::PoorlyExcited => format!(
-                    "poorly excited: current frequency variance {:.1} x healthy",
-                    m.variance_ratio.unwrap_or(0.0)
-                ),
-                ModeStatus::Unusable => "no healthy scatter to compare against".to_string(),
-            };
-            notes.push(format!(
-                "mode {} ({:.3} Hz) left out of f_chg: {what}",
-                i + 1,
-                m.healthy_mean_hz
-            ));
-        }
-        let f_ratio = |set: &[usize]| -> Option<f64> {
-            let (mut cur, mut hea) = (0.0, 0.0);
-            for &i in set {
-                cur += mean_present(&disc.f[i])?;
-                hea += mean_present(&h.f[i])?;
-            }
-            (hea > 0.0).then(|| cur / hea)
-        };
-        let f_chg = match f_ratio(&included) {
-            Some(v) if !included.is_empty() => v,
-            _ => {
-                // No mode can be compared: the data no longer excite (or never matched) the
-                // reference modes. That is no evidence of a frequency shift.
-                notes.push(
-                    "no mode could be compared (all missing, poorly excited or unusable): \
-                     f_chg is set to 1, no evidence of a frequency shift"
-                        .into(),
-                );
-                1.0
-            }
-        };
+        let (modes, f_chg) = modes::compare(self, current, &disc, excitation, &mut notes);
         let n_cc_healthy = mean(&self.healthy_c_norms);
         let coefficients = Coefficients {
             a_dis_chg: ratio(0),
@@ -519,60 +356,6 @@ impl Baseline {
             current: disc,
             notes,
         })
-    }
-
-    fn mode_comparison(
-        &self,
-        i: usize,
-        current: &[Observation],
-        disc: &Discordances,
-    ) -> ModeComparison {
-        let healthy: Vec<f64> = self.healthy_frequencies[i]
-            .iter()
-            .flatten()
-            .copied()
-            .collect();
-        let now: Vec<f64> = current.iter().filter_map(|o| o.frequencies[i]).collect();
-        let (hm, hv) = mean_var(&healthy);
-        let (cm, cv) = mean_var(&now);
-        let present_fraction = now.len() as f64 / current.len() as f64;
-        let variance_ratio = match (hv, cv) {
-            (Some(h), Some(c)) if h > 0.0 => Some(c / h),
-            _ => None,
-        };
-        let discordance_ratio = match (mean_present(&disc.f[i]), mean_present(&self.healthy.f[i])) {
-            (Some(c), Some(h)) if h > 0.0 => Some(c / h),
-            _ => None,
-        };
-        let limit = if now.len() > 1 && healthy.len() > 1 {
-            let f = fdist::f_quantile(
-                1.0 - self.params.excitation_false_alarm,
-                (now.len() - 1) as f64,
-                (healthy.len() - 1) as f64,
-            );
-            self.params.excitation_variance_ratio.max(f)
-        } else {
-            self.params.excitation_variance_ratio
-        };
-        let status = if self.slots[3][i].is_none() {
-            ModeStatus::Unusable
-        } else if present_fraction < self.params.min_present_fraction || now.is_empty() {
-            ModeStatus::Missing
-        } else if variance_ratio.is_some_and(|v| v > limit) {
-            ModeStatus::PoorlyExcited
-        } else {
-            ModeStatus::Included
-        };
-        ModeComparison {
-            healthy_mean_hz: hm.unwrap_or(0.0),
-            healthy_std_hz: hv.unwrap_or(0.0).sqrt(),
-            current_mean_hz: cm,
-            current_std_hz: cv.map(f64::sqrt),
-            present_fraction,
-            variance_ratio,
-            discordance_ratio,
-            status,
-        }
     }
 }
 
@@ -633,7 +416,7 @@ fn check_finite(v: &[f64]) -> Result<()> {
     }
 }
 
-fn mean(v: &[f64]) -> f64 {
+pub(crate) fn mean(v: &[f64]) -> f64 {
     if v.is_empty() {
         0.0
     } else {
@@ -641,12 +424,12 @@ fn mean(v: &[f64]) -> f64 {
     }
 }
 
-fn mean_present(v: &[Option<f64>]) -> Option<f64> {
+pub(crate) fn mean_present(v: &[Option<f64>]) -> Option<f64> {
     let present: Vec<f64> = v.iter().flatten().copied().collect();
     (!present.is_empty()).then(|| mean(&present))
 }
 
-fn mean_var(v: &[f64]) -> (Option<f64>, Option<f64>) {
+pub(crate) fn mean_var(v: &[f64]) -> (Option<f64>, Option<f64>) {
     if v.is_empty() {
         return (None, None);
     }

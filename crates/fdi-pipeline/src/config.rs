@@ -1,11 +1,8 @@
 //! Pipeline settings: one TOML-able struct, validated once into a [`Pipeline`](crate::Pipeline).
 
 use fdi_align::AlignParams;
-use fdi_era::{
-    DEFAULT_HANKEL_BLOCKS, Era, EraParams, ModeMatching, Okid, OkidParams, OkidSolver,
-    OrderSelection, okid_order_limit,
-};
-use fdi_expert::Thresholds;
+use fdi_era::{HankelSize, ModeMatching, OkidParams, OkidSolver, OrderSelection, okid_order_limit};
+use fdi_expert::{Rules, Thresholds};
 use fdi_outlier::StatsParams;
 use serde::{Deserialize, Serialize};
 
@@ -39,16 +36,20 @@ pub enum ReferenceChoice {
 pub struct IdentificationConfig {
     /// Markov parameter source.
     pub markov: MarkovMethod,
-    /// OKID observer order (`None`: the default rule of `fdi-era`).
+    /// OKID observer order (`None`: chosen from the healthy tests by the information criterion
+    /// of `fdi_era::scan_observer_order`).
     pub observer_order: Option<usize>,
     /// OKID Tikhonov regularisation.
     pub regularization: f64,
     /// OKID least-squares solver.
     pub solver: OkidSolver,
-    /// Hankel block rows.
-    pub alpha: usize,
-    /// Hankel block columns.
-    pub beta: usize,
+    /// Hankel block rows (`None`, with `beta`: chosen from the healthy tests by
+    /// `fdi_era::choose_hankel`).
+    pub alpha: Option<usize>,
+    /// Hankel block columns (`None`: as `alpha`).
+    pub beta: Option<usize>,
+    /// Samples between Hankel blocks when `alpha` is given (default 1).
+    pub stride: Option<usize>,
     /// Model order; `None` picks the even order at the largest drop of the reference's Hankel
     /// singular values.
     pub order: Option<usize>,
@@ -61,8 +62,9 @@ impl Default for IdentificationConfig {
             observer_order: None,
             regularization: 0.0,
             solver: OkidSolver::NormalEquations,
-            alpha: DEFAULT_HANKEL_BLOCKS,
-            beta: DEFAULT_HANKEL_BLOCKS,
+            alpha: None,
+            beta: None,
+            stride: None,
             order: None,
         }
     }
@@ -113,6 +115,8 @@ pub struct PipelineConfig {
     pub statistics: StatsParams,
     /// Expert system limits.
     pub thresholds: Thresholds,
+    /// Which rules classify (the improved ones by default; `paper` for Fig. 6 exactly).
+    pub rules: Rules,
 }
 
 impl PipelineConfig {
@@ -125,9 +129,16 @@ impl PipelineConfig {
     /// Validates the settings.
     pub fn check(self) -> Result<crate::Pipeline> {
         let id = &self.identification;
-        if id.alpha == 0 || id.beta == 0 {
+        if id.alpha == Some(0) || id.beta == Some(0) || id.stride == Some(0) {
             return Err(PipelineError::Config(
-                "alpha and beta must be at least 1".into(),
+                "alpha, beta and stride must be at least 1".into(),
+            ));
+        }
+        if id.alpha.is_none() && (id.beta.is_some() || id.stride.is_some()) {
+            return Err(PipelineError::Config(
+                "beta and stride need alpha; give alpha (and beta) to fix the Hankel size, or \
+                 none of them to choose it from the data"
+                    .into(),
             ));
         }
         if id.order == Some(0) {
@@ -156,61 +167,50 @@ impl PipelineConfig {
                 "reference tests are numbered from 1".into(),
             ));
         }
-        let okid = OkidParams {
-            observer_order: id.observer_order,
-            markov_count: self.markov_count(),
-            regularization: id.regularization,
-            solver: id.solver,
-            target_order: id.order,
+        self.okid(id.observer_order, 1)?;
+        if let Some(size) = self.configured_hankel() {
+            size.era(OrderSelection::Fixed(1)).check()?;
         }
-        .check()?;
         self.matching.validate()?;
         self.statistics.validate()?;
         let thresholds = self.thresholds.clone().validate()?;
         Ok(crate::Pipeline {
             config: Self { thresholds, ..self },
-            okid,
         })
     }
 
-    /// Markov parameters each test needs: Y0..Y(alpha + beta).
-    pub fn markov_count(&self) -> usize {
-        self.identification.alpha + self.identification.beta + 1
+    /// The Hankel size the settings fix, if they fix one.
+    pub fn configured_hankel(&self) -> Option<HankelSize> {
+        let id = &self.identification;
+        id.alpha.map(|alpha| HankelSize {
+            alpha,
+            beta: id.beta.unwrap_or(alpha),
+            stride: id.stride.unwrap_or(1),
+        })
     }
 
-    /// ERA with the given order selection.
-    pub(crate) fn era(&self, order: OrderSelection) -> Result<Era> {
-        Ok(EraParams {
-            alpha: Some(self.identification.alpha),
-            beta: Some(self.identification.beta),
-            order,
+    /// OKID with the given observer order (`None`: chosen per record) and Markov count.
+    pub fn okid(&self, observer_order: Option<usize>, count: usize) -> Result<fdi_era::Okid> {
+        let id = &self.identification;
+        Ok(OkidParams {
+            observer_order,
+            markov_count: count,
+            regularization: id.regularization,
+            solver: id.solver,
+            target_order: id.order,
         }
         .check()?)
     }
 
     /// The order selection for the reference: fixed, or the largest even gap below the OKID
-    /// rank artefact.
-    pub(crate) fn reference_order(
-        &self,
-        okid: &Okid,
-        outputs: usize,
-        samples: usize,
-        inputs: usize,
-    ) -> OrderSelection {
+    /// rank artefact of an observer of order `observer_order` (none for impulse records).
+    pub fn reference_order(&self, observer_order: Option<usize>, outputs: usize) -> OrderSelection {
         match self.identification.order {
             Some(n) => OrderSelection::Fixed(n),
-            None => {
-                let max = match self.identification.markov {
-                    MarkovMethod::Okid => {
-                        let p = okid.params().observer_order.unwrap_or_else(|| {
-                            fdi_era::default_observer_order(inputs, outputs, samples)
-                        });
-                        Some(okid_order_limit(p, outputs))
-                    }
-                    MarkovMethod::Impulse => None,
-                };
-                OrderSelection::LargestGap { even: true, max }
-            }
+            None => OrderSelection::LargestGap {
+                even: true,
+                max: observer_order.map(|p| okid_order_limit(p, outputs)),
+            },
         }
     }
 }

@@ -223,6 +223,10 @@ pub struct CaseResult {
     pub case: String,
     /// Inputs of the system.
     pub inputs: usize,
+    /// The observer order and Hankel size of the system's baseline.
+    pub sizes: crate::Sizes,
+    /// The system's sample interval (s).
+    pub dt: f64,
     /// The pipeline's report.
     pub report: Report,
 }
@@ -320,6 +324,8 @@ pub fn run(config: &StudyConfig, seed: u64, progress: &dyn Progress) -> Result<S
             system: case.system.clone(),
             case: case.name.clone(),
             inputs: system.inputs,
+            sizes: system.baseline.sizes.clone(),
+            dt: system.params.dt,
             report,
         });
     }

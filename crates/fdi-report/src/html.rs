@@ -3,7 +3,6 @@
 use std::fmt::Write as _;
 
 use fdi_expert::{Class, RuleTests, Thresholds};
-use fdi_outlier::ModeStatus;
 use fdi_pipeline::Report;
 
 /// What goes into a report besides the pipeline's result.
@@ -80,7 +79,7 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
         h,
         "<h2>Coefficients</h2><table><tr><th class=\"l\">coefficient</th><th>value</th><th>rule</th><th class=\"l\">used for</th></tr>"
     );
-    for test in RuleTests::new(k, t).all() {
+    for test in RuleTests::new(k, &r.evidence, t, r.rules).all() {
         let _ = writeln!(
             h,
             "<tr><td class=\"l\">{}</td><td{}>{}</td><td>{} {}</td><td class=\"l\">{}</td></tr>",
@@ -109,7 +108,7 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
 
     let _ = writeln!(
         h,
-        "<h2>Sensors: mean current discordance of each row of C</h2><table><tr><th>sensor</th><th>C_disrow</th><th>response gain</th></tr>"
+        "<h2>Sensors: mean current discordance of each row of C</h2><table><tr><th>sensor</th><th>C_disrow</th><th>response gain</th><th>gain deviation</th></tr>"
     );
     for (i, v) in r.comparison.c_disrow.iter().enumerate() {
         let gain = r
@@ -117,6 +116,11 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
             .output_gains
             .get(i)
             .map_or("-".into(), |g| format!("{g:.3}"));
+        let deviation = r
+            .evidence
+            .output_deviations
+            .get(i)
+            .map_or("-".into(), |z| sci(*z));
         let mark = if k.c_disrow_peak_row == Some(i) {
             " class=\"hit\""
         } else {
@@ -124,16 +128,28 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
         };
         let _ = writeln!(
             h,
-            "<tr><td>{}</td><td{mark}>{}</td><td>{gain}</td></tr>",
+            "<tr><td>{}</td><td{mark}>{}</td><td>{gain}</td><td>{deviation}</td></tr>",
             i + 1,
             sci(*v)
         );
     }
     let _ = writeln!(h, "</table>");
     if !r.evidence.input_gains.is_empty() {
-        let _ = writeln!(h, "<table><tr><th>input</th><th>response gain</th></tr>");
+        let _ = writeln!(
+            h,
+            "<table><tr><th>input</th><th>response gain</th><th>gain deviation</th></tr>"
+        );
         for (j, g) in r.evidence.input_gains.iter().enumerate() {
-            let _ = writeln!(h, "<tr><td>{}</td><td>{g:.3}</td></tr>", j + 1);
+            let deviation = r
+                .evidence
+                .input_deviations
+                .get(j)
+                .map_or("-".into(), |z| sci(*z));
+            let _ = writeln!(
+                h,
+                "<tr><td>{}</td><td>{g:.3}</td><td>{deviation}</td></tr>",
+                j + 1
+            );
         }
         let _ = writeln!(h, "</table>");
     }
@@ -145,12 +161,7 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
     for (i, m) in r.comparison.modes.iter().enumerate() {
         let opt =
             |v: Option<f64>, digits: usize| v.map_or("-".to_string(), |x| format!("{x:.digits$}"));
-        let status = match m.status {
-            ModeStatus::Included => "compared",
-            ModeStatus::Missing => "missing",
-            ModeStatus::PoorlyExcited => "poorly excited",
-            ModeStatus::Unusable => "no healthy scatter",
-        };
+        let status = m.status.label();
         let _ = writeln!(
             h,
             "<tr><td>{}</td><td>{:.4}</td><td>{:.5}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{:.0} %</td><td>{}</td><td class=\"l\">{status}</td></tr>",

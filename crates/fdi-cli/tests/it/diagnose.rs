@@ -398,7 +398,7 @@ fn bad_inputs_give_one_clear_error() {
     let old = dir.path().join("old.json");
     fs::write(
         &old,
-        text.replace("\"format_version\":1", "\"format_version\":7"),
+        text.replace("\"format_version\":2", "\"format_version\":7"),
     )
     .unwrap();
     let out = fdi(

@@ -39,7 +39,20 @@ fn identifies_the_five_modes_and_writes_json() {
     assert_eq!(v["b"].as_array().unwrap()[0].as_array().unwrap().len(), 3);
     assert_eq!(v["c"].as_array().unwrap().len(), 5);
     assert_eq!(v["d"].as_array().unwrap().len(), 5);
-    assert_eq!(v["hankel_singular_values"].as_array().unwrap().len(), 60);
+    // The Hankel size chosen from the data: alpha x 5 rows, beta x 3 columns, all singular
+    // values kept; it spans at least 3 periods of the slowest mode (2.53 Hz at 50 Hz: 60
+    // samples).
+    let (alpha, beta) = (
+        v["hankel"]["alpha"].as_u64().unwrap() as usize,
+        v["hankel"]["beta"].as_u64().unwrap() as usize,
+    );
+    let svs = v["hankel_singular_values"].as_array().unwrap().len();
+    assert_eq!(svs, (5 * alpha).min(3 * beta));
+    let stride = v["hankel"]["stride"].as_u64().unwrap() as usize;
+    assert!(
+        (alpha + beta - 2) * stride + 2 >= 60,
+        "{alpha} {beta} {stride}"
+    );
 }
 
 #[test]

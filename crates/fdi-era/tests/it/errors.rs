@@ -111,10 +111,16 @@ fn okid_needs_enough_samples_and_excitation() {
             }
         }
     }
-    // Noise-free data with more observer lags than states: singular too, unless regularised.
+    // Noise-free data with more observer lags than states: the regression has no unique
+    // solution; the truncated solve says so and still gives the exact Markov parameters.
     let clean = simulate(&model, 2000, 0.0, 1, 0);
-    let err = okid.estimate(&record(&clean)).unwrap_err();
-    assert!(matches!(err, EraError::RankDeficient { .. }), "{err}");
+    let (_, truth) = true_markov(&model, 41);
+    let exact = okid.estimate(&record(&clean)).unwrap();
+    // 3 inputs + 10 lags of (3 inputs + 5 outputs): 83 unknowns, of which the 10 states, the
+    // 3 current and 30 lagged inputs are determined: rank 43.
+    assert_eq!((exact.deficient_rank, exact.unknowns), (Some(43), 83));
+    let err = exact.markov.relative_difference(&truth);
+    assert!(err < 1e-12, "{err:e}");
     let ridge = OkidParams {
         observer_order: Some(10),
         regularization: 1e-9,
@@ -122,9 +128,10 @@ fn okid_needs_enough_samples_and_excitation() {
     }
     .check()
     .unwrap();
-    let (_, truth) = true_markov(&model, 41);
     let est = ridge.estimate(&record(&clean)).unwrap();
-    assert!(est.markov.relative_difference(&truth) < 1e-2);
+    assert_eq!(est.deficient_rank, None);
+    let err = est.markov.relative_difference(&truth);
+    assert!(err < 1e-7, "{err:e}");
 }
 
 #[test]
@@ -189,6 +196,7 @@ fn invalid_settings_are_rejected_on_construction() {
 fn hankel_size_and_order_are_checked_against_the_data() {
     let (_, markov) = true_markov(&five_dof(), 41);
     let too_big = EraParams {
+        stride: 1,
         alpha: Some(30),
         beta: Some(20),
         order: OrderSelection::Fixed(10),
@@ -196,6 +204,7 @@ fn hankel_size_and_order_are_checked_against_the_data() {
     let err = too_big.check().unwrap().realize(&markov).unwrap_err();
     assert!(err.to_string().contains("Y0..Y50"), "{err}");
     let too_high = EraParams {
+        stride: 1,
         alpha: Some(20),
         beta: Some(20),
         order: OrderSelection::Fixed(14),
@@ -212,6 +221,7 @@ fn hankel_size_and_order_are_checked_against_the_data() {
         "{err}"
     );
     let small = EraParams {
+        stride: 1,
         alpha: Some(1),
         beta: Some(1),
         order: OrderSelection::Fixed(4),

@@ -36,6 +36,7 @@ fn era_reproduces_random_mimo_systems() {
             let count = alpha + beta + 1;
             let markov = truth.markov_parameters(count).unwrap();
             let era = EraParams {
+                stride: 1,
                 alpha: Some(alpha),
                 beta: Some(beta),
                 order: OrderSelection::Fixed(n),
@@ -64,6 +65,7 @@ fn era_reproduces_random_mimo_systems() {
             }
             // The automatic rule finds the exact order of exact data.
             let auto = EraParams {
+                stride: 1,
                 alpha: Some(alpha),
                 beta: Some(beta),
                 order: OrderSelection::LargestGap {
@@ -86,6 +88,7 @@ fn hankel_singular_values_are_returned_in_full() {
     let truth = random_stable_system(6, 2, 3, &[0.2, 0.7, 0.4, 0.9, 0.1, 0.5, 0.3, 0.8]).unwrap();
     let markov = truth.markov_parameters(21).unwrap();
     let realized = EraParams {
+        stride: 1,
         alpha: Some(10),
         beta: Some(10),
         order: OrderSelection::Fixed(6),

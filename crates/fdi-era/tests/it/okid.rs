@@ -20,6 +20,7 @@ fn okid(p: usize, count: usize, solver: OkidSolver) -> fdi_era::Okid {
 
 fn era10() -> fdi_era::Era {
     EraParams {
+        stride: 1,
         alpha: Some(20),
         beta: Some(20),
         order: OrderSelection::Fixed(10),
@@ -205,12 +206,12 @@ fn averaging_reduces_the_noise() {
 }
 
 #[test]
-fn default_observer_order_follows_its_rule() {
-    assert_eq!(fdi_era::default_observer_order(3, 5, 2000), 10);
-    assert_eq!(fdi_era::default_observer_order(1, 32, 5000), 4);
-    assert_eq!(fdi_era::default_observer_order(1, 1, 100_000), 50);
+fn the_largest_observer_order_keeps_four_samples_per_unknown() {
+    // 60 lags at most, and at most 600 unknowns per output: (600 - 3) / 15 = 39 for 3 + 12.
+    assert_eq!(fdi_era::max_observer_order(3, 5, 100_000), 60);
+    assert_eq!(fdi_era::max_observer_order(3, 12, 100_000), 39);
     // Short records lower it until the regression has four samples per unknown.
-    let p = fdi_era::default_observer_order(3, 5, 300);
+    let p = fdi_era::max_observer_order(3, 5, 300);
     assert!(300 >= p + 4 * (3 + 8 * p) && 300 < (p + 1) + 4 * (3 + 8 * (p + 1)));
 }
 
@@ -240,8 +241,8 @@ fn both_solvers_report_the_same_residuals() {
 }
 
 #[test]
-fn a_known_order_raises_the_default_observer_order() {
-    // 5 outputs: the default p = 10 spans 50 states; an order of 40 needs p >= 2 * 40 / 5 = 16.
+fn a_known_order_raises_the_observer_order() {
+    // 5 outputs: an order of 40 needs p >= 2 * 40 / 5 = 16.
     let model = five_dof();
     let test = simulate(&model, 3000, 0.05, 4, 0);
     let rec = record(&test);
@@ -251,7 +252,9 @@ fn a_known_order_raises_the_default_observer_order() {
     }
     .check()
     .unwrap();
-    assert_eq!(plain.estimate(&rec).unwrap().observer_order, 10);
+    // From the data alone the criterion asks for fewer lags than an order of 40 needs.
+    let from_data = plain.estimate(&rec).unwrap().observer_order;
+    assert!((8..16).contains(&from_data), "{from_data}");
     let raised = OkidParams {
         markov_count: 41,
         target_order: Some(40),

@@ -178,7 +178,7 @@ fn rule_tests_report_each_comparison_on_both_sides_of_its_limit() {
     let mut c = healthy();
     c.a_dis_chg = ABOVE;
     c.n_cc_healthy = Some(12.0);
-    let tests = RuleTests::new(&c, &t);
+    let tests = RuleTests::new(&c, &Evidence::inputs(3), &t, fdi_expert::Rules::Paper);
     assert!(tests.a_dis_chg.exceeded);
     assert_eq!(tests.a_dis_chg.to_string(), "A_dis_chg = 1.000e1 > 1.000e1");
     assert!(!tests.b_dis_chg.exceeded);
@@ -191,12 +191,12 @@ fn rule_tests_report_each_comparison_on_both_sides_of_its_limit() {
     assert_eq!(tests.n_cc.value, 1.0);
     assert!(!tests.n_cc.exceeded);
     c.n_cc = 0.5 * t.n_cc_relative * 12.0;
-    let tests = RuleTests::new(&c, &t);
+    let tests = RuleTests::new(&c, &Evidence::inputs(3), &t, fdi_expert::Rules::Paper);
     assert!(tests.n_cc.exceeded);
     assert!(tests.n_cc.to_string().contains(" < "));
     c.n_cc_healthy = None;
     c.n_cc = t.n_cc;
-    let tests = RuleTests::new(&c, &t);
+    let tests = RuleTests::new(&c, &Evidence::inputs(3), &t, fdi_expert::Rules::Paper);
     assert_eq!(tests.n_cc.name, "n_cc");
     assert!(!tests.n_cc.exceeded, "at the limit: not below it");
     let names: Vec<&str> = tests.all().iter().map(|r| r.name).collect();

@@ -97,9 +97,10 @@ fn shifted_frequencies_raise_f_chg_but_scattered_ones_are_set_aside() {
             .iter()
             .any(|n| n.contains("no mode could be compared"))
     );
-    // Every mode poorly excited: still no evidence of a shift.
+    // Every mode scattered thirty times around a mean moved by a fifth of that scatter: poorly
+    // excited, still no evidence of a shift.
     let scattered: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.05, -0.05], [30.0, 30.0], [true; 2]))
+        .map(|k| obs(k, [1.0; 3], [0.002, -0.002], [30.0, 30.0], [true; 2]))
         .collect();
     let cmp = base.compare(&scattered).unwrap();
     assert!(
@@ -108,6 +109,66 @@ fn shifted_frequencies_raise_f_chg_but_scattered_ones_are_set_aside() {
             .all(|m| m.status == ModeStatus::PoorlyExcited)
     );
     assert_eq!(cmp.coefficients.f_chg, 1.0);
+    // The same scatter around a mean moved by six of its standard deviations (0.05 Hz against
+    // 0.03 x 0.29 = 0.0087 Hz) is a shift: a real change cannot hide behind its scatter.
+    let moved: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0; 3], [0.05, -0.05], [30.0, 30.0], [true; 2]))
+        .collect();
+    let cmp = base.compare(&moved).unwrap();
+    for m in &cmp.modes {
+        assert_eq!(m.status, ModeStatus::Included);
+        let s = m.shift_over_scatter.unwrap();
+        assert!(s > 5.0 && s < 6.5, "{s}");
+    }
+    assert!(cmp.coefficients.f_chg > 100.0, "{}", cmp.coefficients.f_chg);
+}
+
+#[test]
+fn excitation_evidence_decides_between_unexcited_scattered_and_shifted() {
+    let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
+    // Mode 1 shifted by 0.01 Hz (35 healthy standard deviations) but with 5 % of its healthy
+    // excitation left: its estimates say nothing about the structure, so it is set aside.
+    let shifted: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0; 3], [0.01, 0.0], [1.0; 2], [true; 2]))
+        .collect();
+    let cmp = base
+        .compare_with_excitation(&shifted, &[Some(0.05), Some(1.0)])
+        .unwrap();
+    assert_eq!(cmp.modes[0].status, ModeStatus::Unexcited);
+    assert_eq!(cmp.modes[0].excitation, Some(0.05));
+    assert_eq!(cmp.modes[1].status, ModeStatus::Included);
+    assert!(cmp.coefficients.f_chg < 2.0, "{}", cmp.coefficients.f_chg);
+    assert!(
+        cmp.notes
+            .iter()
+            .any(|n| n.contains("mode 1") && n.contains("5.0 % of its healthy excitation"))
+    );
+    // At exactly the unexcited limit (0.1) the mode is compared again.
+    let cmp = base
+        .compare_with_excitation(&shifted, &[Some(0.1), Some(1.0)])
+        .unwrap();
+    assert_eq!(cmp.modes[0].status, ModeStatus::Included);
+    assert!(cmp.coefficients.f_chg > 100.0);
+    // Mode 2 ten times noisier around its healthy mean: poorly excited while its excitation is
+    // reduced (or unknown), compared when the evidence says it is as excited as ever.
+    let noisy: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0, 10.0], [true; 2]))
+        .collect();
+    for (x, want) in [
+        (Some(0.5), ModeStatus::PoorlyExcited),
+        (None, ModeStatus::PoorlyExcited),
+        (Some(0.95), ModeStatus::Included),
+    ] {
+        let cmp = base.compare_with_excitation(&noisy, &[None, x]).unwrap();
+        assert_eq!(cmp.modes[1].status, want, "excitation {x:?}");
+    }
+    // Settings out of order are rejected.
+    let mut p = StatsParams::robust();
+    p.unexcited_fraction = 0.95;
+    assert!(p.validate().is_err());
+    p = StatsParams::robust();
+    p.shift_scatter = 0.0;
+    assert!(p.validate().is_err());
 }
 
 #[test]

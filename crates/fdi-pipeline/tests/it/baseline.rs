@@ -44,9 +44,10 @@ fn a_stored_baseline_gives_the_same_diagnosis() {
     let baseline = pipeline
         .baseline(&SimulatedSource::new(&healthy, 0, 30), &progress)
         .unwrap();
-    // Markov parameters, ERA, alignment (one step per test each), then the statistics.
-    assert_eq!(progress.stages.load(Ordering::Relaxed), 4);
-    assert_eq!(progress.steps.load(Ordering::Relaxed), 91);
+    // Sizes (one step), Markov parameters, ERA, alignment (one step per test each), then the
+    // statistics.
+    assert_eq!(progress.stages.load(Ordering::Relaxed), 5);
+    assert_eq!(progress.steps.load(Ordering::Relaxed), 92);
     assert_eq!(
         baseline.order, 10,
         "the automatic order of the 5-DOF system"

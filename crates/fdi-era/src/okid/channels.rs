@@ -1,0 +1,187 @@
+//! Channel checks: constant, silent, spiky and proportional channels, named in errors.
+
+use faer::MatRef;
+
+use crate::error::{EraError, Result};
+use crate::record::Record;
+
+/// Channels [`Okid::estimate_dropping_constant`](super::Okid::estimate_dropping_constant) left out (0-based indices).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct DroppedChannels {
+    /// Constant inputs.
+    pub inputs: Vec<usize>,
+    /// Constant outputs.
+    pub outputs: Vec<usize>,
+}
+
+impl DroppedChannels {
+    /// No channel was left out.
+    pub fn is_empty(&self) -> bool {
+        self.inputs.is_empty() && self.outputs.is_empty()
+    }
+}
+
+/// Fails with [`EraError::SilentChannel`] or [`EraError::ConstantChannel`] for the first input
+/// or output of `record` that is constant over the record.
+pub fn check_channels(record: &Record<'_>) -> Result<()> {
+    ChannelStats::of(record).check_constant(record)
+}
+
+/// Like [`check_channels`] for the outputs only (an impulse record's inputs are zero but for
+/// their pulses).
+pub fn check_outputs(record: &Record<'_>) -> Result<()> {
+    match (0..record.n_outputs()).find(|&i| Stat::of(record.outputs, i).is_constant()) {
+        Some(i) => Err(constant_error("output", record.outputs, i)),
+        None => Ok(()),
+    }
+}
+
+/// The outputs of `record` that are constant over it (0-based): what a stuck or disconnected
+/// sensor looks like.
+pub fn constant_outputs(record: &Record<'_>) -> Vec<usize> {
+    (0..record.n_outputs())
+        .filter(|&i| Stat::of(record.outputs, i).is_constant())
+        .collect()
+}
+
+/// Range of one channel, from a single pass over it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Stat {
+    lo: f64,
+    hi: f64,
+    pub(super) peak: f64,
+}
+
+impl Stat {
+    pub(super) fn of(m: MatRef<'_, f64>, j: usize) -> Self {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut visit = |x: f64| {
+            if x < lo {
+                lo = x;
+            }
+            if x > hi {
+                hi = x;
+            }
+        };
+        match m.col(j).try_as_col_major() {
+            Some(col) => col.as_slice().iter().for_each(|&x| visit(x)),
+            None => m.col(j).iter().for_each(|&x| visit(x)),
+        }
+        Self {
+            lo,
+            hi,
+            peak: lo.abs().max(hi.abs()),
+        }
+    }
+
+    /// All samples agree to 1e-12 of the largest magnitude: a constant carries no dynamic
+    /// information and makes every lag of it the same regressor.
+    pub(super) fn is_constant(&self) -> bool {
+        self.hi - self.lo <= 1e-12 * self.peak
+    }
+
+    /// The power of two at or below the peak (1 for a silent channel).
+    pub(super) fn scale(&self) -> f64 {
+        crate::binary_scale(self.peak)
+    }
+}
+
+/// [`Stat`] of every input and output.
+pub(super) struct ChannelStats {
+    pub(super) inputs: Vec<Stat>,
+    pub(super) outputs: Vec<Stat>,
+}
+
+impl ChannelStats {
+    pub(super) fn of(record: &Record<'_>) -> Self {
+        Self {
+            inputs: (0..record.n_inputs())
+                .map(|j| Stat::of(record.inputs, j))
+                .collect(),
+            outputs: (0..record.n_outputs())
+                .map(|i| Stat::of(record.outputs, i))
+                .collect(),
+        }
+    }
+
+    pub(super) fn check_constant(&self, record: &Record<'_>) -> Result<()> {
+        for (what, list, m) in [
+            ("input", &self.inputs, record.inputs),
+            ("output", &self.outputs, record.outputs),
+        ] {
+            if let Some(j) = list.iter().position(Stat::is_constant) {
+                return Err(constant_error(what, m, j));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn constant_error(what: &'static str, m: MatRef<'_, f64>, j: usize) -> EraError {
+    let value = m.col(j).iter().next().copied().unwrap_or(0.0);
+    if value == 0.0 {
+        EraError::SilentChannel {
+            what,
+            column: j + 1,
+        }
+    } else {
+        EraError::ConstantChannel {
+            what,
+            column: j + 1,
+            value,
+        }
+    }
+}
+
+/// Replaces a rank-deficiency or overflow error by a more specific one when a channel is to
+/// blame: values lost to underflow, a single spike that dwarfs the rest of the channel, or two
+/// proportional channels (cosine within 1e-9 of one). No observer order fixes those.
+pub(super) fn explain_failure(err: EraError, record: &Record<'_>) -> EraError {
+    if !matches!(
+        err,
+        EraError::RankDeficient { .. } | EraError::NumericalFailure(_)
+    ) {
+        return err;
+    }
+    let (r, m) = (record.n_inputs(), record.n_outputs());
+    for (what, mat) in [("input", record.inputs), ("output", record.outputs)] {
+        for j in 0..mat.ncols() {
+            let col = mat.col(j);
+            let (at, peak) = col.iter().enumerate().fold((0, 0.0f64), |(i, p), (k, x)| {
+                if x.abs() > p { (k, x.abs()) } else { (i, p) }
+            });
+            let energy: f64 = col.iter().map(|x| (x / peak).powi(2)).sum();
+            if peak > 0.0 && energy < 1.0 / 0.999 {
+                return EraError::Degenerate(format!(
+                    "{what} {} is one spike: sample {} ({:e}) holds over 99.9 % of its energy \
+                     (a glitch or an overflow marker in the recording?)",
+                    j + 1,
+                    at + 1,
+                    col[at]
+                ));
+            }
+        }
+    }
+    let channel = |c: usize| {
+        if c < r {
+            ("input", c + 1, record.inputs.col(c))
+        } else {
+            ("output", c - r + 1, record.outputs.col(c - r))
+        }
+    };
+    for a in 0..r + m {
+        for b in a + 1..r + m {
+            let (wa, ia, ca) = channel(a);
+            let (wb, ib, cb) = channel(b);
+            let dot: f64 = ca.iter().zip(cb.iter()).map(|(x, y)| x * y).sum();
+            let cosine = dot / (ca.norm_l2() * cb.norm_l2());
+            if cosine.abs() > 1.0 - 1e-9 {
+                return EraError::ProportionalChannels {
+                    first: format!("{wa} {ia}"),
+                    second: format!("{wb} {ib}"),
+                };
+            }
+        }
+    }
+    err
+}

@@ -1,0 +1,426 @@
+//! Observer/Kalman filter identification (OKID): Markov parameters from arbitrary input/output
+//! records.
+//!
+//! A lightly damped structure rings far longer than any practical FIR model, so the outputs are
+//! instead regressed on a short window of past inputs *and outputs*:
+//!
+//! y(k) = D u(k) + sum_{i=1..p} [Ybar_i^u  Ybar_i^y] [u(k-i); y(k-i)]
+//!
+//! which is the input/output map of an asymptotically stable observer of order p (Juang, Phan,
+//! Horta and Longman, 1993). The observer Markov parameters Ybar_i are found by least squares over
+//! samples p..N-1 (so no assumption on the initial state), and the system Markov parameters follow
+//! exactly from
+//!
+//! Y0 = D,   Yk = Ybar_k^u + sum_{i=1..min(k,p)} Ybar_i^y Y(k-i)     (Ybar_k^u = 0 for k > p).
+//!
+//! The sum includes i = k, the term Ybar_k^y D: public implementations that stop at i = k - 1
+//! are wrong whenever D is nonzero (accelerometers).
+
+mod channels;
+mod order;
+mod regression;
+
+use faer::Mat;
+
+use crate::error::{EraError, Result};
+use crate::markov::MarkovParameters;
+use crate::record::Record;
+
+use channels::{ChannelStats, Stat, explain_failure};
+pub use channels::{DroppedChannels, check_channels, check_outputs, constant_outputs};
+pub use order::{MAX_OBSERVER_ORDER, ObserverOrderScan, max_observer_order, scan_observer_order};
+pub use regression::{normal_equations, regressor};
+use regression::{residuals, solve_normal, solve_qr, solve_truncated};
+
+/// How the least-squares problem is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OkidSolver {
+    /// Cholesky factor of the (Jacobi-scaled) normal equations, whose blocks are lagged
+    /// correlations updated recursively: O((p + 1) w^2 N) work for w = inputs + outputs, an order
+    /// of magnitude less than forming the regressor. Loses accuracy when the regression is close
+    /// to singular (condition estimates above about 1e8).
+    #[default]
+    NormalEquations,
+    /// Householder QR of the explicit (column-scaled) regressor: slower, accurate to the
+    /// condition of the regression rather than its square.
+    Qr,
+}
+
+/// OKID settings as a caller states them; [`OkidParams::check`] validates them.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OkidParams {
+    /// Observer order p. `None` picks [`default_observer_order`].
+    pub observer_order: Option<usize>,
+    /// Number of system Markov parameters to return (Y0 included).
+    pub markov_count: usize,
+    /// Tikhonov regularisation added to the unit diagonal of the scaled normal equations.
+    pub regularization: f64,
+    /// Least-squares solver.
+    pub solver: OkidSolver,
+    /// The model order the Markov parameters must support, when known: the default observer
+    /// order is raised to ceil(2 n / outputs), since OKID estimates have rank at most
+    /// p * outputs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_order: Option<usize>,
+}
+
+impl Default for OkidParams {
+    fn default() -> Self {
+        Self {
+            observer_order: None,
+            markov_count: 41,
+            regularization: 0.0,
+            solver: OkidSolver::NormalEquations,
+            target_order: None,
+        }
+    }
+}
+
+impl OkidParams {
+    /// Validates the settings.
+    pub fn check(self) -> Result<Okid> {
+        if self.observer_order == Some(0) {
+            return Err(EraError::InvalidSetting(
+                "the observer order must be at least 1".into(),
+            ));
+        }
+        if self.markov_count == 0 {
+            return Err(EraError::InvalidSetting(
+                "at least one Markov parameter must be requested".into(),
+            ));
+        }
+        if !(self.regularization.is_finite() && self.regularization >= 0.0) {
+            return Err(EraError::InvalidSetting(format!(
+                "the regularisation must be finite and non-negative, got {}",
+                self.regularization
+            )));
+        }
+        Ok(Okid { params: self })
+    }
+}
+
+/// Validated OKID settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Okid {
+    params: OkidParams,
+}
+
+/// Markov parameters estimated by OKID, with what the regression said about itself.
+#[derive(Debug, Clone)]
+pub struct OkidEstimate {
+    /// System Markov parameters Y0..
+    pub markov: MarkovParameters,
+    /// Observer order used.
+    pub observer_order: usize,
+    /// Condition estimate of the scaled regression (normal equations: squared).
+    pub condition: f64,
+    /// RMS of the one-step prediction residual, per output.
+    pub residual_rms: Vec<f64>,
+    /// `Some(rank)` when the regression had no unique solution (noise-free data, or more
+    /// lagged outputs than the data can tell apart) and the minimum-norm solution of its
+    /// truncated SVD was taken instead: `rank` of [`OkidEstimate::unknowns`] directions were
+    /// determined. The system Markov parameters do not depend on the null directions.
+    pub deficient_rank: Option<usize>,
+    /// Unknowns of the regression per output, r + p (r + m).
+    pub unknowns: usize,
+}
+
+/// The largest meaningful automatic order for Markov parameters from an order-p observer
+/// with `outputs` outputs: p * outputs - 1 (their Hankel matrix has exact rank p * outputs).
+pub fn okid_order_limit(observer_order: usize, outputs: usize) -> usize {
+    (observer_order * outputs).saturating_sub(1).max(1)
+}
+
+impl Okid {
+    /// The settings.
+    pub fn params(&self) -> &OkidParams {
+        &self.params
+    }
+
+    /// Estimates the system Markov parameters of one record.
+    ///
+    /// Every channel must carry information: an input or output that is constant over the
+    /// record (zero included) is an error, and when the regression turns out singular because
+    /// two channels are proportional, the error names them.
+    pub fn estimate(&self, record: &Record<'_>) -> Result<OkidEstimate> {
+        let stats = ChannelStats::of(record);
+        check_underflow(&stats)?;
+        stats.check_constant(record)?;
+        let p = self.observer_order_for(record)?;
+        check_length(record, p)?;
+        self.solve(record, &stats, p)
+            .map_err(|e| explain_failure(e, record))
+    }
+
+    /// Like [`Okid::estimate`], but a channel that is constant over the record (a stuck or
+    /// disconnected sensor, a dead actuator whose force is measured) is left out of the
+    /// regression and given zero Markov parameters, so that the failure shows up downstream
+    /// instead of stopping the estimate. The channels left out are returned (0-based). The
+    /// observer order is the one the full record would get, so estimates stay comparable.
+    pub fn estimate_dropping_constant(
+        &self,
+        record: &Record<'_>,
+    ) -> Result<(OkidEstimate, DroppedChannels)> {
+        let stats = ChannelStats::of(record);
+        check_underflow(&stats)?;
+        let constant = |list: &[Stat]| -> Vec<usize> {
+            (0..list.len()).filter(|&j| list[j].is_constant()).collect()
+        };
+        let dropped = DroppedChannels {
+            inputs: constant(&stats.inputs),
+            outputs: constant(&stats.outputs),
+        };
+        if dropped.is_empty() {
+            let p = self.observer_order_for(record)?;
+            check_length(record, p)?;
+            let estimate = self
+                .solve(record, &stats, p)
+                .map_err(|e| explain_failure(e, record))?;
+            return Ok((estimate, dropped));
+        }
+        if dropped.inputs.len() == record.n_inputs() {
+            return Err(EraError::Shape(
+                "every input is constant over the record: nothing excites the structure".into(),
+            ));
+        }
+        if dropped.outputs.len() == record.n_outputs() {
+            return Err(EraError::Shape(
+                "every output is constant over the record: nothing was measured".into(),
+            ));
+        }
+        let keep_u: Vec<usize> = (0..record.n_inputs())
+            .filter(|j| !dropped.inputs.contains(j))
+            .collect();
+        let keep_y: Vec<usize> = (0..record.n_outputs())
+            .filter(|i| !dropped.outputs.contains(i))
+            .collect();
+        let n = record.samples();
+        let u = Mat::from_fn(n, keep_u.len(), |k, j| record.inputs[(k, keep_u[j])]);
+        let y = Mat::from_fn(n, keep_y.len(), |k, i| record.outputs[(k, keep_y[i])]);
+        let sub = Record::new(record.dt, u.as_ref(), y.as_ref())?;
+        let sub_stats = ChannelStats {
+            inputs: keep_u.iter().map(|&j| stats.inputs[j]).collect(),
+            outputs: keep_y.iter().map(|&i| stats.outputs[i]).collect(),
+        };
+        // Without a configured observer order, the channels that carry information choose it.
+        let p = self.observer_order_for(&sub)?;
+        check_length(record, p)?;
+        let estimate = self
+            .solve(&sub, &sub_stats, p)
+            .map_err(|e| explain_failure(e, &sub))?;
+        let (m, r) = (record.n_outputs(), record.n_inputs());
+        let blocks = estimate
+            .markov
+            .blocks()
+            .iter()
+            .map(|b| {
+                let mut full = Mat::<f64>::zeros(m, r);
+                for (bi, &i) in keep_y.iter().enumerate() {
+                    for (bj, &j) in keep_u.iter().enumerate() {
+                        full[(i, j)] = b[(bi, bj)];
+                    }
+                }
+                full
+            })
+            .collect();
+        let mut residual_rms = vec![0.0; m];
+        for (bi, &i) in keep_y.iter().enumerate() {
+            residual_rms[i] = estimate.residual_rms[bi];
+        }
+        Ok((
+            OkidEstimate {
+                markov: MarkovParameters::new(record.dt, blocks)?,
+                observer_order: p,
+                condition: estimate.condition,
+                residual_rms,
+                deficient_rank: estimate.deficient_rank,
+                unknowns: estimate.unknowns,
+            },
+            dropped,
+        ))
+    }
+
+    /// The observer order for `record`: as configured, or chosen from the record itself by
+    /// [`scan_observer_order`], at least ceil(2 n / m) when a target order n is given.
+    fn observer_order_for(&self, record: &Record<'_>) -> Result<usize> {
+        if let Some(p) = self.params.observer_order {
+            return Ok(p);
+        }
+        Ok(scan_observer_order(std::slice::from_ref(record), self.minimum_order(record))?.chosen)
+    }
+
+    /// The least observer order the target model order needs (OKID estimates have rank at
+    /// most p * outputs), 1 without a target.
+    pub fn minimum_order(&self, record: &Record<'_>) -> usize {
+        self.params
+            .target_order
+            .map_or(1, |order| (2 * order).div_ceil(record.n_outputs().max(1)))
+    }
+
+    fn solve(&self, record: &Record<'_>, stats: &ChannelStats, p: usize) -> Result<OkidEstimate> {
+        let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
+        let w = r + m;
+        // Every channel is scaled by a power of two to a peak magnitude in [1, 2): exact in
+        // floating point, so the estimate is unchanged, but sums of squares can no longer
+        // overflow (forces in kN and accelerations in micro-g alike).
+        let su: Vec<f64> = stats.inputs.iter().map(Stat::scale).collect();
+        let sy: Vec<f64> = stats.outputs.iter().map(Stat::scale).collect();
+        let scales: Vec<f64> = su.iter().chain(&sy).copied().collect();
+        let scaled_channels = || {
+            (
+                Mat::from_fn(n, r, |k, j| record.inputs[(k, j)] / su[j]),
+                Mat::from_fn(n, m, |k, i| record.outputs[(k, i)] / sy[i]),
+            )
+        };
+        let solved = match self.params.solver {
+            OkidSolver::NormalEquations => {
+                solve_normal(record, &scales, p, self.params.regularization)
+            }
+            OkidSolver::Qr => {
+                let (u, y) = scaled_channels();
+                let scaled = Record {
+                    dt: record.dt,
+                    inputs: u.as_ref(),
+                    outputs: y.as_ref(),
+                };
+                solve_qr(&scaled, p, self.params.regularization).map(|(x, condition)| {
+                    let rms = residuals(&scaled, p, &x);
+                    (x, condition, rms)
+                })
+            }
+        };
+        let (mut coeffs, condition, mut residual_rms, deficient_rank) = match solved {
+            Ok((x, condition, rms)) => (x, condition, rms, None),
+            Err(e @ EraError::RankDeficient { .. }) => {
+                // A channel to blame (two proportional inputs, a spike) is an error no solver
+                // fixes; otherwise the regression merely has no unique solution.
+                let e = explain_failure(e, record);
+                if !matches!(e, EraError::RankDeficient { .. }) {
+                    return Err(e);
+                }
+                let (u, y) = scaled_channels();
+                let scaled = Record {
+                    dt: record.dt,
+                    inputs: u.as_ref(),
+                    outputs: y.as_ref(),
+                };
+                let t = solve_truncated(&scaled, p)?;
+                let rms = residuals(&scaled, p, &t.x);
+                (t.x, t.condition, rms, Some(t.rank))
+            }
+            Err(e) => return Err(e),
+        };
+        // Row c of coeffs multiplies regressor c (an input or output at some lag), column i
+        // predicts output i: undo both scalings.
+        let regressor_scale = |c: usize| {
+            if c < r {
+                su[c]
+            } else {
+                let within = (c - r) % w;
+                if within < r {
+                    su[within]
+                } else {
+                    sy[within - r]
+                }
+            }
+        };
+        for i in 0..m {
+            for c in 0..coeffs.nrows() {
+                coeffs[(c, i)] *= sy[i] / regressor_scale(c);
+            }
+            residual_rms[i] *= sy[i];
+        }
+        if !coeffs.is_all_finite() {
+            return Err(EraError::NumericalFailure("the OKID regression"));
+        }
+        // coeffs is q x m: row blocks [D'; Ybar_1'; ...; Ybar_p'].
+        let d = coeffs.as_ref().submatrix(0, 0, r, m).transpose().to_owned();
+        let observer: Vec<(Mat<f64>, Mat<f64>)> = (0..p)
+            .map(|i| {
+                let base = r + i * w;
+                let yu = coeffs
+                    .as_ref()
+                    .submatrix(base, 0, r, m)
+                    .transpose()
+                    .to_owned();
+                let yy = coeffs
+                    .as_ref()
+                    .submatrix(base + r, 0, m, m)
+                    .transpose()
+                    .to_owned();
+                (yu, yy)
+            })
+            .collect();
+        let blocks = system_markov_from_observer(&d, &observer, self.params.markov_count);
+        Ok(OkidEstimate {
+            markov: MarkovParameters::new(record.dt, blocks)?,
+            observer_order: p,
+            condition,
+            residual_rms,
+            deficient_rank,
+            unknowns: r + p * w,
+        })
+    }
+}
+
+/// Values lost to underflow are an error: their precision is gone.
+fn check_underflow(stats: &ChannelStats) -> Result<()> {
+    for (what, list) in [("input", &stats.inputs), ("output", &stats.outputs)] {
+        for (j, st) in list.iter().enumerate() {
+            if st.peak > 0.0 && st.peak < 1e-290 {
+                return Err(EraError::Degenerate(format!(
+                    "{what} {} peaks at {:.1e}: values this small lose their precision; \
+                     record it in other units",
+                    j + 1,
+                    st.peak
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Too few samples for an observer of order `p` are an error.
+fn check_length(record: &Record<'_>, p: usize) -> Result<()> {
+    let n = record.samples();
+    let q = record.n_inputs() + p * (record.n_inputs() + record.n_outputs());
+    if n < p + q {
+        return Err(EraError::TooShort(format!(
+            "{n} samples cannot determine an observer of order {p}: the regression has {q} \
+             unknowns per output and needs at least {} samples",
+            p + q
+        )));
+    }
+    Ok(())
+}
+
+/// System Markov parameters from observer Markov parameters.
+///
+/// `observer[i-1] = (Ybar_i^u, Ybar_i^y)`, the coefficients of u(k-i) and y(k-i). Returns
+/// Y0..Y(count-1), with Yk = Ybar_k^u + sum_{i=1..min(k,p)} Ybar_i^y Y(k-i).
+pub fn system_markov_from_observer(
+    d: &Mat<f64>,
+    observer: &[(Mat<f64>, Mat<f64>)],
+    count: usize,
+) -> Vec<Mat<f64>> {
+    let p = observer.len();
+    let mut y: Vec<Mat<f64>> = Vec::with_capacity(count);
+    if count == 0 {
+        return y;
+    }
+    y.push(d.clone());
+    for k in 1..count {
+        let mut yk = if k <= p {
+            observer[k - 1].0.clone()
+        } else {
+            Mat::zeros(d.nrows(), d.ncols())
+        };
+        for i in 1..=k.min(p) {
+            yk += &observer[i - 1].1 * &y[k - i];
+        }
+        y.push(yk);
+    }
+    y
+}

@@ -1,0 +1,74 @@
+//! What a diagnosis says beyond its class: which sensor or actuator, dead or damaged.
+
+use crate::{Evidence, Thresholds};
+
+/// "dead (response 2.0 % of healthy)" or "damaged (gain 0.20)" for output `row`, when its gain
+/// is known.
+pub(crate) fn sensor_detail(
+    evidence: &Evidence,
+    row: Option<usize>,
+    t: &Thresholds,
+) -> Option<String> {
+    row.and_then(|r| evidence.output_gains.get(r)).map(|g| {
+        if *g < t.dead_gain {
+            format!("dead (response {:.1} % of healthy)", 100.0 * g.max(0.0))
+        } else {
+            format!("damaged (gain {})", gain_text(*g))
+        }
+    })
+}
+
+/// "actuator J dead/damaged": input `chosen` when the rules singled it out, else the input
+/// whose gain is farthest from 1 on a log scale when that is more than a factor 2^(1/4).
+pub(crate) fn actuator_detail(
+    evidence: &Evidence,
+    chosen: Option<usize>,
+    t: &Thresholds,
+) -> Option<String> {
+    let gains = &evidence.input_gains;
+    let (j, g) = match chosen {
+        Some(j) => (j, *gains.get(j)?),
+        None => {
+            let (j, g) = gains
+                .iter()
+                .copied()
+                .enumerate()
+                .filter(|(_, g)| g.is_finite())
+                .max_by(|a, b| dev(a.1).total_cmp(&dev(b.1)))?;
+            if dev(g) < 2f64.ln() / 4.0 {
+                return None;
+            }
+            (j, g)
+        }
+    };
+    let which = if evidence.inputs > 1 {
+        format!("actuator {}", j + 1)
+    } else {
+        "the actuator".to_string()
+    };
+    Some(if g < t.dead_gain {
+        format!(
+            "{which} dead (response {:.1} % of healthy)",
+            100.0 * g.max(0.0)
+        )
+    } else {
+        format!("{which} damaged (gain {})", gain_text(g))
+    })
+}
+
+/// Two decimals for ordinary gains, scientific notation once they stop being readable.
+fn gain_text(g: f64) -> String {
+    if g < 1e4 {
+        format!("{g:.2}")
+    } else {
+        format!("{g:.2e}")
+    }
+}
+
+fn dev(g: f64) -> f64 {
+    if g <= 0.0 {
+        f64::INFINITY
+    } else {
+        g.ln().abs()
+    }
+}

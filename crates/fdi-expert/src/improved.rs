@@ -1,0 +1,138 @@
+//! The default rules: Fig. 6 with the frequencies in the failure test and coordinate-free
+//! evidence (gains of each output and input, misfit of the Markov parameters) ahead of the
+//! aligned matrices. See `docs/expert-system.md` for the decision diagram.
+
+use crate::detail::{actuator_detail, sensor_detail};
+use crate::paper::after_failure;
+use crate::{Class, Coefficients, Diagnosis, Evidence, RuleTest, RuleTests, Rules, Thresholds};
+
+pub(crate) fn diagnose(c: &Coefficients, e: &Evidence, t: &Thresholds) -> Diagnosis {
+    let mut trace = e.notes.clone();
+    let tests = RuleTests::new(c, e, t, Rules::Improved);
+    let (ta, tb, tc, tf) = (
+        &tests.a_dis_chg,
+        &tests.b_dis_chg,
+        &tests.c_dis_chg,
+        &tests.f_chg,
+    );
+    let fired = |x: Option<&RuleTest>| x.is_some_and(|x| x.exceeded);
+    let (gains, misfit) = (tests.gain_deviation.as_ref(), tests.misfit_chg.as_ref());
+    let matrices = ta.exceeded || tb.exceeded || tc.exceeded;
+    // With the coordinate-free tests at hand, the aligned matrices only corroborate: they are
+    // computed from the same Markov parameters, through an alignment that amplifies noise in
+    // weakly controllable directions, so when the Markov parameters agree with the healthy
+    // ones in gains, shape and frequencies, a change of the aligned matrices alone is the
+    // alignment's.
+    let free = gains.is_some() && misfit.is_some();
+    let evidence = tf.exceeded || fired(gains) || fired(misfit);
+    let failure = evidence || (matrices && !free);
+    let mut listed = vec![
+        ta.to_string(),
+        tb.to_string(),
+        tc.to_string(),
+        tf.to_string(),
+    ];
+    listed.extend(gains.into_iter().chain(misfit).map(ToString::to_string));
+    trace.push(format!(
+        "failure test: {}: {}",
+        listed.join(", "),
+        match (failure, matrices) {
+            (true, _) => "a failure is present",
+            (false, true) => {
+                "only the aligned matrices changed; the frequencies, the gains and the shape of \
+                 the Markov parameters are as healthy, so the difference is the alignment's: \
+                 no failure"
+            }
+            (false, false) => "neither the realizations, the frequencies nor the gains changed",
+        }
+    ));
+    if !failure {
+        return Diagnosis::new(Class::Healthy, None, None, trace);
+    }
+    let (outs, ins) = (
+        e.deviating_outputs(t.gain_deviation),
+        e.deviating_inputs(t.gain_deviation),
+    );
+    // One channel left its healthy range while the gains explain the Markov parameters: that
+    // channel failed, whatever the frequencies of the modes it alone drove or saw now do.
+    if !fired(misfit) {
+        let within = format!("every other within {:.1e}", t.gain_deviation);
+        let unchanged = misfit.map_or(String::new(), |m| format!(" and {m}"));
+        match (outs.as_slice(), ins.as_slice()) {
+            ([i], []) => {
+                trace.push(format!(
+                    "gain test: output {} deviates by {:.3e} standard errors, {within}{unchanged}: \
+                     one sensor failed",
+                    i + 1,
+                    e.output_deviations[*i]
+                ));
+                let detail = sensor_detail(e, Some(*i), t);
+                return Diagnosis::new(Class::Sensor, Some(*i), detail, trace);
+            }
+            ([], [j]) => {
+                trace.push(format!(
+                    "gain test: input {} deviates by {:.3e} standard errors, {within}{unchanged}: \
+                     one actuator failed",
+                    j + 1,
+                    e.input_deviations[*j]
+                ));
+                let detail = actuator_detail(e, Some(*j), t);
+                return Diagnosis::new(Class::Actuator, None, detail, trace);
+            }
+            _ => {
+                if gains.is_some() {
+                    trace.push(format!(
+                        "gain test: {} outputs and {} inputs deviate: no single channel stands \
+                         out",
+                        outs.len(),
+                        ins.len()
+                    ));
+                }
+            }
+        }
+    }
+    if tf.exceeded || fired(misfit) {
+        return dynamics_changed(e, t, &tests, trace);
+    }
+    after_failure(c, e, t, &tests, trace)
+}
+
+/// The frequencies moved or the gains cannot explain the Markov parameters: structural, unless
+/// the only actuator stopped (its data are then noise, whose frequencies mean nothing).
+fn dynamics_changed(
+    e: &Evidence,
+    t: &Thresholds,
+    tests: &RuleTests,
+    mut trace: Vec<String>,
+) -> Diagnosis {
+    let why: Vec<String> = [Some(&tests.f_chg), tests.misfit_chg.as_ref()]
+        .into_iter()
+        .flatten()
+        .filter(|x| x.exceeded)
+        .map(ToString::to_string)
+        .collect();
+    trace.push(format!(
+        "dynamics test: {}: the dynamics changed",
+        why.join(", ")
+    ));
+    if e.inputs == 1 {
+        let tn = &tests.n_cc;
+        let silent = e.input_gains.first().is_some_and(|g| *g < t.dead_gain)
+            && e.deviating_inputs(t.gain_deviation) == [0];
+        if tn.exceeded || silent {
+            trace.push(format!(
+                "single-input test: {tn}{}: the output carries no response to the only input",
+                e.input_gains
+                    .first()
+                    .map_or(String::new(), |g| format!(", input gain {g:.3e}"))
+            ));
+            let detail = Some("dead (the only actuator applies no force)".to_string());
+            return Diagnosis::new(Class::Actuator, None, detail, trace);
+        }
+        trace.push(format!(
+            "single-input test: {tn}: the actuator still drives the structure"
+        ));
+    }
+    trace.push("structural: the dynamics themselves changed".into());
+    Diagnosis::new(Class::Structural, None, None, trace)
+}

@@ -1,0 +1,113 @@
+//! Decision limits, with the paper's Table 3 as defaults.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{ExpertError, Result};
+
+/// Decision limits. The defaults are the paper's Table 3.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Thresholds {
+    /// A failure if A_dis_chg exceeds this.
+    pub a_dis_chg: f64,
+    /// A failure if B_dis_chg exceeds this.
+    pub b_dis_chg: f64,
+    /// A failure if C_dis_chg exceeds this.
+    pub c_dis_chg: f64,
+    /// A sensor failure needs C_disrow_peak above this.
+    pub c_disrow_peak: f64,
+    /// Frequencies changed (structural damage) above this; sensor and actuator failures need
+    /// f_chg at or below it.
+    pub f_chg: f64,
+    /// Single-input "actuator dead" if n_cc is below this (absolute, data units), when the
+    /// healthy n_cc is unknown.
+    pub n_cc: f64,
+    /// Single-input "actuator dead" if n_cc / n_cc_healthy is below this.
+    pub n_cc_relative: f64,
+    /// A sensor or actuator whose response gain is below this is called dead, else damaged.
+    pub dead_gain: f64,
+    /// Improved rules: a gain deviating from the healthy one by more than this many standard
+    /// errors singles out its sensor or actuator (not in the paper).
+    pub gain_deviation: f64,
+    /// Improved rules: a misfit change above this means the dynamics changed (not in the
+    /// paper).
+    pub misfit_chg: f64,
+}
+
+impl Default for Thresholds {
+    fn default() -> Self {
+        Self {
+            a_dis_chg: 10.0,
+            b_dis_chg: 10.0,
+            c_dis_chg: 10.0,
+            c_disrow_peak: 10.0,
+            f_chg: 10.0,
+            n_cc: 1e-2,
+            n_cc_relative: 1e-2,
+            dead_gain: 0.1,
+            gain_deviation: 10.0,
+            misfit_chg: 10.0,
+        }
+    }
+}
+
+impl Thresholds {
+    /// Reads thresholds from TOML (missing keys keep the Table 3 defaults; unknown keys are
+    /// errors) and validates them.
+    pub fn from_toml_str(text: &str) -> Result<Self> {
+        let t: Thresholds =
+            toml::from_str(text).map_err(|e| ExpertError::Parse(toml_error(text, &e)))?;
+        t.validate()
+    }
+
+    /// Reads a thresholds file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ExpertError::Parse(format!("cannot read {}: {e}", path.display())))?;
+        Self::from_toml_str(&text)
+            .map_err(|e| ExpertError::Parse(format!("{}: {e}", path.display())))
+    }
+
+    /// Checks that every limit is finite and positive.
+    pub fn validate(self) -> Result<Self> {
+        let named = [
+            ("a_dis_chg", self.a_dis_chg),
+            ("b_dis_chg", self.b_dis_chg),
+            ("c_dis_chg", self.c_dis_chg),
+            ("c_disrow_peak", self.c_disrow_peak),
+            ("f_chg", self.f_chg),
+            ("n_cc", self.n_cc),
+            ("n_cc_relative", self.n_cc_relative),
+            ("dead_gain", self.dead_gain),
+            ("gain_deviation", self.gain_deviation),
+            ("misfit_chg", self.misfit_chg),
+        ];
+        for (name, v) in named {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ExpertError::Invalid(format!(
+                    "threshold {name} is {v}; it must be finite and positive"
+                )));
+            }
+        }
+        Ok(self)
+    }
+}
+
+/// The TOML reader's error on one line, "line L, column C: what" (as `fdi-structure` reports
+/// model files; this crate does not depend on it).
+fn toml_error(text: &str, error: &toml::de::Error) -> String {
+    match error.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            format!(
+                "line {line}, column {column}: {}",
+                error.message().trim_end()
+            )
+        }
+        None => error.message().trim_end().replace('\n', " "),
+    }
+}

@@ -1,0 +1,174 @@
+//! The healthy side of a diagnosis, computed once and stored.
+
+use faer::Mat;
+use fdi_era::Realization;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{PipelineError, Result};
+use crate::evidence::GainBaseline;
+use crate::sizes::Sizes;
+use crate::{BASELINE_FORMAT_VERSION, PipelineConfig};
+
+/// Everything the healthy tests determine, reusable for any number of diagnoses.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Baseline {
+    /// File format version ([`BASELINE_FORMAT_VERSION`]).
+    pub format_version: u32,
+    /// Settings that produced it.
+    pub config: PipelineConfig,
+    /// Sample interval of the healthy tests (s).
+    pub dt: f64,
+    /// Inputs.
+    pub inputs: usize,
+    /// Outputs.
+    pub outputs: usize,
+    /// Model order.
+    pub order: usize,
+    /// How the order was chosen.
+    pub order_rule: String,
+    /// The reference realization (ERA coordinates).
+    pub reference: Realization,
+    /// Damped frequencies of the reference's oscillatory modes (Hz).
+    pub reference_frequencies_hz: Vec<f64>,
+    /// Per-slot statistics and healthy discordances.
+    pub statistics: fdi_outlier::Baseline,
+    /// The observer order and Hankel size every test is identified with.
+    pub sizes: Sizes,
+    /// The healthy gains of every output and input and their scatter.
+    pub gains: GainBaseline,
+    /// Mean autocorrelation of each input over the healthy tests (lags + 1 x inputs).
+    #[serde(with = "fdi_era::serde_mat")]
+    pub input_autocorrelation: Mat<f64>,
+    /// Power spectral density of each input at each compared reference mode:
+    /// `input_psd[mode][input]`.
+    pub input_psd: Vec<Vec<f64>>,
+    /// What the user should know about the baseline (an order at the observer's limit, a
+    /// rank-deficient regression).
+    #[serde(default)]
+    pub warnings: Vec<String>,
+    /// Condition number of each healthy alignment.
+    pub conditions: Vec<f64>,
+    /// Number of healthy realizations (tests times segments times copies).
+    pub tests: usize,
+}
+
+impl Baseline {
+    /// Checks that a baseline read from a file is consistent with itself, so that a truncated
+    /// or hand-edited file gives an error here rather than nonsense later.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |m: String| {
+            Err(PipelineError::Mismatch(format!(
+                "inconsistent baseline: {m}"
+            )))
+        };
+        if self.format_version != BASELINE_FORMAT_VERSION {
+            return bad(format!(
+                "format version {}, this program reads version {}",
+                self.format_version, BASELINE_FORMAT_VERSION
+            ));
+        }
+        let r = &self.reference;
+        if (r.order(), r.n_inputs(), r.n_outputs()) != (self.order, self.inputs, self.outputs)
+            || r.a.ncols() != self.order
+            || r.d.nrows() != self.outputs
+            || r.d.ncols() != self.inputs
+        {
+            return bad(
+                "the reference realization does not match the stated order and channels".into(),
+            );
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) || (r.dt - self.dt).abs() > 1e-9 * self.dt {
+            return bad(format!("sample interval {}", self.dt));
+        }
+        if !(r.a.is_all_finite()
+            && r.b.is_all_finite()
+            && r.c.is_all_finite()
+            && r.d.is_all_finite())
+        {
+            return bad("the reference realization holds non-finite values".into());
+        }
+        let modes = self.reference_frequencies_hz.len();
+        let st = &self.statistics;
+        if st.shape != (self.order, self.inputs, self.outputs, modes) {
+            return bad(format!("statistics of shape {:?}", st.shape));
+        }
+        let slots = [self.order, self.inputs, self.outputs, modes];
+        let variables = [self.order, self.order, self.order, 1];
+        for g in 0..4 {
+            if st.slots[g].len() != slots[g] {
+                return bad(format!(
+                    "{} slot models for {} slots",
+                    st.slots[g].len(),
+                    slots[g]
+                ));
+            }
+            for m in st.slots[g].iter().flatten() {
+                let p = m.kept.len();
+                let ok = m.mean.len() == p
+                    && m.factor.nrows() == p
+                    && m.factor.ncols() == p
+                    && m.kept.iter().all(|&j| j < variables[g])
+                    && m.mean.iter().all(|v| v.is_finite())
+                    && m.factor.is_all_finite()
+                    && (0..p).all(|i| m.factor[(i, i)] > 0.0);
+                if !ok {
+                    return bad("a slot model is malformed".into());
+                }
+            }
+        }
+        let n = st.healthy.len();
+        let groups = [&st.healthy.a, &st.healthy.b, &st.healthy.c];
+        for (g, group) in groups.iter().enumerate() {
+            if group.len() != slots[g]
+                || group
+                    .iter()
+                    .any(|v| v.len() != n || v.iter().any(|x| !x.is_finite()))
+            {
+                return bad("healthy discordances of the wrong shape".into());
+            }
+        }
+        if st.healthy.f.len() != modes
+            || st.healthy.f.iter().any(|v| v.len() != n)
+            || st.healthy_frequencies.len() != modes
+            || st.healthy_frequencies.iter().any(|v| v.len() != n)
+            || st.healthy_c_norms.len() != n
+            || self.input_psd.len() != modes
+            || self.input_psd.iter().any(|v| v.len() != self.inputs)
+            || self.input_autocorrelation.ncols() != self.inputs
+            || self.input_autocorrelation.nrows() == 0
+        {
+            return bad("healthy summaries of the wrong length".into());
+        }
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if let Err(m) = self
+            .gains
+            .validate(self.outputs, self.inputs, self.sizes.markov_count())
+        {
+            return bad(m);
+        }
+        if !(finite(&self.reference_frequencies_hz)
+            && self.input_psd.iter().all(|v| finite(v))
+            && self.input_autocorrelation.is_all_finite()
+            && finite(&self.conditions)
+            && finite(&st.healthy_c_norms)
+            && finite(&self.reference.hankel_singular_values)
+            && st
+                .healthy_frequencies
+                .iter()
+                .flatten()
+                .flatten()
+                .all(|x| x.is_finite())
+            && st
+                .healthy
+                .f
+                .iter()
+                .flatten()
+                .flatten()
+                .all(|x| x.is_finite()))
+        {
+            return bad("non-finite healthy summaries".into());
+        }
+        st.params.validate()?;
+        Ok(())
+    }
+}

@@ -1,0 +1,341 @@
+//! Every test reduced to its Markov parameters (and its inputs' autocorrelation), in parallel
+//! and in test order.
+
+use faer::Mat;
+use fdi_era::{DroppedChannels, MarkovParameters, Okid, Record};
+use fdi_structure::TestRecord;
+use rayon::prelude::*;
+
+use crate::error::{PipelineError, Result};
+use crate::evidence::input_autocorrelation;
+use crate::sizes::Sizes;
+use crate::{Pipeline, Progress, RecordSource, prepare};
+
+/// Appended to a constant-channel error in healthy data, where no fallback applies.
+pub(crate) const HEALTHY_CHANNELS: &str = "; a baseline needs every channel working";
+
+/// Which set a test belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Which {
+    Healthy,
+    Current,
+}
+
+impl Which {
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Which::Healthy => "healthy",
+            Which::Current => "current",
+        }
+    }
+}
+
+/// One test (or segment, or noisy copy) reduced to what the rest of the pipeline needs.
+pub(crate) struct Reduced {
+    pub(crate) markov: MarkovParameters,
+    /// Index of the source test it came from.
+    pub(crate) test: usize,
+    /// The test's name, with the segment or copy when there are several.
+    pub(crate) label: String,
+    /// Constant channels given zero response (current tests only).
+    pub(crate) dropped: DroppedChannels,
+    /// Autocorrelation of each input (lags + 1 x inputs).
+    pub(crate) input_autocorrelation: Mat<f64>,
+    /// `Some((rank, unknowns))` when the OKID regression had no unique solution.
+    pub(crate) deficient: Option<(usize, usize)>,
+}
+
+/// How each piece is identified.
+struct Method<'a> {
+    okid: Option<&'a Okid>,
+    count: usize,
+    lags: usize,
+    which: Which,
+}
+
+impl Pipeline {
+    /// Markov parameters of every test of `source` (each cut into segments, and for the
+    /// healthy set replaced by noisy copies when asked), in order.
+    pub(crate) fn reduce(
+        &self,
+        source: &dyn RecordSource,
+        which: Which,
+        sizes: &Sizes,
+        lags: usize,
+        progress: &dyn Progress,
+    ) -> Result<Vec<Reduced>> {
+        let count = sizes.markov_count();
+        let okid = match sizes.observer_order {
+            Some(p) => Some(self.config.okid(Some(p), count)?),
+            None => None,
+        };
+        let method = Method {
+            okid: okid.as_ref(),
+            count,
+            lags,
+            which,
+        };
+        progress.start(
+            &format!("{} tests: Markov parameters", which.name()),
+            source.len(),
+        );
+        let out = (0..source.len())
+            .into_par_iter()
+            .map(|k| {
+                let reduced = self.reduce_test(source, k, &method);
+                progress.advance();
+                reduced
+            })
+            .collect::<Vec<Result<Vec<Reduced>>>>();
+        progress.finish();
+        let out: Vec<Reduced> = in_order(out)?.into_iter().flatten().collect();
+        check_consistent(&out, source, which)?;
+        Ok(out)
+    }
+
+    /// The pieces of test `k`, each reduced.
+    fn reduce_test(
+        &self,
+        source: &dyn RecordSource,
+        k: usize,
+        method: &Method<'_>,
+    ) -> Result<Vec<Reduced>> {
+        let which = method.which;
+        let fail = |name: String, message: String| PipelineError::Record {
+            which: which.name(),
+            name,
+            message,
+        };
+        let test = source.load(k).map_err(PipelineError::Data)?;
+        let prep = &self.config.preparation;
+        let augment = if which == Which::Healthy {
+            prep.augment
+        } else {
+            0
+        };
+        if which == Which::Healthy && (augment > 0 || method.okid.is_none()) {
+            // Noisy copies would hide a stuck channel, and impulse records are not checked by
+            // OKID: check the test itself.
+            check_healthy_channels(&test, method.okid.is_some())
+                .map_err(|m| fail(source.name(k), m))?;
+        }
+        let pieces = prepare::expand(
+            &test,
+            k,
+            prep.segments,
+            augment,
+            prep.augment_noise,
+            prep.seed,
+        )
+        .map_err(|m| fail(source.name(k), m))?;
+        let several = pieces.len() > 1;
+        pieces
+            .iter()
+            .enumerate()
+            .map(|(i, piece)| {
+                let label = if several {
+                    format!("{} (part {} of {})", source.name(k), i + 1, pieces.len())
+                } else {
+                    source.name(k)
+                };
+                let (markov, dropped, deficient) =
+                    identify(piece, method).map_err(|m| fail(label.clone(), m))?;
+                Ok(Reduced {
+                    markov,
+                    test: k,
+                    label,
+                    dropped,
+                    input_autocorrelation: input_autocorrelation(
+                        piece.inputs.as_ref(),
+                        method.lags,
+                    ),
+                    deficient,
+                })
+            })
+            .collect()
+    }
+}
+
+type Identified = (MarkovParameters, DroppedChannels, Option<(usize, usize)>);
+
+/// The Markov parameters of one piece: OKID (constant channels of current data given zero
+/// response) or the impulse response (stuck outputs of current data zeroed likewise).
+fn identify(piece: &TestRecord, method: &Method<'_>) -> std::result::Result<Identified, String> {
+    let record = Record::new(piece.dt, piece.inputs.as_ref(), piece.outputs.as_ref())
+        .map_err(|e| e.to_string())?;
+    let current = method.which == Which::Current;
+    match method.okid {
+        Some(okid) if current => {
+            let (e, dropped) = okid
+                .estimate_dropping_constant(&record)
+                .map_err(|e| e.to_string())?;
+            let deficient = e.deficient_rank.map(|r| (r, e.unknowns));
+            Ok((e.markov, dropped, deficient))
+        }
+        Some(okid) => match okid.estimate(&record) {
+            Ok(e) => {
+                let deficient = e.deficient_rank.map(|r| (r, e.unknowns));
+                Ok((e.markov, DroppedChannels::default(), deficient))
+            }
+            Err(
+                e @ (fdi_era::EraError::SilentChannel { .. }
+                | fdi_era::EraError::ConstantChannel { .. }),
+            ) => Err(format!("{e}{HEALTHY_CHANNELS}")),
+            Err(e) => Err(e.to_string()),
+        },
+        None => {
+            let m =
+                MarkovParameters::from_impulse_records(std::slice::from_ref(&record), method.count)
+                    .map_err(|e| e.to_string())?;
+            // As with OKID, a stuck sensor of the current data has no response (its constant
+            // reading would pass for one).
+            let stuck = if current {
+                fdi_era::constant_outputs(&record)
+            } else {
+                Vec::new()
+            };
+            let m = zero_outputs(m, &stuck).map_err(|e| e.to_string())?;
+            let dropped = DroppedChannels {
+                inputs: Vec::new(),
+                outputs: stuck,
+            };
+            Ok((m, dropped, None))
+        }
+    }
+}
+
+fn check_healthy_channels(test: &TestRecord, okid: bool) -> std::result::Result<(), String> {
+    let raw = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref())
+        .map_err(|e| e.to_string())?;
+    let checked = if okid {
+        fdi_era::check_channels(&raw)
+    } else {
+        fdi_era::check_outputs(&raw)
+    };
+    checked.map_err(|e| format!("{e}{HEALTHY_CHANNELS}"))
+}
+
+/// Every piece has the first one's channels and sample interval.
+fn check_consistent(out: &[Reduced], source: &dyn RecordSource, which: Which) -> Result<()> {
+    let Some(first) = out.first() else {
+        return Ok(());
+    };
+    for r in out {
+        let (a, b) = (&r.markov, &first.markov);
+        let name = source.name(r.test);
+        if a.n_inputs() != b.n_inputs() || a.n_outputs() != b.n_outputs() {
+            return Err(PipelineError::Mismatch(format!(
+                "{} {name} has {} inputs and {} outputs, {} has {} and {}",
+                which.name(),
+                a.n_inputs(),
+                a.n_outputs(),
+                source.name(first.test),
+                b.n_inputs(),
+                b.n_outputs()
+            )));
+        }
+        if !crate::same_interval(a.dt(), b.dt()) {
+            return Err(PipelineError::Mismatch(format!(
+                "{} {name} has sample interval {} s, {} has {} s",
+                which.name(),
+                a.dt(),
+                source.name(first.test),
+                b.dt()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// `markov` with the rows of `outputs` set to zero.
+fn zero_outputs(
+    markov: MarkovParameters,
+    outputs: &[usize],
+) -> std::result::Result<MarkovParameters, fdi_era::EraError> {
+    if outputs.is_empty() {
+        return Ok(markov);
+    }
+    let blocks = markov
+        .blocks()
+        .iter()
+        .map(|b| {
+            let mut b = b.clone();
+            for &i in outputs {
+                b.row_mut(i).fill(0.0);
+            }
+            b
+        })
+        .collect();
+    MarkovParameters::new(markov.dt(), blocks)
+}
+
+/// The values, or the error of the first test that failed: a parallel `collect` into a
+/// `Result` reports whichever failure a thread met first, which would make the message depend
+/// on the thread count.
+pub(crate) fn in_order<T>(results: Vec<Result<T>>) -> Result<Vec<T>> {
+    results.into_iter().collect()
+}
+
+/// One warning per constant channel of the current tests, listing where it was constant.
+pub(crate) fn dropped_channel_warnings(reduced: &[Reduced]) -> Vec<String> {
+    let Some(first) = reduced.first() else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    let channels = [
+        ("input", first.markov.n_inputs()),
+        ("output", first.markov.n_outputs()),
+    ];
+    for (what, count) in channels {
+        for channel in 0..count {
+            let hits: Vec<&str> = reduced
+                .iter()
+                .filter(|r| {
+                    let list = if what == "input" {
+                        &r.dropped.inputs
+                    } else {
+                        &r.dropped.outputs
+                    };
+                    list.contains(&channel)
+                })
+                .map(|r| r.label.as_str())
+                .collect();
+            if hits.is_empty() {
+                continue;
+            }
+            let cause = if what == "output" {
+                "a stuck or disconnected sensor"
+            } else {
+                "an actuator that does not act, or a channel that is not recorded"
+            };
+            out.push(format!(
+                "current {what} {} is constant in {} ({cause}?); its response was taken as zero",
+                channel + 1,
+                listed(&hits)
+            ));
+        }
+    }
+    out
+}
+
+/// A warning when some regressions had no unique solution.
+pub(crate) fn deficient_warning(reduced: &[Reduced], which: Which) -> Option<String> {
+    let hits: Vec<&Reduced> = reduced.iter().filter(|r| r.deficient.is_some()).collect();
+    let (rank, unknowns) = hits.first()?.deficient?;
+    let labels: Vec<&str> = hits.iter().map(|r| r.label.as_str()).collect();
+    Some(format!(
+        "the OKID regression of {} {} had no unique solution (rank {rank} of {unknowns} \
+         unknowns): noise-free data, or an observer order above what the data support; the \
+         minimum-norm solution was used",
+        which.name(),
+        listed(&labels)
+    ))
+}
+
+fn listed(names: &[&str]) -> String {
+    if names.len() > 3 {
+        format!("{}, ... ({} in all)", names[..3].join(", "), names.len())
+    } else {
+        names.join(", ")
+    }
+}
