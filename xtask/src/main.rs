@@ -10,6 +10,7 @@ mod bench_numpy;
 mod examples;
 mod figures;
 mod large_csv;
+mod robustness;
 mod scaling;
 mod table2;
 mod table4;
@@ -18,9 +19,14 @@ const USAGE: &str = "usage: cargo xtask <task> [options]
 
 tasks:
   reproduce-table2 [--seed S] [--config FILE] [--json OUT] [--figures DIR] [--stats paper|robust]
+                   [--rules improved|paper]
                    the paper's simulation study (Table 2)
   reproduce-table4 [--seed S] [--config FILE] [--json OUT] [--figures DIR] [--compare-stats] [--verbose]
+                   [--rules improved|paper]
                    analogues of the paper's experiments (Table 4)
+  robustness [--config FILE] [--seed S] [--structure NAME]... [--json OUT]
+                   the robustness matrix: every sensor and actuator failed, stiffness losses and
+                   healthy sets on four structures under several conditions
   bench-numpy      time fdi diagnose's computation against a numpy/scipy implementation
   bench-scaling    time every stage against sensors, order, realizations and record length
   bench-large-csv [--rows N]
@@ -30,9 +36,10 @@ tasks:
                    a build of the benchmarks";
 
 /// Tasks that time or reproduce numerical runs: they run in an optimised build, like a user's.
-const OPTIMISED: [&str; 5] = [
+const OPTIMISED: [&str; 6] = [
     "reproduce-table2",
     "reproduce-table4",
+    "robustness",
     "bench-numpy",
     "bench-scaling",
     "bench-large-csv",
@@ -52,6 +59,7 @@ fn main() -> ExitCode {
         Some("ci") => ci(),
         Some("reproduce-table2") => table2::run(&args[1..]),
         Some("reproduce-table4") => table4::run(&args[1..]),
+        Some("robustness") => robustness::run(&args[1..]),
         Some("examples") => examples::run(),
         Some("bench-numpy") => bench_numpy::run(),
         Some("bench-scaling") => scaling::run(&args[1..]),

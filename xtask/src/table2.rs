@@ -20,6 +20,7 @@ pub struct Options {
     pub figures: Option<PathBuf>,
     pub stats: Option<String>,
     pub realizations: Option<usize>,
+    pub rules: Option<fdi_expert::Rules>,
 }
 
 impl Options {
@@ -31,6 +32,7 @@ impl Options {
             figures: None,
             stats: None,
             realizations: None,
+            rules: None,
         };
         let mut it = args.iter();
         while let Some(flag) = it.next() {
@@ -41,6 +43,7 @@ impl Options {
                 "--json" => o.json = Some(PathBuf::from(value()?)),
                 "--figures" => o.figures = Some(PathBuf::from(value()?)),
                 "--stats" => o.stats = Some(value()?.clone()),
+                "--rules" => o.rules = Some(value()?.parse().context("--rules")?),
                 "--realizations" => {
                     o.realizations = Some(value()?.parse().context("--realizations")?)
                 }
@@ -117,10 +120,18 @@ pub fn run(args: &[String]) -> Result<()> {
         Some("robust") => config.pipeline.statistics = fdi_outlier::StatsParams::robust(),
         Some(other) => bail!("--stats takes paper or robust, not '{other}'"),
     }
+    if let Some(rules) = o.rules {
+        config.set_rules(rules);
+    }
     let seed = o.seed.unwrap_or(config.seed);
     let result = study::run(&config, seed, &Silent)?;
     let table = paper_table(&root)?;
     print!("{}", render(&result, &table, &config));
+    let disagree = result
+        .cases
+        .iter()
+        .filter(|c| !agrees(c, paper_row(&table, &c.system, &c.case)))
+        .count();
     if let Some(json_path) = &o.json {
         let rows: Vec<_> = result
             .cases
@@ -158,7 +169,20 @@ pub fn run(args: &[String]) -> Result<()> {
     if let Some(dir) = &o.figures {
         crate::figures::write_all(&result, dir)?;
     }
+    if disagree > 0 {
+        bail!(
+            "{disagree} of {} scenarios are not classified as in the paper",
+            result.cases.len()
+        );
+    }
     Ok(())
+}
+
+/// The case is classified as the paper classifies it, a sensor fault at sensor 1.
+fn agrees(c: &study::CaseResult, paper: Option<&PaperRow>) -> bool {
+    let d = &c.report.diagnosis;
+    let located = d.class != Class::Sensor || d.sensor == Some(0);
+    paper.map(|p| p.diagnosis.as_str()) == Some(d.class.to_string().as_str()) && located
 }
 
 /// The six coefficients of a report, n_cc relative to the healthy baseline.
@@ -234,9 +258,7 @@ fn render(
             ),
             other => other.to_string(),
         };
-        let expected = paper.map(|p| p.diagnosis.as_str());
-        let located = d.class != Class::Sensor || d.sensor == Some(0);
-        let ok = expected == Some(d.class.to_string().as_str()) && located;
+        let ok = agrees(c, paper);
         if ok {
             agree += 1;
         }

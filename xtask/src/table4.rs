@@ -21,6 +21,7 @@ struct Options {
     compare_stats: bool,
     verbose: bool,
     config: Option<PathBuf>,
+    rules: Option<fdi_expert::Rules>,
 }
 
 fn parse(args: &[String]) -> Result<Options> {
@@ -31,6 +32,7 @@ fn parse(args: &[String]) -> Result<Options> {
         compare_stats: false,
         verbose: false,
         config: None,
+        rules: None,
     };
     let mut it = args.iter();
     while let Some(flag) = it.next() {
@@ -42,6 +44,7 @@ fn parse(args: &[String]) -> Result<Options> {
             "--compare-stats" => o.compare_stats = true,
             "--verbose" => o.verbose = true,
             "--config" => o.config = Some(PathBuf::from(value()?)),
+            "--rules" => o.rules = Some(value()?.parse().context("--rules")?),
             other => bail!("unknown option '{other}' for reproduce-table4"),
         }
     }
@@ -64,6 +67,17 @@ fn paper() -> Result<BTreeMap<String, ([f64; 6], String)>> {
     Ok(out)
 }
 
+/// The case is classified as expected: as the paper says, healthy for the healthy checks, a
+/// sensor fault at the sensor it is on.
+fn agrees(c: &study::CaseResult, table: &BTreeMap<String, ([f64; 6], String)>) -> bool {
+    let d = &c.report.diagnosis;
+    let expected = table
+        .get(&c.case)
+        .map_or("healthy", |(_, diag)| diag.as_str());
+    let located = d.class != Class::Sensor || d.sensor.map(|x| x + 1) == expected_sensor(&c.case);
+    d.class.to_string() == expected && located
+}
+
 /// The sensor each case's fault is on (1-based), for the agreement check.
 fn expected_sensor(case: &str) -> Option<usize> {
     (case == "sensor_damaged").then_some(20)
@@ -76,11 +90,15 @@ pub fn run(args: &[String]) -> Result<()> {
         .config
         .clone()
         .unwrap_or_else(|| root.join("fixtures/table4.toml"));
-    let config = StudyConfig::from_file(&path)?;
+    let mut config = StudyConfig::from_file(&path)?;
+    if let Some(rules) = o.rules {
+        config.set_rules(rules);
+    }
     let seed = o.seed.unwrap_or(config.seed);
     let result = study::run(&config, seed, &Silent)?;
     let table = paper()?;
     print!("{}", render(&result, &table));
+    let disagree = result.cases.iter().filter(|c| !agrees(c, &table)).count();
     if o.verbose {
         let mut seen = std::collections::BTreeSet::new();
         for c in &result.cases {
@@ -136,6 +154,12 @@ pub fn run(args: &[String]) -> Result<()> {
     if o.compare_stats {
         print!("{}", compare_stats(&config, seed)?);
     }
+    if disagree > 0 {
+        bail!(
+            "{disagree} of {} cases are not classified as expected",
+            result.cases.len()
+        );
+    }
     Ok(())
 }
 
@@ -171,10 +195,7 @@ fn render(result: &StudyResult, table: &BTreeMap<String, ([f64; 6], String)>) ->
             let _ = write!(s, " {cell:>21}");
         }
         let d = &c.report.diagnosis;
-        let expected = paper.map_or("healthy", |(_, diag)| diag.as_str());
-        let located =
-            d.class != Class::Sensor || d.sensor.map(|x| x + 1) == expected_sensor(&c.case);
-        let ok = d.class.to_string() == expected && located;
+        let ok = agrees(c, table);
         total += 1;
         if ok {
             agree += 1;

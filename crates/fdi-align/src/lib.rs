@@ -86,6 +86,10 @@ pub struct AlignParams {
     pub blocks: Option<usize>,
     /// How modes are paired (modal method).
     pub matching: ModeMatching,
+    /// Samples between the blocks of Q (P): `None` takes 1 (the pipeline takes the Hankel
+    /// matrix's stride, so that heavily oversampled data give well-conditioned transforms).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stride: Option<usize>,
 }
 
 /// Transforms above this condition number are treated as singular.
@@ -115,6 +119,7 @@ pub struct Aligner {
     reference: Realization,
     params: AlignParams,
     blocks: usize,
+    stride: usize,
     q_ref: Mat<f64>,
     q_ref_pinv: Mat<f64>,
     p_ref_pinv: Option<Mat<f64>>,
@@ -156,7 +161,8 @@ impl Aligner {
             }
             _ => (reference.clone(), reference.modes()?),
         };
-        let q_ref = target.controllability(blocks);
+        let stride = params.stride.unwrap_or(1).max(1);
+        let q_ref = target.controllability_strided(blocks, stride);
         let (q_ref_pinv, q_cond) = pinv(q_ref.as_ref())?;
         if too_ill(q_cond) {
             return Err(AlignError::Singular { condition: q_cond });
@@ -169,7 +175,7 @@ impl Aligner {
                         target.n_outputs()
                     )));
                 }
-                let (p, cond) = pinv(target.observability(blocks).as_ref())?;
+                let (p, cond) = pinv(target.observability_strided(blocks, stride).as_ref())?;
                 if too_ill(cond) {
                     return Err(AlignError::Singular { condition: cond });
                 }
@@ -181,6 +187,7 @@ impl Aligner {
             reference: target,
             params,
             blocks,
+            stride,
             q_ref,
             q_ref_pinv,
             p_ref_pinv,
@@ -220,7 +227,7 @@ impl Aligner {
                 self.reference.n_outputs()
             )));
         }
-        let q2 = realization.controllability(self.blocks);
+        let q2 = realization.controllability_strided(self.blocks, self.stride);
         let (t, t_inv) = match self.params.method {
             AlignmentMethod::Controllability => {
                 let t = right_divide(self.q_ref.as_ref(), q2.as_ref())?;
@@ -228,7 +235,7 @@ impl Aligner {
                 (t, t_inv)
             }
             AlignmentMethod::Observability => {
-                let p2 = realization.observability(self.blocks);
+                let p2 = realization.observability_strided(self.blocks, self.stride);
                 let p_pinv = self.p_ref_pinv.as_ref().ok_or(AlignError::InvalidSetting(
                     "observability data missing".into(),
                 ))?;

@@ -242,8 +242,11 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
         b.outputs,
         b.dt
     );
+    if let Some(d) = b.sizes.describe_decimation(b.dt) {
+        outln!("records {d}");
+    }
     outln!("{}", b.sizes.describe_observer());
-    outln!("{}", b.sizes.describe_hankel(b.dt));
+    outln!("{}", b.sizes.describe_hankel(b.reference.dt));
     outln!("order {} ({})", b.order, b.order_rule);
     let freqs: Vec<String> = b
         .reference_frequencies_hz
@@ -503,8 +506,15 @@ fn render(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
         baseline.tests,
         report.conditions.len()
     );
+    if let Some(d) = baseline.sizes.describe_decimation(baseline.dt) {
+        let _ = writeln!(s, "records {d}");
+    }
     let _ = writeln!(s, "{}", baseline.sizes.describe_observer());
-    let _ = writeln!(s, "{}", baseline.sizes.describe_hankel(baseline.dt));
+    let _ = writeln!(
+        s,
+        "{}",
+        baseline.sizes.describe_hankel(baseline.reference.dt)
+    );
     let _ = writeln!(s, "rules: {}", report.rules);
     for w in &report.warnings {
         let _ = writeln!(s, "warning: {w}");

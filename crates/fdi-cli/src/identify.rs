@@ -61,11 +61,16 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
     }
     // The same rules as a baseline: the sizes come from this one record.
     let pipeline = config.check()?;
-    let record = Record::new(data.dt, data.inputs.as_ref(), data.outputs.as_ref())
-        .with_context(|| path.display().to_string())?;
     let sizes = pipeline
         .choose_sizes(&vec![data.clone()])
         .with_context(|| path.display().to_string())?;
+    let prepared = sizes.decimated(&data);
+    let record = Record::new(
+        prepared.dt,
+        prepared.inputs.as_ref(),
+        prepared.outputs.as_ref(),
+    )
+    .with_context(|| path.display().to_string())?;
     let (markov, source) = markov_parameters(&pipeline, &sizes, &record)
         .with_context(|| path.display().to_string())?;
     let selection = pipeline
@@ -208,7 +213,10 @@ fn report(
             }
         }
     }
-    let _ = writeln!(s, "ERA: {}", sizes.describe_hankel(data.dt));
+    if let Some(d) = sizes.describe_decimation(data.dt) {
+        let _ = writeln!(s, "records {d}");
+    }
+    let _ = writeln!(s, "ERA: {}", sizes.describe_hankel(realization.dt));
     let _ = writeln!(
         s,
         "order {} ({})",

@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_structure::Model;
+use fdi_structure::{Fault, Model};
 
 /// Arguments of `fdi modal`.
 #[derive(Debug, Args)]
@@ -13,11 +13,27 @@ pub struct ModalArgs {
     /// Model file (TOML).
     #[arg(long)]
     model: PathBuf,
+    /// A structural change to apply first (repeatable), in `fdi simulate` syntax: the
+    /// frequencies of the damaged structure, and how far each mode moved.
+    #[arg(long = "fault", value_name = "SPEC")]
+    faults: Vec<String>,
 }
 
 pub fn run(args: ModalArgs) -> Result<ExitCode> {
-    let model = Model::from_file(&args.model)?;
+    let healthy = Model::from_file(&args.model)?;
+    let mut changes = Vec::new();
+    for spec in &args.faults {
+        match spec
+            .parse::<Fault>()
+            .with_context(|| format!("--fault {spec}"))?
+        {
+            Fault::Structural(c) => changes.push(c),
+            _ => bail!("--fault {spec}: only structural changes have frequencies of their own"),
+        }
+    }
+    let model = healthy.with_changes(&changes)?;
     let modal = model.modal()?;
+    let before = healthy.modal()?;
     outln!(
         "{}: {} degrees of freedom ({} states), {} actuators, {} sensors",
         model.name(),
@@ -26,10 +42,23 @@ pub fn run(args: ModalArgs) -> Result<ExitCode> {
         model.actuators().len(),
         model.sensors().len()
     );
-    outln!("mode  natural (Hz)   damped (Hz)  damping (%)");
+    let shifted = !changes.is_empty();
+    outln!(
+        "mode  natural (Hz)   damped (Hz)  damping (%){}",
+        if shifted { "   change (%)" } else { "" }
+    );
     for i in 0..model.n_dof() {
+        let change = if shifted {
+            let (a, b) = (
+                before.natural_frequencies_hz[i],
+                modal.natural_frequencies_hz[i],
+            );
+            format!("  {:>11.4}", 100.0 * (b - a) / a)
+        } else {
+            String::new()
+        };
         outln!(
-            "{:>4}  {:>12.5}  {:>12.5}  {:>11.3}",
+            "{:>4}  {:>12.5}  {:>12.5}  {:>11.3}{change}",
             i + 1,
             modal.natural_frequencies_hz[i],
             modal.damped_frequencies_hz[i],

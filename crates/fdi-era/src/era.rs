@@ -33,6 +33,18 @@ pub enum OrderSelection {
         /// Fraction in (0, 1).
         fraction: f64,
     },
+    /// The number of singular values above `level`: the directions that stand out of a noise
+    /// whose own largest singular value is `level` (see the pipeline's reference order), at
+    /// most `max`, rounded down to even with `even`, and at least 1 (2 with `even`).
+    AboveNoise {
+        /// Noise level, in the units of the singular values.
+        level: f64,
+        /// Restrict to even orders.
+        even: bool,
+        /// Largest order considered.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        max: Option<usize>,
+    },
 }
 
 impl Default for OrderSelection {
@@ -110,6 +122,11 @@ impl EraParams {
             OrderSelection::Energy { fraction } if !(fraction > 0.0 && fraction < 1.0) => {
                 return Err(EraError::InvalidSetting(format!(
                     "the energy fraction must lie in (0, 1), got {fraction}"
+                )));
+            }
+            OrderSelection::AboveNoise { level, .. } if !(level.is_finite() && level >= 0.0) => {
+                return Err(EraError::InvalidSetting(format!(
+                    "the noise level must be finite and non-negative, got {level}"
                 )));
             }
             _ => {}
@@ -259,6 +276,12 @@ pub fn select_order(sigma: &[f64], rank: usize, selection: OrderSelection) -> Re
                 requested: step,
                 rank: limit,
             })
+        }
+        OrderSelection::AboveNoise { level, even, max } => {
+            let step = if even { 2 } else { 1 };
+            let limit = max.map_or(rank, |m| m.min(rank));
+            let above = sigma.iter().take(limit).take_while(|s| **s > level).count();
+            Ok((above - above % step).max(step).min(limit.max(step)))
         }
         OrderSelection::Energy { fraction } => {
             let total: f64 = sigma.iter().map(|s| s * s).sum();

@@ -47,6 +47,7 @@ mod realization;
 mod record;
 pub mod serde_mat;
 mod sizing;
+mod spectrum;
 
 pub use era::{
     DEFAULT_HANKEL_BLOCKS, Era, EraParams, OrderSelection, hankel_markov_count, numerical_rank,
@@ -66,8 +67,9 @@ pub use realization::{EmacBlocks, Realization};
 pub use record::Record;
 pub use sizing::{
     HankelChoice, HankelSize, MIN_DIMENSION, PERIODS, SVD_BUDGET, SpanLimit, choose_hankel,
-    sizing_markov_count,
+    resonances, sizing_markov_count,
 };
+pub use spectrum::{band_top, input_autocorrelation, input_psd, parzen};
 
 #[doc(hidden)]
 pub mod internals {

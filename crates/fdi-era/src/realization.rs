@@ -140,13 +140,21 @@ impl Realization {
 
     /// The controllability matrix [B, AB, ..., A^(blocks-1) B] (n x blocks r).
     pub fn controllability(&self, blocks: usize) -> Mat<f64> {
+        self.controllability_strided(blocks, 1)
+    }
+
+    /// [B, A^s B, A^(2s) B, ...] with `blocks` blocks `stride` = s samples apart: in heavily
+    /// oversampled data consecutive powers of A are nearly equal, and the blocks of Q need to
+    /// be as far apart as the Hankel matrix's to span the dynamics.
+    pub fn controllability_strided(&self, blocks: usize, stride: usize) -> Mat<f64> {
         let (n, r) = (self.order(), self.n_inputs());
+        let step = self.a_power(stride);
         let mut q = Mat::<f64>::zeros(n, blocks * r);
         let mut ab = self.b.clone();
         for k in 0..blocks {
             q.as_mut().submatrix_mut(0, k * r, n, r).copy_from(&ab);
             if k + 1 < blocks {
-                ab = &self.a * &ab;
+                ab = &step * &ab;
             }
         }
         q
@@ -154,16 +162,40 @@ impl Realization {
 
     /// The observability matrix [C; CA; ...; C A^(blocks-1)] (blocks m x n).
     pub fn observability(&self, blocks: usize) -> Mat<f64> {
+        self.observability_strided(blocks, 1)
+    }
+
+    /// [C; C A^s; C A^(2s); ...], the dual of [`Realization::controllability_strided`].
+    pub fn observability_strided(&self, blocks: usize, stride: usize) -> Mat<f64> {
         let (n, m) = (self.order(), self.n_outputs());
+        let step = self.a_power(stride);
         let mut p = Mat::<f64>::zeros(blocks * m, n);
         let mut ca = self.c.clone();
         for k in 0..blocks {
             p.as_mut().submatrix_mut(k * m, 0, m, n).copy_from(&ca);
             if k + 1 < blocks {
-                ca = &ca * &self.a;
+                ca = &ca * &step;
             }
         }
         p
+    }
+
+    /// A^k by repeated squaring (A^0 = I).
+    fn a_power(&self, k: usize) -> Mat<f64> {
+        let n = self.order();
+        let mut result = Mat::<f64>::identity(n, n);
+        let mut base = self.a.clone();
+        let mut e = k;
+        while e > 0 {
+            if e & 1 == 1 {
+                result = &result * &base;
+            }
+            e >>= 1;
+            if e > 0 {
+                base = &base * &base;
+            }
+        }
+        result
     }
 
     /// The same system in new coordinates z = T x: A' = T A T^-1, B' = T B, C' = C T^-1.

@@ -6,28 +6,28 @@
 //! window happens to put it (errors of several percent), and a real shift of it is lost in
 //! the scatter. The size is therefore chosen from the healthy Markov parameters:
 //!
-//! 1. a preliminary ERA of their mean finds the *modes of interest*: oscillatory, stable,
-//!    EMAC and MPC of at least 0.5, and a share of the response of at least 1e-3 of the
-//!    largest (so an out-of-band mode that barely shows does not set the size);
+//! 1. the spectrum of their mean (the Bartlett estimate of |Y(f)|^2, every output-input pair
+//!    scaled to unit energy and summed) shows the *resonances*: its local peaks at least 1e-3 of
+//!    the highest and no higher than the top of the excited band (when the caller knows it),
+//!    so that an out-of-band mode that barely shows does not set the size;
 //! 2. the block rows and columns are `stride` samples apart, at most an eighth of a period of
-//!    the highest mode of interest (ERA still finds A itself, see
+//!    the highest mode of interest or of the band's top (ERA still finds A itself, see
 //!    [`hankel_strided`](crate::hankel_strided));
 //! 3. they span [`PERIODS`] periods of the slowest mode of interest, but no further than the
 //!    Markov parameters stand out of the test-to-test scatter (the *decay horizon*: the last lag
 //!    at which the mean's energy exceeds one test's deviation from it, smoothed), and no further
 //!    than the Markov parameters available;
 //! 4. the blocks are split between rows and columns so that the two dimensions of the Hankel
-//!    matrix are about equal, each at least [`MIN_DIMENSION`] and twice the preliminary order
-//!    plus ten, within a budget of SVD work ([`SVD_BUDGET`]).
-//!
-//! Steps 1-4 run twice, the second time on the preliminary realization of the first size.
+//!    matrix are about equal, each at least [`MIN_DIMENSION`] and four times the number of
+//!    resonances plus ten, within a budget of SVD work ([`SVD_BUDGET`]).
 
 use serde::{Deserialize, Serialize};
+
+use faer::Mat;
 
 use crate::era::{EraParams, OrderSelection, hankel_markov_count};
 use crate::error::{EraError, Result};
 use crate::markov::MarkovParameters;
-use crate::modal::Mode;
 
 /// The span covers this many periods of the slowest mode of interest.
 pub const PERIODS: f64 = 3.0;
@@ -38,8 +38,6 @@ pub const MIN_DIMENSION: usize = 40;
 /// rows x columns x min(rows, columns) of the Hankel matrix, the order of its SVD's work, stays
 /// below this (a 250 x 250 matrix; about 10 ms per test on one core).
 pub const SVD_BUDGET: f64 = 1.6e7;
-/// Modes carrying less than this fraction of the largest mode's response do not set the size.
-const MIN_SHARE: f64 = 1e-3;
 /// The preliminary ERA starts from this many blocks (the classical 20 x 20).
 const FIRST_BLOCKS: usize = 40;
 
@@ -147,8 +145,12 @@ pub fn sizing_markov_count(samples: usize, outputs: usize, inputs: usize) -> usi
 }
 
 /// Chooses the Hankel size from the Markov parameters of the healthy tests (one or more, all
-/// of the same length and shape); `order` selects the preliminary realizations' order.
-pub fn choose_hankel(markovs: &[MarkovParameters], order: OrderSelection) -> Result<HankelChoice> {
+/// of the same length and shape); `band_top_hz`, when known, is the top of the excited band
+/// (see [`band_top`](crate::band_top)).
+pub fn choose_hankel(
+    markovs: &[MarkovParameters],
+    band_top_hz: Option<f64>,
+) -> Result<HankelChoice> {
     let mean = match markovs {
         [] => {
             return Err(EraError::Shape(
@@ -162,60 +164,92 @@ pub fn choose_hankel(markovs: &[MarkovParameters], order: OrderSelection) -> Res
     let available = mean.len() - 1;
     let decay = (markovs.len() >= 2).then(|| decay_horizon(markovs, &mean));
     let usable = decay.map_or(available, |d| d.min(available));
-    let first = FIRST_BLOCKS.min(available.saturating_sub(1)).max(2);
-    let Some((alpha, beta)) = balanced(first, m, r, 1) else {
-        return Err(EraError::TooShort(format!(
-            "{} Markov parameters cannot fill a Hankel matrix",
-            mean.len()
-        )));
-    };
-    let mut choice = HankelChoice {
-        size: HankelSize {
-            alpha,
-            beta,
-            stride: 1,
-        },
-        slowest_hz: None,
-        highest_hz: None,
-        decay_samples: decay,
-        limit: SpanLimit::NoModes,
-    };
-    for _ in 0..2 {
-        let Some((slow, fast, n)) = modes_of_interest(&mean, choice.size, order) else {
-            break;
-        };
-        choice = size_for(slow, fast, n, m, r, dt, usable, available, decay);
-    }
-    Ok(choice)
-}
-
-/// The slowest and highest mode of interest of a preliminary realization, and its order.
-fn modes_of_interest(
-    mean: &MarkovParameters,
-    size: HankelSize,
-    order: OrderSelection,
-) -> Option<(f64, f64, usize)> {
-    let realize = |o| size.era(o).check().ok()?.realize(mean).ok();
-    let realization = realize(order).or_else(|| {
-        realize(OrderSelection::LargestGap {
-            even: true,
-            max: None,
-        })
-    })?;
-    let modes = realization.modes().ok()?;
-    let candidates: Vec<&Mode> = modes.iter().filter(|m| m.is_consistent(0.5, 0.5)).collect();
-    let largest = candidates.iter().fold(0.0f64, |a, m| a.max(m.contribution));
-    let chosen: Vec<f64> = candidates
-        .iter()
-        .filter(|m| m.contribution >= MIN_SHARE * largest && m.frequency_hz > 0.0)
-        .map(|m| m.frequency_hz)
+    let top = band_top_hz.filter(|f| f.is_finite() && *f > 0.0);
+    let peaks: Vec<f64> = resonances(&mean)
+        .into_iter()
+        .filter(|f| top.is_none_or(|t| *f <= t))
         .collect();
-    let slow = chosen.iter().copied().fold(f64::INFINITY, f64::min);
-    let fast = chosen.iter().copied().fold(0.0f64, f64::max);
-    (slow.is_finite() && fast > 0.0).then_some((slow, fast, realization.order()))
+    match (peaks.first(), peaks.last()) {
+        (Some(&slow), Some(&fast)) => {
+            let fast = top.map_or(1.25 * fast, |t| (1.25 * fast).min(t));
+            Ok(size_for(
+                slow,
+                fast,
+                2 * peaks.len(),
+                m,
+                r,
+                dt,
+                usable,
+                available,
+                decay,
+            ))
+        }
+        _ => {
+            let first = FIRST_BLOCKS.min(available.saturating_sub(1)).max(2);
+            let (alpha, beta) = balanced(first, m, r, 1).ok_or_else(|| {
+                EraError::TooShort(format!(
+                    "{} Markov parameters cannot fill a Hankel matrix",
+                    mean.len()
+                ))
+            })?;
+            Ok(HankelChoice {
+                size: HankelSize {
+                    alpha,
+                    beta,
+                    stride: 1,
+                },
+                slowest_hz: None,
+                highest_hz: None,
+                decay_samples: decay,
+                limit: SpanLimit::NoModes,
+            })
+        }
+    }
 }
 
-/// The size for modes of interest between `slow` and `fast` Hz and a preliminary order `n`.
+/// Peaks of the spectrum below this fraction of the highest are not resonances of interest.
+const MIN_PEAK: f64 = 1e-3;
+/// Frequencies at which the spectrum is evaluated, from 0 to the Nyquist frequency.
+const SPECTRUM_POINTS: usize = 1024;
+/// Lags of the Bartlett estimate of the Markov parameters' spectrum, at most.
+const SPECTRUM_LAGS: usize = 512;
+
+/// The resonances of Markov parameters (Hz, ascending): the local peaks of their spectrum, each
+/// output-input pair scaled to unit energy so that units do not weigh, that reach
+/// [`MIN_PEAK`] of the highest.
+pub fn resonances(markov: &MarkovParameters) -> Vec<f64> {
+    let (m, r, len) = (markov.n_outputs(), markov.n_inputs(), markov.len());
+    if len < 4 {
+        return Vec::new();
+    }
+    let pairs = m * r;
+    let mut sequences = Mat::from_fn(len - 1, pairs, |k, c| markov.get(k + 1)[(c / r, c % r)]);
+    for c in 0..pairs {
+        let energy = sequences.col(c).squared_norm_l2();
+        if energy > 0.0 {
+            let scale = 1.0 / energy.sqrt();
+            sequences.col_mut(c).iter_mut().for_each(|x| *x *= scale);
+        }
+    }
+    let lags = (len - 2).min(SPECTRUM_LAGS);
+    let correlation = crate::input_autocorrelation(sequences.as_ref(), lags);
+    let nyquist = 0.5 / markov.dt();
+    let power: Vec<f64> = (0..=SPECTRUM_POINTS)
+        .map(|i| {
+            let f = nyquist * i as f64 / SPECTRUM_POINTS as f64;
+            crate::input_psd(&correlation, markov.dt(), f).iter().sum()
+        })
+        .collect();
+    let highest = power.iter().copied().fold(0.0f64, f64::max);
+    (1..SPECTRUM_POINTS)
+        .filter(|&i| {
+            power[i] > power[i - 1] && power[i] >= power[i + 1] && power[i] >= MIN_PEAK * highest
+        })
+        .map(|i| nyquist * i as f64 / SPECTRUM_POINTS as f64)
+        .collect()
+}
+
+/// The size for resonances between `slow` and `fast` Hz, `n` states expected.
 #[allow(clippy::too_many_arguments)]
 fn size_for(
     slow: f64,
@@ -228,7 +262,7 @@ fn size_for(
     available: usize,
     decay: Option<usize>,
 ) -> HankelChoice {
-    let stride = ((1.0 / (BLOCKS_PER_PERIOD * fast * dt)).floor() as usize).max(1);
+    let stride = stride_for(fast, dt);
     let aimed = (PERIODS / (slow * dt)).ceil() as usize;
     let (mut span, mut limit) = (aimed, SpanLimit::Periods);
     if span > usable {
@@ -277,6 +311,11 @@ fn size_for(
         decay_samples: decay,
         limit,
     }
+}
+
+/// Samples between blocks: an eighth of a period of `f_hz`, at least 1.
+fn stride_for(f_hz: f64, dt: f64) -> usize {
+    ((1.0 / (BLOCKS_PER_PERIOD * f_hz * dt)).floor() as usize).max(1)
 }
 
 /// Blocks split between rows (`m` channels each) and columns (`r` each) so that the dimensions

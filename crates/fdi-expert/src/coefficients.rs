@@ -28,6 +28,11 @@ pub struct Coefficients {
     /// n_cc of the healthy realizations, for the relative n_cc test.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub n_cc_healthy: Option<f64>,
+    /// f_chg with medians over the realizations in place of means: the improved rules' test
+    /// of moved frequencies, which a few outlying estimates of a mode (a close pair merged in
+    /// some tests) cannot raise. Not in the paper.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub f_chg_median: Option<f64>,
 }
 
 impl Coefficients {
@@ -48,6 +53,7 @@ impl Coefficients {
         for (name, v) in named
             .into_iter()
             .chain(self.n_cc_healthy.map(|v| ("n_cc_healthy", v)))
+            .chain(self.f_chg_median.map(|v| ("f_chg_median", v)))
         {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(ExpertError::Invalid(format!(

@@ -53,11 +53,47 @@ pub(crate) fn diagnose(c: &Coefficients, e: &Evidence, t: &Thresholds) -> Diagno
         e.deviating_outputs(t.gain_deviation),
         e.deviating_inputs(t.gain_deviation),
     );
-    // One channel left its healthy range while the gains explain the Markov parameters: that
-    // channel failed, whatever the frequencies of the modes it alone drove or saw now do.
-    if !fired(misfit) {
+    // One channel's response collapsed and no other left its range: that channel is dead. The
+    // modes it alone drove or saw go, the estimates of the others lose signal, and the misfit
+    // and frequencies may move with them; none of that is the structure's.
+    let dead_output = |i: &usize| e.output_gains.get(*i).is_some_and(|g| *g < t.dead_gain);
+    let dead_input = |j: &usize| e.input_gains.get(*j).is_some_and(|g| *g < t.dead_gain);
+    match (outs.as_slice(), ins.as_slice()) {
+        ([i], []) if dead_output(i) => {
+            trace.push(format!(
+                "gain test: output {} collapsed (gain {:.3e}, {:.3e} standard errors) and no other \
+                 output or input left its range: one sensor is dead",
+                i + 1,
+                e.output_gains[*i],
+                e.output_deviations[*i]
+            ));
+            let detail = sensor_detail(e, Some(*i), t);
+            return Diagnosis::new(Class::Sensor, Some(*i), detail, trace);
+        }
+        ([], [j]) if dead_input(j) => {
+            trace.push(format!(
+                "gain test: input {} collapsed (gain {:.3e}, {:.3e} standard errors) and no output \
+                 or other input left its range: one actuator is dead",
+                j + 1,
+                e.input_gains[*j],
+                e.input_deviations[*j]
+            ));
+            let detail = actuator_detail(e, Some(*j), t);
+            return Diagnosis::new(Class::Actuator, None, detail, trace);
+        }
+        _ => {}
+    }
+    // One channel's gain changed while the dynamics did not: the gains explain the Markov
+    // parameters to within twice their noise (the Markov parameters hold the frequencies, so
+    // moved modal estimates are then the identification's, which a changed signal-to-noise
+    // ratio biases), or within the misfit limit with the frequencies unmoved.
+    let clean = misfit.is_some_and(|m| m.value <= t.clean_misfit);
+    if clean || (!fired(misfit) && !tf.exceeded) {
         let within = format!("every other within {:.1e}", t.gain_deviation);
-        let unchanged = misfit.map_or(String::new(), |m| format!(" and {m}"));
+        let unchanged = format!(
+            ", {tf}{}",
+            misfit.map_or(String::new(), |m| format!(" and {m}"))
+        );
         match (outs.as_slice(), ins.as_slice()) {
             ([i], []) => {
                 trace.push(format!(

@@ -39,7 +39,7 @@
 //! // The paper's multi-input "sensor damaged" row of Table 2.
 //! let c = Coefficients {
 //!     a_dis_chg: 1.94, b_dis_chg: 1.14, c_dis_chg: 58.2, n_cc: 11.3,
-//!     c_disrow_peak: 111.0, f_chg: 1.14, c_disrow_peak_row: Some(0), n_cc_healthy: None,
+//!     c_disrow_peak: 111.0, f_chg: 1.14, c_disrow_peak_row: Some(0), n_cc_healthy: None, f_chg_median: None,
 //! };
 //! let d = diagnose(&c, &Evidence::inputs(3), &Thresholds::default())?;
 //! assert_eq!((d.class, d.sensor), (Class::Sensor, Some(0)));

@@ -105,7 +105,10 @@ impl RuleTests {
                 true,
                 "sensor failure",
             ),
-            f_chg: RuleTest::new("f_chg", c.f_chg, t.f_chg, true, f_role),
+            f_chg: match c.f_chg_median.filter(|_| improved) {
+                Some(v) => RuleTest::new("f_chg (medians)", v, t.f_chg, true, f_role),
+                None => RuleTest::new("f_chg", c.f_chg, t.f_chg, true, f_role),
+            },
             n_cc: match c.n_cc_healthy {
                 Some(h) => RuleTest::new(
                     "n_cc / n_cc_healthy",

@@ -34,6 +34,10 @@ pub struct Thresholds {
     /// Improved rules: a misfit change above this means the dynamics changed (not in the
     /// paper).
     pub misfit_chg: f64,
+    /// Improved rules: a misfit change at most this says the gains explain the Markov
+    /// parameters to within their noise, so a single changed gain is a sensor or actuator
+    /// fault even when the modal estimates moved (not in the paper).
+    pub clean_misfit: f64,
 }
 
 impl Default for Thresholds {
@@ -49,6 +53,7 @@ impl Default for Thresholds {
             dead_gain: 0.1,
             gain_deviation: 10.0,
             misfit_chg: 10.0,
+            clean_misfit: 2.0,
         }
     }
 }
@@ -83,6 +88,7 @@ impl Thresholds {
             ("dead_gain", self.dead_gain),
             ("gain_deviation", self.gain_deviation),
             ("misfit_chg", self.misfit_chg),
+            ("clean_misfit", self.clean_misfit),
         ];
         for (name, v) in named {
             if !(v.is_finite() && v > 0.0) {

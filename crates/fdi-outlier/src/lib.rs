@@ -326,7 +326,8 @@ impl Baseline {
                  (a channel off by many orders of magnitude?)"
             ));
         }
-        let (modes, f_chg) = modes::compare(self, current, &disc, excitation, &mut notes);
+        let (modes, f_chg, f_chg_median) =
+            modes::compare(self, current, &disc, excitation, &mut notes);
         let n_cc_healthy = mean(&self.healthy_c_norms);
         let coefficients = Coefficients {
             a_dis_chg: ratio(0),
@@ -337,6 +338,7 @@ impl Baseline {
             f_chg,
             c_disrow_peak_row: peak_row,
             n_cc_healthy: (n_cc_healthy > 0.0).then_some(n_cc_healthy),
+            f_chg_median: Some(f_chg_median),
         };
         let all = [
             coefficients.a_dis_chg,

@@ -67,15 +67,16 @@ pub struct ModeComparison {
     pub status: ModeStatus,
 }
 
-/// Every compared mode's comparison and f_chg (Eq. 11 over the included modes); the reason for
-/// each mode left out goes to `notes`.
+/// Every compared mode's comparison, f_chg (Eq. 11 over the included modes) and its median
+/// form (the ratio of the sums of the modes' median discordances, which a few outlying
+/// estimates of a mode cannot move); the reason for each mode left out goes to `notes`.
 pub(crate) fn compare(
     base: &Baseline,
     current: &[Observation],
     disc: &Discordances,
     excitation: &[Option<f64>],
     notes: &mut Vec<String>,
-) -> (Vec<ModeComparison>, f64) {
+) -> (Vec<ModeComparison>, f64, f64) {
     let modes: Vec<ModeComparison> = (0..base.shape.3)
         .map(|i| {
             let x = excitation.get(i).copied().flatten();
@@ -110,15 +111,16 @@ pub(crate) fn compare(
     let included: Vec<usize> = (0..modes.len())
         .filter(|&i| modes[i].status == ModeStatus::Included)
         .collect();
-    let ratio = || -> Option<f64> {
+    let ratio = |center: fn(&[Option<f64>]) -> Option<f64>| -> Option<f64> {
         let (mut cur, mut hea) = (0.0, 0.0);
         for &i in &included {
-            cur += mean_present(&disc.f[i])?;
-            hea += mean_present(&base.healthy.f[i])?;
+            cur += center(&disc.f[i])?;
+            hea += center(&base.healthy.f[i])?;
         }
         (hea > 0.0 && !included.is_empty()).then(|| cur / hea)
     };
-    let f_chg = ratio().unwrap_or_else(|| {
+    let f_chg_median = ratio(median_present).unwrap_or(1.0);
+    let f_chg = ratio(mean_present).unwrap_or_else(|| {
         // No mode can be compared: the data no longer excite (or never matched) the reference
         // modes. That is no evidence of a frequency shift.
         notes.push(
@@ -128,7 +130,22 @@ pub(crate) fn compare(
         );
         1.0
     });
-    (modes, f_chg)
+    (modes, f_chg, f_chg_median)
+}
+
+/// The median of the present values.
+fn median_present(v: &[Option<f64>]) -> Option<f64> {
+    let mut present: Vec<f64> = v.iter().flatten().copied().collect();
+    if present.is_empty() {
+        return None;
+    }
+    present.sort_by(f64::total_cmp);
+    let n = present.len();
+    Some(if n % 2 == 1 {
+        present[n / 2]
+    } else {
+        0.5 * (present[n / 2 - 1] + present[n / 2])
+    })
 }
 
 fn comparison(

@@ -5,7 +5,7 @@ use fdi_era::Realization;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{PipelineError, Result};
-use crate::evidence::GainBaseline;
+use crate::gains::GainBaseline;
 use crate::sizes::Sizes;
 use crate::{BASELINE_FORMAT_VERSION, PipelineConfig};
 
@@ -77,7 +77,8 @@ impl Baseline {
                 "the reference realization does not match the stated order and channels".into(),
             );
         }
-        if !(self.dt.is_finite() && self.dt > 0.0) || (r.dt - self.dt).abs() > 1e-9 * self.dt {
+        let step = self.dt * self.sizes.decimation.max(1) as f64;
+        if !(self.dt.is_finite() && self.dt > 0.0) || (r.dt - step).abs() > 1e-9 * step {
             return bad(format!("sample interval {}", self.dt));
         }
         if !(r.a.is_all_finite()

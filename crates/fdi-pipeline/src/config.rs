@@ -84,6 +84,10 @@ pub struct Preparation {
     pub augment_noise: f64,
     /// Seed of that noise; copy j of block s of test k draws from stream (k S + s) N + j.
     pub seed: u64,
+    /// Keep every D-th sample after an anti-alias low-pass filter of inputs and outputs alike
+    /// (`None`: D from the healthy tests' excited band, see [`crate::decimation`]; 1: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decimation: Option<usize>,
 }
 
 impl Default for Preparation {
@@ -93,6 +97,7 @@ impl Default for Preparation {
             augment: 0,
             augment_noise: 0.0,
             seed: 0,
+            decimation: None,
         }
     }
 }
@@ -147,6 +152,11 @@ impl PipelineConfig {
             ));
         }
         let prep = &self.preparation;
+        if prep.decimation == Some(0) {
+            return Err(PipelineError::Config(
+                "decimation must be at least 1".into(),
+            ));
+        }
         if prep.segments == 0 {
             return Err(PipelineError::Config("segments must be at least 1".into()));
         }

@@ -42,12 +42,16 @@
 
 mod baseline;
 mod config;
+mod decimation;
 mod error;
 pub mod evidence;
 pub mod files;
+pub mod gains;
+mod noise;
 mod prepare;
 mod reduce;
 mod report;
+pub mod robustness;
 mod run;
 mod sizes;
 mod source;
@@ -57,6 +61,7 @@ pub use baseline::Baseline;
 pub use config::{
     IdentificationConfig, MarkovMethod, PipelineConfig, Preparation, ReferenceChoice,
 };
+pub use decimation::decimation;
 pub use error::{PipelineError, Result};
 pub use files::{Columns, CsvDirectory, read_test};
 pub use report::Report;

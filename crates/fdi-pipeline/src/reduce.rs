@@ -51,6 +51,7 @@ struct Method<'a> {
     count: usize,
     lags: usize,
     which: Which,
+    decimation: usize,
 }
 
 impl Pipeline {
@@ -74,6 +75,7 @@ impl Pipeline {
             count,
             lags,
             which,
+            decimation: sizes.decimation,
         };
         progress.start(
             &format!("{} tests: Markov parameters", which.name()),
@@ -138,8 +140,9 @@ impl Pipeline {
                 } else {
                     source.name(k)
                 };
+                let piece = crate::decimation::decimate(piece, method.decimation);
                 let (markov, dropped, deficient) =
-                    identify(piece, method).map_err(|m| fail(label.clone(), m))?;
+                    identify(&piece, method).map_err(|m| fail(label.clone(), m))?;
                 Ok(Reduced {
                     markov,
                     test: k,
@@ -332,7 +335,7 @@ pub(crate) fn deficient_warning(reduced: &[Reduced], which: Which) -> Option<Str
     ))
 }
 
-fn listed(names: &[&str]) -> String {
+pub(crate) fn listed(names: &[&str]) -> String {
     if names.len() > 3 {
         format!("{}, ... ({} in all)", names[..3].join(", "), names.len())
     } else {

@@ -26,7 +26,7 @@ pub struct Report {
     /// What the expert system was told besides the coefficients.
     pub evidence: Evidence,
     /// The gain fit behind the evidence: gains, deviations and the misfit with its noise.
-    pub gains: crate::evidence::GainComparison,
+    pub gains: crate::gains::GainComparison,
     /// Things the user should know (fallbacks taken, ill-conditioned alignments, ...).
     pub warnings: Vec<String>,
     /// Model order.

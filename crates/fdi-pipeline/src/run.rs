@@ -8,8 +8,10 @@ use fdi_outlier::Observation;
 use rayon::prelude::*;
 
 use crate::error::{PipelineError, Result};
-use crate::evidence::{GainBaseline, input_psd, mode_excitation, spectrum_lags};
+use crate::evidence::{input_psd, mode_excitation, spectrum_lags};
+use crate::gains::{Band, GainBaseline};
 use crate::reduce::{Reduced, Which, deficient_warning, dropped_channel_warnings, in_order};
+use crate::sizes::Sizes;
 use crate::{
     BASELINE_FORMAT_VERSION, Baseline, Pipeline, PipelineConfig, Progress, RecordSource,
     ReferenceChoice, Report, SequentialFaer,
@@ -18,13 +20,24 @@ use crate::{
 /// Alignments above this condition number are reported.
 const CONDITION_WARNING: f64 = 1e8;
 
+/// The aligned observations with each similarity transform's condition number, and the
+/// warning naming the realizations that could not be aligned.
+type Observed = (Vec<(Observation, f64)>, Option<String>);
 impl Pipeline {
     /// The settings.
     pub fn config(&self) -> &PipelineConfig {
         &self.config
     }
 
-    /// Realizes every test at the given order, then aligns it and reads its modes (two stages).
+    /// The alignment settings, the blocks of Q as far apart as the Hankel matrix's unless set.
+    fn alignment(&self, hankel_stride: usize) -> fdi_align::AlignParams {
+        let mut params = self.config.alignment;
+        params.stride = Some(params.stride.unwrap_or(hankel_stride));
+        params
+    }
+
+    /// Realizes every test at the given order, then aligns it and reads its modes (two stages);
+    /// the realizations that cannot be aligned are left out, with a warning.
     fn observe(
         &self,
         reduced: &[Reduced],
@@ -33,7 +46,7 @@ impl Pipeline {
         aligner: &Aligner,
         which: Which,
         progress: &dyn Progress,
-    ) -> Result<Vec<(Observation, f64)>> {
+    ) -> Result<Observed> {
         let era = hankel.era(OrderSelection::Fixed(order)).check()?;
         let fail = |k: usize, e: &dyn std::fmt::Display| PipelineError::Record {
             which: which.name(),
@@ -60,7 +73,17 @@ impl Pipeline {
             .par_iter()
             .enumerate()
             .map(|(k, realization)| {
-                let aligned = aligner.align(realization).map_err(|e| fail(k, &e))?;
+                // A realization no similarity brings to the reference's coordinates (it lacks
+                // a state the reference has) is set aside: its matrices cannot be compared,
+                // while its Markov parameters still enter the gains and the misfit.
+                let aligned = match aligner.align(realization) {
+                    Ok(a) => a,
+                    Err(fdi_align::AlignError::Singular { .. }) => {
+                        progress.advance();
+                        return Ok(None);
+                    }
+                    Err(e) => return Err(fail(k, &e)),
+                };
                 let modes = aligned.realization.modes().map_err(|e| fail(k, &e))?;
                 let observation = Observation::from_realization(
                     &aligned.realization,
@@ -70,11 +93,85 @@ impl Pipeline {
                     aligned.output_norm,
                 );
                 progress.advance();
-                Ok((observation, aligned.condition))
+                Ok(Some((observation, aligned.condition)))
             })
             .collect::<Vec<_>>();
         progress.finish();
-        in_order(out)
+        let out = in_order(out)?;
+        let unaligned: Vec<&str> = out
+            .iter()
+            .zip(reduced)
+            .filter(|(o, _)| o.is_none())
+            .map(|(_, r)| r.label.as_str())
+            .collect();
+        if unaligned.len() == out.len() {
+            return Err(PipelineError::Mismatch(format!(
+                "no {} realization can be brought into the reference's coordinates (every \
+                 similarity transform is singular)",
+                which.name()
+            )));
+        }
+        let warning = (!unaligned.is_empty()).then(|| {
+            format!(
+                "{} of {} {} realizations could not be aligned to the reference (a singular \
+                 similarity transform) and were left out of the matrix statistics: {}",
+                unaligned.len(),
+                out.len(),
+                which.name(),
+                crate::reduce::listed(&unaligned)
+            )
+        });
+        Ok((out.into_iter().flatten().collect(), warning))
+    }
+
+    /// The reference realization of `markov` (the averaged or chosen healthy Markov parameters),
+    /// how its order was chosen, and a warning when the order reached the observer's limit.
+    fn reference(
+        &self,
+        sizes: &Sizes,
+        reduced: &[Reduced],
+        markov: &MarkovParameters,
+    ) -> Result<(fdi_era::Realization, String, Vec<String>)> {
+        let outputs = markov.n_outputs();
+        let (selection, rule) = match self.config.reference_order(sizes.observer_order, outputs) {
+            OrderSelection::LargestGap { max, .. } => {
+                let h = sizes.hankel;
+                let limit = max
+                    .unwrap_or(usize::MAX)
+                    .min(h.alpha * outputs)
+                    .min(h.beta * markov.n_inputs());
+                let markovs: Vec<&MarkovParameters> = reduced.iter().map(|r| &r.markov).collect();
+                let identified = crate::noise::identified_order(&markovs, markov, h, limit).ok_or(
+                    fdi_era::EraError::Decomposition("the SVD of the reference's Hankel matrix"),
+                )?;
+                let order = (identified - identified % 2).max(2);
+                let rule = format!(
+                    "automatic: the Hankel singular directions that stand {} times above a \
+                     single test's noise",
+                    crate::noise::NOISE_MARGIN
+                );
+                (OrderSelection::Fixed(order), rule)
+            }
+            other => (other, "as configured".to_string()),
+        };
+        let reference = sizes.hankel.era(selection).check()?.realize(markov)?;
+        let order = reference.order();
+        let mut warnings = Vec::new();
+        let limit = sizes
+            .observer_order
+            .map(|p| fdi_era::okid_order_limit(p, outputs));
+        if self.config.identification.order.is_none()
+            && let Some(limit) = limit
+            && order + 2 > limit
+            && let Some(p) = sizes.observer_order
+        {
+            warnings.push(format!(
+                "the model order {order} is at the limit {limit} that observer order {p} allows \
+                 ({p} x {outputs} outputs - 1): the structure may have more modes; give a larger \
+                 --observer-order or the --order"
+            ));
+        }
+        Ok((reference, rule, warnings))
     }
 
     /// Builds the baseline from the healthy tests.
@@ -102,7 +199,9 @@ impl Pipeline {
             )));
         }
         let first = &reduced[0].markov;
-        let (inputs, outputs, dt) = (first.n_inputs(), first.n_outputs(), first.dt());
+        // The Markov parameters are at the decimated interval; the baseline keeps the records'.
+        let (inputs, outputs, step) = (first.n_inputs(), first.n_outputs(), first.dt());
+        let dt = step / sizes.decimation as f64;
         let reference_markov = match self.config.reference {
             ReferenceChoice::Averaged => {
                 let all: Vec<MarkovParameters> = reduced.iter().map(|r| r.markov.clone()).collect();
@@ -119,33 +218,12 @@ impl Pipeline {
                 .markov
                 .clone(),
         };
-        let selection = self.config.reference_order(sizes.observer_order, outputs);
-        let reference = sizes
-            .hankel
-            .era(selection)
-            .check()?
-            .realize(&reference_markov)?;
+        let (reference, order_rule, mut warnings) =
+            self.reference(&sizes, &reduced, &reference_markov)?;
         let order = reference.order();
-        let mut warnings: Vec<String> = Vec::new();
-        if let OrderSelection::LargestGap {
-            max: Some(limit), ..
-        } = selection
-            && order + 2 > limit
-            && let Some(p) = sizes.observer_order
-        {
-            warnings.push(format!(
-                "the model order {order} is at the limit {limit} that observer order {p} allows \
-                 ({p} x {outputs} outputs - 1): the structure may have more modes; give a larger \
-                 --observer-order or the --order"
-            ));
-        }
         warnings.extend(deficient_warning(&reduced, Which::Healthy));
-        let order_rule = match selection {
-            OrderSelection::Fixed(_) => "as configured".to_string(),
-            _ => "automatic: even order at the largest drop of the reference's Hankel singular values".to_string(),
-        };
-        let aligner = Aligner::new(&reference, self.config.alignment)?;
-        let observed = self.observe(
+        let aligner = Aligner::new(&reference, self.alignment(sizes.hankel.stride))?;
+        let (observed, unaligned) = self.observe(
             &reduced,
             order,
             sizes.hankel,
@@ -153,6 +231,14 @@ impl Pipeline {
             Which::Healthy,
             progress,
         )?;
+        warnings.extend(unaligned);
+        if observed.len() < 3 {
+            return Err(PipelineError::Mismatch(format!(
+                "only {} healthy realizations could be aligned to the reference; at least 3 are \
+                 needed for statistics",
+                observed.len()
+            )));
+        }
         let (observations, conditions): (Vec<Observation>, Vec<f64>) = observed.into_iter().unzip();
         progress.start("healthy statistics", 1);
         let statistics = fdi_outlier::Baseline::fit(&observations, &self.config.statistics);
@@ -160,16 +246,17 @@ impl Pipeline {
         progress.finish();
         let statistics = statistics?;
         let markovs: Vec<&MarkovParameters> = reduced.iter().map(|r| &r.markov).collect();
-        let gains = GainBaseline::fit(&markovs)?;
+        let input_autocorrelation = mean_autocorrelation(&reduced);
+        let band = Band::from_autocorrelation(&input_autocorrelation, step);
+        let gains = GainBaseline::fit(&markovs, band)?;
         let slots = self.config.matching.slots(aligner.reference_modes());
         let reference_frequencies_hz: Vec<f64> = slots
             .iter()
             .map(|&i| aligner.reference_modes()[i].frequency_hz)
             .collect();
-        let input_autocorrelation = mean_autocorrelation(&reduced);
         let input_psd = reference_frequencies_hz
             .iter()
-            .map(|f| input_psd(&input_autocorrelation, dt, *f))
+            .map(|f| input_psd(&input_autocorrelation, step, *f))
             .collect();
         let baseline = Baseline {
             format_version: BASELINE_FORMAT_VERSION,
@@ -221,15 +308,19 @@ impl Pipeline {
                 baseline.outputs
             )));
         }
-        if !crate::same_interval(first.dt(), baseline.dt) {
+        let decimation = baseline.sizes.decimation as f64;
+        if !crate::same_interval(first.dt() / decimation, baseline.dt) {
             return Err(PipelineError::Mismatch(format!(
                 "the current tests have sample interval {} s, the baseline {} s",
-                first.dt(),
+                first.dt() / decimation,
                 baseline.dt
             )));
         }
-        let aligner = Aligner::new(&baseline.reference, self.config.alignment)?;
-        let observed = self.observe(
+        let aligner = Aligner::new(
+            &baseline.reference,
+            self.alignment(baseline.sizes.hankel.stride),
+        )?;
+        let (observed, unaligned) = self.observe(
             &reduced,
             baseline.order,
             baseline.sizes.hankel,
@@ -244,7 +335,7 @@ impl Pipeline {
         let current_psd: Vec<Vec<f64>> = baseline
             .reference_frequencies_hz
             .iter()
-            .map(|f| input_psd(&now, baseline.dt, *f))
+            .map(|f| input_psd(&now, baseline.reference.dt, *f))
             .collect();
         let slot_modes: Vec<&Mode> = self
             .config
@@ -262,6 +353,7 @@ impl Pipeline {
         progress.finish();
         let comparison = comparison?;
         let mut warnings = baseline.warnings.clone();
+        warnings.extend(unaligned);
         warnings.extend(dropped_channel_warnings(&reduced));
         warnings.extend(deficient_warning(&reduced, Which::Current));
         let ill = conditions

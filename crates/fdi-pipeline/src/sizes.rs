@@ -26,12 +26,38 @@ pub struct Sizes {
     pub hankel: HankelSize,
     /// How the Hankel size was chosen from the data (`None`: as configured).
     pub hankel_choice: Option<HankelChoice>,
+    /// Every D-th sample is kept, after an anti-alias filter (1: none).
+    pub decimation: usize,
+    /// Where the healthy inputs put [`BAND_POWER`] of their power (Hz), when measured.
+    pub band_top_hz: Option<f64>,
 }
 
 impl Sizes {
     /// Markov parameters each test needs.
     pub fn markov_count(&self) -> usize {
         self.hankel.markov_count()
+    }
+
+    /// `test` as the pipeline identifies it: filtered and decimated by [`Sizes::decimation`].
+    pub fn decimated(&self, test: &TestRecord) -> TestRecord {
+        crate::decimation::decimate(test, self.decimation)
+    }
+
+    /// "decimated by 7 to 65.7 Hz (inputs below 13.1 Hz)", or `None` without decimation.
+    pub fn describe_decimation(&self, dt: f64) -> Option<String> {
+        (self.decimation > 1).then(|| {
+            format!(
+                "decimated by {} to {:.4} Hz{}",
+                self.decimation,
+                1.0 / (dt * self.decimation as f64),
+                self.band_top_hz.map_or(String::new(), |f| {
+                    format!(
+                        " ({:.0} % of the input power below {f:.4} Hz)",
+                        100.0 * BAND_POWER
+                    )
+                })
+            )
+        })
     }
 
     /// "observer order 8 (...)", for reports.
@@ -61,72 +87,121 @@ impl Sizes {
     }
 }
 
+/// The records of the sizing tests at one decimation, with their observer order and Markov
+/// parameters.
+struct Trial {
+    observer_order: Option<usize>,
+    observer_scan: Option<ObserverOrderScan>,
+    markovs: Vec<MarkovParameters>,
+}
+
 impl Pipeline {
-    /// The observer order and Hankel size for the healthy tests of `source`: as configured, or
-    /// chosen on up to [`SIZING_TESTS`] of them (the first piece of each, after segmenting).
+    /// The observer order, the decimation and the Hankel size for the healthy tests of
+    /// `source`: as configured, or chosen on up to [`SIZING_TESTS`] of them (the first piece of
+    /// each, after segmenting). The decimation follows the inputs' band; when the structure's
+    /// resonances all lie well below it (white noise on a structure sampled far above its
+    /// modes), it follows the resonances instead.
     pub fn choose_sizes(&self, source: &dyn RecordSource) -> Result<Sizes> {
         let id = &self.config.identification;
         let okid = id.markov == MarkovMethod::Okid;
         let configured = self.config.configured_hankel();
+        let fixed_decimation = if okid {
+            self.config.preparation.decimation
+        } else {
+            // A pulse does not survive a low-pass filter: impulse records stay as they are.
+            Some(1)
+        };
         if let Some(hankel) = configured
             && (!okid || id.observer_order.is_some())
+            && let Some(decimation) = fixed_decimation
         {
             return Ok(Sizes {
                 observer_order: id.observer_order.filter(|_| okid),
                 observer_scan: None,
                 hankel,
                 hankel_choice: None,
+                decimation,
+                band_top_hz: None,
             });
         }
-        let tests = self.sizing_tests(source)?;
-        check_alike(&tests)?;
-        let records = tests
-            .iter()
-            .map(|(name, t)| {
-                Record::new(t.dt, t.inputs.as_ref(), t.outputs.as_ref()).map_err(|e| {
+        let raw = self.sizing_tests(source)?;
+        check_alike(&raw)?;
+        let band = excited_band(&raw);
+        let dt = raw[0].1.dt;
+        let mut decimation = fixed_decimation.unwrap_or_else(|| crate::decimation(dt, band));
+        let mut trial = self.trial(&raw, decimation)?;
+        if fixed_decimation.is_none()
+            && let Some(&top) = fdi_era::resonances(&mean(&trial.markovs)?).last()
+        {
+            let finer = crate::decimation(dt, band.min(RESONANCE_MARGIN * top));
+            if finer > decimation {
+                decimation = finer;
+                trial = self.trial(&raw, decimation)?;
+            }
+        }
+        let (hankel, hankel_choice) = match configured {
+            Some(h) => (h, None),
+            None => {
+                let choice = choose_hankel(&trial.markovs, Some(band)).map_err(|e| {
                     PipelineError::Record {
                         which: "healthy",
-                        name: name.clone(),
+                        name: raw[0].0.clone(),
                         message: e.to_string(),
                     }
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let fail = |k: usize, e: fdi_era::EraError| PipelineError::Record {
+                })?;
+                (choice.size, Some(choice))
+            }
+        };
+        Ok(Sizes {
+            observer_order: trial.observer_order,
+            observer_scan: trial.observer_scan,
+            hankel,
+            hankel_choice,
+            decimation,
+            band_top_hz: Some(band),
+        })
+    }
+
+    /// The sizing tests decimated by `decimation`: their channels checked, the observer order
+    /// chosen on them and their Markov parameters at the sizing length.
+    fn trial(&self, raw: &[(String, TestRecord)], decimation: usize) -> Result<Trial> {
+        let id = &self.config.identification;
+        let okid = id.markov == MarkovMethod::Okid;
+        let tests: Vec<(String, TestRecord)> = raw
+            .iter()
+            .map(|(name, t)| (name.clone(), crate::decimation::decimate(t, decimation)))
+            .collect();
+        let fail = |k: usize, message: String| PipelineError::Record {
             which: "healthy",
             name: tests[k].0.clone(),
-            message: e.to_string(),
+            message,
         };
-        // A dead channel is named as such before any size is chosen on it.
-        for (k, rec) in records.iter().enumerate() {
-            let checked = if okid {
-                fdi_era::check_channels(rec)
-            } else {
-                fdi_era::check_outputs(rec)
-            };
-            checked.map_err(|e| PipelineError::Record {
-                which: "healthy",
-                name: tests[k].0.clone(),
-                message: format!("{e}{}", crate::reduce::HEALTHY_CHANNELS),
-            })?;
-        }
+        let records = tests
+            .iter()
+            .enumerate()
+            .map(|(k, (_, t))| {
+                let rec = Record::new(t.dt, t.inputs.as_ref(), t.outputs.as_ref())
+                    .map_err(|e| fail(k, e.to_string()))?;
+                // A dead channel is named as such before any size is chosen on it.
+                let checked = if okid {
+                    fdi_era::check_channels(&rec)
+                } else {
+                    fdi_era::check_outputs(&rec)
+                };
+                checked.map_err(|e| fail(k, format!("{e}{}", crate::reduce::HEALTHY_CHANNELS)))?;
+                Ok(rec)
+            })
+            .collect::<Result<Vec<_>>>()?;
         let (observer_order, observer_scan) = match (okid, id.observer_order) {
             (false, _) => (None, None),
             (true, Some(p)) => (Some(p), None),
             (true, None) => {
                 let min = self.config.okid(None, 1)?.minimum_order(&records[0]);
-                let scan = scan_observer_order(&records, min).map_err(|e| fail(0, e))?;
+                let scan =
+                    scan_observer_order(&records, min).map_err(|e| fail(0, e.to_string()))?;
                 (Some(scan.chosen), Some(scan))
             }
         };
-        if let Some(hankel) = configured {
-            return Ok(Sizes {
-                observer_order,
-                observer_scan,
-                hankel,
-                hankel_choice: None,
-            });
-        }
         let (m, r) = (records[0].n_outputs(), records[0].n_inputs());
         let samples = records.iter().map(Record::samples).min().unwrap_or(0);
         let count = sizing_markov_count(samples, m, r);
@@ -139,11 +214,11 @@ impl Pipeline {
                     .okid(Some(p), count)?
                     .estimate(rec)
                     .map(|e| e.markov)
-                    .map_err(|e| fail(k, e)),
+                    .map_err(|e| fail(k, e.to_string())),
                 None => {
                     let available = impulse_span(rec).min(count);
                     MarkovParameters::from_impulse_records(std::slice::from_ref(rec), available)
-                        .map_err(|e| fail(k, e))
+                        .map_err(|e| fail(k, e.to_string()))
                 }
             })
             .collect::<Result<Vec<_>>>()?;
@@ -153,13 +228,10 @@ impl Pipeline {
             .into_iter()
             .map(|mk| truncated(mk, shortest))
             .collect::<Result<Vec<_>>>()?;
-        let order = self.config.reference_order(observer_order, m);
-        let choice = choose_hankel(&markovs, order).map_err(|e| fail(0, e))?;
-        Ok(Sizes {
+        Ok(Trial {
             observer_order,
             observer_scan,
-            hankel: choice.size,
-            hankel_choice: Some(choice),
+            markovs,
         })
     }
 
@@ -204,6 +276,37 @@ impl Pipeline {
             })
             .collect()
     }
+}
+
+/// The decimated band keeps this margin above the highest resonance.
+const RESONANCE_MARGIN: f64 = 1.25;
+
+/// The mean of Markov parameters (one set is its own mean).
+fn mean(markovs: &[MarkovParameters]) -> Result<MarkovParameters> {
+    match markovs {
+        [one] => Ok(one.clone()),
+        many => Ok(MarkovParameters::average(many)?),
+    }
+}
+
+/// Lags of the input autocorrelation that locates the excited band: a resolution of 1/512 of
+/// the sample rate.
+const BAND_LAGS: usize = 256;
+
+/// The excited band ends where this fraction of the input power lies below it: the tail of a
+/// band-limited excitation's filter, and the leakage of the spectral estimate, lie above.
+pub const BAND_POWER: f64 = 0.95;
+
+/// Where the inputs of `tests` put [`BAND_POWER`] of their power (Hz).
+fn excited_band(tests: &[(String, TestRecord)]) -> f64 {
+    let Some((_, first)) = tests.first() else {
+        return f64::INFINITY;
+    };
+    let mut mean = fdi_era::input_autocorrelation(first.inputs.as_ref(), BAND_LAGS);
+    for (_, t) in &tests[1..] {
+        mean += fdi_era::input_autocorrelation(t.inputs.as_ref(), BAND_LAGS);
+    }
+    fdi_era::band_top(&mean, first.dt, BAND_POWER)
 }
 
 /// The sizing tests share the first one's channels and sample interval.

@@ -124,6 +124,16 @@ impl StudyConfig {
         Ok(config)
     }
 
+    /// Classifies every system with `rules` (the study's and each system's own settings).
+    pub fn set_rules(&mut self, rules: fdi_expert::Rules) {
+        self.pipeline.rules = rules;
+        for system in self.systems.values_mut() {
+            if let Some(p) = system.pipeline.as_mut() {
+                p.rules = rules;
+            }
+        }
+    }
+
     /// Checks everything that can be checked without reading the models: counts, simulation
     /// settings, windows, faults, pipeline settings and that every case names a system.
     pub fn validate(&self) -> Result<()> {

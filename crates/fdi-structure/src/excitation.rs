@@ -228,16 +228,30 @@ impl Excitation {
 /// Column j (0-based) is sqrt(2) sin(phi_j + 2 pi (fa t + (fb - fa) t^2 / (2 T))) at t = k dt,
 /// T = (samples - 1) dt, so that its instantaneous frequency fa + (fb - fa) t / T runs from fa
 /// at the first sample to fb at the last: (fa, fb) = (f0, f1) for even j, (f1, f0) for odd j.
+/// With more than two actuators, pair p = j / 2 of them starts p / ceil(r / 2) of the way
+/// through its sweep and wraps round to the start when it reaches the end (the phase stays
+/// continuous), so that no two actuators sweep through the same frequency at the same time:
+/// two identical sweeps differ only by a phase, which is a lagged copy of one another, and no
+/// identification could tell their effects apart.
 pub fn sweep(f0_hz: f64, f1_hz: f64, phases: &[f64], samples: usize, dt: f64) -> Mat<f64> {
     let span = (samples.saturating_sub(1).max(1)) as f64 * dt;
+    let pairs = phases.len().div_ceil(2).max(1);
     Mat::from_fn(samples, phases.len(), |k, j| {
         let (fa, fb) = if j % 2 == 0 {
             (f0_hz, f1_hz)
         } else {
             (f1_hz, f0_hz)
         };
-        let t = k as f64 * dt;
-        let phase = phases[j] + 2.0 * PI * (fa * t + (fb - fa) * t * t / (2.0 * span));
+        let start = (j / 2) as f64 / pairs as f64;
+        // Phase accumulated from u0 to u (fractions of the sweep), per unit of 2 pi T.
+        let swept = |u0: f64, u: f64| fa * (u - u0) + (fb - fa) * (u * u - u0 * u0) / 2.0;
+        let u = k as f64 * dt / span + start;
+        let turns = if u < 1.0 {
+            swept(start, u)
+        } else {
+            swept(start, 1.0) + swept(0.0, u - 1.0)
+        };
+        let phase = phases[j] + 2.0 * PI * span * turns;
         std::f64::consts::SQRT_2 * phase.sin()
     })
 }

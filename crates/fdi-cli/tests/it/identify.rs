@@ -324,3 +324,99 @@ fn malformed_records_give_one_clear_error() {
     );
     assert_one_line_error(&out, "at least 1");
 }
+
+/// Four equal storeys (m = 1000 kg, k = 1.6e6 N/m, fixed at the base), shakers on floors 2 and
+/// 4, accelerometers on every floor, 2 % damping on every mode.
+const FOUR_STOREYS: &str = r#"
+name = "four-storey"
+[structure]
+kind = "chain"
+masses = [1000.0, 1000.0, 1000.0, 1000.0]
+springs = [1.6e6, 1.6e6, 1.6e6, 1.6e6]
+grounded = "left"
+[damping]
+uniform = 0.02
+[[actuators]]
+dof = 2
+[[actuators]]
+dof = 4
+[[sensors]]
+dof = 1
+quantity = "acceleration"
+[[sensors]]
+dof = 2
+quantity = "acceleration"
+[[sensors]]
+dof = 3
+quantity = "acceleration"
+[[sensors]]
+dof = 4
+quantity = "acceleration"
+"#;
+
+#[test]
+fn noise_free_data_give_the_exact_modes_with_the_default_settings() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("four.toml");
+    fs::write(&model, FOUR_STOREYS).unwrap();
+    let data = dir.path().join("exact");
+    let out = fdi(
+        &[
+            "simulate",
+            "--model",
+            model.to_str().unwrap(),
+            "--duration",
+            "40",
+            "--dt",
+            "0.01",
+            "--noise",
+            "0",
+            "--tests",
+            "1",
+            "--seed",
+            "3",
+            "--out",
+            data.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let json = dir.path().join("id.json");
+    let out = fdi(
+        &[
+            "identify",
+            "--data",
+            data.join("test-001.csv").to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    // The regression of noise-free data has no unique solution: said, and solved exactly.
+    assert!(
+        text.contains("noise-free data: one lag above the first exact fit"),
+        "{text}"
+    );
+    let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["order"], 8, "{text}");
+    // A fixed-free chain of N equal masses and springs: omega_j = 2 sqrt(k / m)
+    // sin((2 j - 1) pi / (2 (2 N + 1))), damped by sqrt(1 - zeta^2).
+    let (k, m, zeta) = (1.6e6f64, 1000.0f64, 0.02f64);
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 4);
+    for (j, mode) in modes.iter().enumerate() {
+        let omega =
+            2.0 * (k / m).sqrt() * (((2 * j + 1) as f64) * std::f64::consts::PI / 18.0).sin();
+        let f_d = omega * (1.0 - zeta * zeta).sqrt() / (2.0 * std::f64::consts::PI);
+        let f = mode["frequency_hz"].as_f64().unwrap();
+        let z = mode["damping_ratio"].as_f64().unwrap();
+        assert!(
+            (f - f_d).abs() / f_d < 1e-6,
+            "mode {}: {f} Hz vs {f_d}",
+            j + 1
+        );
+        assert!((z - zeta).abs() < 1e-5, "mode {}: damping {z}", j + 1);
+    }
+}

@@ -19,6 +19,7 @@
 mod channels;
 mod order;
 mod regression;
+mod spectral;
 
 use faer::Mat;
 
@@ -125,6 +126,10 @@ pub struct OkidEstimate {
     pub deficient_rank: Option<usize>,
     /// Unknowns of the regression per output, r + p (r + m).
     pub unknowns: usize,
+    /// Directions of the regression (for the output that set aside most) whose coefficient
+    /// could not be told from noise and was taken as zero: the regression was ill-conditioned
+    /// (band-limited or swept inputs), 0 when it was solved plainly.
+    pub insignificant: usize,
 }
 
 /// The largest meaningful automatic order for Markov parameters from an order-p observer
@@ -237,6 +242,7 @@ impl Okid {
                 residual_rms,
                 deficient_rank: estimate.deficient_rank,
                 unknowns: estimate.unknowns,
+                insignificant: estimate.insignificant,
             },
             dropped,
         ))
@@ -277,6 +283,7 @@ impl Okid {
         let solved = match self.params.solver {
             OkidSolver::NormalEquations => {
                 solve_normal(record, &scales, p, self.params.regularization)
+                    .map(|n| (n.x, n.condition, n.residual_rms, n.insignificant))
             }
             OkidSolver::Qr => {
                 let (u, y) = scaled_channels();
@@ -287,12 +294,13 @@ impl Okid {
                 };
                 solve_qr(&scaled, p, self.params.regularization).map(|(x, condition)| {
                     let rms = residuals(&scaled, p, &x);
-                    (x, condition, rms)
+                    (x, condition, rms, 0)
                 })
             }
         };
-        let (mut coeffs, condition, mut residual_rms, deficient_rank) = match solved {
-            Ok((x, condition, rms)) => (x, condition, rms, None),
+        let (mut coeffs, condition, mut residual_rms, deficient_rank, insignificant) = match solved
+        {
+            Ok((x, condition, rms, insignificant)) => (x, condition, rms, None, insignificant),
             Err(e @ EraError::RankDeficient { .. }) => {
                 // A channel to blame (two proportional inputs, a spike) is an error no solver
                 // fixes; otherwise the regression merely has no unique solution.
@@ -308,7 +316,9 @@ impl Okid {
                 };
                 let t = solve_truncated(&scaled, p)?;
                 let rms = residuals(&scaled, p, &t.x);
-                (t.x, t.condition, rms, Some(t.rank))
+                let q = t.x.nrows();
+                let deficient = (t.rank < q).then_some(t.rank);
+                (t.x, t.condition, rms, deficient, t.insignificant)
             }
             Err(e) => return Err(e),
         };
@@ -361,6 +371,7 @@ impl Okid {
             residual_rms,
             deficient_rank,
             unknowns: r + p * w,
+            insignificant,
         })
     }
 }

@@ -11,6 +11,12 @@ use crate::record::Record;
 const MAX_CONDITION_NORMAL: f64 = 1e12;
 /// Same for the QR solver, whose estimate is not squared.
 const MAX_CONDITION_QR: f64 = 1e10;
+/// Scaled normal equations above this condition are solved direction by direction, with the
+/// directions no output can tell from noise set aside (see [`super::spectral`]); white-noise
+/// records stay far below it, band-limited and swept inputs can go far above it.
+const SIGNIFICANCE_CONDITION: f64 = 1e8;
+/// Power and inverse iterations of the condition estimate.
+const CONDITION_ITERATIONS: usize = 16;
 /// The truncated solve keeps singular values of the column-scaled regressor above this fraction
 /// of the largest. Noise-free records put their null directions at about 1e-15 and their
 /// weakest genuine ones far above 1e-9 (tests/it/exact.rs measures both); anything the
@@ -148,7 +154,7 @@ pub(super) fn solve_normal(
     scales: &[f64],
     p: usize,
     lambda: f64,
-) -> Result<(Mat<f64>, f64, Vec<f64>)> {
+) -> Result<Normal> {
     let r = record.n_inputs();
     let v = stacked(record, scales);
     let (g, rhs) = normal_equations_of(&v, r, p);
@@ -163,30 +169,85 @@ pub(super) fn solve_normal(
         observer_order: p,
         condition: f64::INFINITY,
     })?;
-    let diag: Vec<f64> = (0..q).map(|i| llt.L()[(i, i)]).collect();
-    let condition = ratio_squared(&diag);
+    let condition = condition_estimate(&gs, &llt);
     if condition.is_nan() || condition >= MAX_CONDITION_NORMAL {
         return Err(EraError::RankDeficient {
             observer_order: p,
             condition,
         });
     }
-    let z = llt.solve(&rhs_s);
+    let rows = record.samples() - p;
+    let square: Vec<f64> = (0..rhs.ncols())
+        .map(|j| (p..v.ncols()).map(|k| v[(r + j, k)].powi(2)).sum())
+        .collect();
+    let plain = llt.solve(&rhs_s);
+    let (z, insignificant) = if condition >= SIGNIFICANCE_CONDITION {
+        let w = record.n_inputs() + record.n_outputs();
+        let part = super::spectral::resolve_inputs(&gs, &rhs_s, &plain, &square, rows, r, w)
+            .ok_or(EraError::Decomposition(
+                "the eigendecomposition of the OKID input lags",
+            ))?;
+        (part.x, part.insignificant)
+    } else {
+        (plain, 0)
+    };
     let x = Mat::from_fn(q, z.ncols(), |i, j| z[(i, j)] * scale[i]);
     if !x.is_all_finite() {
         return Err(EraError::NumericalFailure("the OKID regression"));
     }
-    let rows = record.samples() - p;
     let gx = &g * &x;
     let rms = (0..x.ncols())
         .map(|j| {
-            let yy: f64 = (p..v.ncols()).map(|k| v[(r + j, k)].powi(2)).sum();
             let xr: f64 = (0..q).map(|i| x[(i, j)] * rhs[(i, j)]).sum();
             let xgx: f64 = (0..q).map(|i| x[(i, j)] * gx[(i, j)]).sum();
-            ((yy - 2.0 * xr + xgx).max(0.0) / rows as f64).sqrt()
+            ((square[j] - 2.0 * xr + xgx).max(0.0) / rows as f64).sqrt()
         })
         .collect();
-    Ok((x, condition, rms))
+    Ok(Normal {
+        x,
+        condition,
+        residual_rms: rms,
+        insignificant,
+    })
+}
+
+/// The normal-equation solution of [`solve_normal`].
+pub(super) struct Normal {
+    /// Coefficients of the scaled channels.
+    pub(super) x: Mat<f64>,
+    /// Condition estimate of the scaled normal equations.
+    pub(super) condition: f64,
+    /// One-step residual RMS per output (scaled channels).
+    pub(super) residual_rms: Vec<f64>,
+    /// The most directions an output set aside as insignificant (0 for the plain solve).
+    pub(super) insignificant: usize,
+}
+
+/// lambda_max / lambda_min of the (positive definite) scaled normal equations, by power
+/// iteration and inverse iteration with their Cholesky factor: a few matrix-vector products
+/// where the diagonal of the factor alone can understate the condition by orders of magnitude.
+fn condition_estimate(gs: &Mat<f64>, llt: &faer::linalg::solvers::Llt<f64>) -> f64 {
+    let q = gs.nrows();
+    let start = Mat::from_fn(q, 1, |i, _| 1.0 + 0.37 * ((i * 7919) % 13) as f64);
+    let normalised = |m: Mat<f64>| {
+        let n = m.norm_l2();
+        if n > 0.0 { m / n } else { m }
+    };
+    let mut v = normalised(start.clone());
+    for _ in 0..CONDITION_ITERATIONS {
+        v = normalised(gs * &v);
+    }
+    let largest = (gs * &v).norm_l2();
+    let mut w = normalised(start);
+    for _ in 0..CONDITION_ITERATIONS {
+        w = normalised(llt.solve(&w));
+    }
+    let inverse = llt.solve(&w).norm_l2();
+    if inverse > 0.0 && inverse.is_finite() {
+        largest * inverse
+    } else {
+        f64::INFINITY
+    }
 }
 
 pub(super) fn solve_qr(record: &Record<'_>, p: usize, lambda: f64) -> Result<(Mat<f64>, f64)> {
@@ -222,7 +283,9 @@ pub(super) fn solve_qr(record: &Record<'_>, p: usize, lambda: f64) -> Result<(Ma
     let qr = phi.qr();
     let rdiag: Vec<f64> = (0..q).map(|i| qr.R()[(i, i)].abs()).collect();
     let condition = ratio_squared(&rdiag).sqrt();
-    if condition.is_nan() || condition >= MAX_CONDITION_QR {
+    // Beyond the square root of the normal equations' limit, the QR solve too would fit noise
+    // along the weak directions: the truncated solve sets them aside.
+    if condition.is_nan() || condition >= MAX_CONDITION_QR.min(SIGNIFICANCE_CONDITION.sqrt()) {
         return Err(EraError::RankDeficient {
             observer_order: p,
             condition,
@@ -244,6 +307,8 @@ pub(super) struct Truncated {
     pub(super) rank: usize,
     /// Largest over smallest singular value kept.
     pub(super) condition: f64,
+    /// The most directions an output set aside as insignificant.
+    pub(super) insignificant: usize,
 }
 
 /// The minimum-norm least-squares solution of the (column-scaled) regression, with the
@@ -273,34 +338,32 @@ pub(super) fn solve_truncated(record: &Record<'_>, p: usize) -> Result<Truncated
         .thin_svd()
         .map_err(|_| EraError::Decomposition("the SVD of the OKID regressor"))?;
     let sigma: Vec<f64> = svd.S().column_vector().iter().copied().collect();
-    let largest = sigma.first().copied().unwrap_or(0.0);
-    let rank = sigma
-        .iter()
-        .take_while(|s| **s > TRUNCATION * largest)
-        .count();
-    if rank == 0 {
+    let projection = svd.U().transpose() * &target;
+    let square: Vec<f64> = (0..m).map(|j| target.col(j).squared_norm_l2()).collect();
+    let spectral = super::spectral::solve(&super::spectral::Directions {
+        sigma: &sigma,
+        v: svd.V(),
+        projection: projection.as_ref(),
+        square: &square,
+        total: &square,
+        dof: rows.saturating_sub(q),
+        floor: TRUNCATION,
+    });
+    if spectral.rank == 0 {
         return Err(EraError::RankDeficient {
             observer_order: p,
             condition: f64::INFINITY,
         });
     }
-    let u = svd.U().subcols(0, rank);
-    let v = svd.V().subcols(0, rank);
-    let mut projected = u.transpose() * &target;
-    for (i, s) in sigma.iter().take(rank).enumerate() {
-        for j in 0..m {
-            projected[(i, j)] /= s;
-        }
-    }
-    let z = v * &projected;
-    let x = Mat::from_fn(q, m, |i, j| z[(i, j)] / norms[i]);
+    let x = Mat::from_fn(q, m, |i, j| spectral.x[(i, j)] / norms[i]);
     if !x.is_all_finite() {
         return Err(EraError::NumericalFailure("the OKID regression"));
     }
     Ok(Truncated {
         x,
-        rank,
-        condition: largest / sigma[rank - 1],
+        rank: spectral.rank,
+        condition: spectral.condition,
+        insignificant: spectral.insignificant,
     })
 }
 

@@ -11,6 +11,7 @@ fn healthy() -> Coefficients {
         f_chg: 1.0,
         c_disrow_peak_row: Some(2),
         n_cc_healthy: None,
+        f_chg_median: None,
     }
 }
 

@@ -25,6 +25,7 @@ fn coefficients(row: &csv::StringRecord, first: usize) -> Coefficients {
         // The paper's sensor faults are at sensor 1 (Table 2) and sensor 20 (Table 4).
         c_disrow_peak_row: None,
         n_cc_healthy: None,
+        f_chg_median: None,
     }
 }
 

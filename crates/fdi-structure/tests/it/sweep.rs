@@ -59,30 +59,40 @@ fn sweeps_follow_the_linear_frequency_law_in_opposite_directions() {
         0,
     );
     let span = (samples - 1) as f64 * dt;
+    // Three actuators: the first pair sweeps from the start, actuator 3 from half way through
+    // the band, wrapping round at its end.
+    let start = [0.0, 0.0, 0.5];
+    let fraction = |j: usize, t: f64| (t / span + start[j]).fract();
     for j in 0..3 {
         let u: Vec<f64> = test.inputs.col(j).iter().copied().collect();
         let (fa, fb) = if j % 2 == 0 { (f0, f1) } else { (f1, f0) };
         let estimates = crossing_frequencies(&u, dt);
         // A linear chirp's mean frequency over any interval is its frequency at the midpoint,
-        // so the half-period estimate is exact up to the interpolation of the crossings.
+        // so the half-period estimate is exact up to the interpolation of the crossings (away
+        // from the jump where a shifted sweep wraps round).
         let worst = estimates
             .iter()
-            .map(|(t, f)| (f - (fa + (fb - fa) * t / span)).abs() / f)
+            .filter(|(t, _)| (0.01..0.99).contains(&fraction(j, *t)))
+            .map(|(t, f)| (f - (fa + (fb - fa) * fraction(j, *t))).abs() / f)
             .fold(0.0, f64::max);
         assert!(worst < 5e-4, "actuator {}: relative error {worst:e}", j + 1);
         // The first and last half periods lie within 0.5 s of the ends (about 1 Hz of sweep).
         let (first, last) = (estimates[0].1, estimates[estimates.len() - 1].1);
-        if j == 1 {
-            assert!(
+        match j {
+            1 => assert!(
                 first > 39.0 && last < 3.0,
                 "actuator 2: {first} -> {last} Hz"
-            );
-        } else {
-            assert!(
-                first < 3.0 && last > 39.0,
-                "actuator {}: {first} -> {last}",
-                j + 1
-            );
+            ),
+            0 => assert!(first < 3.0 && last > 39.0, "actuator 1: {first} -> {last}"),
+            _ => {
+                // Half way through the band at the start and just before it at the end.
+                let middle = 0.5 * (f0 + f1);
+                assert!(
+                    (first - middle).abs() < 1.0,
+                    "actuator 3 starts at {first} Hz"
+                );
+                assert!((last - middle).abs() < 1.0, "actuator 3 ends at {last} Hz");
+            }
         }
         let rms = (u.iter().map(|x| x * x).sum::<f64>() / u.len() as f64).sqrt();
         assert!((rms - 1.0).abs() < 1e-2, "actuator {}: RMS {rms}", j + 1);
