@@ -89,8 +89,9 @@ pub struct StatsParams {
     /// A scattered mode is *poorly excited* only while its excitation (when known) is below
     /// this fraction of the healthy one: a fully excited mode that scatters has changed.
     pub excited_fraction: f64,
-    /// ... and only while its mean moved by at most this many current standard deviations: a
-    /// shift moves the mean beyond the scatter.
+    /// Without excitation evidence, a scattered mode is *poorly excited* only while its median
+    /// moved by at most this many current standard deviations: a shift moves the estimates
+    /// beyond their scatter.
     pub shift_scatter: f64,
 }
 

@@ -56,8 +56,8 @@ pub struct ModeComparison {
     pub variance_ratio: Option<f64>,
     /// Mean current discordance over mean healthy discordance of this mode.
     pub discordance_ratio: Option<f64>,
-    /// |current mean - healthy mean| over the current standard deviation: a shift moves the
-    /// mean by more than the scatter, a loss of excitation mostly widens the scatter.
+    /// |current median - healthy mean| over the current standard deviation: a shift moves the
+    /// estimates by more than their scatter, a loss of excitation mostly widens the scatter.
     #[serde(default)]
     pub shift_over_scatter: Option<f64>,
     /// The fraction of its healthy excitation the current tests still give it, when known.
@@ -91,7 +91,7 @@ pub(crate) fn compare(
                 100.0 * m.present_fraction
             ),
             ModeStatus::PoorlyExcited => format!(
-                "poorly excited: current frequency variance {:.1} x healthy around a mean moved \
+                "poorly excited: current frequency variance {:.1} x healthy around a median moved \
                  by {:.2} current standard deviations",
                 m.variance_ratio.unwrap_or(0.0),
                 m.shift_over_scatter.unwrap_or(0.0)
@@ -135,10 +135,16 @@ pub(crate) fn compare(
 
 /// The median of the present values.
 fn median_present(v: &[Option<f64>]) -> Option<f64> {
-    let mut present: Vec<f64> = v.iter().flatten().copied().collect();
-    if present.is_empty() {
+    let present: Vec<f64> = v.iter().flatten().copied().collect();
+    median(&present)
+}
+
+/// The median, None for no values.
+fn median(v: &[f64]) -> Option<f64> {
+    if v.is_empty() {
         return None;
     }
+    let mut present = v.to_vec();
     present.sort_by(f64::total_cmp);
     let n = present.len();
     Some(if n % 2 == 1 {
@@ -169,7 +175,10 @@ fn comparison(
         (Some(h), Some(c)) if h > 0.0 => Some(c / h),
         _ => None,
     };
-    let shift_over_scatter = match (hm, cm, cv) {
+    // The median locates the current estimates: a poorly excited mode is sometimes paired
+    // with a neighbour, which drags the mean (not the median) away, while a shift moves them all.
+    let now_median = median(&now);
+    let shift_over_scatter = match (hm, now_median, cv) {
         (Some(h), Some(c), Some(v)) if v > 0.0 => Some((c - h).abs() / v.sqrt()),
         _ => None,
     };
@@ -187,15 +196,21 @@ fn comparison(
     } else {
         params.excitation_variance_ratio
     };
+    // Scatter beyond the healthy one says the data drive the mode poorly when the excitation
+    // evidence says they drive it less; without that evidence only a scatter the shift does
+    // not exceed does (a real change cannot hide behind its scatter).
     let scattered = variance_ratio.is_some_and(|v| v > limit)
-        && shift_over_scatter.is_none_or(|s| s <= params.shift_scatter);
+        && match excitation {
+            Some(x) => x < params.excited_fraction,
+            None => shift_over_scatter.is_none_or(|s| s <= params.shift_scatter),
+        };
     let status = if base.slots[3][i].is_none() {
         ModeStatus::Unusable
     } else if present_fraction < params.min_present_fraction || now.is_empty() {
         ModeStatus::Missing
     } else if excitation.is_some_and(|x| x < params.unexcited_fraction) {
         ModeStatus::Unexcited
-    } else if scattered && excitation.is_none_or(|x| x < params.excited_fraction) {
+    } else if scattered {
         ModeStatus::PoorlyExcited
     } else {
         ModeStatus::Included

@@ -162,6 +162,19 @@ fn excitation_evidence_decides_between_unexcited_scattered_and_shifted() {
         let cmp = base.compare_with_excitation(&noisy, &[None, x]).unwrap();
         assert_eq!(cmp.modes[1].status, want, "excitation {x:?}");
     }
+    // Scattered thirty times and moved by six current standard deviations: with the evidence
+    // that the mode is driven half as hard, the scatter, not the shift, is what the data say.
+    let moved: Vec<_> = (60..120)
+        .map(|k| obs(k, [1.0; 3], [0.0, 0.05], [1.0, 30.0], [true; 2]))
+        .collect();
+    for (x, want) in [
+        (Some(0.5), ModeStatus::PoorlyExcited),
+        (None, ModeStatus::Included),
+        (Some(0.95), ModeStatus::Included),
+    ] {
+        let cmp = base.compare_with_excitation(&moved, &[None, x]).unwrap();
+        assert_eq!(cmp.modes[1].status, want, "excitation {x:?}");
+    }
     // Settings out of order are rejected.
     let mut p = StatsParams::robust();
     p.unexcited_fraction = 0.95;
@@ -194,4 +207,27 @@ fn mismatched_observations_are_rejected() {
     let mut bad_params = StatsParams::robust();
     bad_params.excitation_variance_ratio = 0.5;
     assert!(Baseline::fit(&healthy(), &bad_params).is_err());
+}
+
+#[test]
+fn the_shift_of_a_scattered_mode_is_read_at_its_median() {
+    // Two in five current estimates of mode 2 paired with a neighbour 0.1 Hz away, the rest
+    // where the healthy ones are: the mean moves by 0.04 Hz, 0.82 standard deviations
+    // (sqrt(0.4 x 0.6) x 0.1 = 0.049 Hz); the median does not move.
+    let mut params = StatsParams::robust();
+    params.shift_scatter = 0.5;
+    let base = Baseline::fit(&healthy(), &params).unwrap();
+    let paired: Vec<_> = (60..120)
+        .map(|k| {
+            let off = if k % 5 < 2 { 0.1 } else { 0.0 };
+            obs(k, [1.0; 3], [0.0, off], [1.0; 2], [true; 2])
+        })
+        .collect();
+    let cmp = base.compare(&paired).unwrap();
+    let m = &cmp.modes[1];
+    let mean_shift = m.current_mean_hz.unwrap() - m.healthy_mean_hz;
+    assert!((mean_shift - 0.04).abs() < 1e-3, "{mean_shift}");
+    assert!((m.current_std_hz.unwrap() - 0.049).abs() < 1e-3);
+    assert!(m.shift_over_scatter.unwrap() < 0.05, "{:?}", m.shift_over_scatter);
+    assert_eq!(m.status, ModeStatus::PoorlyExcited);
 }
