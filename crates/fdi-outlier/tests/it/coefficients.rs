@@ -228,6 +228,10 @@ fn the_shift_of_a_scattered_mode_is_read_at_its_median() {
     let mean_shift = m.current_mean_hz.unwrap() - m.healthy_mean_hz;
     assert!((mean_shift - 0.04).abs() < 1e-3, "{mean_shift}");
     assert!((m.current_std_hz.unwrap() - 0.049).abs() < 1e-3);
-    assert!(m.shift_over_scatter.unwrap() < 0.05, "{:?}", m.shift_over_scatter);
+    assert!(
+        m.shift_over_scatter.unwrap() < 0.05,
+        "{:?}",
+        m.shift_over_scatter
+    );
     assert_eq!(m.status, ModeStatus::PoorlyExcited);
 }

@@ -4,4 +4,5 @@
 mod baseline;
 mod inputs;
 mod properties;
+mod robustness;
 mod study;
