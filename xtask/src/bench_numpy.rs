@@ -4,6 +4,7 @@
 //! 24). Needs python3 with numpy and scipy.
 
 use std::process::Command;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
@@ -12,6 +13,29 @@ use fdi_pipeline::{Columns, CsvDirectory, PipelineConfig, RecordSource, Silent};
 use crate::{cargo, workspace_root};
 
 const REPEATS: usize = 7;
+
+/// Records how long each stage of the pipeline takes (the time between one stage's start and
+/// the next's is counted as "between stages").
+#[derive(Default)]
+struct StageTimes {
+    open: Mutex<Option<(String, Instant)>>,
+    done: Mutex<Vec<(String, f64)>>,
+}
+
+impl fdi_pipeline::Progress for StageTimes {
+    fn start(&self, stage: &str, _total: usize) {
+        *self.open.lock().unwrap_or_else(|e| e.into_inner()) =
+            Some((stage.to_string(), Instant::now()));
+    }
+    fn finish(&self) {
+        if let Some((stage, t)) = self.open.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            self.done
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .push((stage, t.elapsed().as_secs_f64()));
+        }
+    }
+}
 
 pub fn run() -> Result<()> {
     let root = workspace_root();
@@ -68,12 +92,16 @@ pub fn run() -> Result<()> {
     config.identification.order = Some(24);
     let pipeline = config.check()?;
     let mut times = Vec::new();
+    let mut stages = Vec::new();
     let mut verdict = String::new();
     for _ in 0..REPEATS {
+        let record = StageTimes::default();
         let start = Instant::now();
-        let baseline = pipeline.baseline(&healthy, &Silent)?;
-        let report = pipeline.diagnose(&baseline, &current, &Silent)?;
-        times.push(start.elapsed().as_secs_f64());
+        let baseline = pipeline.baseline(&healthy, &record)?;
+        let report = pipeline.diagnose(&baseline, &current, &record)?;
+        let total = start.elapsed().as_secs_f64();
+        times.push(total);
+        stages.push((total, record.done.into_inner().unwrap_or_default()));
         let k = &report.comparison.coefficients;
         verdict = format!(
             "{}; a_dis_chg {:.4e} b_dis_chg {:.4e} c_dis_chg {:.4e} c_disrow_peak {:.4e} f_chg {:.4e} n_cc(rel) {:.4e}",
@@ -89,12 +117,35 @@ pub fn run() -> Result<()> {
     times.sort_by(f64::total_cmp);
     let rust = times[REPEATS / 2];
     println!("fdi (Rust): median {rust:.4} s over {REPEATS} runs; diagnosis: {verdict}");
+    stages.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (total, median_stages) = &stages[REPEATS / 2];
+    let staged: f64 = median_stages.iter().map(|(_, t)| t).sum();
+    println!("  stages of the median run ({total:.4} s):");
+    for (stage, t) in median_stages {
+        println!("    {t:8.4} s  {stage}");
+    }
+    println!("    {:8.4} s  between stages", total - staged);
+    // The reference is given the sizes fdi chose from the data (it does not choose them), so
+    // both compute the same realizations; fdi's time includes choosing them.
+    let sizes = pipeline.baseline(&healthy, &Silent)?.sizes;
+    let (p, h) = (sizes.observer_order.unwrap_or(1), sizes.hankel);
+    println!(
+        "sizes chosen by fdi: observer order {p}, {} x {} block Hankel, stride {}, decimation {}",
+        h.alpha, h.beta, h.stride, sizes.decimation
+    );
     let script = root.join("crates/fdi-pipeline/benches/numpy_reference.py");
     let output = Command::new("python3")
         .arg(&script)
         .arg(dir.join("healthy"))
         .arg(dir.join("current"))
-        .args(["24", "5", "5"])
+        .args([
+            "24".to_string(),
+            p.to_string(),
+            "5".to_string(),
+            h.alpha.to_string(),
+            h.beta.to_string(),
+            h.stride.to_string(),
+        ])
         .output()
         .context("cannot run python3 (numpy and scipy are needed)")?;
     if !output.status.success() {

@@ -96,6 +96,55 @@ fn bench(c: &mut Criterion) {
     c.bench_function("modes/order24", |b| {
         b.iter(|| black_box(&realization).modes().unwrap())
     });
+
+    // Choosing the sizes on four such records: the observer order (information criterion,
+    // with every output left out in turn) and the Hankel size from long Markov parameters.
+    let tests: Vec<_> = (0..4)
+        .map(|k| {
+            let model = Model::from_file(
+                PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                    .join("../../fixtures/models/foundation-chain-12.toml"),
+            )
+            .unwrap();
+            let params = SimulationParams {
+                dt: 0.02,
+                samples: 4000,
+                excitation: Excitation::WhiteNoise,
+                noise_level: 0.05,
+                seed: 1,
+            };
+            Simulator::new(&model, &[], params).unwrap().simulate(k)
+        })
+        .collect();
+    let records: Vec<Record<'_>> = tests
+        .iter()
+        .map(|t| Record::new(t.dt, t.inputs.as_ref(), t.outputs.as_ref()).unwrap())
+        .collect();
+    c.bench_function("observer-order-scan/4x4000x3x12", |b| {
+        b.iter(|| fdi_era::scan_observer_order(black_box(&records), 1).unwrap())
+    });
+    let p = fdi_era::scan_observer_order(&records, 1).unwrap().chosen;
+    let count = fdi_era::sizing_markov_count(4000, 12, 3);
+    let okid = OkidParams {
+        observer_order: Some(p),
+        markov_count: count,
+        ..OkidParams::default()
+    }
+    .check()
+    .unwrap();
+    c.bench_function(&format!("okid/4000x3x12/p{p}/{count}-markov"), |b| {
+        b.iter(|| okid.estimate(black_box(&records[0])).unwrap())
+    });
+    let markovs: Vec<_> = records
+        .iter()
+        .map(|r| okid.estimate(r).unwrap().markov)
+        .collect();
+    c.bench_function("choose-hankel/4x12x3", |b| {
+        b.iter(|| fdi_era::choose_hankel(black_box(&markovs), None).unwrap())
+    });
+    c.bench_function("resonances/12x3", |b| {
+        b.iter(|| fdi_era::resonances(black_box(&markovs[0])))
+    });
 }
 
 criterion_group!(benches, bench);

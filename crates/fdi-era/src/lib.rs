@@ -38,6 +38,7 @@
 
 mod era;
 mod error;
+mod fft;
 mod hankel;
 mod markov;
 mod matching;

@@ -6,10 +6,10 @@
 //! window happens to put it (errors of several percent), and a real shift of it is lost in
 //! the scatter. The size is therefore chosen from the healthy Markov parameters:
 //!
-//! 1. the spectrum of their mean (the Bartlett estimate of |Y(f)|^2, every output-input pair
-//!    scaled to unit energy and summed) shows the *resonances*: its local peaks at least 1e-3 of
-//!    the highest and no higher than the top of the excited band (when the caller knows it),
-//!    so that an out-of-band mode that barely shows does not set the size;
+//! 1. the spectrum of their mean (the Parzen lag-window estimate of |Y(f)|^2, every
+//!    output-input pair scaled to unit energy and summed) shows the *resonances*: its local
+//!    peaks at least 1e-3 of the highest and no higher than the top of the excited band (when
+//!    the caller knows it), so that an out-of-band mode that barely shows does not set the size;
 //! 2. the block rows and columns are `stride` samples apart, at most an eighth of a period of
 //!    the highest mode of interest or of the band's top (ERA still finds A itself, see
 //!    [`hankel_strided`](crate::hankel_strided));
@@ -211,7 +211,7 @@ pub fn choose_hankel(
 const MIN_PEAK: f64 = 1e-3;
 /// Frequencies at which the spectrum is evaluated, from 0 to the Nyquist frequency.
 const SPECTRUM_POINTS: usize = 1024;
-/// Lags of the Bartlett estimate of the Markov parameters' spectrum, at most.
+/// Lags of the Parzen lag-window estimate of the Markov parameters' spectrum, at most.
 const SPECTRUM_LAGS: usize = 512;
 
 /// The resonances of Markov parameters (Hz, ascending): the local peaks of their spectrum, each
@@ -232,14 +232,14 @@ pub fn resonances(markov: &MarkovParameters) -> Vec<f64> {
         }
     }
     let lags = (len - 2).min(SPECTRUM_LAGS);
-    let correlation = crate::input_autocorrelation(sequences.as_ref(), lags);
-    let nyquist = 0.5 / markov.dt();
-    let power: Vec<f64> = (0..=SPECTRUM_POINTS)
-        .map(|i| {
-            let f = nyquist * i as f64 / SPECTRUM_POINTS as f64;
-            crate::input_psd(&correlation, markov.dt(), f).iter().sum()
-        })
+    // The spectrum is linear in the autocorrelation: the pairs' sum is that of their sum.
+    let columns: Vec<Vec<f64>> = (0..pairs)
+        .map(|c| sequences.col(c).iter().copied().collect())
         .collect();
+    let sums = crate::fft::summed_autocorrelation(columns.iter().map(|c| &c[..]), len - 1, lags);
+    let total = Mat::from_fn(lags + 1, 1, |k, _| sums[k] / (len - 1) as f64);
+    let nyquist = 0.5 / markov.dt();
+    let power = crate::spectrum::psd_grid(&total, SPECTRUM_POINTS);
     let highest = power.iter().copied().fold(0.0f64, f64::max);
     (1..SPECTRUM_POINTS)
         .filter(|&i| {

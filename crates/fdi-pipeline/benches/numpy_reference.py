@@ -7,7 +7,9 @@ ERA of every test at the reference's order, alignment T = Q1 pinv(Q2), modes pai
 reference's by the Hungarian method, Ledoit-Wolf covariances with leave-one-out healthy
 discordances, and the coefficients. The tests are read from CSV before the clock starts.
 
-usage: python3 numpy_reference.py HEALTHY_DIR CURRENT_DIR ORDER OBSERVER_ORDER [REPEATS]
+usage: python3 numpy_reference.py HEALTHY_DIR CURRENT_DIR ORDER OBSERVER_ORDER [REPEATS
+       [ALPHA BETA STRIDE]]
+(block (i, j) of the Hankel matrix is Y(1 + (i + j) STRIDE); 20 20 1 by default)
 prints one line: "median_seconds <s> a_dis_chg <v> ... f_chg <v>"
 """
 
@@ -55,10 +57,10 @@ def okid(u, y, p, count):
     return np.array(markov)
 
 
-def era(markov, alpha, beta, order):
+def era(markov, alpha, beta, order, stride):
     m, r = markov.shape[1:]
-    h0 = np.block([[markov[i + j + 1] for j in range(beta)] for i in range(alpha)])
-    h1 = np.block([[markov[i + j + 2] for j in range(beta)] for i in range(alpha)])
+    h0 = np.block([[markov[1 + (i + j) * stride] for j in range(beta)] for i in range(alpha)])
+    h1 = np.block([[markov[2 + (i + j) * stride] for j in range(beta)] for i in range(alpha)])
     u, s, vt = np.linalg.svd(h0, full_matrices=False)
     u, s, vt = u[:, :order], s[:order], vt[:order]
     inv = np.diag(s ** -0.5)
@@ -68,10 +70,11 @@ def era(markov, alpha, beta, order):
     return a, b, c
 
 
-def controllability(a, b, blocks):
+def controllability(a, b, blocks, stride):
+    step = np.linalg.matrix_power(a, stride)
     cols = [b]
     for _ in range(blocks - 1):
-        cols.append(a @ cols[-1])
+        cols.append(step @ cols[-1])
     return np.hstack(cols)
 
 
@@ -138,21 +141,21 @@ def discordance(model, x):
     return u @ sla.cho_solve(factor, u)
 
 
-def run(healthy, current, order, p, alpha=20, beta=20):
-    count = alpha + beta + 1
+def run(healthy, current, order, p, alpha, beta, stride):
+    count = (alpha + beta - 2) * stride + 3
     dt = healthy[0][0]
     hm = [okid(u, y, p, count) for _, u, y in healthy]
     cm = [okid(u, y, p, count) for _, u, y in current]
-    a1, b1, c1 = era(np.mean(hm, axis=0), alpha, beta, order)
+    a1, b1, c1 = era(np.mean(hm, axis=0), alpha, beta, order, stride)
     r = b1.shape[1]
     blocks = max(order, -(-2 * order // r))
-    q1 = controllability(a1, b1, blocks)
+    q1 = controllability(a1, b1, blocks, stride)
     q1_pinv = np.linalg.pinv(q1)
     ref_f, ref_shapes = modes(a1, c1, dt)
 
     def observe(markov):
-        a2, b2, c2 = era(markov, alpha, beta, order)
-        q2 = controllability(a2, b2, blocks)
+        a2, b2, c2 = era(markov, alpha, beta, order, stride)
+        q2 = controllability(a2, b2, blocks, stride)
         t = q1 @ np.linalg.pinv(q2)
         t_inv = np.linalg.inv(t)
         np.linalg.cond(t)
@@ -201,11 +204,12 @@ def run(healthy, current, order, p, alpha=20, beta=20):
 def main():
     healthy_dir, current_dir, order, p = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
     repeats = int(sys.argv[5]) if len(sys.argv) > 5 else 5
+    alpha, beta, stride = (int(x) for x in sys.argv[6:9]) if len(sys.argv) > 8 else (20, 20, 1)
     healthy, current = read_dir(healthy_dir), read_dir(current_dir)
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
-        coeffs = run(healthy, current, order, p)
+        coeffs = run(healthy, current, order, p, alpha, beta, stride)
         times.append(time.perf_counter() - start)
     fields = " ".join(f"{k} {v:.6e}" for k, v in sorted(coeffs.items()))
     print(f"median_seconds {statistics.median(times):.6f} {fields}")

@@ -70,6 +70,29 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    // What choosing the observer order, the decimation and the Hankel size costs: the sizing
+    // alone, and the whole run with the sizes it chooses given instead.
+    group.bench_function("sizes/foundation-chain-12/4000x3x12", |b| {
+        b.iter(|| pipeline.choose_sizes(&healthy).unwrap())
+    });
+    let sizes = pipeline.choose_sizes(&healthy).unwrap();
+    let mut fixed = fdi_pipeline::PipelineConfig::default();
+    fixed.identification.order = Some(24);
+    fixed.identification.observer_order = sizes.observer_order;
+    fixed.identification.alpha = Some(sizes.hankel.alpha);
+    fixed.identification.beta = Some(sizes.hankel.beta);
+    fixed.identification.stride = Some(sizes.hankel.stride);
+    fixed.preparation.decimation = Some(sizes.decimation);
+    let fixed = fixed.check().unwrap();
+    group.bench_function(
+        "diagnose/foundation-chain-12/20+20/4000x3x12/order24/sizes-given",
+        |b| {
+            b.iter(|| {
+                let baseline = fixed.baseline(&healthy, &Silent).unwrap();
+                fixed.diagnose(&baseline, &current, &Silent).unwrap()
+            })
+        },
+    );
     group.finish();
 }
 

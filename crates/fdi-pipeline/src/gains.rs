@@ -78,20 +78,47 @@ impl Band {
     /// The weighted transfer functions of `y` at the band's frequencies: row f, column
     /// i r + j holds sqrt(w_j(f)) sum_{k >= 1} Y_k(i, j) e^{-2 pi i f k dt}, split into its
     /// real and imaginary parts.
+    #[cfg(test)]
     fn transform(&self, y: &MarkovParameters) -> Spectrum {
+        self.transform_all(&[y]).remove(0)
+    }
+
+    /// [`Band::transform`] of every sequence, with one table of the Fourier kernel per length.
+    fn transform_all(&self, ys: &[&MarkovParameters]) -> Vec<Spectrum> {
+        let mut kernels: Vec<(usize, Mat<f64>, Mat<f64>)> = Vec::new();
+        ys.iter()
+            .map(|y| {
+                let lags = y.len().saturating_sub(1);
+                let k = match kernels.iter().position(|(l, _, _)| *l == lags) {
+                    Some(k) => k,
+                    None => {
+                        kernels.push(self.kernel(lags));
+                        kernels.len() - 1
+                    }
+                };
+                let (_, cos, sin) = &kernels[k];
+                self.apply(y, cos, sin)
+            })
+            .collect()
+    }
+
+    /// cos and -sin of 2 pi f k dt for the band's frequencies (rows) and lags k = 1..=lags.
+    fn kernel(&self, lags: usize) -> (usize, Mat<f64>, Mat<f64>) {
+        let phase = |f: usize, k: usize| {
+            2.0 * std::f64::consts::PI * frequency(f, self.dt) * (k + 1) as f64 * self.dt
+        };
+        let cos = Mat::from_fn(FREQUENCIES, lags, |f, k| phase(f, k).cos());
+        let sin = Mat::from_fn(FREQUENCIES, lags, |f, k| -phase(f, k).sin());
+        (lags, cos, sin)
+    }
+
+    fn apply(&self, y: &MarkovParameters, cos: &Mat<f64>, sin: &Mat<f64>) -> Spectrum {
         let (m, r, len) = (y.n_outputs(), y.n_inputs(), y.len());
         let sequences = Mat::from_fn(len.saturating_sub(1), m * r, |k, c| {
             y.get(k + 1)[(c / r, c % r)]
         });
-        let phase = |f: usize, k: usize| {
-            2.0 * std::f64::consts::PI * frequency(f, self.dt) * (k + 1) as f64 * self.dt
-        };
-        let cos = Mat::from_fn(FREQUENCIES, len.saturating_sub(1), |f, k| phase(f, k).cos());
-        let sin = Mat::from_fn(FREQUENCIES, len.saturating_sub(1), |f, k| {
-            -phase(f, k).sin()
-        });
-        let mut re = &cos * &sequences;
-        let mut im = &sin * &sequences;
+        let mut re = cos * &sequences;
+        let mut im = sin * &sequences;
         for f in 0..FREQUENCIES {
             for c in 0..m * r {
                 let w = self.weights.get(c % r).map_or(1.0, |w| w[f].sqrt());
@@ -284,8 +311,8 @@ impl GainBaseline {
         }
         let owned: Vec<MarkovParameters> = healthy.iter().map(|m| (*m).clone()).collect();
         let mean = MarkovParameters::average(&owned)?;
-        let spectra: Vec<Spectrum> = healthy.iter().map(|y| band.transform(y)).collect();
-        let center = band.transform(&mean);
+        let mut spectra = band.transform_all(&[&[&mean][..], healthy].concat());
+        let center = spectra.remove(0);
         let fits: Vec<GainFit> = spectra
             .iter()
             .map(|y| fit(&products(y, &leave_out(&center, y, n))))
@@ -307,8 +334,10 @@ impl GainBaseline {
 
     /// Fits every current test against the healthy mean and compares.
     pub fn compare(&self, current: &[&MarkovParameters]) -> GainComparison {
-        let healthy = self.band.transform(&self.mean);
-        let spectra: Vec<Spectrum> = current.iter().map(|y| self.band.transform(y)).collect();
+        let mut spectra = self
+            .band
+            .transform_all(&[&[&self.mean][..], current].concat());
+        let healthy = spectra.remove(0);
         let fits: Vec<GainFit> = spectra
             .iter()
             .map(|y| fit(&products(y, &healthy)))

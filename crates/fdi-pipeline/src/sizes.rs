@@ -6,6 +6,7 @@ use fdi_era::{
     scan_observer_order, sizing_markov_count,
 };
 use fdi_structure::TestRecord;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{PipelineError, Result};
@@ -206,7 +207,7 @@ impl Pipeline {
         let samples = records.iter().map(Record::samples).min().unwrap_or(0);
         let count = sizing_markov_count(samples, m, r);
         let markovs = records
-            .iter()
+            .par_iter()
             .enumerate()
             .map(|(k, rec)| match observer_order {
                 Some(p) => self

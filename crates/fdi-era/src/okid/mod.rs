@@ -421,17 +421,30 @@ pub fn system_markov_from_observer(
     if count == 0 {
         return y;
     }
-    y.push(d.clone());
+    let (m, r) = (d.nrows(), d.ncols());
+    // All Y stacked in one tall matrix, and the coefficients in reverse lag order
+    // [Ybar_q^y ... Ybar_1^y], so that each step is one product with the q blocks above it
+    // and allocates nothing: the recursion runs to thousands of steps when sizing the Hankel
+    // matrix.
+    let mut tall = Mat::<f64>::zeros(count * m, r);
+    tall.as_mut().submatrix_mut(0, 0, m, r).copy_from(d);
+    let reversed = Mat::from_fn(m, p * m, |a, c| observer[p - 1 - c / m].1[(a, c % m)]);
     for k in 1..count {
-        let mut yk = if k <= p {
-            observer[k - 1].0.clone()
-        } else {
-            Mat::zeros(d.nrows(), d.ncols())
-        };
-        for i in 1..=k.min(p) {
-            yk += &observer[i - 1].1 * &y[k - i];
+        let q = k.min(p);
+        let (above, mut below) = tall.as_mut().split_at_row_mut(k * m);
+        let mut yk = below.as_mut().submatrix_mut(0, 0, m, r);
+        if k <= p {
+            yk.copy_from(&observer[k - 1].0);
         }
-        y.push(yk);
+        faer::linalg::matmul::matmul(
+            yk,
+            faer::Accum::Add,
+            reversed.as_ref().subcols((p - q) * m, q * m),
+            above.as_ref().subrows((k - q) * m, q * m),
+            1.0,
+            faer::Par::Seq,
+        );
     }
+    y.extend((0..count).map(|k| tall.as_ref().subrows(k * m, m).to_owned()));
     y
 }

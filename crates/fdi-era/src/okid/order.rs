@@ -16,6 +16,7 @@
 //! the first that does, so that the observer's p m states exceed the model order ERA must find.
 
 use faer::{Mat, Side};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::regression::{normal_equations_of, stacked};
@@ -134,34 +135,63 @@ pub fn scan_observer_order(records: &[Record<'_>], min: usize) -> Result<Observe
             min,
             supported,
         };
-        let curves = records
-            .iter()
-            .map(|rec| residual_curve(rec, cap, None))
+        // Records, and below the outputs left out, are independent: they run in parallel
+        // (collected in order, so the result does not depend on the threads).
+        let equations = records
+            .par_iter()
+            .map(|rec| Equations::of(rec, cap))
+            .collect::<Result<Vec<_>>>()?;
+        let curves = equations
+            .par_iter()
+            .map(|e| e.curve(None))
             .collect::<Result<Vec<_>>>()?;
         let mut scan = choose(&curves, r, m, &bounds);
-        // A sensor that fails leaves the observer fewer outputs to estimate the state from, and
-        // a lightly damped structure then needs more lags for the same bias: take the order
-        // that the worst single loss needs (noise-free data fit exactly either way).
-        if !scan.exact && m > 1 {
-            for lost in 0..m {
-                let curves = records
-                    .iter()
-                    .map(|rec| residual_curve(rec, cap, Some(lost)))
-                    .collect::<Result<Vec<_>>>()?;
-                let needed = choose(&curves, r, m - 1, &bounds).chosen;
-                scan.loss_orders.push(needed);
-                if needed > scan.chosen {
-                    scan.chosen = needed;
-                    scan.sensor_loss = Some(lost);
-                }
-            }
+        let wider = !scan.exact && !interior(scan.chosen, cap) && cap < supported;
+        if !wider && !scan.exact && m > 1 {
+            raise_for_sensor_loss(&mut scan, &equations, r, &bounds)?;
         }
-        // The minimum in the upper half of the range may only be the edge of it.
-        if scan.exact || scan.chosen <= cap / 2 || cap >= supported {
+        if scan.exact || interior(scan.chosen, cap) || cap >= supported {
             return Ok(scan);
         }
         cap = (2 * cap).min(supported);
     }
+}
+
+/// A sensor that fails leaves the observer fewer outputs to estimate the state from, and a
+/// lightly damped structure then needs more lags for the same bias: the order becomes the one
+/// the worst single loss needs (noise-free data fit exactly either way).
+fn raise_for_sensor_loss(
+    scan: &mut ObserverOrderScan,
+    equations: &[Equations],
+    r: usize,
+    bounds: &Bounds,
+) -> Result<()> {
+    let m = equations.first().map_or(0, |e| e.m);
+    let needs = (0..m)
+        .into_par_iter()
+        .map(|lost| {
+            let curves = equations
+                .iter()
+                .map(|e| e.curve(Some(lost)))
+                .collect::<Result<Vec<_>>>()?;
+            Ok(choose(&curves, r, m - 1, bounds).chosen)
+        })
+        .collect::<Result<Vec<usize>>>()?;
+    for (lost, needed) in needs.into_iter().enumerate() {
+        scan.loss_orders.push(needed);
+        if needed > scan.chosen {
+            scan.chosen = needed;
+            scan.sensor_loss = Some(lost);
+        }
+    }
+    Ok(())
+}
+
+/// Whether a minimum at `chosen` lies clear of the top of the range 1..=`cap` (by a quarter of
+/// it, at least 2): beyond its minimum the criterion rises by about ln(N') m (r + m) per lag,
+/// so a minimum that clear of the edge is the minimum of the wider range too.
+fn interior(chosen: usize, cap: usize) -> bool {
+    chosen + (cap / 4).max(2) <= cap
 }
 
 /// One record's residual variances for p = 1..=cap, all on the rows k = cap..N-1 so that every
@@ -179,69 +209,96 @@ struct Curve {
 /// than [`RESIDUAL_FLOOR`].
 const SCAN_RIDGE: f64 = 1e-12;
 
-/// With `without`, the regression that a dead output i leaves: none of its lags among the
-/// regressors, the other outputs as targets.
-fn residual_curve(record: &Record<'_>, cap: usize, without: Option<usize>) -> Result<Curve> {
-    let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
-    let w = r + m;
-    let scales: Vec<f64> = (0..r)
-        .map(|j| crate::binary_scale(record.inputs.col(j).norm_max()))
-        .chain((0..m).map(|i| crate::binary_scale(record.outputs.col(i).norm_max())))
-        .collect();
-    let v = stacked(record, &scales);
-    let (g_full, rhs_full) = normal_equations_of(&v, r, cap);
-    // Regressors in lag order (u(k), then u and y at each lag), so that a prefix is an order.
-    let keep: Vec<usize> = (0..g_full.nrows())
-        .filter(|&c| c < r || without.is_none_or(|i| (c - r) % w != r + i))
-        .collect();
-    let targets: Vec<usize> = (0..m).filter(|&i| Some(i) != without).collect();
-    let g = Mat::from_fn(keep.len(), keep.len(), |a, b| g_full[(keep[a], keep[b])]);
-    let rhs = Mat::from_fn(keep.len(), targets.len(), |a, t| {
-        rhs_full[(keep[a], targets[t])]
-    });
-    let per_lag = w - usize::from(without.is_some());
-    let q = g.nrows();
-    let square: Vec<f64> = targets
-        .iter()
-        .map(|&i| (cap..n).map(|k| v[(r + i, k)].powi(2)).sum::<f64>())
-        .collect();
-    let d: Vec<f64> = (0..q).map(|i| g[(i, i)].sqrt()).collect();
-    if square
-        .iter()
-        .chain(&d)
-        .any(|s| !(*s > 0.0 && s.is_finite()))
-    {
-        return Err(EraError::Shape(
-            "a channel is zero over the record; no observer order can be chosen".into(),
-        ));
-    }
-    let mut scaled = Mat::from_fn(q, q, |i, j| g[(i, j)] / (d[i] * d[j]));
-    for i in 0..q {
-        scaled[(i, i)] += SCAN_RIDGE;
-    }
-    let llt = scaled
-        .llt(Side::Lower)
-        .map_err(|_| EraError::Decomposition("the observer-order scan"))?;
-    // The leading block of a Cholesky factor is the factor of the leading block, so one
-    // forward substitution gives the explained sum of squares of every order: the first
-    // q(p) entries of L^-1 D^-1 r.
-    let mut z = Mat::from_fn(q, targets.len(), |i, j| rhs[(i, j)] / d[i]);
-    llt.L().solve_lower_triangular_in_place(&mut z);
-    let variance = (1..=cap)
-        .map(|p| {
-            let qp = r + p * per_lag;
-            (0..targets.len())
-                .map(|i| {
-                    let explained: f64 = (0..qp).map(|c| z[(c, i)].powi(2)).sum();
-                    ((square[i] - explained) / square[i]).max(RESIDUAL_FLOOR)
-                })
-                .collect()
+/// One record's scaled normal equations at the largest order of a scan, from which the
+/// residual curve of every order, with every output or without one, follows.
+struct Equations {
+    r: usize,
+    m: usize,
+    cap: usize,
+    rows: usize,
+    g: Mat<f64>,
+    rhs: Mat<f64>,
+    /// Sum of squares of each output over the regression rows.
+    square: Vec<f64>,
+}
+
+impl Equations {
+    fn of(record: &Record<'_>, cap: usize) -> Result<Self> {
+        let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
+        let scales: Vec<f64> = (0..r)
+            .map(|j| crate::binary_scale(record.inputs.col(j).norm_max()))
+            .chain((0..m).map(|i| crate::binary_scale(record.outputs.col(i).norm_max())))
+            .collect();
+        let v = stacked(record, &scales);
+        let (g, rhs) = normal_equations_of(&v, r, cap);
+        let square = (0..m)
+            .map(|i| (cap..n).map(|k| v[(r + i, k)].powi(2)).sum::<f64>())
+            .collect();
+        Ok(Self {
+            r,
+            m,
+            cap,
+            rows: n - cap,
+            g,
+            rhs,
+            square,
         })
-        .collect();
-    Ok(Curve {
-        rows: n - cap,
-        variance,
-    })
+    }
+
+    /// The residual curve; with `without`, of the regression that a dead output i leaves:
+    /// none of its lags among the regressors, the other outputs as targets.
+    fn curve(&self, without: Option<usize>) -> Result<Curve> {
+        let (r, m, cap) = (self.r, self.m, self.cap);
+        let w = r + m;
+        // Regressors in lag order (u(k), then u and y at each lag), so that a prefix is an
+        // order.
+        let keep: Vec<usize> = (0..self.g.nrows())
+            .filter(|&c| c < r || without.is_none_or(|i| (c - r) % w != r + i))
+            .collect();
+        let targets: Vec<usize> = (0..m).filter(|&i| Some(i) != without).collect();
+        let per_lag = w - usize::from(without.is_some());
+        let q = keep.len();
+        let square: Vec<f64> = targets.iter().map(|&i| self.square[i]).collect();
+        let d: Vec<f64> = keep.iter().map(|&c| self.g[(c, c)].sqrt()).collect();
+        if square
+            .iter()
+            .chain(&d)
+            .any(|s| !(*s > 0.0 && s.is_finite()))
+        {
+            return Err(EraError::Shape(
+                "a channel is zero over the record; no observer order can be chosen".into(),
+            ));
+        }
+        let mut scaled = Mat::from_fn(q, q, |a, b| self.g[(keep[a], keep[b])] / (d[a] * d[b]));
+        for i in 0..q {
+            scaled[(i, i)] += SCAN_RIDGE;
+        }
+        let llt = scaled
+            .llt(Side::Lower)
+            .map_err(|_| EraError::Decomposition("the observer-order scan"))?;
+        // The leading block of a Cholesky factor is the factor of the leading block, so one
+        // forward substitution gives the explained sum of squares of every order: the first
+        // q(p) entries of L^-1 D^-1 r.
+        let mut z = Mat::from_fn(q, targets.len(), |a, t| {
+            self.rhs[(keep[a], targets[t])] / d[a]
+        });
+        llt.L().solve_lower_triangular_in_place(&mut z);
+        let variance = (1..=cap)
+            .map(|p| {
+                let qp = r + p * per_lag;
+                (0..targets.len())
+                    .map(|i| {
+                        let explained: f64 = (0..qp).map(|c| z[(c, i)].powi(2)).sum();
+                        ((square[i] - explained) / square[i]).max(RESIDUAL_FLOOR)
+                    })
+                    .collect()
+            })
+            .collect();
+        Ok(Curve {
+            rows: self.rows,
+            variance,
+        })
+    }
 }
 
 /// The orders a scan over `curves` covers, and the bounds of the choice.

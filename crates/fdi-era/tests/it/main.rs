@@ -6,3 +6,4 @@ mod errors;
 mod exact;
 mod impulse;
 mod okid;
+mod order;

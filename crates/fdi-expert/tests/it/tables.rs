@@ -1,6 +1,6 @@
 use std::path::PathBuf;
 
-use fdi_expert::{Class, Coefficients, Evidence, Thresholds, diagnose};
+use fdi_expert::{Class, Coefficients, Evidence, Rules, Thresholds};
 
 fn table(name: &str) -> Vec<csv::StringRecord> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -48,19 +48,23 @@ fn every_row_of_table2_is_classified_as_the_paper_says() {
         let inputs = if &row[0] == "single" { 1 } else { 3 };
         let mut c = coefficients(row, 2);
         c.c_disrow_peak_row = Some(0);
-        let d = diagnose(&c, &Evidence::inputs(inputs), &Thresholds::default()).unwrap();
-        assert_eq!(
-            d.class,
-            class(&row[8]),
-            "{} {}: {:?}",
-            &row[0],
-            &row[1],
-            d.trace
-        );
-        if d.class == Class::Sensor {
-            assert_eq!(d.sensor, Some(0));
-        } else {
-            assert_eq!(d.sensor, None);
+        for rules in [Rules::Paper, Rules::Improved] {
+            let d = rules
+                .diagnose(&c, &Evidence::inputs(inputs), &Thresholds::default())
+                .unwrap();
+            assert_eq!(
+                d.class,
+                class(&row[8]),
+                "{rules} {} {}: {:?}",
+                &row[0],
+                &row[1],
+                d.trace
+            );
+            if d.class == Class::Sensor {
+                assert_eq!(d.sensor, Some(0));
+            } else {
+                assert_eq!(d.sensor, None);
+            }
         }
     }
 }
@@ -72,10 +76,20 @@ fn every_row_of_table4_is_classified_as_the_paper_says() {
         let inputs = if &row[0] == "actuator_damaged" { 2 } else { 1 };
         let mut c = coefficients(row, 1);
         c.c_disrow_peak_row = Some(19);
-        let d = diagnose(&c, &Evidence::inputs(inputs), &Thresholds::default()).unwrap();
-        assert_eq!(d.class, class(&row[7]), "{}: {:?}", &row[0], d.trace);
-        if d.class == Class::Sensor {
-            assert_eq!(d.sensor, Some(19), "sensor 20 (1-based)");
+        for rules in [Rules::Paper, Rules::Improved] {
+            let d = rules
+                .diagnose(&c, &Evidence::inputs(inputs), &Thresholds::default())
+                .unwrap();
+            assert_eq!(
+                d.class,
+                class(&row[7]),
+                "{rules} {}: {:?}",
+                &row[0],
+                d.trace
+            );
+            if d.class == Class::Sensor {
+                assert_eq!(d.sensor, Some(19), "sensor 20 (1-based)");
+            }
         }
     }
 }

@@ -1,0 +1,90 @@
+//! The observer-order scan against independent truths: the observability index of noise-free
+//! data, the criterion recomputed from an explicit least-squares fit, and the rule that a lost
+//! output can only raise the order.
+
+use faer::Mat;
+use faer::linalg::solvers::SolveLstsq;
+use fdi_era::{Record, scan_observer_order};
+
+use crate::common::*;
+
+#[test]
+fn noise_free_data_take_one_lag_past_the_observability_index() {
+    // The 5-DOF chain has 10 states. Five outputs observe them in 2 steps, one output in 10:
+    // the regression fits exactly from there on, and the scan takes one lag more.
+    let model = five_dof();
+    let tests: Vec<_> = (0..2).map(|k| simulate(&model, 3000, 0.0, 3, k)).collect();
+    let all: Vec<Record<'_>> = tests.iter().map(record).collect();
+    let scan = scan_observer_order(&all, 1).unwrap();
+    assert!(scan.exact);
+    assert_eq!(scan.chosen, 3);
+    assert!(scan.loss_orders.is_empty() && scan.sensor_loss.is_none());
+    let one: Vec<Record<'_>> = tests
+        .iter()
+        .map(|t| Record::new(t.dt, t.inputs.as_ref(), t.outputs.as_ref().subcols(0, 1)).unwrap())
+        .collect();
+    let scan = scan_observer_order(&one, 1).unwrap();
+    assert!(scan.exact);
+    // One output of ten lightly damped states is an ill-conditioned regression: explicit QR
+    // fits it exactly at p = 10, while the normal equations the scan works on (condition
+    // squared) leave a relative residual of 1.5e-4 there and 6e-5 at p = 11, inside the
+    // exact-fit band (1e-8 in variance) only from p = 11. The choice may then be one lag
+    // late, never early.
+    assert!((11..=12).contains(&scan.chosen), "{}", scan.chosen);
+    assert!(scan.relative_residual[9] > 1e-5 && scan.relative_residual[9] < 1e-3);
+    // A minimum above that is respected.
+    assert_eq!(scan_observer_order(&all, 6).unwrap().chosen, 6);
+}
+
+/// BIC of order p on rows `cap..N` from an explicit QR least-squares fit of each output.
+fn bic_by_qr(rec: &Record<'_>, p: usize, cap: usize) -> f64 {
+    let phi = fdi_era::internals::regressor(rec, p);
+    let (n, r, m) = (rec.samples(), rec.n_inputs(), rec.n_outputs());
+    let rows = n - cap;
+    let x = phi.as_ref().subrows(cap - p, rows).to_owned();
+    let y = Mat::from_fn(rows, m, |k, i| rec.outputs[(k + cap, i)]);
+    let coef = x.qr().solve_lstsq(&y);
+    let residual = &y - &x * &coef;
+    let q = (r + p * (r + m)) as f64;
+    let mut total = 0.0;
+    for i in 0..m {
+        let rss = residual.col(i).squared_norm_l2();
+        let tss = y.col(i).squared_norm_l2();
+        total += rows as f64 * (rss / tss).ln();
+    }
+    total + (rows as f64).ln() * m as f64 * q
+}
+
+#[test]
+fn the_criterion_is_that_of_explicit_least_squares() {
+    let model = five_dof();
+    let tests: Vec<_> = (0..2).map(|k| simulate(&model, 2000, 0.05, 4, k)).collect();
+    let all: Vec<Record<'_>> = tests.iter().map(record).collect();
+    let scan = scan_observer_order(&all, 1).unwrap();
+    let cap = scan.orders.len();
+    for p in [1, 3, scan.chosen, cap] {
+        let want: f64 = all.iter().map(|rec| bic_by_qr(rec, p, cap)).sum();
+        let got = scan.criterion[p - 1];
+        assert!(
+            (got - want).abs() < 1e-6 * want.abs(),
+            "p = {p}: {got} vs {want}"
+        );
+    }
+    // The choice is the criterion's minimum, or the largest order a single loss needs.
+    let best = (1..=cap)
+        .min_by(|a, b| scan.criterion[a - 1].total_cmp(&scan.criterion[b - 1]))
+        .unwrap();
+    assert_eq!(scan.loss_orders.len(), 5);
+    let worst = scan.loss_orders.iter().copied().max().unwrap();
+    assert_eq!(scan.chosen, best.max(worst));
+    match scan.sensor_loss {
+        Some(i) => assert!(scan.loss_orders[i] == scan.chosen && scan.chosen > best),
+        None => assert_eq!(scan.chosen, best),
+    }
+    // The minimum lies clear of the top of the range searched.
+    assert!(
+        scan.chosen + (cap / 4).max(2) <= cap,
+        "{} of {cap}",
+        scan.chosen
+    );
+}
