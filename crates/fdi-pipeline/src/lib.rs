@@ -86,19 +86,35 @@ pub struct Pipeline {
     pub(crate) config: PipelineConfig,
 }
 
-/// Sets faer to sequential for the lifetime of the guard.
-struct SequentialFaer(faer::Par);
+/// Sets faer to sequential while any guard lives. The guards of pipelines running on several
+/// threads at once share one count: the first saves the parallelism it found and the last
+/// restores it, so that no run sees faer turn parallel under it (its products would then sum
+/// in another order, and its results would depend on the threads).
+struct SequentialFaer;
+
+/// Guards alive, and the parallelism the first one found.
+static SEQUENTIAL: std::sync::Mutex<(usize, Option<faer::Par>)> = std::sync::Mutex::new((0, None));
 
 impl SequentialFaer {
     fn new() -> Self {
-        let previous = faer::get_global_parallelism();
-        faer::set_global_parallelism(faer::Par::Seq);
-        Self(previous)
+        let mut state = SEQUENTIAL.lock().unwrap_or_else(|e| e.into_inner());
+        if state.0 == 0 {
+            state.1 = Some(faer::get_global_parallelism());
+            faer::set_global_parallelism(faer::Par::Seq);
+        }
+        state.0 += 1;
+        Self
     }
 }
 
 impl Drop for SequentialFaer {
     fn drop(&mut self) {
-        faer::set_global_parallelism(self.0);
+        let mut state = SEQUENTIAL.lock().unwrap_or_else(|e| e.into_inner());
+        state.0 -= 1;
+        if state.0 == 0
+            && let Some(previous) = state.1.take()
+        {
+            faer::set_global_parallelism(previous);
+        }
     }
 }

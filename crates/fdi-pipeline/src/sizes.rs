@@ -103,6 +103,7 @@ impl Pipeline {
     /// resonances all lie well below it (white noise on a structure sampled far above its
     /// modes), it follows the resonances instead.
     pub fn choose_sizes(&self, source: &dyn RecordSource) -> Result<Sizes> {
+        let _seq = crate::SequentialFaer::new();
         let id = &self.config.identification;
         let okid = id.markov == MarkovMethod::Okid;
         let configured = self.config.configured_hankel();
