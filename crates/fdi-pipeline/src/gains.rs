@@ -192,7 +192,8 @@ fn products(y: &Spectrum, x: &Spectrum) -> Products {
     }
 }
 
-fn median(v: &[f64]) -> f64 {
+/// The median (1 for no values: the neutral gain).
+pub(crate) fn median(v: &[f64]) -> f64 {
     let mut s: Vec<f64> = v.to_vec();
     s.sort_by(f64::total_cmp);
     match s.len() {

@@ -20,9 +20,18 @@ use crate::{
 /// Alignments above this condition number are reported.
 const CONDITION_WARNING: f64 = 1e8;
 
+/// A realization whose alignment condition exceeds this multiple of the median of its set is
+/// set aside. The transform's errors enter its aligned matrices through the condition, and
+/// their discordances through its square: at 30 times its peers' condition one realization can
+/// carry a thousand times their discordance from the alignment alone, enough to move a set's
+/// mean past any threshold. Among healthy realizations the ratio stays within about 25 (the
+/// Table 4 truss, seeds 1-8), while the outliers reach 50 to 500. The median of the realization's
+/// own set is the measure, so that a fault, which moves the whole set, sets nothing aside.
+pub const OUTLYING_CONDITION: f64 = 30.0;
+
 /// The aligned observations with each similarity transform's condition number, and the
-/// warning naming the realizations that could not be aligned.
-type Observed = (Vec<(Observation, f64)>, Option<String>);
+/// warnings naming the realizations that could not be aligned or were set aside.
+type Observed = (Vec<(Observation, f64)>, Vec<String>);
 impl Pipeline {
     /// The settings.
     pub fn config(&self) -> &PipelineConfig {
@@ -111,17 +120,29 @@ impl Pipeline {
                 which.name()
             )));
         }
-        let warning = (!unaligned.is_empty()).then(|| {
-            format!(
-                "{} of {} {} realizations could not be aligned to the reference (a singular \
-                 similarity transform) and were left out of the matrix statistics: {}",
-                unaligned.len(),
-                out.len(),
-                which.name(),
-                crate::reduce::listed(&unaligned)
-            )
-        });
-        Ok((out.into_iter().flatten().collect(), warning))
+        let mut warnings: Vec<String> = (!unaligned.is_empty())
+            .then(|| {
+                format!(
+                    "{} of {} {} realizations could not be aligned to the reference (a singular \
+                     similarity transform) and were left out of the matrix statistics: {}",
+                    unaligned.len(),
+                    out.len(),
+                    which.name(),
+                    crate::reduce::listed(&unaligned)
+                )
+            })
+            .into_iter()
+            .collect();
+        let labels: Vec<&str> = out
+            .iter()
+            .zip(reduced)
+            .filter(|(o, _)| o.is_some())
+            .map(|(_, r)| r.label.as_str())
+            .collect();
+        let aligned: Vec<(Observation, f64)> = out.into_iter().flatten().collect();
+        let (kept, outlying) = set_aside_outlying(aligned, &labels, which);
+        warnings.extend(outlying);
+        Ok((kept, warnings))
     }
 
     /// The reference realization of `markov` (the averaged or chosen healthy Markov parameters),
@@ -432,4 +453,75 @@ fn mean_autocorrelation(reduced: &[Reduced]) -> Mat<f64> {
             .sum::<f64>()
             / n
     })
+}
+
+/// Sets aside the realizations whose alignment condition exceeds [`OUTLYING_CONDITION`] times
+/// the median of the set, with a warning naming them.
+fn set_aside_outlying(
+    aligned: Vec<(Observation, f64)>,
+    labels: &[&str],
+    which: Which,
+) -> (Vec<(Observation, f64)>, Option<String>) {
+    let conditions: Vec<f64> = aligned.iter().map(|(_, c)| *c).collect();
+    let outlying = outlying(&conditions);
+    if outlying.is_empty() {
+        return (aligned, None);
+    }
+    let names: Vec<&str> = outlying.iter().map(|&k| labels[k]).collect();
+    let worst = outlying.iter().map(|&k| conditions[k]).fold(0.0, f64::max);
+    let warning = format!(
+        "{} of {} {} realizations were left out of the statistics: their alignment is \
+         conditioned more than {OUTLYING_CONDITION} times worse than the set's median \
+         ({:.1e}; up to {worst:.1e}), so their aligned matrices mostly measure the \
+         transform's error: {}",
+        outlying.len(),
+        aligned.len(),
+        which.name(),
+        crate::gains::median(&conditions),
+        crate::reduce::listed(&names)
+    );
+    let kept = aligned
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| !outlying.contains(k))
+        .map(|(_, o)| o)
+        .collect();
+    (kept, Some(warning))
+}
+
+/// The realizations (0-based) whose condition exceeds [`OUTLYING_CONDITION`] times the median.
+fn outlying(conditions: &[f64]) -> Vec<usize> {
+    let limit = OUTLYING_CONDITION * crate::gains::median(conditions);
+    (0..conditions.len())
+        .filter(|&k| conditions[k] > limit)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_conditions_far_above_the_median_are_outlying() {
+        let conditions = [100.0, 250.0, 90.0, 2900.0, 3100.0, 180.0, 150.0];
+        // The median is 180, the limit 5400: the largest, 3100, stays.
+        assert!(outlying(&conditions).is_empty());
+        let conditions = [100.0, 250.0, 90.0, 5500.0, 2.6e5, 180.0, 150.0];
+        assert_eq!(outlying(&conditions), vec![3, 4]);
+        // Exactly at the limit is kept.
+        assert!(outlying(&[1.0, 1.0, 30.0]).is_empty());
+        assert_eq!(outlying(&[1.0, 1.0, 30.000001]), vec![2]);
+    }
+
+    #[test]
+    fn a_change_of_the_whole_set_sets_nothing_aside() {
+        // A fault raises every realization's condition together: the rule is scale-free.
+        let conditions = [120.0, 80.0, 9000.0, 200.0, 150.0];
+        for scale in [1e-3, 1.0, 37.0, 1e6] {
+            let scaled: Vec<f64> = conditions.iter().map(|c| c * scale).collect();
+            assert_eq!(outlying(&scaled), vec![2], "scale {scale}");
+        }
+        // Two realizations: the median lies between them, so neither is ever 30 x above it.
+        assert!(outlying(&[1.0, 1e12]).is_empty());
+    }
 }

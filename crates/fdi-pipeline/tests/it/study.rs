@@ -98,3 +98,35 @@ fn table4_analogues_are_classified_as_in_the_paper() {
         assert_eq!(d.sensor, sensor, "{system} {name}");
     }
 }
+
+/// On the truss, now and then one realization's alignment is conditioned fifty to five hundred
+/// times worse than its peers', and its discordances alone carried the mean of a healthy set
+/// past the paper's threshold (an actuator diagnosis at seeds 6 and 7 with the paper's rules).
+/// Set aside, with a warning, those realizations leave the healthy checks healthy.
+#[test]
+fn outlying_alignments_do_not_raise_false_alarms() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/table4.toml");
+    let mut config = StudyConfig::from_file(&path).unwrap();
+    config.set_rules(fdi_expert::Rules::Paper);
+    config
+        .cases
+        .retain(|c| c.system == "truss" && c.name == "healthy");
+    for seed in [6, 7] {
+        let result = study::run(&config, seed, &Silent).unwrap();
+        let report = &result.cases[0].report;
+        assert_eq!(
+            report.diagnosis.class,
+            Class::Healthy,
+            "seed {seed}: {:?}",
+            report.diagnosis.trace
+        );
+        assert!(
+            report
+                .warnings
+                .iter()
+                .any(|w| w.contains("were left out of the statistics")),
+            "seed {seed}: {:?}",
+            report.warnings
+        );
+    }
+}
