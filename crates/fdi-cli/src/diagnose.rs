@@ -42,8 +42,9 @@ impl ColumnArgs {
 /// Analysis settings shared by both commands.
 #[derive(Debug, Args)]
 pub struct AnalysisArgs {
-    /// Model order (states). Default: the even order at the largest drop of the Hankel singular
-    /// values of the reference (the ERA of the averaged healthy Markov parameters).
+    /// Model order (states). Default: the Hankel singular directions of the reference (the ERA
+    /// of the averaged healthy Markov parameters) that stand 3 times above a single healthy
+    /// test's noise, rounded down to even.
     #[arg(long)]
     order: Option<usize>,
     /// Cut every test into K consecutive blocks, each its own realization.
@@ -544,6 +545,8 @@ fn json_report(
                 "status": m.status,
                 "present_fraction": m.present_fraction,
                 "variance_ratio": m.variance_ratio,
+                "shift_over_scatter": m.shift_over_scatter,
+                "excitation": m.excitation,
             })
         })
         .collect();
@@ -564,6 +567,9 @@ fn json_report(
             "c_disrow_peak": k.c_disrow_peak,
             "f_chg": k.f_chg,
         },
+        "f_chg_median": k.f_chg_median,
+        "evidence": evidence_json(&report.evidence),
+        "rules": report.rules,
         "c_disrow_peak_row": k.c_disrow_peak_row.map(|r| r + 1),
         "n_cc_healthy": k.n_cc_healthy,
         "c_disrow": report.comparison.c_disrow,
@@ -586,5 +592,18 @@ fn json_report(
             "pipeline": config,
         },
         "warnings": warnings,
+    })
+}
+
+/// The coordinate-free evidence the improved rules read: every output's and input's gain
+/// against healthy and its deviation in units of the healthy scatter (in channel order, so
+/// entry k is sensor or actuator k + 1), and the misfit of the mean Markov parameters.
+fn evidence_json(e: &fdi_expert::Evidence) -> serde_json::Value {
+    json!({
+        "output_gains": e.output_gains,
+        "input_gains": e.input_gains,
+        "output_deviations": e.output_deviations,
+        "input_deviations": e.input_deviations,
+        "misfit_chg": e.misfit_chg,
     })
 }

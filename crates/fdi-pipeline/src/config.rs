@@ -50,8 +50,9 @@ pub struct IdentificationConfig {
     pub beta: Option<usize>,
     /// Samples between Hankel blocks when `alpha` is given (default 1).
     pub stride: Option<usize>,
-    /// Model order; `None` picks the even order at the largest drop of the reference's Hankel
-    /// singular values.
+    /// Model order; `None` keeps the reference's Hankel singular directions that stand
+    /// 3 times above a single healthy test's noise (`NOISE_MARGIN`), rounded down
+    /// to even.
     pub order: Option<usize>,
 }
 

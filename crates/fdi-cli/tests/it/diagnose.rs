@@ -82,6 +82,50 @@ fn check_cases(model: &str, cases: &[(&str, &[&str], &str, Option<u64>)]) {
             v["diagnosis"]
         );
         assert_eq!(v["diagnosis"]["sensor"].as_u64(), *sensor, "{model} {name}");
+        check_gains(&v, faults, &format!("{model} {name}"));
+    }
+}
+
+/// A channel's gain fault is measured, in the JSON's coordinate-free evidence, as the gain
+/// injected; a healthy set's gains are all 1 and its misfit within the two sets' noise.
+fn check_gains(v: &serde_json::Value, faults: &[&str], what: &str) {
+    let gains = |key: &str| -> Vec<f64> {
+        v["evidence"][key]
+            .as_array()
+            .unwrap_or_else(|| panic!("{what}: no evidence.{key} in {v}"))
+            .iter()
+            .map(|g| g.as_f64().unwrap())
+            .collect()
+    };
+    let (outputs, inputs) = (gains("output_gains"), gains("input_gains"));
+    for fault in faults {
+        let parts: Vec<&str> = fault.split(':').collect();
+        let Some(gain) = parts.get(2).and_then(|p| p.strip_prefix("gain=")) else {
+            continue;
+        };
+        let gain: f64 = gain.parse().unwrap();
+        let channel: usize = parts[1].parse().unwrap();
+        let measured = if parts[0] == "sensor" {
+            &outputs
+        } else {
+            &inputs
+        }[channel - 1];
+        assert!(
+            // Measured within 0.23 % on both models.
+            (measured - gain).abs() < 0.03 * gain,
+            "{what}: {fault} measured as gain {measured}"
+        );
+    }
+    if faults.is_empty() {
+        let worst = outputs
+            .iter()
+            .chain(&inputs)
+            .map(|g| (g - 1.0).abs())
+            .fold(0.0, f64::max);
+        let misfit = v["evidence"]["misfit_chg"].as_f64().unwrap();
+        // Measured 0.19 % and 0.03.
+        assert!(worst < 0.05, "{what}: a healthy gain is off by {worst}");
+        assert!(misfit < 2.0, "{what}: healthy misfit_chg {misfit}");
     }
 }
 
