@@ -1,0 +1,264 @@
+//! The edges of every limit the rules and the details use, the settings' checks and parsing:
+//! each test sits on a limit or on the one side of it a plausible mistake would move.
+
+use fdi_expert::{Class, Coefficients, Diagnosis, Evidence, Rules, Thresholds};
+
+fn healthy() -> Coefficients {
+    Coefficients {
+        a_dis_chg: 1.0,
+        b_dis_chg: 1.0,
+        c_dis_chg: 1.0,
+        n_cc: 12.0,
+        c_disrow_peak: 1.0,
+        f_chg: 1.0,
+        c_disrow_peak_row: Some(1),
+        n_cc_healthy: Some(12.0),
+        f_chg_median: Some(1.0),
+    }
+}
+
+/// Four outputs, `inputs` inputs, every gain 1 on its healthy mean, a healthy misfit.
+fn evidence(inputs: usize) -> Evidence {
+    Evidence {
+        output_gains: vec![1.0; 4],
+        input_gains: vec![1.0; inputs],
+        output_deviations: vec![0.5, -0.3, 0.2, -0.1],
+        input_deviations: vec![0.1; inputs],
+        misfit_chg: Some(1.0),
+        ..Evidence::inputs(inputs)
+    }
+}
+
+fn run(rules: Rules, c: &Coefficients, e: &Evidence) -> Diagnosis {
+    rules.diagnose(c, e, &Thresholds::default()).unwrap()
+}
+
+/// The dynamics moved: frequencies and misfit beyond their limits.
+fn moved() -> Coefficients {
+    let mut c = healthy();
+    c.f_chg = 100.0;
+    c.f_chg_median = Some(100.0);
+    c
+}
+
+#[test]
+fn rule_names_parse_and_print_back() {
+    for rules in [Rules::Paper, Rules::Improved] {
+        assert_eq!(rules.to_string().parse::<Rules>().unwrap(), rules);
+    }
+    assert_eq!("paper".parse::<Rules>().unwrap(), Rules::Paper);
+    assert_eq!("improved".parse::<Rules>().unwrap(), Rules::Improved);
+    assert_eq!(Rules::Paper.to_string(), "paper");
+    assert_eq!(Rules::Improved.to_string(), "improved");
+    let e = "fig6".parse::<Rules>().unwrap_err().to_string();
+    assert!(e.contains("'fig6'"), "{e}");
+}
+
+#[test]
+fn the_paper_failure_test_fires_on_any_one_matrix() {
+    for k in 0..3 {
+        let mut c = healthy();
+        *[&mut c.a_dis_chg, &mut c.b_dis_chg, &mut c.c_dis_chg][k] = 50.0;
+        assert_ne!(
+            run(Rules::Paper, &c, &Evidence::inputs(3)).class,
+            Class::Healthy,
+            "matrix {k}"
+        );
+    }
+}
+
+#[test]
+fn negative_coefficients_and_misfits_are_refused_and_zero_is_not() {
+    let mut c = healthy();
+    c.b_dis_chg = -1.0;
+    assert!(
+        Rules::Paper
+            .diagnose(&c, &Evidence::inputs(3), &Thresholds::default())
+            .is_err()
+    );
+    let mut e = evidence(3);
+    e.misfit_chg = Some(-1e-3);
+    assert!(
+        Rules::Improved
+            .diagnose(&healthy(), &e, &Thresholds::default())
+            .is_err()
+    );
+    e.misfit_chg = Some(0.0);
+    assert_eq!(run(Rules::Improved, &healthy(), &e).class, Class::Healthy);
+}
+
+#[test]
+fn a_gain_exactly_at_the_dead_limit_is_damaged_not_dead() {
+    let limit = Thresholds::default().dead_gain;
+    // A sensor, through the paper's sensor branch.
+    let mut c = healthy();
+    c.c_dis_chg = 100.0;
+    c.c_disrow_peak = 40.0;
+    let mut e = Evidence::inputs(3);
+    e.output_gains = vec![1.0, limit, 1.0, 1.0];
+    let d = run(Rules::Paper, &c, &e);
+    assert_eq!(d.detail.as_deref(), Some("damaged (gain 0.10)"));
+    // An actuator, named by the rules.
+    let mut e = evidence(3);
+    e.input_gains[1] = limit;
+    e.input_deviations[1] = -90.0;
+    let d = run(Rules::Improved, &healthy(), &e);
+    assert_eq!(d.class, Class::Actuator);
+    assert_eq!(d.detail.as_deref(), Some("actuator 2 damaged (gain 0.10)"));
+}
+
+#[test]
+fn an_actuator_is_named_from_its_gain_beyond_a_quarter_octave() {
+    // The paper's actuator branch names the input whose gain is farthest from 1, once that is
+    // more than a factor 2^(1/4) = 1.189.
+    let mut c = healthy();
+    c.b_dis_chg = 1e3;
+    let mut e = Evidence::inputs(3);
+    for (gain, named) in [(1.5, true), (1.2, true), (1.18, false), (1.0 / 1.2, true)] {
+        e.input_gains = vec![1.0, gain, 1.0];
+        let d = run(Rules::Paper, &c, &e);
+        assert_eq!(d.class, Class::Actuator);
+        assert_eq!(d.detail.is_some(), named, "gain {gain}: {:?}", d.detail);
+    }
+    // One input is "the actuator", several are numbered.
+    let mut e = Evidence::inputs(1);
+    e.input_gains = vec![1.5];
+    let mut c = healthy();
+    c.b_dis_chg = 1e3;
+    let d = run(Rules::Paper, &c, &e);
+    assert_eq!(
+        d.detail.as_deref(),
+        Some("the actuator damaged (gain 1.50)")
+    );
+}
+
+#[test]
+fn huge_gains_switch_to_scientific_notation_at_ten_thousand() {
+    let mut c = healthy();
+    c.b_dis_chg = 1e3;
+    let mut e = Evidence::inputs(2);
+    e.input_gains = vec![1.0, 9999.0];
+    let d = run(Rules::Paper, &c, &e);
+    assert_eq!(
+        d.detail.as_deref(),
+        Some("actuator 2 damaged (gain 9999.00)")
+    );
+    e.input_gains = vec![1.0, 1e4];
+    let d = run(Rules::Paper, &c, &e);
+    assert_eq!(
+        d.detail.as_deref(),
+        Some("actuator 2 damaged (gain 1.00e4)")
+    );
+}
+
+#[test]
+fn without_a_misfit_the_aligned_matrices_still_decide() {
+    // Gains known but no misfit: the coordinate-free evidence is incomplete, so a change of
+    // the aligned matrices alone is a failure, as in the paper.
+    let mut c = healthy();
+    c.a_dis_chg = 1e3;
+    let mut e = evidence(3);
+    e.misfit_chg = None;
+    assert_ne!(run(Rules::Improved, &c, &e).class, Class::Healthy);
+    e.misfit_chg = Some(1.0);
+    assert_eq!(run(Rules::Improved, &c, &e).class, Class::Healthy);
+}
+
+#[test]
+fn a_weak_channel_with_moved_dynamics_is_structural_and_a_dead_one_is_not() {
+    let mut e = evidence(3);
+    e.misfit_chg = Some(50.0);
+    // An output at the dead limit (not below it) is not dead: the dynamics decide.
+    e.output_gains[2] = Thresholds::default().dead_gain;
+    e.output_deviations[2] = -80.0;
+    assert_eq!(run(Rules::Improved, &moved(), &e).class, Class::Structural);
+    e.output_gains[2] = 0.02;
+    let d = run(Rules::Improved, &moved(), &e);
+    assert_eq!((d.class, d.sensor), (Class::Sensor, Some(2)));
+    // An input at half gain is not dead either.
+    let mut e = evidence(3);
+    e.misfit_chg = Some(50.0);
+    e.input_gains[0] = 0.5;
+    e.input_deviations[0] = -40.0;
+    assert_eq!(run(Rules::Improved, &moved(), &e).class, Class::Structural);
+}
+
+#[test]
+fn one_weak_input_with_clean_markov_parameters_is_an_actuator_whatever_c_says() {
+    // A peaking C row would send the paper's branches to a sensor; the gains say actuator 1.
+    let mut c = healthy();
+    c.c_dis_chg = 80.0;
+    c.c_disrow_peak = 40.0;
+    let mut e = evidence(3);
+    e.input_gains[0] = 0.5;
+    e.input_deviations[0] = -40.0;
+    let d = run(Rules::Improved, &c, &e);
+    assert_eq!(d.class, Class::Actuator);
+    assert_eq!(d.detail.as_deref(), Some("actuator 1 damaged (gain 0.50)"));
+}
+
+/// One input, dead, and the outputs deviating with it: the dynamics test sees moved
+/// frequencies, and only the input's collapse says the data are noise.
+fn single_input_case(input_gain: f64) -> Diagnosis {
+    let mut c = moved();
+    c.n_cc = 6.0; // half the healthy n_cc: the n_cc test alone does not fire
+    let mut e = evidence(1);
+    e.misfit_chg = Some(50.0);
+    e.input_gains[0] = input_gain;
+    e.input_deviations[0] = -60.0;
+    e.output_deviations[1] = 30.0;
+    run(Rules::Improved, &c, &e)
+}
+
+#[test]
+fn a_collapsed_single_input_is_a_dead_actuator_even_when_the_frequencies_moved() {
+    let d = single_input_case(0.05);
+    assert_eq!(d.class, Class::Actuator, "{:?}", d.trace);
+    assert_eq!(
+        d.detail.as_deref(),
+        Some("dead (the only actuator applies no force)")
+    );
+    // At the dead limit, or at half gain, the input still drives the structure.
+    assert_eq!(
+        single_input_case(Thresholds::default().dead_gain).class,
+        Class::Structural
+    );
+    assert_eq!(single_input_case(0.5).class, Class::Structural);
+}
+
+#[test]
+fn zero_thresholds_are_refused() {
+    let e = Thresholds::from_toml_str("gain_deviation = 0.0\n").unwrap_err();
+    assert!(e.to_string().contains("gain_deviation is 0"), "{e}");
+    assert!(Thresholds::from_toml_str("clean_misfit = 1e-300\n").is_ok());
+}
+
+#[test]
+fn toml_errors_give_line_and_column() {
+    let e = Thresholds::from_toml_str("f_chg = 5.0\n\nmisfit_chg = \"ten\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("line 3, column 14"), "{e}");
+    let e = Thresholds::from_toml_str("f_chg = 5.0\n  n_cc = [\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("line 2"), "{e}");
+}
+
+#[test]
+fn thresholds_are_read_from_a_file_and_its_errors_name_it() {
+    let dir = std::env::temp_dir().join(format!("fdi-expert-edges-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("thresholds.toml");
+    std::fs::write(&path, "f_chg = 4.0\ndead_gain = 0.05\n").unwrap();
+    let t = Thresholds::from_file(&path).unwrap();
+    assert_eq!((t.f_chg, t.dead_gain, t.a_dis_chg), (4.0, 0.05, 10.0));
+    std::fs::write(&path, "f_chg = -4.0\n").unwrap();
+    let e = Thresholds::from_file(&path).unwrap_err().to_string();
+    assert!(e.contains("thresholds.toml"), "{e}");
+    let e = Thresholds::from_file(&dir.join("absent.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("absent.toml"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
