@@ -8,7 +8,8 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use fdi_pipeline::{Columns, CsvDirectory, PipelineConfig, RecordSource, Silent};
+use fdi_data::{Columns, CsvDirectory, RecordSource};
+use fdi_pipeline::{PipelineConfig, Silent};
 
 use crate::{cargo, workspace_root};
 
@@ -81,7 +82,7 @@ pub fn run() -> Result<()> {
         }
         cargo(&args)?;
     }
-    let load = |name: &str| -> Result<Vec<fdi_structure::TestRecord>> {
+    let load = |name: &str| -> Result<Vec<fdi_data::TestRecord>> {
         let source = CsvDirectory::open(&dir.join(name), Columns::default())?;
         (0..source.len())
             .map(|k| source.load(k).map_err(anyhow::Error::msg))

@@ -13,7 +13,7 @@ use std::process::Command;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use fdi_pipeline::{Columns, read_test};
+use fdi_data::{Columns, read_test};
 
 use crate::scaling::peak_memory_mb;
 use crate::workspace_root;

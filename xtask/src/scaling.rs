@@ -21,9 +21,9 @@ use anyhow::{Context, Result, bail};
 use faer::Mat;
 use std::sync::Mutex;
 
+use fdi_data::{RecordSource, TestRecord};
 use fdi_era::Realization;
-use fdi_pipeline::{PipelineConfig, Progress, RecordSource};
-use fdi_structure::TestRecord;
+use fdi_pipeline::{PipelineConfig, Progress};
 use plotters::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -69,7 +69,7 @@ impl RecordSource for Synthetic {
         usize::MAX
     }
 
-    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
+    fn load(&self, index: usize) -> fdi_data::Result<TestRecord> {
         let clock = Instant::now();
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(index as u64);
@@ -104,7 +104,7 @@ impl RecordSource for Take<'_> {
     fn len(&self) -> usize {
         self.1
     }
-    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
+    fn load(&self, index: usize) -> fdi_data::Result<TestRecord> {
         self.0.load(index)
     }
 }

@@ -6,9 +6,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use fdi_data::{Columns, CsvDirectory, RecordSource};
 use fdi_expert::{Class, RuleTests, Rules, Thresholds};
 use fdi_outlier::{ModeStatus, StatsParams};
-use fdi_pipeline::{Baseline, Columns, CsvDirectory, PipelineConfig, RecordSource, Report};
+use fdi_pipeline::{Baseline, PipelineConfig, Report};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 

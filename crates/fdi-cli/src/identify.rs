@@ -6,9 +6,9 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use fdi_data::{Columns, TestRecord, read_test};
 use fdi_era::{MarkovParameters, Realization, Record, serde_mat};
-use fdi_pipeline::{Columns, MarkovMethod, PipelineConfig, Sizes, read_test};
-use fdi_structure::TestRecord;
+use fdi_pipeline::{MarkovMethod, PipelineConfig, Sizes};
 use serde_json::json;
 
 use crate::output::write_atomic;

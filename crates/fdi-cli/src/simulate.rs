@@ -1,12 +1,11 @@
 //! `fdi simulate`: write simulated tests of a model as CSV files.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator, TestRecord};
+use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
 use rayon::prelude::*;
 
 use crate::output::{ensure_dir, write_atomic};
@@ -101,7 +100,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     (0..args.tests).into_par_iter().try_for_each(|k| {
         let record = simulator.simulate(k as u64);
         let path = args.out.join(format!("test-{:0width$}.csv", k + 1));
-        write_atomic(&path, record_csv(&record, args.precision).as_bytes())
+        write_atomic(&path, fdi_data::to_csv(&record, args.precision).as_bytes())
     })?;
     outln!(
         "wrote {} test{} of {} samples ({} inputs, {} outputs, dt {} s) to {}",
@@ -114,40 +113,4 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         args.out.display()
     );
     Ok(ExitCode::SUCCESS)
-}
-
-/// The CSV text of a record: `time,u1..ur,y1..ym`, values in shortest round-trip form or with
-/// `digits` significant digits.
-pub fn record_csv(record: &TestRecord, digits: Option<usize>) -> String {
-    let value = |text: &mut String, v: f64| {
-        let _ = match digits {
-            Some(d) => write!(text, ",{:.*e}", d - 1, v),
-            None => write!(text, ",{v:e}"),
-        };
-    };
-    let (n, r, m) = (
-        record.inputs.nrows(),
-        record.inputs.ncols(),
-        record.outputs.ncols(),
-    );
-    let mut text = String::with_capacity(n * (r + m + 1) * 24);
-    text.push_str("time");
-    for j in 1..=r {
-        let _ = write!(text, ",u{j}");
-    }
-    for i in 1..=m {
-        let _ = write!(text, ",y{i}");
-    }
-    text.push('\n');
-    for k in 0..n {
-        let _ = write!(text, "{}", k as f64 * record.dt);
-        for j in 0..r {
-            value(&mut text, record.inputs[(k, j)]);
-        }
-        for i in 0..m {
-            value(&mut text, record.outputs[(k, i)]);
-        }
-        text.push('\n');
-    }
-    text
 }

@@ -65,7 +65,7 @@ pub use okid::{
     okid_order_limit, scan_observer_order, system_markov_from_observer,
 };
 pub use realization::{EmacBlocks, Realization};
-pub use record::Record;
+pub use record::{Record, SAME_INTERVAL, same_interval};
 pub use sizing::{
     HankelChoice, HankelSize, MIN_DIMENSION, PERIODS, SVD_BUDGET, SpanLimit, choose_hankel,
     resonances, sizing_markov_count,

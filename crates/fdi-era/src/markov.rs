@@ -121,7 +121,7 @@ impl MarkovParameters {
                     first.n_inputs()
                 )));
             }
-            if (s.dt - first.dt).abs() > 1e-9 * first.dt {
+            if !crate::same_interval(s.dt, first.dt) {
                 return Err(EraError::Shape(format!(
                     "set {} has sample interval {} s, the first {} s",
                     i + 1,

@@ -2,6 +2,15 @@
 
 use faer::MatRef;
 
+/// Two sample intervals are the same if they agree to this relative tolerance: what a CSV time
+/// column written with six significant digits still resolves.
+pub const SAME_INTERVAL: f64 = 1e-6;
+
+/// Whether sample intervals `a` and `b` (s) are the same, to [`SAME_INTERVAL`].
+pub fn same_interval(a: f64, b: f64) -> bool {
+    (a - b).abs() <= SAME_INTERVAL * b.abs()
+}
+
 use crate::error::{EraError, Result};
 
 /// One test: commands (samples x inputs) and measured outputs (samples x outputs) at a fixed

@@ -78,7 +78,7 @@ impl Baseline {
             );
         }
         let step = self.dt * self.sizes.decimation.max(1) as f64;
-        if !(self.dt.is_finite() && self.dt > 0.0) || (r.dt - step).abs() > 1e-9 * step {
+        if !(self.dt.is_finite() && self.dt > 0.0 && crate::same_interval(r.dt, step)) {
             return bad(format!("sample interval {}", self.dt));
         }
         if !(r.a.is_all_finite()

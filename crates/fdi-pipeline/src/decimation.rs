@@ -11,7 +11,8 @@
 //! White or impulsive inputs fill the band and give D = 1.
 
 use faer::Mat;
-use fdi_structure::{Butterworth, TestRecord};
+use fdi_data::TestRecord;
+use fdi_structure::Butterworth;
 
 /// The new Nyquist frequency lies this many times the excited band's top above zero.
 const NYQUIST_OVER_BAND: f64 = 2.5;

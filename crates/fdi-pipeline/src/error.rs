@@ -13,9 +13,9 @@ pub enum PipelineError {
         /// What went wrong.
         message: String,
     },
-    /// A data file is unreadable or malformed (the message names the file and line).
-    #[error("{0}")]
-    Data(String),
+    /// A data file is unreadable or malformed (the error names the file and line).
+    #[error(transparent)]
+    Data(#[from] fdi_data::DataError),
     /// Settings out of range.
     #[error("invalid settings: {0}")]
     Config(String),

@@ -45,7 +45,6 @@ mod config;
 mod decimation;
 mod error;
 pub mod evidence;
-pub mod files;
 pub mod gains;
 mod noise;
 mod prepare;
@@ -63,22 +62,15 @@ pub use config::{
 };
 pub use decimation::decimation;
 pub use error::{PipelineError, Result};
-pub use files::{Columns, CsvDirectory, read_test};
+pub use fdi_data::{Columns, CsvDirectory, RecordSource, TestRecord, read_test};
 pub use report::Report;
 pub use sizes::{SIZING_TESTS, Sizes};
-pub use source::{Progress, RecordSource, Silent, SimulatedSource};
+pub use source::{Progress, Silent, SimulatedSource};
 
 /// Version of the [`Baseline`] file format.
 pub const BASELINE_FORMAT_VERSION: u32 = 2;
 
-/// Two sample intervals are the same if they agree to this relative tolerance: what a CSV time
-/// column written with six significant digits still resolves.
-pub const SAME_INTERVAL: f64 = 1e-6;
-
-/// Whether sample intervals `a` and `b` (s) are the same.
-pub fn same_interval(a: f64, b: f64) -> bool {
-    (a - b).abs() <= SAME_INTERVAL * b.abs()
-}
+pub use fdi_era::{SAME_INTERVAL, same_interval};
 
 /// Validated settings: the entry point of the pipeline.
 #[derive(Debug, Clone)]

@@ -1,7 +1,8 @@
 //! Segments and noisy copies of a test record.
 
 use faer::Mat;
-use fdi_structure::{TestRecord, rms};
+use fdi_data::TestRecord;
+use fdi_structure::rms;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};

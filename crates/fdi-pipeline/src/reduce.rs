@@ -2,8 +2,8 @@
 //! and in test order.
 
 use faer::Mat;
+use fdi_data::TestRecord;
 use fdi_era::{DroppedChannels, MarkovParameters, Okid, Record};
-use fdi_structure::TestRecord;
 use rayon::prelude::*;
 
 use crate::error::{PipelineError, Result};
@@ -108,7 +108,7 @@ impl Pipeline {
             name,
             message,
         };
-        let test = source.load(k).map_err(PipelineError::Data)?;
+        let test = source.load(k)?;
         let prep = &self.config.preparation;
         let augment = if which == Which::Healthy {
             prep.augment

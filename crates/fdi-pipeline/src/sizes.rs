@@ -1,15 +1,16 @@
 //! The identification sizes a baseline fixes for every test: the OKID observer order and the
 //! Hankel matrix, as configured or chosen from a few healthy tests.
 
+use fdi_data::TestRecord;
 use fdi_era::{
     HankelChoice, HankelSize, MarkovParameters, ObserverOrderScan, Record, choose_hankel,
     scan_observer_order, sizing_markov_count,
 };
-use fdi_structure::TestRecord;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{PipelineError, Result};
+use crate::reduce::Which;
 use crate::{MarkovMethod, Pipeline, RecordSource, prepare};
 
 /// The sizes are chosen on at most this many healthy tests, spread over the set: enough to
@@ -257,11 +258,11 @@ impl Pipeline {
             .into_iter()
             .map(|k| {
                 let fail = |message: String| PipelineError::Record {
-                    which: "healthy",
+                    which: Which::Healthy.name(),
                     name: source.name(k),
                     message,
                 };
-                let test = source.load(k).map_err(PipelineError::Data)?;
+                let test = source.load(k)?;
                 let pieces = prepare::expand(
                     &test,
                     k,
@@ -271,9 +272,10 @@ impl Pipeline {
                     prep.seed,
                 )
                 .map_err(fail)?;
-                let first = pieces.into_iter().next().ok_or_else(|| {
-                    PipelineError::Data(format!("{}: no samples", source.name(k)))
-                })?;
+                let first = pieces
+                    .into_iter()
+                    .next()
+                    .ok_or_else(|| fail("no samples".into()))?;
                 Ok((source.name(k), first))
             })
             .collect()

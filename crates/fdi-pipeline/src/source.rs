@@ -1,42 +1,7 @@
-//! Where test records come from, and how progress is reported.
+//! Simulated test records, and how progress is reported.
 
-use fdi_structure::{Simulator, TestRecord};
-
-/// Where test records come from: loaded one at a time, by index.
-pub trait RecordSource: Sync {
-    /// Number of tests.
-    fn len(&self) -> usize;
-    /// True when there are no tests.
-    fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-    /// Test `index` (0-based); an error message names what went wrong (and the file).
-    fn load(&self, index: usize) -> std::result::Result<TestRecord, String>;
-    /// How test `index` is named in messages.
-    fn name(&self, index: usize) -> String {
-        format!("test {}", index + 1)
-    }
-}
-
-impl RecordSource for [TestRecord] {
-    fn len(&self) -> usize {
-        <[TestRecord]>::len(self)
-    }
-    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
-        self.get(index)
-            .cloned()
-            .ok_or_else(|| format!("no test {}", index + 1))
-    }
-}
-
-impl RecordSource for Vec<TestRecord> {
-    fn len(&self) -> usize {
-        self.as_slice().len()
-    }
-    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
-        self.as_slice().load(index)
-    }
-}
+use fdi_data::{RecordSource, TestRecord};
+use fdi_structure::Simulator;
 
 /// Tests `first..first + count` of a simulator, generated when asked for.
 #[derive(Debug, Clone, Copy)]
@@ -61,7 +26,7 @@ impl RecordSource for SimulatedSource<'_> {
     fn len(&self) -> usize {
         self.count
     }
-    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
+    fn load(&self, index: usize) -> fdi_data::Result<TestRecord> {
         Ok(self.simulator.simulate(self.first + index as u64))
     }
 }

@@ -9,7 +9,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use fdi_structure::{Actuator, Excitation, Fault, Model, SimulationParams, Simulator, TestRecord};
+use fdi_data::TestRecord;
+use fdi_structure::{Actuator, Excitation, Fault, Model, SimulationParams, Simulator, Window};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{PipelineError, Result};
@@ -275,14 +276,17 @@ impl RecordSource for Windowed<'_> {
         self.inner.len()
     }
 
-    fn load(&self, index: usize) -> std::result::Result<TestRecord, String> {
+    fn load(&self, index: usize) -> fdi_data::Result<TestRecord> {
         let test = self.inner.load(index)?;
         let Some((a, b)) = self.window else {
             return Ok(test);
         };
         let b = b.min(test.inputs.nrows());
         if b <= a + 1 {
-            return Err(format!("the window holds {} samples", b.saturating_sub(a)));
+            return Err(fdi_data::DataError::Source {
+                name: self.name(index),
+                reason: format!("the window holds {} samples", b.saturating_sub(a)),
+            });
         }
         Ok(TestRecord {
             index: test.index,
@@ -389,10 +393,7 @@ fn prepare(
         .check()?;
     let window = match spec.window {
         None => None,
-        Some([a, b]) if a >= 0.0 && b > a => {
-            let at = |t: f64| (t / sim.dt - 1e-9).ceil() as usize;
-            Some((at(a), at(b)))
-        }
+        Some([a, b]) if a >= 0.0 && b > a => Some(Window { start: a, end: b }.samples(sim.dt)),
         Some([a, b]) => {
             return Err(PipelineError::Config(format!(
                 "system '{name}': window [{a}, {b}] is empty"

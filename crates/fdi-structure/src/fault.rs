@@ -20,6 +20,14 @@ impl Window {
     pub fn contains(&self, t: f64) -> bool {
         t >= self.start && t < self.end
     }
+
+    /// The samples [first, end) of the window at sample interval `dt`: sample k (at k dt)
+    /// belongs to it when start <= k dt < end. The 1e-9 allowance keeps a boundary that falls
+    /// on a sample (10.0 s at 1 ms) on that sample despite the rounding of the division.
+    pub fn samples(&self, dt: f64) -> (usize, usize) {
+        let at = |t: f64| (t / dt - 1e-9).ceil().max(0.0) as usize;
+        (at(self.start), at(self.end))
+    }
 }
 
 /// One injected failure. Indices are 0-based; the text form is 1-based.
@@ -295,6 +303,30 @@ mod tests {
         ] {
             let err = spec.parse::<Fault>().unwrap_err();
             assert!(err.to_string().contains("invalid fault"), "{spec}: {err}");
+        }
+    }
+
+    #[test]
+    fn a_window_holds_the_samples_whose_time_lies_in_it() {
+        // Boundaries on samples, after a division that rounds: 10 s / 1 ms = 9999.999...
+        let w = Window {
+            start: 10.0,
+            end: 12.5,
+        };
+        assert_eq!(w.samples(0.001), (10000, 12500));
+        // Between samples: 0, 0.02 and 0.04 s lie in [0, 0.05).
+        let w = Window {
+            start: 0.0,
+            end: 0.05,
+        };
+        assert_eq!(w.samples(0.02), (0, 3));
+        for k in 0..6 {
+            let (a, b) = w.samples(0.02);
+            assert_eq!(
+                (a..b).contains(&k),
+                w.contains(k as f64 * 0.02),
+                "sample {k}"
+            );
         }
     }
 }

@@ -78,6 +78,7 @@ pub use error::{Result, StructureError, describe_toml_error};
 pub use excitation::{Butterworth, Excitation, sweep};
 pub use expm::expm;
 pub use fault::{Fault, Window};
+pub use fdi_data::TestRecord;
 pub use frame::{
     Direction, ElementKind, ElementSpec, FrameModel, MassModel, PointMass, Section, SpringSpec,
     SupportSpec,
@@ -88,5 +89,5 @@ pub use model::{
     Actuator, ActuatorSpec, Damping, DampingSpec, FrameSpec, Grounding, Model, ModelSpec, Quantity,
     Sensor, SensorSpec, Structure, StructureSpec,
 };
-pub use simulate::{MODAL_ABOVE_DOF, SimulationParams, Simulator, TestRecord, rms};
+pub use simulate::{MODAL_ABOVE_DOF, SimulationParams, Simulator, rms};
 pub use state_space::{DiscreteStateSpace, StateSpace};

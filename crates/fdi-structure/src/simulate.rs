@@ -6,6 +6,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 
+use fdi_data::TestRecord;
+
 use crate::change::StructuralChange;
 use crate::error::{Result, StructureError};
 use crate::excitation::Excitation;
@@ -29,19 +31,6 @@ pub struct SimulationParams {
     /// Seed; test `k` draws from stream `k` of a ChaCha8 generator with this seed (the order of
     /// the draws is in [`crate::excitation`]).
     pub seed: u64,
-}
-
-/// One simulated test: the recorded commands and the measured outputs.
-#[derive(Debug, Clone)]
-pub struct TestRecord {
-    /// Index of the test (the random stream it was drawn from).
-    pub index: u64,
-    /// Sample interval (s).
-    pub dt: f64,
-    /// Recorded commands, samples x actuators (with input measurement noise, if any).
-    pub inputs: Mat<f64>,
-    /// Measured outputs, samples x sensors.
-    pub outputs: Mat<f64>,
 }
 
 /// A model discretised for simulation: dense, or in modal coordinates when large.
@@ -88,7 +77,6 @@ fn factor(schedule: &Schedule, j: usize, k: usize) -> f64 {
 #[derive(Debug, Clone)]
 pub struct Simulator {
     params: SimulationParams,
-    healthy: DiscreteStateSpace,
     healthy_dynamics: Dynamics,
     /// The changed structure, when structural faults are present.
     changed: Option<Dynamics>,
@@ -130,12 +118,7 @@ impl Simulator {
         }
         params.excitation.check(params.dt, params.samples, r)?;
         let (sensors, actuators, changes) = schedules(faults, m, r, params.dt)?;
-        let healthy = model.state_space()?.discretize(params.dt)?;
-        let healthy_dynamics = if model.n_dof() > MODAL_ABOVE_DOF {
-            Dynamics::of(model, params.dt)?
-        } else {
-            Dynamics::Dense(healthy.clone())
-        };
+        let healthy_dynamics = Dynamics::of(model, params.dt)?;
         let changed = if changes.is_empty() {
             None
         } else {
@@ -143,7 +126,6 @@ impl Simulator {
         };
         let mut sim = Self {
             params,
-            healthy,
             healthy_dynamics,
             changed,
             sensors,
@@ -189,11 +171,6 @@ impl Simulator {
     /// The input measurement noise level (a fraction of each command's RMS).
     pub fn input_noise(&self) -> f64 {
         self.input_noise
-    }
-
-    /// The discretised healthy model (dense form).
-    pub fn healthy_model(&self) -> &DiscreteStateSpace {
-        &self.healthy
     }
 
     /// Noise-free healthy response, and the response of the (changed) structure to the force the
@@ -286,12 +263,7 @@ fn schedules(
     r: usize,
     dt: f64,
 ) -> Result<(Schedule, Schedule, Vec<StructuralChange>)> {
-    let to_samples = |w: Option<Window>| {
-        w.map(|w| {
-            let at = |t: f64| (t / dt - 1e-9).ceil().max(0.0) as usize;
-            (at(w.start), at(w.end))
-        })
-    };
+    let to_samples = |w: Option<Window>| w.map(|w| w.samples(dt));
     let mut sensors: Schedule = vec![Vec::new(); m];
     let mut actuators: Schedule = vec![Vec::new(); r];
     let mut changes: Vec<StructuralChange> = Vec::new();

@@ -175,12 +175,23 @@ fn a_weak_channel_with_moved_dynamics_is_structural_and_a_dead_one_is_not() {
     e.output_gains[2] = 0.02;
     let d = run(Rules::Improved, &moved(), &e);
     assert_eq!((d.class, d.sensor), (Class::Sensor, Some(2)));
-    // An input at half gain is not dead either.
+    // An input at half gain, or at the dead limit, is not dead either.
+    for gain in [0.5, Thresholds::default().dead_gain] {
+        let mut e = evidence(3);
+        e.misfit_chg = Some(50.0);
+        e.input_gains[0] = gain;
+        e.input_deviations[0] = -40.0;
+        assert_eq!(
+            run(Rules::Improved, &moved(), &e).class,
+            Class::Structural,
+            "{gain}"
+        );
+    }
     let mut e = evidence(3);
     e.misfit_chg = Some(50.0);
-    e.input_gains[0] = 0.5;
+    e.input_gains[0] = 0.02;
     e.input_deviations[0] = -40.0;
-    assert_eq!(run(Rules::Improved, &moved(), &e).class, Class::Structural);
+    assert_eq!(run(Rules::Improved, &moved(), &e).class, Class::Actuator);
 }
 
 #[test]

@@ -15,8 +15,6 @@ use fdi_pipeline::{
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
-use crate::inputs::good_csv;
-
 fn runner(cases: u32, seed: u8) -> TestRunner {
     TestRunner::new_with_rng(
         Config {
@@ -198,7 +196,8 @@ fn arbitrary_bytes_never_panic_the_csv_reader() {
 #[test]
 fn mutated_csv_files_never_panic_the_reader() {
     let dir = tempfile::tempdir().unwrap();
-    let good = good_csv().into_bytes();
+    // A real test file of the examples: 500 rows, 3 inputs, 5 outputs.
+    let good = fs::read(examples().join("healthy/test-001.csv")).unwrap();
     runner(400, 22)
         .run(&proptest::collection::vec(edit(), 1..4), |edits| {
             let bytes = edits.iter().fold(good.clone(), |b, e| apply(&b, e));

@@ -1,0 +1,248 @@
+//! The error type of `fdi-data`: what went wrong, and where (the file, and the line when
+//! there is one).
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// What can go wrong reading test records.
+#[derive(Debug, thiserror::Error)]
+pub enum DataError {
+    /// A file could not be opened or read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Unreadable {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A directory could not be listed.
+    #[error("{}: cannot read the directory: {source}", path.display())]
+    UnreadableDirectory {
+        /// The directory.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A directory holds no `.csv` file.
+    #[error("{}: no .csv files in the directory", path.display())]
+    NoCsvFiles {
+        /// The directory.
+        path: PathBuf,
+    },
+    /// A CSV file is malformed.
+    #[error("{}{}: {problem}", path.display(), line.map_or(String::new(), |l| format!(":{l}")))]
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// The line (1-based), when the problem has one.
+        line: Option<u64>,
+        /// What is wrong.
+        problem: CsvProblem,
+    },
+    /// A test asked for beyond the end of a source.
+    #[error("no test {} (the source holds {count})", index + 1)]
+    NoTest {
+        /// The test asked for (0-based).
+        index: usize,
+        /// How many the source holds.
+        count: usize,
+    },
+    /// A source of another kind could not give a test; its own words.
+    #[error("{name}: {reason}")]
+    Source {
+        /// The test, as the source names it.
+        name: String,
+        /// What went wrong.
+        reason: String,
+    },
+}
+
+/// Result alias of this crate.
+pub type Result<T, E = DataError> = std::result::Result<T, E>;
+
+/// A channel's role, as messages name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// A recorded command (`u1`, `u2`, ...).
+    Input,
+    /// A measured response (`y1`, `y2`, ...).
+    Output,
+}
+
+impl Role {
+    /// The prefix of the role's numbered columns.
+    pub fn prefix(self) -> char {
+        match self {
+            Role::Input => 'u',
+            Role::Output => 'y',
+        }
+    }
+}
+
+impl fmt::Display for Role {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Role::Input => "input",
+            Role::Output => "output",
+        })
+    }
+}
+
+/// What is wrong with a CSV test file. Column names and cells are shown on one line and cut
+/// at 40 characters.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CsvProblem {
+    /// No bytes, or a header of empty names only.
+    #[error("the file is empty")]
+    Empty,
+    /// NUL bytes: not text.
+    #[error("the file holds binary data (NUL bytes), not CSV text")]
+    Binary,
+    /// Lines end in CR alone.
+    #[error("lines end in a bare CR (old Mac style); convert them to LF or CRLF")]
+    BareCr,
+    /// The header is not UTF-8.
+    #[error("the header is not UTF-8 text (is this a CSV file?)")]
+    HeaderNotUtf8,
+    /// The header could not be parsed.
+    #[error("cannot read the header: {reason}")]
+    Header {
+        /// The CSV reader's words.
+        reason: String,
+    },
+    /// Two columns are named `time` (or `t`).
+    #[error("the header has two time columns")]
+    TwoTimeColumns,
+    /// No column is named `time` (or `t`).
+    #[error("no `time` column in the header")]
+    NoTimeColumn,
+    /// An empty list of column names was given.
+    #[error("no {role} columns were named")]
+    NoneNamed {
+        /// Inputs or outputs.
+        role: Role,
+    },
+    /// A named column is not in the header.
+    #[error("no column `{}` (named as an {role})", shown(name))]
+    NamedColumnAbsent {
+        /// The name given.
+        name: String,
+        /// Inputs or outputs.
+        role: Role,
+    },
+    /// A named column appears more than once in the header.
+    #[error("column `{}` appears {times} times", shown(name))]
+    NamedColumnRepeated {
+        /// The name given.
+        name: String,
+        /// How often it appears.
+        times: usize,
+    },
+    /// No numbered columns of a role (`u1`, `u2`, ...).
+    #[error("no {role} columns ({p}1, {p}2, ...) in the header", p = role.prefix())]
+    NoNumberedColumns {
+        /// Inputs or outputs.
+        role: Role,
+    },
+    /// A numbered column appears twice.
+    #[error("column {}{number} appears twice", role.prefix())]
+    NumberedColumnTwice {
+        /// Inputs or outputs.
+        role: Role,
+        /// Its number (1-based).
+        number: usize,
+    },
+    /// A number is skipped in a role's numbered columns.
+    #[error("column {}{number} is missing", role.prefix())]
+    NumberedColumnMissing {
+        /// Inputs or outputs.
+        role: Role,
+        /// The first number missing (1-based).
+        number: usize,
+    },
+    /// The time column was also named as a channel.
+    #[error("column `{}` cannot be both time and a channel", shown(name))]
+    TimeIsChannel {
+        /// The column.
+        name: String,
+    },
+    /// A column was named as an input and as an output.
+    #[error("column `{}` is both an input and an output", shown(name))]
+    InputAndOutput {
+        /// The column.
+        name: String,
+    },
+    /// A row's field count differs from the header's.
+    #[error("{found} fields where the header has {expected}")]
+    FieldCount {
+        /// The header's.
+        expected: usize,
+        /// The row's.
+        found: usize,
+    },
+    /// A row is not UTF-8.
+    #[error("not UTF-8 text")]
+    NotUtf8,
+    /// Any other complaint of the CSV reader.
+    #[error("{reason}")]
+    Unparsable {
+        /// The CSV reader's words.
+        reason: String,
+    },
+    /// A cell holds bytes that are not text.
+    #[error("column `{}` holds bytes that are not text", shown(column))]
+    NotText {
+        /// The column.
+        column: String,
+    },
+    /// A cell is not a number.
+    #[error("column `{}` holds '{}', not a number", shown(column), shown(text))]
+    NotANumber {
+        /// The column.
+        column: String,
+        /// The cell.
+        text: String,
+    },
+    /// A cell is NaN or infinite.
+    #[error("column `{}` holds {}", shown(column), shown(text))]
+    NonFinite {
+        /// The column.
+        column: String,
+        /// The cell.
+        text: String,
+    },
+    /// The time column goes back or stands still.
+    #[error("the time column does not increase: {time} s after {previous} s")]
+    TimeNotIncreasing {
+        /// This row's time (s).
+        time: f64,
+        /// The previous row's (s).
+        previous: f64,
+    },
+    /// Fewer than two data rows.
+    #[error("{rows} data rows; a test needs at least 2 samples")]
+    TooFewRows {
+        /// The rows found.
+        rows: usize,
+    },
+    /// A time step differs from the median step by more than
+    /// [`TIME_TOLERANCE`](crate::TIME_TOLERANCE).
+    #[error(
+        "the time column is not uniform: a step of {step} s where the median step is {median} s"
+    )]
+    NotUniform {
+        /// The step (s).
+        step: f64,
+        /// The median step (s).
+        median: f64,
+    },
+}
+
+/// A cell or name as an error message shows it: on one line, at most 40 characters.
+pub(crate) fn shown(text: &str) -> String {
+    let mut out: String = text.chars().take(40).flat_map(char::escape_debug).collect();
+    if text.chars().count() > 40 {
+        out.push_str("...");
+    }
+    out
+}

@@ -1,0 +1,44 @@
+//! Test records and where they come from: the ground level of `fdi`.
+//!
+//! A [`TestRecord`] is one vibration test: the recorded commands (samples x inputs), the
+//! measured responses (samples x outputs) and the sample interval. A [`RecordSource`] hands
+//! out the records of a data set one at a time, so that no command needs a whole data set in
+//! memory: a directory of CSV files ([`CsvDirectory`]), records in memory, or (in
+//! `fdi-pipeline`) a simulator. [`read_test`] reads one CSV file, streaming it, and
+//! [`to_csv`] writes one in the same layout. Every error is a [`DataError`] that names the
+//! file, the line when there is one, and what is wrong ([`CsvProblem`]).
+//!
+//! The simulator (`fdi-structure`), the pipeline, the command line and xtask use this crate;
+//! the analysis crates (`fdi-era` to `fdi-expert`) work on borrowed matrices and do not.
+//!
+//! ```
+//! use fdi_data::{Columns, RecordSource, TestRecord, read_test, to_csv};
+//! use faer::Mat;
+//!
+//! let record = TestRecord {
+//!     index: 0,
+//!     dt: 0.01,
+//!     inputs: Mat::from_fn(4, 1, |k, _| k as f64),
+//!     outputs: Mat::from_fn(4, 2, |k, i| (k * (i + 1)) as f64 * 0.5),
+//! };
+//! let dir = tempfile::tempdir()?;
+//! let path = dir.path().join("test-001.csv");
+//! std::fs::write(&path, to_csv(&record, None))?;
+//! let back = read_test(&path, &Columns::default(), 0)?;
+//! assert_eq!(back.outputs, record.outputs);
+//! assert!((back.dt - 0.01).abs() < 1e-15);
+//! assert_eq!(vec![record].load(0)?.samples(), 4);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod error;
+mod read;
+mod record;
+mod source;
+mod write;
+
+pub use error::{CsvProblem, DataError, Result, Role};
+pub use read::{Columns, CsvDirectory, TIME_TOLERANCE, read_test};
+pub use record::TestRecord;
+pub use source::RecordSource;
+pub use write::to_csv;

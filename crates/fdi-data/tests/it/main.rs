@@ -1,0 +1,5 @@
+//! Integration tests of `fdi-data`.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+mod read;
+mod roundtrip;
