@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use fdi_expert::Class;
+use fdi_expert::{Class, Coefficient};
 use fdi_pipeline::Silent;
 use fdi_pipeline::study::{self, StudyConfig, StudyResult};
 use serde_json::json;
@@ -60,15 +60,6 @@ struct PaperRow {
     values: [f64; 6],
     diagnosis: String,
 }
-
-pub(crate) const KEYS: [&str; 6] = [
-    "a_dis_chg",
-    "b_dis_chg",
-    "c_dis_chg",
-    "n_cc",
-    "c_disrow_peak",
-    "f_chg",
-];
 
 fn paper_table(root: &Path) -> Result<BTreeMap<(String, String), PaperRow>> {
     let path = root.join("fixtures/reference/table2.csv");
@@ -143,17 +134,14 @@ pub fn run(args: &[String]) -> Result<()> {
                 json!({
                     "system": c.system,
                     "case": c.case,
-                    "coefficients": {
-                        "a_dis_chg": k.a_dis_chg, "b_dis_chg": k.b_dis_chg, "c_dis_chg": k.c_dis_chg,
-                        "n_cc": k.n_cc, "c_disrow_peak": k.c_disrow_peak, "f_chg": k.f_chg,
-                    },
+                    "coefficients": k.to_json(),
                     "n_cc_relative": k.n_cc_healthy.map(|h| k.n_cc / h),
                     "diagnosis": {"class": d.class, "sensor": d.sensor.map(|s| s + 1), "detail": d.detail},
                     "evidence": c.report.gains,
                     "trace": d.trace,
                     "paper": paper.map(|p| {
                         let mut m = serde_json::Map::new();
-                        for (key, v) in KEYS.iter().zip(p.values) {
+                        for (key, v) in Coefficient::ALL.iter().map(|c| c.key()).zip(p.values) {
                             m.insert(key.to_string(), json!(v));
                         }
                         m.insert("diagnosis".into(), json!(p.diagnosis));
@@ -188,15 +176,26 @@ fn agrees(c: &study::CaseResult, paper: Option<&PaperRow>) -> bool {
 /// The six coefficients of a report, n_cc relative to the healthy baseline.
 pub(crate) fn coefficient_values(report: &fdi_pipeline::Report) -> [f64; 6] {
     let k = &report.comparison.coefficients;
-    let rel = k.n_cc_healthy.map_or(k.n_cc, |h| k.n_cc / h);
-    [
-        k.a_dis_chg,
-        k.b_dis_chg,
-        k.c_dis_chg,
-        rel,
-        k.c_disrow_peak,
-        k.f_chg,
-    ]
+    k.named().map(|(c, v)| match (c, k.n_cc_healthy) {
+        (Coefficient::NCc, Some(h)) => v / h,
+        _ => v,
+    })
+}
+
+/// The header of a table of the six: system, case, then each coefficient's symbol (n_cc as
+/// `n_cc_label`) right-aligned in `width` columns.
+pub(crate) fn coefficient_header(case_width: usize, width: usize, n_cc_label: &str) -> String {
+    let mut s = format!("{:<7} {:<case_width$}", "system", "case");
+    for c in Coefficient::ALL {
+        let name = if c == Coefficient::NCc {
+            n_cc_label
+        } else {
+            c.symbol()
+        };
+        let _ = write!(s, " {name:>width$}");
+    }
+    s.push_str("  diagnosis");
+    s
 }
 
 fn render(
@@ -219,18 +218,7 @@ fn render(
         "each cell: measured / paper; n_cc is relative to the healthy baseline (paper: n_cc / 11.8)"
     );
     let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "{:<7} {:<17} {:>19} {:>19} {:>19} {:>19} {:>19} {:>19}  diagnosis",
-        "system",
-        "case",
-        "A_dis_chg",
-        "B_dis_chg",
-        "C_dis_chg",
-        "n_cc (rel.)",
-        "C_disrow_peak",
-        "f_chg"
-    );
+    let _ = writeln!(s, "{}", coefficient_header(17, 19, "n_cc (rel.)"));
     let mut agree = 0;
     for c in &result.cases {
         let measured = coefficient_values(&c.report);

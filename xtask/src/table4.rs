@@ -5,13 +5,13 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use fdi_expert::Class;
+use fdi_expert::{Class, Coefficient};
 use fdi_outlier::{CovarianceEstimator, HealthyScoring, StatsParams};
 use fdi_pipeline::Silent;
 use fdi_pipeline::study::{self, StudyConfig, StudyResult};
 use serde_json::json;
 
-use crate::table2::{KEYS, coefficient_values, sci};
+use crate::table2::{coefficient_header, coefficient_values, sci};
 use crate::workspace_root;
 
 struct Options {
@@ -123,16 +123,13 @@ pub fn run(args: &[String]) -> Result<()> {
                 let d = &c.report.diagnosis;
                 let (values, diagnosis) = &table[&c.case];
                 let mut p = serde_json::Map::new();
-                for (key, v) in KEYS.iter().zip(values) {
+                for (key, v) in Coefficient::ALL.iter().map(|c| c.key()).zip(values) {
                     p.insert(key.to_string(), json!(v));
                 }
                 p.insert("diagnosis".into(), json!(diagnosis));
                 json!({
                     "case": c.case,
-                    "coefficients": {
-                        "a_dis_chg": k.a_dis_chg, "b_dis_chg": k.b_dis_chg, "c_dis_chg": k.c_dis_chg,
-                        "n_cc": k.n_cc, "c_disrow_peak": k.c_disrow_peak, "f_chg": k.f_chg,
-                    },
+                    "coefficients": k.to_json(),
                     "diagnosis": {"class": d.class, "sensor": d.sensor.map(|s| s + 1), "detail": d.detail},
                     "paper": p,
                 })
@@ -180,11 +177,7 @@ fn render(result: &StudyResult, table: &BTreeMap<String, ([f64; 6], String)>) ->
         "each cell: measured / paper; n_cc here relative to the healthy baseline, the paper's absolute"
     );
     let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "{:<7} {:<21} {:>21} {:>21} {:>21} {:>21} {:>21} {:>21}  diagnosis",
-        "system", "case", "A_dis_chg", "B_dis_chg", "C_dis_chg", "n_cc", "C_disrow_peak", "f_chg"
-    );
+    let _ = writeln!(s, "{}", coefficient_header(21, 21, "n_cc"));
     let (mut agree, mut total) = (0, 0);
     for c in &result.cases {
         let measured = coefficient_values(&c.report);

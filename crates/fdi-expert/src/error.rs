@@ -6,9 +6,12 @@ pub enum ExpertError {
     /// A thresholds file is not valid TOML or has unknown keys.
     #[error("invalid thresholds: {0}")]
     Parse(String),
-    /// A threshold or coefficient is out of range.
+    /// A threshold or a rule name is out of range.
     #[error("{0}")]
     Invalid(String),
+    /// Coefficients or evidence that cannot be classified.
+    #[error(transparent)]
+    Vocab(#[from] fdi_vocab::VocabError),
 }
 
 /// Result alias of this crate.

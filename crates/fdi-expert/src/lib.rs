@@ -49,11 +49,9 @@
 //! # Ok::<(), fdi_expert::ExpertError>(())
 //! ```
 
-mod coefficients;
 mod detail;
 mod error;
 mod improved;
-pub mod one_based;
 mod paper;
 mod rule_tests;
 mod thresholds;
@@ -62,8 +60,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-pub use coefficients::{Coefficients, Evidence};
 pub use error::{ExpertError, Result};
+pub use fdi_vocab::{Coefficient, Coefficients, Evidence, one_based};
 pub use rule_tests::{RuleTest, RuleTests};
 pub use thresholds::Thresholds;
 

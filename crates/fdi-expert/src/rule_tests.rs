@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::{Coefficients, Evidence, Rules, Thresholds};
+use crate::{Coefficient, Coefficients, Evidence, Rules, Thresholds};
 
 /// One coefficient tested against its threshold, as the rules test it.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,25 +89,22 @@ impl RuleTests {
     pub fn new(c: &Coefficients, e: &Evidence, t: &Thresholds, rules: Rules) -> Self {
         let failure = "failure present";
         let improved = rules == Rules::Improved;
+        let above = |k: Coefficient, role: &'static str| {
+            RuleTest::new(k.symbol(), c.get(k), t.limit(k), true, role)
+        };
         let f_role = if improved {
             "failure present; structural if exceeded"
         } else {
             "structural if exceeded, else actuator"
         };
         Self {
-            a_dis_chg: RuleTest::new("A_dis_chg", c.a_dis_chg, t.a_dis_chg, true, failure),
-            b_dis_chg: RuleTest::new("B_dis_chg", c.b_dis_chg, t.b_dis_chg, true, failure),
-            c_dis_chg: RuleTest::new("C_dis_chg", c.c_dis_chg, t.c_dis_chg, true, failure),
-            c_disrow_peak: RuleTest::new(
-                "C_disrow_peak",
-                c.c_disrow_peak,
-                t.c_disrow_peak,
-                true,
-                "sensor failure",
-            ),
+            a_dis_chg: above(Coefficient::ADisChg, failure),
+            b_dis_chg: above(Coefficient::BDisChg, failure),
+            c_dis_chg: above(Coefficient::CDisChg, failure),
+            c_disrow_peak: above(Coefficient::CDisrowPeak, "sensor failure"),
             f_chg: match c.f_chg_median.filter(|_| improved) {
                 Some(v) => RuleTest::new("f_chg (medians)", v, t.f_chg, true, f_role),
-                None => RuleTest::new("f_chg", c.f_chg, t.f_chg, true, f_role),
+                None => above(Coefficient::FChg, f_role),
             },
             n_cc: match c.n_cc_healthy {
                 Some(h) => RuleTest::new(
@@ -117,7 +114,13 @@ impl RuleTests {
                     false,
                     "single-input actuator dead",
                 ),
-                None => RuleTest::new("n_cc", c.n_cc, t.n_cc, false, "single-input actuator dead"),
+                None => RuleTest::new(
+                    Coefficient::NCc.symbol(),
+                    c.n_cc,
+                    t.n_cc,
+                    false,
+                    "single-input actuator dead",
+                ),
             },
             gain_deviation: e.largest_deviation().filter(|_| improved).map(|d| {
                 RuleTest::new(

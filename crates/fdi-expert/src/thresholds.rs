@@ -4,6 +4,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::Coefficient;
 use crate::error::{ExpertError, Result};
 
 /// Decision limits. The defaults are the paper's Table 3.
@@ -75,22 +76,29 @@ impl Thresholds {
             .map_err(|e| ExpertError::Parse(format!("{}: {e}", path.display())))
     }
 
+    /// The limit of one of the six coefficients (n_cc: the absolute one).
+    pub fn limit(&self, which: Coefficient) -> f64 {
+        match which {
+            Coefficient::ADisChg => self.a_dis_chg,
+            Coefficient::BDisChg => self.b_dis_chg,
+            Coefficient::CDisChg => self.c_dis_chg,
+            Coefficient::NCc => self.n_cc,
+            Coefficient::CDisrowPeak => self.c_disrow_peak,
+            Coefficient::FChg => self.f_chg,
+        }
+    }
+
     /// Checks that every limit is finite and positive.
     pub fn validate(self) -> Result<Self> {
-        let named = [
-            ("a_dis_chg", self.a_dis_chg),
-            ("b_dis_chg", self.b_dis_chg),
-            ("c_dis_chg", self.c_dis_chg),
-            ("c_disrow_peak", self.c_disrow_peak),
-            ("f_chg", self.f_chg),
-            ("n_cc", self.n_cc),
+        let six = Coefficient::ALL.map(|c| (c.key(), self.limit(c)));
+        let others = [
             ("n_cc_relative", self.n_cc_relative),
             ("dead_gain", self.dead_gain),
             ("gain_deviation", self.gain_deviation),
             ("misfit_chg", self.misfit_chg),
             ("clean_misfit", self.clean_misfit),
         ];
-        for (name, v) in named {
+        for (name, v) in six.into_iter().chain(others) {
             if !(v.is_finite() && v > 0.0) {
                 return Err(ExpertError::Invalid(format!(
                     "threshold {name} is {v}; it must be finite and positive"

@@ -53,7 +53,7 @@ mod modes;
 mod observation;
 mod slot;
 
-use fdi_expert::Coefficients;
+use fdi_vocab::Coefficients;
 use serde::{Deserialize, Serialize};
 
 pub use error::{OutlierError, Result};

@@ -52,17 +52,13 @@ impl Report {
             scan(name, values.into_iter().flatten())
         }
         let c = &self.comparison.coefficients;
-        let named = [
-            ("A_dis_chg", c.a_dis_chg),
-            ("B_dis_chg", c.b_dis_chg),
-            ("C_dis_chg", c.c_dis_chg),
-            ("n_cc", c.n_cc),
-            ("C_disrow_peak", c.c_disrow_peak),
-            ("f_chg", c.f_chg),
-            ("healthy n_cc", c.n_cc_healthy.unwrap_or(0.0)),
-        ];
-        if let Some((name, _)) = named.iter().find(|(_, v)| !v.is_finite()) {
-            return Some((*name).to_string());
+        let named = c
+            .named()
+            .map(|(k, v)| (k.symbol(), v))
+            .into_iter()
+            .chain([("healthy n_cc", c.n_cc_healthy.unwrap_or(0.0))]);
+        if let Some((name, _)) = named.into_iter().find(|(_, v)| !v.is_finite()) {
+            return Some(name.to_string());
         }
         let discordances = |which: &str, d: &Discordances| {
             scan(&format!("{which} A discordances"), d.a.iter().flatten())

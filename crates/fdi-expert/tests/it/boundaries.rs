@@ -1,4 +1,5 @@
 use fdi_expert::{Class, Coefficients, Evidence, ExpertError, Thresholds, diagnose};
+use fdi_vocab::VocabError;
 
 /// A healthy set of coefficients: everything at 1.
 fn healthy() -> Coefficients {
@@ -159,9 +160,12 @@ fn bad_coefficients_are_errors_not_verdicts() {
     c.f_chg = f64::NAN;
     assert!(matches!(
         diagnose(&c, &Evidence::inputs(3), &Thresholds::default()),
-        Err(ExpertError::Invalid(_))
+        Err(ExpertError::Vocab(VocabError::Coefficient { name: "f_chg", value })) if value.is_nan()
     ));
-    assert!(diagnose(&healthy(), &Evidence::inputs(0), &Thresholds::default()).is_err());
+    assert!(matches!(
+        diagnose(&healthy(), &Evidence::inputs(0), &Thresholds::default()),
+        Err(ExpertError::Vocab(VocabError::NoInputs))
+    ));
     let parsed = Coefficients::from_json_str(
         r#"{"a_dis_chg": 1.09, "b_dis_chg": 1.23, "c_dis_chg": 1.17, "n_cc": 11.8,
             "c_disrow_peak": 1.0, "f_chg": 1.07, "c_disrow_peak_row": 1}"#,

@@ -1,9 +1,68 @@
-//! The coefficients of Table 1 and the further evidence the rules may use.
+//! The coefficients of Table 1, their names, and the further evidence the rules may use.
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{ExpertError, Result};
+use crate::error::{Result, VocabError};
 use crate::one_based;
+
+/// One of the six coefficients of the paper's Table 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Coefficient {
+    /// A_dis_chg (Eq. 5).
+    ADisChg,
+    /// B_dis_chg (Eq. 6).
+    BDisChg,
+    /// C_dis_chg (Eq. 7).
+    CDisChg,
+    /// n_cc.
+    NCc,
+    /// C_disrow_peak (Eqs. 8-10).
+    CDisrowPeak,
+    /// f_chg (Eq. 11).
+    FChg,
+}
+
+impl Coefficient {
+    /// The six, in the order of the paper's tables.
+    pub const ALL: [Coefficient; 6] = [
+        Coefficient::ADisChg,
+        Coefficient::BDisChg,
+        Coefficient::CDisChg,
+        Coefficient::NCc,
+        Coefficient::CDisrowPeak,
+        Coefficient::FChg,
+    ];
+
+    /// The key in JSON, TOML and field names: `a_dis_chg`, ...
+    pub fn key(self) -> &'static str {
+        match self {
+            Coefficient::ADisChg => "a_dis_chg",
+            Coefficient::BDisChg => "b_dis_chg",
+            Coefficient::CDisChg => "c_dis_chg",
+            Coefficient::NCc => "n_cc",
+            Coefficient::CDisrowPeak => "c_disrow_peak",
+            Coefficient::FChg => "f_chg",
+        }
+    }
+
+    /// The paper's symbol, as tables and traces print it: `A_dis_chg`, ...
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Coefficient::ADisChg => "A_dis_chg",
+            Coefficient::BDisChg => "B_dis_chg",
+            Coefficient::CDisChg => "C_dis_chg",
+            Coefficient::NCc => "n_cc",
+            Coefficient::CDisrowPeak => "C_disrow_peak",
+            Coefficient::FChg => "f_chg",
+        }
+    }
+}
+
+impl std::fmt::Display for Coefficient {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.symbol())
+    }
+}
 
 /// The coefficients of the paper's Table 1, with the two facts the rules need besides.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -38,31 +97,52 @@ pub struct Coefficients {
 impl Coefficients {
     /// Reads coefficients from JSON text (keys as the field names).
     pub fn from_json_str(text: &str) -> Result<Self> {
-        serde_json::from_str(text).map_err(|e| ExpertError::Parse(e.to_string()))
+        serde_json::from_str(text).map_err(|e| VocabError::Parse {
+            reason: e.to_string(),
+        })
     }
 
-    pub(crate) fn check(&self) -> Result<()> {
-        let named = [
-            ("a_dis_chg", self.a_dis_chg),
-            ("b_dis_chg", self.b_dis_chg),
-            ("c_dis_chg", self.c_dis_chg),
-            ("n_cc", self.n_cc),
-            ("c_disrow_peak", self.c_disrow_peak),
-            ("f_chg", self.f_chg),
-        ];
-        for (name, v) in named
+    /// The value of one coefficient.
+    pub fn get(&self, which: Coefficient) -> f64 {
+        match which {
+            Coefficient::ADisChg => self.a_dis_chg,
+            Coefficient::BDisChg => self.b_dis_chg,
+            Coefficient::CDisChg => self.c_dis_chg,
+            Coefficient::NCc => self.n_cc,
+            Coefficient::CDisrowPeak => self.c_disrow_peak,
+            Coefficient::FChg => self.f_chg,
+        }
+    }
+
+    /// The six with their values, in table order: what every table, JSON and report lists.
+    pub fn named(&self) -> [(Coefficient, f64); 6] {
+        Coefficient::ALL.map(|c| (c, self.get(c)))
+    }
+
+    /// The six as a JSON object with their keys: `{"a_dis_chg": ..., ...}`.
+    pub fn to_json(&self) -> serde_json::Value {
+        let map: serde_json::Map<String, serde_json::Value> = self
+            .named()
+            .into_iter()
+            .map(|(k, v)| (k.key().to_string(), serde_json::Value::from(v)))
+            .collect();
+        serde_json::Value::Object(map)
+    }
+
+    /// Checks that every coefficient is finite and non-negative, and a healthy n_cc positive.
+    pub fn check(&self) -> Result<()> {
+        let named = self.named().map(|(c, v)| (c.key(), v));
+        for (name, value) in named
             .into_iter()
             .chain(self.n_cc_healthy.map(|v| ("n_cc_healthy", v)))
             .chain(self.f_chg_median.map(|v| ("f_chg_median", v)))
         {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(ExpertError::Invalid(format!(
-                    "coefficient {name} is {v}; it must be finite and non-negative"
-                )));
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(VocabError::Coefficient { name, value });
             }
         }
         if self.n_cc_healthy == Some(0.0) {
-            return Err(ExpertError::Invalid("n_cc_healthy must be positive".into()));
+            return Err(VocabError::ZeroHealthyNcc);
         }
         Ok(())
     }
@@ -125,11 +205,11 @@ impl Evidence {
         beyond(&self.input_deviations, limit)
     }
 
-    pub(crate) fn check(&self) -> Result<()> {
+    /// Checks that there is an input and that every gain, deviation and misfit is finite (the
+    /// misfit also non-negative).
+    pub fn check(&self) -> Result<()> {
         if self.inputs == 0 {
-            return Err(ExpertError::Invalid(
-                "the system must have at least one input".into(),
-            ));
+            return Err(VocabError::NoInputs);
         }
         let values = self
             .output_gains
@@ -138,17 +218,13 @@ impl Evidence {
             .chain(&self.output_deviations)
             .chain(&self.input_deviations)
             .chain(&self.misfit_chg);
-        for v in values {
-            if !v.is_finite() {
-                return Err(ExpertError::Invalid(format!(
-                    "evidence value {v}; gains, deviations and misfit must be finite"
-                )));
+        for &value in values {
+            if !value.is_finite() {
+                return Err(VocabError::Evidence { value });
             }
         }
         if self.misfit_chg.is_some_and(|m| m < 0.0) {
-            return Err(ExpertError::Invalid(
-                "misfit_chg must be non-negative".into(),
-            ));
+            return Err(VocabError::NegativeMisfit);
         }
         Ok(())
     }
