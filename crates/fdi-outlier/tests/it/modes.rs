@@ -1,0 +1,209 @@
+//! Mode comparisons against closed forms: with the paper's estimator a mode's discordance is
+//! (f - mean)^2 / var over the healthy frequencies, so f_chg, its median form, the variance
+//! ratio and the shift over the scatter can be computed by hand.
+
+use faer::Mat;
+use fdi_outlier::{Baseline, Comparison, Discordances, ModeStatus, Observation, StatsParams};
+
+/// A small deterministic scatter in [-0.5, 0.5).
+fn noise(k: usize, salt: usize) -> f64 {
+    (((k * 7919 + salt * 104_729) % 1000) as f64) / 1000.0 - 0.5
+}
+
+/// 2 states, 1 input, 3 outputs; mode 1 at `f1`, mode 2 fixed at 5 Hz (no healthy scatter, so
+/// unusable: mode 1 alone enters f_chg); B scaled by `b_gain`.
+fn obs(k: usize, f1: Option<f64>, b_gain: f64) -> Observation {
+    let a = Mat::from_fn(2, 2, |i, j| {
+        0.5 + 0.1 * (i + j) as f64 + 0.01 * noise(k, i * 2 + j)
+    });
+    let b = Mat::from_fn(2, 1, |i, _| b_gain * (1.0 + 0.01 * noise(k, 10 + i)));
+    let c = Mat::from_fn(3, 2, |i, j| 1.0 + 0.01 * noise(k, 20 + i * 2 + j));
+    Observation::new(a, b, c, vec![f1, Some(5.0)], 3.0)
+}
+
+const HEALTHY: [f64; 8] = [2.0, 2.01, 1.99, 2.004, 1.997, 2.002, 1.993, 2.006];
+
+fn baseline() -> Baseline {
+    let healthy: Vec<Observation> = (0..HEALTHY.len())
+        .map(|k| obs(k, Some(HEALTHY[k]), 1.0))
+        .collect();
+    Baseline::fit(&healthy, &StatsParams::paper()).unwrap()
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+fn var(v: &[f64]) -> f64 {
+    let m = mean(v);
+    v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    }
+}
+
+fn compare(freqs: &[f64], excitation: &[Option<f64>]) -> Comparison {
+    let current: Vec<Observation> = freqs
+        .iter()
+        .enumerate()
+        .map(|(k, f)| obs(100 + k, Some(*f), 1.0))
+        .collect();
+    baseline()
+        .compare_with_excitation(&current, excitation)
+        .unwrap()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * b.abs()
+}
+
+#[test]
+fn f_chg_its_median_form_and_the_mode_figures_follow_their_closed_forms() {
+    let (m, s2) = (mean(&HEALTHY), var(&HEALTHY));
+    let d = |f: f64| (f - m).powi(2) / s2;
+    let healthy_d: Vec<f64> = HEALTHY.iter().map(|f| d(*f)).collect();
+    // Shifted by about three healthy standard deviations, one far outlier; odd and even sets.
+    let sd = s2.sqrt();
+    for offsets in [&[3.0, 3.2, 2.9, 3.1, 10.0][..], &[3.0, 3.2, 2.9, 10.0][..]] {
+        let freqs: Vec<f64> = offsets.iter().map(|o| m + o * sd).collect();
+        let cmp = compare(&freqs, &[]);
+        let current_d: Vec<f64> = freqs.iter().map(|f| d(*f)).collect();
+        let k = &cmp.coefficients;
+        let mode = &cmp.modes[0];
+        assert_eq!(mode.status, ModeStatus::Included, "{offsets:?}");
+        assert_eq!(cmp.modes[1].status, ModeStatus::Unusable);
+        let f_chg = mean(&current_d) / mean(&healthy_d);
+        assert!(close(k.f_chg, f_chg), "{} vs {f_chg}", k.f_chg);
+        let f_median = median(&current_d) / median(&healthy_d);
+        let got = k.f_chg_median.unwrap();
+        assert!(close(got, f_median), "{got} vs {f_median}");
+        assert!(close(mode.discordance_ratio.unwrap(), f_chg));
+        assert!(close(mode.variance_ratio.unwrap(), var(&freqs) / s2));
+        let shift = (median(&freqs) - m).abs() / var(&freqs).sqrt();
+        assert!(close(mode.shift_over_scatter.unwrap(), shift));
+        assert!(close(mode.healthy_mean_hz, m) && close(mode.healthy_std_hz, sd));
+        assert!(close(mode.current_mean_hz.unwrap(), mean(&freqs)));
+    }
+}
+
+#[test]
+fn identical_current_estimates_have_no_scatter_to_measure_a_shift_by() {
+    let cmp = compare(&[2.1, 2.1, 2.1], &[]);
+    let mode = &cmp.modes[0];
+    assert_eq!(mode.variance_ratio, Some(0.0));
+    assert_eq!(mode.shift_over_scatter, None);
+    assert_eq!(mode.status, ModeStatus::Included);
+    assert!(cmp.coefficients.f_chg > 100.0);
+}
+
+#[test]
+fn small_sets_use_the_f_quantile_before_calling_a_mode_poorly_excited() {
+    let (m, sd) = (mean(&HEALTHY), var(&HEALTHY).sqrt());
+    // Three current estimates centred on the healthy mean, scattering about 3.5 times as much
+    // (variance ratio 12.25): above 4, below the 0.999 F quantile with (2, 7) degrees of
+    // freedom (21.69, scipy.stats.f.ppf), so a healthy small set is not called poorly excited.
+    let freqs = [m - 3.5 * sd, m, m + 3.5 * sd];
+    let cmp = compare(&freqs, &[]);
+    let ratio = cmp.modes[0].variance_ratio.unwrap();
+    assert!(ratio > 4.0 && ratio < 21.0, "{ratio}");
+    assert_eq!(cmp.modes[0].status, ModeStatus::Included);
+    // Twenty estimates scattering 5 times as much are beyond the quantile for (19, 7) degrees
+    // of freedom (12.99): poorly excited.
+    let many: Vec<f64> = (0..20)
+        .map(|k| m + 5.0 * sd * [-1.2, 0.0, 1.2][k % 3])
+        .collect();
+    let cmp = compare(&many, &[]);
+    assert_eq!(cmp.modes[0].status, ModeStatus::PoorlyExcited);
+}
+
+#[test]
+fn the_excitation_limits_are_strict() {
+    let (m, sd) = (mean(&HEALTHY), var(&HEALTHY).sqrt());
+    let scattered: Vec<f64> = (0..20)
+        .map(|k| m + 5.0 * sd * [-1.2, 0.0, 1.2][k % 3])
+        .collect();
+    let params = StatsParams::paper();
+    // At exactly the excited fraction the mode counts as fully excited: a scatter is a change.
+    let at_excited = compare(&scattered, &[Some(params.excited_fraction), None]);
+    assert_eq!(at_excited.modes[0].status, ModeStatus::Included);
+    let below = compare(&scattered, &[Some(0.5), None]);
+    assert_eq!(below.modes[0].status, ModeStatus::PoorlyExcited);
+    // At exactly the unexcited fraction the mode is still compared.
+    let steady = [m, m + 0.1 * sd, m - 0.1 * sd];
+    let at_unexcited = compare(&steady, &[Some(params.unexcited_fraction), None]);
+    assert_eq!(at_unexcited.modes[0].status, ModeStatus::Included);
+    let gone = compare(&steady, &[Some(0.05), None]);
+    assert_eq!(gone.modes[0].status, ModeStatus::Unexcited);
+}
+
+#[test]
+fn statuses_have_their_report_labels() {
+    let labels = [
+        (ModeStatus::Included, "compared"),
+        (ModeStatus::Missing, "missing"),
+        (ModeStatus::PoorlyExcited, "poorly excited"),
+        (ModeStatus::Unexcited, "unexcited"),
+        (ModeStatus::Unusable, "no healthy scatter"),
+    ];
+    for (status, label) in labels {
+        assert_eq!(status.label(), label);
+    }
+}
+
+#[test]
+fn the_excitation_fractions_must_be_ordered_within_zero_and_one() {
+    let mut p = StatsParams::paper();
+    assert!(p.validate().is_ok());
+    p.unexcited_fraction = 0.0;
+    assert!(p.validate().is_err());
+    let mut p = StatsParams::paper();
+    p.unexcited_fraction = p.excited_fraction;
+    assert!(p.validate().is_err());
+    let mut p = StatsParams::paper();
+    p.excited_fraction = 1.0;
+    assert!(p.validate().is_ok());
+    p.excited_fraction = 1.0 + 1e-9;
+    assert!(p.validate().is_err());
+}
+
+#[test]
+fn a_changed_input_column_moves_b_and_no_other_group() {
+    let healthy: Vec<Observation> = (0..40)
+        .map(|k| obs(k, Some(HEALTHY[k % 8] + 1e-4 * noise(k, 40)), 1.0))
+        .collect();
+    let base = Baseline::fit(&healthy, &StatsParams::robust()).unwrap();
+    let current: Vec<Observation> = (100..140)
+        .map(|k| obs(k, Some(HEALTHY[k % 8] + 1e-4 * noise(k, 40)), 1.3))
+        .collect();
+    let k = base.compare(&current).unwrap().coefficients;
+    assert!(k.b_dis_chg > 100.0, "{}", k.b_dis_chg);
+    assert!(
+        k.a_dis_chg < 3.0 && k.c_dis_chg < 3.0,
+        "{} {}",
+        k.a_dis_chg,
+        k.c_dis_chg
+    );
+}
+
+#[test]
+fn discordances_know_when_they_are_empty() {
+    assert!(Discordances::default().is_empty());
+    let d = Discordances {
+        a: vec![vec![1.0, 2.0]],
+        b: vec![vec![3.0, 4.0], vec![5.0, 6.0]],
+        c: vec![vec![7.0, 8.0]],
+        f: vec![],
+    };
+    assert!(!d.is_empty());
+    assert_eq!(d.sums(0), [1.0, 2.0]);
+    assert_eq!(d.sums(1), [8.0, 10.0]);
+    assert_eq!(d.sums(2), [7.0, 8.0]);
+}
