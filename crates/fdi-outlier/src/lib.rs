@@ -58,11 +58,15 @@ use serde::{Deserialize, Serialize};
 
 pub use error::{OutlierError, Result};
 pub use modes::{ModeComparison, ModeStatus};
-pub use observation::{Discordances, Observation};
+pub use observation::{Discordances, Group, Observation};
 pub use slot::{CovarianceEstimator, HealthyScoring, SlotModel};
 
-/// The four observation groups.
+/// The four observation groups, as messages name one of their slots (in the order of
+/// [`Baseline::slots`]: the three [`Group`]s, then the modes).
 pub const GROUPS: [&str; 4] = ["A row", "B column", "C row", "mode"];
+
+/// Where the modes' slot models stand in [`Baseline::slots`].
+pub const MODES: usize = 3;
 
 /// Statistics settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -208,16 +212,17 @@ impl Baseline {
         let n = healthy.len();
         let mut slots: [Vec<Option<SlotModel>>; 4] = Default::default();
         let mut disc = Discordances::default();
-        for g in 0..3 {
+        for g in Group::ALL {
             let per: Vec<Vec<Vec<f64>>> = healthy.iter().map(|o| o.slots(g)).collect();
             let count = per[0].len();
             for s in 0..count {
                 let samples: Vec<Vec<f64>> = per.iter().map(|o| o[s].clone()).collect();
-                let (model, fitted) = SlotModel::fit(&samples, params.covariance, GROUPS[g], s)?;
+                let (model, fitted) =
+                    SlotModel::fit(&samples, params.covariance, g.slot_name(), s)?;
                 let scores = fitted.healthy(&model, params.healthy);
                 check_finite(&scores)?;
-                group_mut(&mut disc, g).push(scores);
-                slots[g].push(Some(model));
+                disc.group_mut(g).push(scores);
+                slots[g.index()].push(Some(model));
             }
         }
         let modes = shape.3;
@@ -232,7 +237,7 @@ impl Baseline {
                 .collect();
             let samples: Vec<Vec<f64>> = present.iter().map(|(_, v)| v.clone()).collect();
             let fitted = if present.len() * 2 >= n.max(3) {
-                SlotModel::fit(&samples, params.covariance, GROUPS[3], i)
+                SlotModel::fit(&samples, params.covariance, GROUPS[MODES], i)
                     .ok()
                     .filter(|(m, _)| !m.kept.is_empty())
             } else {
@@ -245,7 +250,7 @@ impl Baseline {
                 }
             }
             disc.f.push(scores);
-            slots[3].push(fitted.map(|(m, _)| m));
+            slots[MODES].push(fitted.map(|(m, _)| m));
         }
         Ok(Self {
             params: *params,
@@ -261,18 +266,18 @@ impl Baseline {
     pub fn score(&self, observations: &[Observation]) -> Result<Discordances> {
         check_shapes(observations, self.shape)?;
         let mut disc = Discordances::default();
-        for g in 0..3 {
+        for g in Group::ALL {
             let per: Vec<Vec<Vec<f64>>> = observations.iter().map(|o| o.slots(g)).collect();
-            for (s, model) in self.slots[g].iter().enumerate() {
+            for (s, model) in self.slots[g.index()].iter().enumerate() {
                 let scores: Vec<f64> = per
                     .iter()
                     .map(|o| capped(model.as_ref().map_or(0.0, |m| m.discordance(&o[s]))))
                     .collect();
                 check_finite(&scores)?;
-                group_mut(&mut disc, g).push(scores);
+                disc.group_mut(g).push(scores);
             }
         }
-        for (i, model) in self.slots[3].iter().enumerate() {
+        for (i, model) in self.slots[MODES].iter().enumerate() {
             disc.f.push(
                 observations
                     .iter()
@@ -310,7 +315,7 @@ impl Baseline {
         }
         let disc = self.score(current)?;
         let h = &self.healthy;
-        let ratio = |g: usize| mean(&disc.sums(g)) / mean(&h.sums(g)).max(f64::MIN_POSITIVE);
+        let ratio = |g: Group| mean(&disc.sums(g)) / mean(&h.sums(g)).max(f64::MIN_POSITIVE);
         let c_disrow: Vec<f64> = disc.c.iter().map(|row| mean(row)).collect();
         let (c_disrow_peak, peak_row) = peak_ratio(&c_disrow);
         let mut notes = Vec::new();
@@ -331,9 +336,9 @@ impl Baseline {
             modes::compare(self, current, &disc, excitation, &mut notes);
         let n_cc_healthy = mean(&self.healthy_c_norms);
         let coefficients = Coefficients {
-            a_dis_chg: ratio(0),
-            b_dis_chg: ratio(1),
-            c_dis_chg: ratio(2),
+            a_dis_chg: ratio(Group::A),
+            b_dis_chg: ratio(Group::B),
+            c_dis_chg: ratio(Group::C),
             n_cc: mean(&current.iter().map(|o| o.c_norm).collect::<Vec<_>>()),
             c_disrow_peak,
             f_chg,
@@ -359,14 +364,6 @@ impl Baseline {
             current: disc,
             notes,
         })
-    }
-}
-
-fn group_mut(d: &mut Discordances, g: usize) -> &mut Vec<Vec<f64>> {
-    match g {
-        0 => &mut d.a,
-        1 => &mut d.b,
-        _ => &mut d.c,
     }
 }
 

@@ -204,7 +204,7 @@ fn comparison(
             Some(x) => x < params.excited_fraction,
             None => shift_over_scatter.is_none_or(|s| s <= params.shift_scatter),
         };
-    let status = if base.slots[3][i].is_none() {
+    let status = if base.slots[crate::MODES][i].is_none() {
         ModeStatus::Unusable
     } else if present_fraction < params.min_present_fraction || now.is_empty() {
         ModeStatus::Missing

@@ -65,18 +65,20 @@ impl Observation {
         }
     }
 
-    pub(crate) fn slots(&self, group: usize) -> Vec<Vec<f64>> {
+    /// The observation's slots of one matrix group: the rows of A, the columns of B or the
+    /// rows of C.
+    pub(crate) fn slots(&self, group: Group) -> Vec<Vec<f64>> {
+        let rows = |m: &Mat<f64>| -> Vec<Vec<f64>> {
+            (0..m.nrows())
+                .map(|i| m.row(i).iter().copied().collect())
+                .collect()
+        };
         match group {
-            0 => (0..self.a.nrows())
-                .map(|i| self.a.row(i).iter().copied().collect())
-                .collect(),
-            1 => (0..self.b.ncols())
+            Group::A => rows(&self.a),
+            Group::B => (0..self.b.ncols())
                 .map(|j| self.b.col(j).iter().copied().collect())
                 .collect(),
-            2 => (0..self.c.nrows())
-                .map(|i| self.c.row(i).iter().copied().collect())
-                .collect(),
-            _ => Vec::new(),
+            Group::C => rows(&self.c),
         }
     }
 
@@ -87,6 +89,33 @@ impl Observation {
             self.c.nrows(),
             self.frequencies.len(),
         )
+    }
+}
+
+/// A group of observation slots of the realization's matrices (the modes are the fourth
+/// group, handled apart: a mode may be missing in a realization).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Group {
+    /// The rows of A.
+    A,
+    /// The columns of B.
+    B,
+    /// The rows of C.
+    C,
+}
+
+impl Group {
+    /// The three, in the paper's order.
+    pub const ALL: [Group; 3] = [Group::A, Group::B, Group::C];
+
+    /// Where the group's slot models stand in [`crate::Baseline::slots`] (the modes' at 3).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// How messages name one of its slots.
+    pub fn slot_name(self) -> &'static str {
+        crate::GROUPS[self.index()]
     }
 }
 
@@ -114,13 +143,26 @@ impl Discordances {
         self.len() == 0
     }
 
-    /// Per realization, the sum over the slots of group `g` (0 = A, 1 = B, 2 = C).
-    pub fn sums(&self, g: usize) -> Vec<f64> {
-        let group = match g {
-            0 => &self.a,
-            1 => &self.b,
-            _ => &self.c,
-        };
+    /// The discordances of one matrix group, `[slot][realization]`.
+    pub fn group(&self, g: Group) -> &[Vec<f64>] {
+        match g {
+            Group::A => &self.a,
+            Group::B => &self.b,
+            Group::C => &self.c,
+        }
+    }
+
+    pub(crate) fn group_mut(&mut self, g: Group) -> &mut Vec<Vec<f64>> {
+        match g {
+            Group::A => &mut self.a,
+            Group::B => &mut self.b,
+            Group::C => &mut self.c,
+        }
+    }
+
+    /// Per realization, the sum over the slots of group `g`.
+    pub fn sums(&self, g: Group) -> Vec<f64> {
+        let group = self.group(g);
         (0..self.len())
             .map(|k| group.iter().map(|slot| slot[k]).sum())
             .collect()

@@ -4,10 +4,10 @@
 #[derive(Debug, thiserror::Error)]
 pub enum PipelineError {
     /// A test could not be processed.
-    #[error("{which} {name}: {message}")]
+    #[error("{side} {name}: {message}")]
     Record {
-        /// "healthy" or "current".
-        which: &'static str,
+        /// Healthy or current.
+        side: crate::Side,
         /// The test ("test 3", or its file).
         name: String,
         /// What went wrong.

@@ -63,6 +63,7 @@ pub use config::{
 pub use decimation::decimation;
 pub use error::{PipelineError, Result};
 pub use fdi_data::{Columns, CsvDirectory, RecordSource, TestRecord, read_test};
+pub use reduce::Side;
 pub use report::Report;
 pub use sizes::{SIZING_TESTS, Sizes};
 pub use source::{Progress, Silent, SimulatedSource};

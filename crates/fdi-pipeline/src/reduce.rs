@@ -14,19 +14,21 @@ use crate::{Pipeline, Progress, RecordSource, prepare};
 /// Appended to a constant-channel error in healthy data, where no fallback applies.
 pub(crate) const HEALTHY_CHANNELS: &str = "; a baseline needs every channel working";
 
-/// Which set a test belongs to.
+/// The set a test belongs to: the healthy baseline or the current state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Which {
+pub enum Side {
+    /// The healthy tests (the baseline).
     Healthy,
+    /// The tests of the structure's current state.
     Current,
 }
 
-impl Which {
-    pub(crate) fn name(self) -> &'static str {
-        match self {
-            Which::Healthy => "healthy",
-            Which::Current => "current",
-        }
+impl std::fmt::Display for Side {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Side::Healthy => "healthy",
+            Side::Current => "current",
+        })
     }
 }
 
@@ -50,7 +52,7 @@ struct Method<'a> {
     okid: Option<&'a Okid>,
     count: usize,
     lags: usize,
-    which: Which,
+    which: Side,
     decimation: usize,
 }
 
@@ -60,7 +62,7 @@ impl Pipeline {
     pub(crate) fn reduce(
         &self,
         source: &dyn RecordSource,
-        which: Which,
+        which: Side,
         sizes: &Sizes,
         lags: usize,
         progress: &dyn Progress,
@@ -77,10 +79,7 @@ impl Pipeline {
             which,
             decimation: sizes.decimation,
         };
-        progress.start(
-            &format!("{} tests: Markov parameters", which.name()),
-            source.len(),
-        );
+        progress.start(&format!("{} tests: Markov parameters", which), source.len());
         let out = (0..source.len())
             .into_par_iter()
             .map(|k| {
@@ -104,18 +103,18 @@ impl Pipeline {
     ) -> Result<Vec<Reduced>> {
         let which = method.which;
         let fail = |name: String, message: String| PipelineError::Record {
-            which: which.name(),
+            side: which,
             name,
             message,
         };
         let test = source.load(k)?;
         let prep = &self.config.preparation;
-        let augment = if which == Which::Healthy {
+        let augment = if which == Side::Healthy {
             prep.augment
         } else {
             0
         };
-        if which == Which::Healthy && (augment > 0 || method.okid.is_none()) {
+        if which == Side::Healthy && (augment > 0 || method.okid.is_none()) {
             // Noisy copies would hide a stuck channel, and impulse records are not checked by
             // OKID: check the test itself.
             check_healthy_channels(&test, method.okid.is_some())
@@ -166,7 +165,7 @@ type Identified = (MarkovParameters, DroppedChannels, Option<(usize, usize)>);
 fn identify(piece: &TestRecord, method: &Method<'_>) -> std::result::Result<Identified, String> {
     let record = Record::new(piece.dt, piece.inputs.as_ref(), piece.outputs.as_ref())
         .map_err(|e| e.to_string())?;
-    let current = method.which == Which::Current;
+    let current = method.which == Side::Current;
     match method.okid {
         Some(okid) if current => {
             let (e, dropped) = okid
@@ -219,7 +218,7 @@ fn check_healthy_channels(test: &TestRecord, okid: bool) -> std::result::Result<
 }
 
 /// Every piece has the first one's channels and sample interval.
-fn check_consistent(out: &[Reduced], source: &dyn RecordSource, which: Which) -> Result<()> {
+fn check_consistent(out: &[Reduced], source: &dyn RecordSource, which: Side) -> Result<()> {
     let Some(first) = out.first() else {
         return Ok(());
     };
@@ -229,7 +228,7 @@ fn check_consistent(out: &[Reduced], source: &dyn RecordSource, which: Which) ->
         if a.n_inputs() != b.n_inputs() || a.n_outputs() != b.n_outputs() {
             return Err(PipelineError::Mismatch(format!(
                 "{} {name} has {} inputs and {} outputs, {} has {} and {}",
-                which.name(),
+                which,
                 a.n_inputs(),
                 a.n_outputs(),
                 source.name(first.test),
@@ -240,7 +239,7 @@ fn check_consistent(out: &[Reduced], source: &dyn RecordSource, which: Which) ->
         if !crate::same_interval(a.dt(), b.dt()) {
             return Err(PipelineError::Mismatch(format!(
                 "{} {name} has sample interval {} s, {} has {} s",
-                which.name(),
+                which,
                 a.dt(),
                 source.name(first.test),
                 b.dt()
@@ -322,7 +321,7 @@ pub(crate) fn dropped_channel_warnings(reduced: &[Reduced]) -> Vec<String> {
 }
 
 /// A warning when some regressions had no unique solution.
-pub(crate) fn deficient_warning(reduced: &[Reduced], which: Which) -> Option<String> {
+pub(crate) fn deficient_warning(reduced: &[Reduced], which: Side) -> Option<String> {
     let hits: Vec<&Reduced> = reduced.iter().filter(|r| r.deficient.is_some()).collect();
     let (rank, unknowns) = hits.first()?.deficient?;
     let labels: Vec<&str> = hits.iter().map(|r| r.label.as_str()).collect();
@@ -330,7 +329,7 @@ pub(crate) fn deficient_warning(reduced: &[Reduced], which: Which) -> Option<Str
         "the OKID regression of {} {} had no unique solution (rank {rank} of {unknowns} \
          unknowns): noise-free data, or an observer order above what the data support; the \
          minimum-norm solution was used",
-        which.name(),
+        which,
         listed(&labels)
     ))
 }

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use crate::error::{PipelineError, Result};
 use crate::evidence::{input_psd, mode_excitation, spectrum_lags};
 use crate::gains::{Band, GainBaseline};
-use crate::reduce::{Reduced, Which, deficient_warning, dropped_channel_warnings, in_order};
+use crate::reduce::{Reduced, Side, deficient_warning, dropped_channel_warnings, in_order};
 use crate::sizes::Sizes;
 use crate::{
     BASELINE_FORMAT_VERSION, Baseline, Pipeline, PipelineConfig, Progress, RecordSource,
@@ -53,16 +53,16 @@ impl Pipeline {
         order: usize,
         hankel: HankelSize,
         aligner: &Aligner,
-        which: Which,
+        which: Side,
         progress: &dyn Progress,
     ) -> Result<Observed> {
         let era = hankel.era(OrderSelection::Fixed(order)).check()?;
         let fail = |k: usize, e: &dyn std::fmt::Display| PipelineError::Record {
-            which: which.name(),
+            side: which,
             name: reduced[k].label.clone(),
             message: e.to_string(),
         };
-        progress.start(&format!("{} tests: ERA", which.name()), reduced.len());
+        progress.start(&format!("{} tests: ERA", which), reduced.len());
         let realizations = reduced
             .par_iter()
             .enumerate()
@@ -75,7 +75,7 @@ impl Pipeline {
         progress.finish();
         let realizations = in_order(realizations)?;
         progress.start(
-            &format!("{} tests: alignment and modes", which.name()),
+            &format!("{} tests: alignment and modes", which),
             reduced.len(),
         );
         let out = realizations
@@ -117,7 +117,7 @@ impl Pipeline {
             return Err(PipelineError::Mismatch(format!(
                 "no {} realization can be brought into the reference's coordinates (every \
                  similarity transform is singular)",
-                which.name()
+                which
             )));
         }
         let mut warnings: Vec<String> = (!unaligned.is_empty())
@@ -127,7 +127,7 @@ impl Pipeline {
                      similarity transform) and were left out of the matrix statistics: {}",
                     unaligned.len(),
                     out.len(),
-                    which.name(),
+                    which,
                     crate::reduce::listed(&unaligned)
                 )
             })
@@ -211,7 +211,7 @@ impl Pipeline {
         progress.finish();
         let sizes = sizes?;
         let lags = spectrum_lags(sizes.hankel.span());
-        let reduced = self.reduce(healthy, Which::Healthy, &sizes, lags, progress)?;
+        let reduced = self.reduce(healthy, Side::Healthy, &sizes, lags, progress)?;
         if reduced.len() < 3 {
             return Err(PipelineError::Mismatch(format!(
                 "{} healthy realizations; at least 3 are needed for statistics (more tests, \
@@ -242,14 +242,14 @@ impl Pipeline {
         let (reference, order_rule, mut warnings) =
             self.reference(&sizes, &reduced, &reference_markov)?;
         let order = reference.order();
-        warnings.extend(deficient_warning(&reduced, Which::Healthy));
+        warnings.extend(deficient_warning(&reduced, Side::Healthy));
         let aligner = Aligner::new(&reference, self.alignment(sizes.hankel.stride))?;
         let (observed, unaligned) = self.observe(
             &reduced,
             order,
             sizes.hankel,
             &aligner,
-            Which::Healthy,
+            Side::Healthy,
             progress,
         )?;
         warnings.extend(unaligned);
@@ -318,7 +318,7 @@ impl Pipeline {
             return Err(PipelineError::Mismatch("no current tests".into()));
         }
         let lags = baseline.input_autocorrelation.nrows() - 1;
-        let reduced = self.reduce(current, Which::Current, &baseline.sizes, lags, progress)?;
+        let reduced = self.reduce(current, Side::Current, &baseline.sizes, lags, progress)?;
         let first = &reduced[0].markov;
         if first.n_inputs() != baseline.inputs || first.n_outputs() != baseline.outputs {
             return Err(PipelineError::Mismatch(format!(
@@ -346,7 +346,7 @@ impl Pipeline {
             baseline.order,
             baseline.sizes.hankel,
             &aligner,
-            Which::Current,
+            Side::Current,
             progress,
         )?;
         let (observations, conditions): (Vec<Observation>, Vec<f64>) = observed.into_iter().unzip();
@@ -376,7 +376,7 @@ impl Pipeline {
         let mut warnings = baseline.warnings.clone();
         warnings.extend(unaligned);
         warnings.extend(dropped_channel_warnings(&reduced));
-        warnings.extend(deficient_warning(&reduced, Which::Current));
+        warnings.extend(deficient_warning(&reduced, Side::Current));
         let ill = conditions
             .iter()
             .filter(|c| **c > CONDITION_WARNING)
@@ -460,7 +460,7 @@ fn mean_autocorrelation(reduced: &[Reduced]) -> Mat<f64> {
 fn set_aside_outlying(
     aligned: Vec<(Observation, f64)>,
     labels: &[&str],
-    which: Which,
+    which: Side,
 ) -> (Vec<(Observation, f64)>, Option<String>) {
     let conditions: Vec<f64> = aligned.iter().map(|(_, c)| *c).collect();
     let outlying = outlying(&conditions);
@@ -476,7 +476,7 @@ fn set_aside_outlying(
          transform's error: {}",
         outlying.len(),
         aligned.len(),
-        which.name(),
+        which,
         crate::gains::median(&conditions),
         crate::reduce::listed(&names)
     );

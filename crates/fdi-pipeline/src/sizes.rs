@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{PipelineError, Result};
-use crate::reduce::Which;
+use crate::reduce::Side;
 use crate::{MarkovMethod, Pipeline, RecordSource, prepare};
 
 /// The sizes are chosen on at most this many healthy tests, spread over the set: enough to
@@ -147,7 +147,7 @@ impl Pipeline {
             None => {
                 let choice = choose_hankel(&trial.markovs, Some(band)).map_err(|e| {
                     PipelineError::Record {
-                        which: "healthy",
+                        side: Side::Healthy,
                         name: raw[0].0.clone(),
                         message: e.to_string(),
                     }
@@ -175,7 +175,7 @@ impl Pipeline {
             .map(|(name, t)| (name.clone(), crate::decimation::decimate(t, decimation)))
             .collect();
         let fail = |k: usize, message: String| PipelineError::Record {
-            which: "healthy",
+            side: Side::Healthy,
             name: tests[k].0.clone(),
             message,
         };
@@ -258,7 +258,7 @@ impl Pipeline {
             .into_iter()
             .map(|k| {
                 let fail = |message: String| PipelineError::Record {
-                    which: Which::Healthy.name(),
+                    side: Side::Healthy,
                     name: source.name(k),
                     message,
                 };

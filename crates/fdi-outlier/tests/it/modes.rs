@@ -3,7 +3,9 @@
 //! ratio and the shift over the scatter can be computed by hand.
 
 use faer::Mat;
-use fdi_outlier::{Baseline, Comparison, Discordances, ModeStatus, Observation, StatsParams};
+use fdi_outlier::{
+    Baseline, Comparison, Discordances, Group, ModeStatus, Observation, StatsParams,
+};
 
 /// A small deterministic scatter in [-0.5, 0.5).
 fn noise(k: usize, salt: usize) -> f64 {
@@ -203,7 +205,7 @@ fn discordances_know_when_they_are_empty() {
         f: vec![],
     };
     assert!(!d.is_empty());
-    assert_eq!(d.sums(0), [1.0, 2.0]);
-    assert_eq!(d.sums(1), [8.0, 10.0]);
-    assert_eq!(d.sums(2), [7.0, 8.0]);
+    assert_eq!(d.sums(Group::A), [1.0, 2.0]);
+    assert_eq!(d.sums(Group::B), [8.0, 10.0]);
+    assert_eq!(d.sums(Group::C), [7.0, 8.0]);
 }
