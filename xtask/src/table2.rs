@@ -18,7 +18,7 @@ pub struct Options {
     pub config: Option<PathBuf>,
     pub json: Option<PathBuf>,
     pub figures: Option<PathBuf>,
-    pub stats: Option<String>,
+    pub stats: Option<fdi_outlier::StatsPreset>,
     pub realizations: Option<usize>,
     pub rules: Option<fdi_expert::Rules>,
 }
@@ -42,7 +42,7 @@ impl Options {
                 "--config" => o.config = Some(PathBuf::from(value()?)),
                 "--json" => o.json = Some(PathBuf::from(value()?)),
                 "--figures" => o.figures = Some(PathBuf::from(value()?)),
-                "--stats" => o.stats = Some(value()?.clone()),
+                "--stats" => o.stats = Some(value()?.parse().context("--stats")?),
                 "--rules" => o.rules = Some(value()?.parse().context("--rules")?),
                 "--realizations" => {
                     o.realizations = Some(value()?.parse().context("--realizations")?)
@@ -105,11 +105,8 @@ pub fn run(args: &[String]) -> Result<()> {
     if let Some(n) = o.realizations {
         config.realizations = n;
     }
-    match o.stats.as_deref() {
-        None => {}
-        Some("paper") => config.pipeline.statistics = fdi_outlier::StatsParams::paper(),
-        Some("robust") => config.pipeline.statistics = fdi_outlier::StatsParams::robust(),
-        Some(other) => bail!("--stats takes paper or robust, not '{other}'"),
+    if let Some(preset) = o.stats {
+        config.pipeline.statistics = preset.params();
     }
     if let Some(rules) = o.rules {
         config.set_rules(rules);

@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use fdi_data::{Columns, CsvDirectory, RecordSource};
 use fdi_expert::{Class, RuleTests, Rules, Thresholds};
-use fdi_outlier::{ModeStatus, StatsParams};
+use fdi_outlier::{ModeStatus, StatsPreset};
 use fdi_pipeline::{Baseline, PipelineConfig, Report};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -54,7 +54,7 @@ pub struct AnalysisArgs {
     /// Statistics: robust (Ledoit-Wolf shrinkage, leave-one-out healthy discordances; default)
     /// or paper (the published estimator).
     #[arg(long, value_name = "robust|paper")]
-    stats: Option<String>,
+    stats: Option<StatsPreset>,
     /// OKID observer order. Default: the minimum of the information criterion (BIC) of the
     /// one-step prediction residual on a few healthy tests.
     #[arg(long = "observer-order", value_name = "P")]
@@ -100,11 +100,8 @@ impl AnalysisArgs {
             config.identification.beta = Some(beta);
             config.identification.stride = None;
         }
-        match self.stats.as_deref() {
-            None => {}
-            Some("robust") => config.statistics = StatsParams::robust(),
-            Some("paper") => config.statistics = StatsParams::paper(),
-            Some(other) => bail!("--stats takes robust or paper, not '{other}'"),
+        if let Some(preset) = self.stats {
+            config.statistics = preset.params();
         }
         Ok(config)
     }

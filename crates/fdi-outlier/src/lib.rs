@@ -99,6 +99,49 @@ pub struct StatsParams {
     pub shift_scatter: f64,
 }
 
+/// The two named sets of statistics settings, as the command line and the studies name them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StatsPreset {
+    /// [`StatsParams::paper`]: sample covariances, in-sample healthy discordances.
+    Paper,
+    /// [`StatsParams::robust`]: Ledoit-Wolf shrinkage, leave-one-out healthy discordances.
+    Robust,
+}
+
+impl StatsPreset {
+    /// The settings of the preset.
+    pub fn params(self) -> StatsParams {
+        match self {
+            StatsPreset::Paper => StatsParams::paper(),
+            StatsPreset::Robust => StatsParams::robust(),
+        }
+    }
+}
+
+impl std::str::FromStr for StatsPreset {
+    type Err = OutlierError;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "paper" => Ok(StatsPreset::Paper),
+            "robust" => Ok(StatsPreset::Robust),
+            other => Err(OutlierError::InvalidSetting(format!(
+                "unknown statistics '{other}' (robust or paper)"
+            ))),
+        }
+    }
+}
+
+impl std::fmt::Display for StatsPreset {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            StatsPreset::Paper => "paper",
+            StatsPreset::Robust => "robust",
+        })
+    }
+}
+
 impl Default for StatsParams {
     fn default() -> Self {
         Self::robust()

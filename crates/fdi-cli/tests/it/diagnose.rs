@@ -517,7 +517,14 @@ fn bad_inputs_give_one_clear_error() {
         ],
         None,
     );
-    assert_one_line_error(&out, "--stats takes robust or paper");
+    // A value outside the choices is a usage error, reported by the argument parser.
+    let text = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{text}");
+    assert!(
+        text.starts_with("error: invalid value 'fancy' for '--stats <robust|paper>'")
+            && text.contains("(robust or paper)"),
+        "{text}"
+    );
     let out = fdi(
         &[
             "diagnose",
