@@ -1,17 +1,15 @@
 //! `fdi baseline` and `fdi diagnose`: the method on a user's own test data.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use fdi_data::{Columns, CsvDirectory, RecordSource};
-use fdi_expert::{Class, RuleTests, Rules, Thresholds};
-use fdi_outlier::{ModeStatus, StatsPreset};
-use fdi_pipeline::{Baseline, PipelineConfig, Report};
+use fdi_expert::{Class, Rules, Thresholds};
+use fdi_outlier::StatsPreset;
+use fdi_pipeline::{Baseline, PipelineConfig};
 use serde::{Deserialize, Serialize};
-use serde_json::json;
 
 use crate::output::{ensure_dir, write_all_atomic, write_atomic};
 use crate::progress::Bar;
@@ -345,67 +343,38 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
 
     let settings = toml::to_string_pretty(&config).unwrap_or_else(|_| format!("{config:#?}"));
+    let data = fdi_report::DataSet {
+        healthy: healthy_label.clone(),
+        healthy_files: healthy_count,
+        current: args.current.display().to_string(),
+        current_files: current.len(),
+    };
     if let Some(path) = &args.json {
-        let value = json_report(
-            &report,
-            &baseline,
-            &config,
-            &healthy_label,
-            &args.current,
-            current.len(),
-        );
+        let value = fdi_report::report_json(&report, &baseline, &config, &data);
         outputs.push((
             path.clone(),
             serde_json::to_string_pretty(&value)?.into_bytes(),
         ));
     }
     let figures = if args.plots.is_some() || args.report.is_some() {
-        figures(&report)?
+        fdi_report::figures(&report)?
     } else {
         Vec::new()
     };
     if let Some(dir) = &args.plots {
-        for (name, _, svg) in &figures {
-            outputs.push((dir.join(name), svg.clone().into_bytes()));
+        for figure in &figures {
+            outputs.push((dir.join(figure.file), figure.svg.clone().into_bytes()));
         }
     }
     if let Some(path) = &args.report {
-        let dataset = vec![
-            ("healthy data".to_string(), healthy_label.clone()),
-            ("healthy files".to_string(), healthy_count.to_string()),
-            (
-                "healthy realizations".to_string(),
-                baseline.tests.to_string(),
-            ),
-            (
-                "current data".to_string(),
-                args.current.display().to_string(),
-            ),
-            ("current files".to_string(), current.len().to_string()),
-            (
-                "current realizations".to_string(),
-                report.conditions.len().to_string(),
-            ),
-            (
-                "inputs / outputs".to_string(),
-                format!("{} / {}", baseline.inputs, baseline.outputs),
-            ),
-            ("sample interval".to_string(), format!("{} s", baseline.dt)),
-            (
-                "model order".to_string(),
-                format!("{} ({})", baseline.order, baseline.order_rule),
-            ),
-        ];
+        let dataset = data.rows(&report, &baseline);
         let html = fdi_report::render_html(&fdi_report::HtmlReport {
             title: "fdi diagnosis",
             report: &report,
             thresholds: &config.thresholds,
             dataset,
             settings,
-            figures: figures
-                .into_iter()
-                .map(|(_, caption, svg)| (caption, svg))
-                .collect(),
+            figures,
         });
         outputs.push((path.clone(), html.into_bytes()));
     }
@@ -413,188 +382,12 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         ensure_dir(dir)?;
     }
     write_all_atomic(&outputs)?;
-    out!("{}", render(&report, &baseline, &config.thresholds));
+    out!(
+        "{}",
+        fdi_report::render_text(&report, &baseline, &config.thresholds)
+    );
     if args.fail_on_fault && report.diagnosis.class != Class::Healthy {
         return Ok(ExitCode::from(EXIT_FAULT));
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// File name, caption and SVG of each plot.
-fn figures(report: &Report) -> Result<Vec<(String, String, String)>> {
-    Ok(vec![
-        (
-            "discordances.svg".into(),
-            "Discordances of the healthy realizations, then of the current ones (log scale)".into(),
-            fdi_report::discordance_figure(
-                "discordance patterns",
-                &report.healthy,
-                &report.comparison.current,
-            )?,
-        ),
-        (
-            "hankel-singular-values.svg".into(),
-            "Hankel singular values of the reference realization".into(),
-            fdi_report::hankel_figure(&report.hankel_singular_values, report.order)?,
-        ),
-        (
-            "frequencies.svg".into(),
-            "Identified frequency of each reference mode, healthy realizations then current ones"
-                .into(),
-            fdi_report::frequency_figure(&report.healthy_frequencies, &report.current_frequencies)?,
-        ),
-    ])
-}
-
-/// The terminal report: the verdict first, then the coefficients, the trace and the modes.
-fn render(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
-    let mut s = String::new();
-    let d = &report.diagnosis;
-    let _ = writeln!(s, "diagnosis: {d}");
-    let _ = writeln!(s);
-    let k = &report.comparison.coefficients;
-    let _ = writeln!(s, "coefficient              value     rule");
-    for test in RuleTests::new(k, &report.evidence, t, report.rules).all() {
-        let rule = format!(
-            "{} {:.0e} {}",
-            if test.above { ">" } else { "<" },
-            test.limit,
-            test.role
-        );
-        let _ = writeln!(
-            s,
-            "{:<20} {:>10.3e}     {rule}{}",
-            test.name,
-            test.value,
-            if test.exceeded { "   <- exceeded" } else { "" }
-        );
-    }
-    let _ = writeln!(s);
-    let _ = writeln!(s, "rule trace:");
-    for line in &d.trace {
-        let _ = writeln!(s, "  - {line}");
-    }
-    let _ = writeln!(s);
-    let _ = writeln!(s, "identified frequencies (Hz), healthy against current:");
-    let _ = writeln!(
-        s,
-        "mode      healthy mean ± sd           current mean ± sd   found  status"
-    );
-    for (i, m) in report.comparison.modes.iter().enumerate() {
-        let current = match (m.current_mean_hz, m.current_std_hz) {
-            (Some(c), Some(sd)) => format!("{c:>10.5} ± {sd:.2e}"),
-            (Some(c), None) => format!("{c:>10.5}"),
-            _ => "-".to_string(),
-        };
-        let _ = writeln!(
-            s,
-            "{:>4}  {:>10.5} ± {:.2e}  {current:>24}  {:>4.0} %  {}",
-            i + 1,
-            m.healthy_mean_hz,
-            m.healthy_std_hz,
-            100.0 * m.present_fraction,
-            m.status.label()
-        );
-    }
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "order {} ({}); {} healthy and {} current realizations",
-        baseline.order,
-        baseline.order_rule,
-        baseline.tests,
-        report.conditions.len()
-    );
-    if let Some(d) = baseline.sizes.describe_decimation(baseline.dt) {
-        let _ = writeln!(s, "records {d}");
-    }
-    let _ = writeln!(s, "{}", baseline.sizes.describe_observer());
-    let _ = writeln!(
-        s,
-        "{}",
-        baseline.sizes.describe_hankel(baseline.reference.dt)
-    );
-    let _ = writeln!(s, "rules: {}", report.rules);
-    for w in &report.warnings {
-        let _ = writeln!(s, "warning: {w}");
-    }
-    s
-}
-
-fn json_report(
-    report: &Report,
-    baseline: &Baseline,
-    config: &PipelineConfig,
-    healthy: &str,
-    current: &Path,
-    current_files: usize,
-) -> serde_json::Value {
-    let d = &report.diagnosis;
-    let k = &report.comparison.coefficients;
-    let modes = &report.comparison.modes;
-    let missing: Vec<serde_json::Value> = modes
-        .iter()
-        .enumerate()
-        .filter(|(_, m)| m.status != ModeStatus::Included)
-        .map(|(i, m)| {
-            json!({
-                "mode": i + 1,
-                "healthy_frequency_hz": m.healthy_mean_hz,
-                "status": m.status,
-                "present_fraction": m.present_fraction,
-                "variance_ratio": m.variance_ratio,
-                "shift_over_scatter": m.shift_over_scatter,
-                "excitation": m.excitation,
-            })
-        })
-        .collect();
-    let mut warnings = report.warnings.clone();
-    warnings.extend(report.comparison.notes.iter().cloned());
-    json!({
-        "diagnosis": {
-            "class": d.class,
-            "sensor": d.sensor.map(|s| s + 1),
-            "detail": d.detail,
-            "trace": d.trace,
-        },
-        "coefficients": k.to_json(),
-        "f_chg_median": k.f_chg_median,
-        "evidence": evidence_json(&report.evidence),
-        "rules": report.rules,
-        "c_disrow_peak_row": k.c_disrow_peak_row.map(|r| r + 1),
-        "n_cc_healthy": k.n_cc_healthy,
-        "c_disrow": report.comparison.c_disrow,
-        "frequencies_hz": {
-            "healthy": modes.iter().map(|m| m.healthy_mean_hz).collect::<Vec<_>>(),
-            "current": modes.iter().map(|m| m.current_mean_hz).collect::<Vec<_>>(),
-        },
-        "missing_modes": missing,
-        "order": baseline.order,
-        "settings": {
-            "healthy": healthy,
-            "healthy_realizations": baseline.tests,
-            "current": current.display().to_string(),
-            "current_files": current_files,
-            "current_realizations": report.conditions.len(),
-            "inputs": baseline.inputs,
-            "outputs": baseline.outputs,
-            "dt": baseline.dt,
-            "order_rule": baseline.order_rule,
-            "pipeline": config,
-        },
-        "warnings": warnings,
-    })
-}
-
-/// The coordinate-free evidence the improved rules read: every output's and input's gain
-/// against healthy and its deviation in units of the healthy scatter (in channel order, so
-/// entry k is sensor or actuator k + 1), and the misfit of the mean Markov parameters.
-fn evidence_json(e: &fdi_expert::Evidence) -> serde_json::Value {
-    json!({
-        "output_gains": e.output_gains,
-        "input_gains": e.input_gains,
-        "output_deviations": e.output_deviations,
-        "input_deviations": e.input_deviations,
-        "misfit_chg": e.misfit_chg,
-    })
 }

@@ -18,8 +18,8 @@ pub struct HtmlReport<'a> {
     pub dataset: Vec<(String, String)>,
     /// The settings that produced the result, as text (shown verbatim).
     pub settings: String,
-    /// Figures: caption and SVG text.
-    pub figures: Vec<(String, String)>,
+    /// Figures, with their captions.
+    pub figures: Vec<crate::Figure>,
 }
 
 /// Escapes text for HTML.
@@ -187,7 +187,7 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
 
     if !input.figures.is_empty() {
         let _ = writeln!(h, "<h2>Figures</h2>");
-        for (caption, svg) in &input.figures {
+        for crate::Figure { caption, svg, .. } in &input.figures {
             let body = svg.trim_start_matches(|c: char| c != '<');
             let body = body
                 .strip_prefix("<?xml")

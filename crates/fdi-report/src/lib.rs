@@ -25,11 +25,17 @@
 //! # Ok::<(), fdi_report::ReportError>(())
 //! ```
 
+mod figures;
 mod html;
+mod json;
 mod plots;
+mod text;
 
+pub use figures::{Figure, figures};
 pub use html::{HtmlReport, escape, render_html};
+pub use json::{DataSet, report_json};
 pub use plots::{discordance_figure, frequency_figure, hankel_figure};
+pub use text::render_text;
 
 /// What can go wrong while drawing.
 #[derive(Debug, thiserror::Error)]

@@ -1,0 +1,42 @@
+//! The figures of a diagnosis, as files and as the HTML report shows them.
+
+use fdi_pipeline::Report;
+
+use crate::{Result, discordance_figure, frequency_figure, hankel_figure};
+
+/// One figure of a diagnosis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// The file it is written to in a plots directory.
+    pub file: &'static str,
+    /// What it shows.
+    pub caption: &'static str,
+    /// The SVG text.
+    pub svg: String,
+}
+
+/// The figures of a report: the discordance patterns, the Hankel singular values and the
+/// frequencies.
+pub fn figures(report: &Report) -> Result<Vec<Figure>> {
+    Ok(vec![
+        Figure {
+            file: "discordances.svg",
+            caption: "Discordances of the healthy realizations, then of the current ones (log scale)",
+            svg: discordance_figure(
+                "discordance patterns",
+                &report.healthy,
+                &report.comparison.current,
+            )?,
+        },
+        Figure {
+            file: "hankel-singular-values.svg",
+            caption: "Hankel singular values of the reference realization",
+            svg: hankel_figure(&report.hankel_singular_values, report.order)?,
+        },
+        Figure {
+            file: "frequencies.svg",
+            caption: "Identified frequency of each reference mode, healthy realizations then current ones",
+            svg: frequency_figure(&report.healthy_frequencies, &report.current_frequencies)?,
+        },
+    ])
+}
