@@ -180,9 +180,6 @@ pub enum CsvProblem {
         /// The row's.
         found: usize,
     },
-    /// A row is not UTF-8.
-    #[error("not UTF-8 text")]
-    NotUtf8,
     /// Any other complaint of the CSV reader.
     #[error("{reason}")]
     Unparsable {

@@ -390,18 +390,12 @@ pub fn read_test(path: &Path, columns: &Columns, index: u64) -> Result<TestRecor
     })
 }
 
+/// The CSV reader's own complaint. The reader is flexible and reads bytes, so rows of another
+/// length and non-UTF-8 cells reach [`rows`] and [`cell`], which name them; what is left is an
+/// I/O failure in the middle of the file.
 fn csv_problem(e: &csv::Error) -> CsvProblem {
-    match e.kind() {
-        csv::ErrorKind::UnequalLengths {
-            expected_len, len, ..
-        } => CsvProblem::FieldCount {
-            expected: *expected_len as usize,
-            found: *len as usize,
-        },
-        csv::ErrorKind::Utf8 { .. } => CsvProblem::NotUtf8,
-        _ => CsvProblem::Unparsable {
-            reason: e.to_string(),
-        },
+    CsvProblem::Unparsable {
+        reason: e.to_string(),
     }
 }
 

@@ -261,6 +261,91 @@ fn malformed_files_name_file_line_and_fault() {
 }
 
 #[test]
+fn blank_lines_shift_the_lines_that_errors_name_and_time_may_start_anywhere() {
+    let dir = tempfile::tempdir().unwrap();
+    // The record starts at 12.5 s (a window of a longer run); blank and white-space lines
+    // stand before rows 3 (two) and 10 (one).
+    let mut with_blanks = String::from("time,u1,y1,y2\n");
+    for k in 0..200 {
+        match k {
+            3 => with_blanks.push_str("\n   \n"),
+            10 => with_blanks.push('\n'),
+            _ => {}
+        }
+        let t = 12.5 + k as f64 * 0.01;
+        with_blanks.push_str(&format!("{t:.2},{},{},{}\n", t.sin(), t.cos(), 0.5 * t));
+    }
+    let record = read(&write(dir.path(), "late.csv", with_blanks.as_bytes())).unwrap();
+    assert_eq!(record.samples(), 200);
+    assert!((record.dt - 0.01).abs() < 1e-12, "{}", record.dt);
+    // Row 150 (time 14.0 s) sits on line 152 plus the three blank lines before it.
+    let jump = with_blanks.replacen("\n14.00,", "\n14.005,", 1);
+    match csv_problem(read(&write(dir.path(), "jump.csv", jump.as_bytes())).unwrap_err()) {
+        (Some(155), CsvProblem::NotUniform { .. }) => {}
+        other => panic!("jump.csv: {other:?}"),
+    }
+    // A problem between the blank lines is named at its own line.
+    let word = with_blanks.replacen("\n12.55,", "\n12.55x,", 1);
+    assert_ne!(word, with_blanks);
+    match csv_problem(read(&write(dir.path(), "word.csv", word.as_bytes())).unwrap_err()) {
+        (Some(9), CsvProblem::NotANumber { .. }) => {}
+        other => panic!("word.csv: {other:?}"),
+    }
+}
+
+#[test]
+fn the_first_numbered_column_must_be_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(
+        dir.path(),
+        "t.csv",
+        good_csv().replacen("y1,y2", "y2,y3", 1).as_bytes(),
+    );
+    assert_eq!(
+        csv_problem(read(&path).unwrap_err()),
+        (
+            Some(1),
+            CsvProblem::NumberedColumnMissing {
+                role: Role::Output,
+                number: 1
+            }
+        )
+    );
+    let e = read(&path).unwrap_err().to_string();
+    assert!(e.ends_with("column y1 is missing"), "{e}");
+    let path = write(
+        dir.path(),
+        "u.csv",
+        good_csv().replacen("u1", "v1", 1).as_bytes(),
+    );
+    let e = read(&path).unwrap_err().to_string();
+    assert!(
+        e.ends_with("no input columns (u1, u2, ...) in the header"),
+        "{e}"
+    );
+    assert_eq!(
+        (Role::Input.to_string(), Role::Output.to_string()),
+        ("input".into(), "output".into())
+    );
+}
+
+#[test]
+fn names_of_forty_characters_are_shown_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "ok.csv", good_csv().as_bytes());
+    let forty = "f".repeat(40);
+    let columns = Columns {
+        inputs: Some(vec![forty.clone()]),
+        outputs: None,
+    };
+    let e = read_test(&path, &columns, 0).unwrap_err().to_string();
+    assert!(
+        e.ends_with(&format!("no column `{forty}` (named as an input)")),
+        "{e}"
+    );
+}
+
+#[test]
 fn named_columns_must_exist_once_and_not_be_the_time() {
     let dir = tempfile::tempdir().unwrap();
     let path = write(

@@ -54,3 +54,18 @@ fn fixed_digits_round_to_that_many_significant_digits() {
         assert!((a - b).abs() <= 5e-4 * b.abs(), "{a} vs {b}");
     }
 }
+
+#[test]
+fn records_in_memory_are_a_source() {
+    use fdi_data::{DataError, RecordSource};
+    let records = vec![record(3, 1, 1, &[1.0], 0.1), record(4, 1, 1, &[2.0], 0.1)];
+    assert_eq!(records.len(), 2);
+    assert!(!records.is_empty());
+    assert!(Vec::<TestRecord>::new().is_empty());
+    assert_eq!(records.as_slice().len(), 2);
+    assert_eq!(records.load(1).unwrap().samples(), 4);
+    assert_eq!(records.name(1), "test 2");
+    let e = records.load(2).unwrap_err();
+    assert!(matches!(e, DataError::NoTest { index: 2, count: 2 }));
+    assert_eq!(e.to_string(), "no test 3 (the source holds 2)");
+}

@@ -99,3 +99,20 @@ fn indices_are_one_based_in_files() {
     let zero = text.replace("\"c_disrow_peak_row\":1", "\"c_disrow_peak_row\":0");
     assert!(Coefficients::from_json_str(&zero).is_err());
 }
+
+#[test]
+fn deviations_single_out_the_channels_beyond_a_limit() {
+    let mut e = Evidence::inputs(2);
+    assert_eq!(e.largest_deviation(), None);
+    e.output_deviations = vec![0.5, -12.0, 10.0, 3.0];
+    e.input_deviations = vec![-2.0, 11.0];
+    assert_eq!(e.largest_deviation(), Some(12.0));
+    // Beyond means strictly beyond, in either direction.
+    assert_eq!(e.deviating_outputs(10.0), [1]);
+    assert_eq!(e.deviating_inputs(10.0), [1]);
+    assert_eq!(e.deviating_outputs(2.0), [1, 2, 3]);
+    assert_eq!(e.deviating_inputs(1.0), [0, 1]);
+    assert!(e.deviating_inputs(20.0).is_empty());
+    e.misfit_chg = Some(0.0);
+    assert!(e.check().is_ok());
+}
