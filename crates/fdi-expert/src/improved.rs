@@ -3,7 +3,7 @@
 //! aligned matrices. See `docs/expert-system.md` for the decision diagram.
 
 use crate::detail::{actuator_detail, sensor_detail};
-use crate::paper::after_failure;
+use crate::paper::{after_failure, dead_only_actuator_or_structural};
 use crate::{Class, Coefficients, Diagnosis, Evidence, RuleTest, RuleTests, Rules, Thresholds};
 
 pub(crate) fn diagnose(c: &Coefficients, e: &Evidence, t: &Thresholds) -> Diagnosis {
@@ -151,24 +151,11 @@ fn dynamics_changed(
         "dynamics test: {}: the dynamics changed",
         why.join(", ")
     ));
-    if e.inputs == 1 {
-        let tn = &tests.n_cc;
-        let silent = e.input_gains.first().is_some_and(|g| *g < t.dead_gain)
-            && e.deviating_inputs(t.gain_deviation) == [0];
-        if tn.exceeded || silent {
-            trace.push(format!(
-                "single-input test: {tn}{}: the output carries no response to the only input",
-                e.input_gains
-                    .first()
-                    .map_or(String::new(), |g| format!(", input gain {g:.3e}"))
-            ));
-            let detail = Some("dead (the only actuator applies no force)".to_string());
-            return Diagnosis::new(Class::Actuator, None, detail, trace);
-        }
-        trace.push(format!(
-            "single-input test: {tn}: the actuator still drives the structure"
-        ));
-    }
-    trace.push("structural: the dynamics themselves changed".into());
-    Diagnosis::new(Class::Structural, None, None, trace)
+    let silent = e.input_gains.first().is_some_and(|g| *g < t.dead_gain)
+        && e.deviating_inputs(t.gain_deviation) == [0];
+    let why = e
+        .input_gains
+        .first()
+        .map_or(String::new(), |g| format!(", input gain {g:.3e}"));
+    dead_only_actuator_or_structural(e, tests, silent, &why, trace)
 }

@@ -63,11 +63,25 @@ pub(crate) fn after_failure(
     trace.push(format!(
         "actuator test: {tf}: the identified frequencies moved"
     ));
+    dead_only_actuator_or_structural(e, tests, false, "", trace)
+}
+
+/// The last branch of Fig. 6, once the dynamics moved: in a single-input system whose only
+/// actuator gives no response (a vanished n_cc, or `silent` by other evidence, named by
+/// `why` in the trace) the actuator is dead, since the frequencies of noise mean nothing;
+/// otherwise the structure changed.
+pub(crate) fn dead_only_actuator_or_structural(
+    e: &Evidence,
+    tests: &RuleTests,
+    silent: bool,
+    why: &str,
+    mut trace: Vec<String>,
+) -> Diagnosis {
     if e.inputs == 1 {
         let tn = &tests.n_cc;
-        if tn.exceeded {
+        if tn.exceeded || silent {
             trace.push(format!(
-                "single-input test: {tn}: the output carries no response to the only input"
+                "single-input test: {tn}{why}: the output carries no response to the only input"
             ));
             let detail = Some("dead (the only actuator applies no force)".to_string());
             return Diagnosis::new(Class::Actuator, None, detail, trace);

@@ -3,31 +3,7 @@
 
 use fdi_expert::{Class, Coefficients, Diagnosis, Evidence, Rules, Thresholds};
 
-fn healthy() -> Coefficients {
-    Coefficients {
-        a_dis_chg: 1.0,
-        b_dis_chg: 1.0,
-        c_dis_chg: 1.0,
-        n_cc: 12.0,
-        c_disrow_peak: 1.0,
-        f_chg: 1.0,
-        c_disrow_peak_row: Some(1),
-        n_cc_healthy: Some(12.0),
-        f_chg_median: Some(1.0),
-    }
-}
-
-/// Four outputs, `inputs` inputs, every gain 1 on its healthy mean, a healthy misfit.
-fn evidence(inputs: usize) -> Evidence {
-    Evidence {
-        output_gains: vec![1.0; 4],
-        input_gains: vec![1.0; inputs],
-        output_deviations: vec![0.5, -0.3, 0.2, -0.1],
-        input_deviations: vec![0.1; inputs],
-        misfit_chg: Some(1.0),
-        ..Evidence::inputs(inputs)
-    }
-}
+use crate::common::{evidence, healthy};
 
 fn run(rules: Rules, c: &Coefficients, e: &Evidence) -> Diagnosis {
     rules.diagnose(c, e, &Thresholds::default()).unwrap()

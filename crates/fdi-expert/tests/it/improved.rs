@@ -3,34 +3,10 @@
 
 use fdi_expert::{Class, Coefficients, Diagnosis, Evidence, Rules, Thresholds};
 
+use crate::common::{evidence, healthy};
+
 const BELOW: f64 = 10.0;
 const ABOVE: f64 = 10.0 * (1.0 + 1e-12);
-
-fn healthy() -> Coefficients {
-    Coefficients {
-        a_dis_chg: 1.0,
-        b_dis_chg: 1.0,
-        c_dis_chg: 1.0,
-        n_cc: 12.0,
-        c_disrow_peak: 1.0,
-        f_chg: 1.0,
-        c_disrow_peak_row: Some(2),
-        n_cc_healthy: Some(12.0),
-        f_chg_median: Some(1.0),
-    }
-}
-
-/// Four outputs and `inputs` inputs, every gain 1 and on its healthy mean, misfit as healthy.
-fn evidence(inputs: usize) -> Evidence {
-    Evidence {
-        output_gains: vec![1.0; 4],
-        input_gains: vec![1.0; inputs],
-        output_deviations: vec![0.5, -0.3, 0.2, -0.1],
-        input_deviations: vec![0.1; inputs],
-        misfit_chg: Some(1.0),
-        ..Evidence::inputs(inputs)
-    }
-}
 
 fn improved(c: &Coefficients, e: &Evidence) -> Diagnosis {
     Rules::Improved
@@ -196,6 +172,7 @@ fn several_deviating_channels_with_unmoved_dynamics_go_to_the_papers_branches() 
     let mut c = healthy();
     c.c_dis_chg = 500.0;
     c.c_disrow_peak = 40.0;
+    c.c_disrow_peak_row = Some(2);
     let mut e = evidence(3);
     e.output_deviations = vec![30.0, 20.0, 0.0, 0.0];
     let d = improved(&c, &e);
