@@ -16,7 +16,7 @@ pub struct SimulateArgs {
     /// Model file (TOML), e.g. fixtures/models/five-dof.toml.
     #[arg(long)]
     model: PathBuf,
-    /// Commanded input: white (unit-variance Gaussian on every actuator), lowpass:F[:N]
+    /// Commanded input: white (unit-variance Gaussian on every actuator), `lowpass:F[:N]`
     /// (white noise through an order-N Butterworth low-pass at F Hz, N = 4 by default),
     /// sweep:F0-F1 (unit-RMS linear sine sweeps from F0 to F1 Hz on actuators 1, 3, ... and from
     /// F1 to F0 on actuators 2, 4, ..., random start phases), impulse (unit pulse at t = 0 on

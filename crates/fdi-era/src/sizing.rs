@@ -216,7 +216,7 @@ const SPECTRUM_LAGS: usize = 512;
 
 /// The resonances of Markov parameters (Hz, ascending): the local peaks of their spectrum, each
 /// output-input pair scaled to unit energy so that units do not weigh, that reach
-/// [`MIN_PEAK`] of the highest.
+/// 1e-3 of the highest (`MIN_PEAK`).
 pub fn resonances(markov: &MarkovParameters) -> Vec<f64> {
     let (m, r, len) = (markov.n_outputs(), markov.n_inputs(), markov.len());
     if len < 4 {

@@ -51,7 +51,7 @@ const SWEEPS: usize = 60;
 pub struct Band {
     /// Sample interval of the Markov parameters (s).
     pub dt: f64,
-    /// weights[j][f]: input j's weight at frequency f.
+    /// `weights[j][f]`: input j's weight at frequency f.
     pub weights: Vec<Vec<f64>>,
 }
 

@@ -424,7 +424,7 @@ fn diagnose_case(
 /// faults diagnosed as a sensor fault at the wrong sensor are counted apart.
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Confusion {
-    /// counts[true][diagnosed], diagnosed 4 = an error.
+    /// `counts[true][diagnosed]`, diagnosed 4 = an error.
     pub counts: [[usize; 5]; 4],
     /// Sensor faults put at the wrong sensor.
     pub wrong_sensor: usize,

@@ -30,7 +30,7 @@ pub struct Sizes {
     pub hankel_choice: Option<HankelChoice>,
     /// Every D-th sample is kept, after an anti-alias filter (1: none).
     pub decimation: usize,
-    /// Where the healthy inputs put [`BAND_POWER`] of their power (Hz), when measured.
+    /// Where the healthy inputs put `BAND_POWER` (95 %) of their power (Hz), when measured.
     pub band_top_hz: Option<f64>,
 }
 

@@ -52,7 +52,9 @@ pub enum OkidSolver {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OkidParams {
-    /// Observer order p. `None` picks [`default_observer_order`].
+    /// Observer order p. `None` chooses it from the record: the minimum of BIC of the one-step
+    /// prediction residual, raised so the observer can do without any one output
+    /// ([`scan_observer_order`]).
     pub observer_order: Option<usize>,
     /// Number of system Markov parameters to return (Y0 included).
     pub markov_count: usize,
@@ -60,9 +62,9 @@ pub struct OkidParams {
     pub regularization: f64,
     /// Least-squares solver.
     pub solver: OkidSolver,
-    /// The model order the Markov parameters must support, when known: the default observer
-    /// order is raised to ceil(2 n / outputs), since OKID estimates have rank at most
-    /// p * outputs.
+    /// The model order the Markov parameters must support, when known: the observer order
+    /// chosen from the record is at least ceil(2 n / outputs), since OKID estimates have rank
+    /// at most p * outputs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target_order: Option<usize>,
 }
