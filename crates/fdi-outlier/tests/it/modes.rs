@@ -209,3 +209,40 @@ fn discordances_know_when_they_are_empty() {
     assert_eq!(d.sums(Group::B), [8.0, 10.0]);
     assert_eq!(d.sums(Group::C), [7.0, 8.0]);
 }
+
+#[test]
+fn a_mode_without_healthy_scatter_has_no_ratios() {
+    let cmp = compare(&[2.0, 2.003, 1.998], &[]);
+    let fixed = &cmp.modes[1];
+    assert_eq!(fixed.status, ModeStatus::Unusable);
+    assert_eq!(fixed.variance_ratio, None);
+    assert_eq!(fixed.discordance_ratio, None);
+}
+
+#[test]
+fn a_mode_needs_half_the_healthy_realizations_to_be_compared() {
+    // Found in 6 of 10 healthy realizations: compared; in 4 of 10: unusable.
+    for (found, status) in [(6, ModeStatus::Included), (4, ModeStatus::Unusable)] {
+        let healthy: Vec<Observation> = (0..10)
+            .map(|k| obs(k, (k < found).then(|| HEALTHY[k % 8]), 1.0))
+            .collect();
+        let base = Baseline::fit(&healthy, &StatsParams::paper()).unwrap();
+        let current: Vec<Observation> =
+            (0..4).map(|k| obs(50 + k, Some(HEALTHY[k]), 1.0)).collect();
+        let cmp = base.compare(&current).unwrap();
+        assert_eq!(cmp.modes[0].status, status, "found in {found} of 10");
+    }
+}
+
+#[test]
+fn the_presets_are_the_named_settings() {
+    use fdi_outlier::StatsPreset;
+    assert_eq!(StatsPreset::Paper.params(), StatsParams::paper());
+    assert_eq!(StatsPreset::Robust.params(), StatsParams::robust());
+    assert_ne!(StatsParams::paper(), StatsParams::robust());
+    for preset in [StatsPreset::Paper, StatsPreset::Robust] {
+        assert_eq!(preset.to_string().parse::<StatsPreset>().unwrap(), preset);
+    }
+    assert_eq!(StatsPreset::Robust.to_string(), "robust");
+    assert!("fancy".parse::<StatsPreset>().is_err());
+}
