@@ -109,14 +109,18 @@ fn identical_current_estimates_have_no_scatter_to_measure_a_shift_by() {
 #[test]
 fn small_sets_use_the_f_quantile_before_calling_a_mode_poorly_excited() {
     let (m, sd) = (mean(&HEALTHY), var(&HEALTHY).sqrt());
-    // Three current estimates centred on the healthy mean, scattering about 3.5 times as much
-    // (variance ratio 12.25): above 4, below the 0.999 F quantile with (2, 7) degrees of
-    // freedom (21.69, scipy.stats.f.ppf), so a healthy small set is not called poorly excited.
-    let freqs = [m - 3.5 * sd, m, m + 3.5 * sd];
-    let cmp = compare(&freqs, &[]);
-    let ratio = cmp.modes[0].variance_ratio.unwrap();
-    assert!(ratio > 4.0 && ratio < 21.0, "{ratio}");
-    assert_eq!(cmp.modes[0].status, ModeStatus::Included);
+    // Three current estimates centred on the healthy mean with variance ratio r: the limit is
+    // the 0.999 F quantile with (2, 7) degrees of freedom, 21.689 (scipy.stats.f.ppf); with
+    // one degree of freedom more on either side it would be 18.8 or 18.5 or less.
+    for (r, status) in [
+        (20.0, ModeStatus::Included),
+        (23.0, ModeStatus::PoorlyExcited),
+    ] {
+        let a = f64::sqrt(r) * sd;
+        let cmp = compare(&[m - a, m, m + a], &[]);
+        assert!(close(cmp.modes[0].variance_ratio.unwrap(), r));
+        assert_eq!(cmp.modes[0].status, status, "variance ratio {r}");
+    }
     // Twenty estimates scattering 5 times as much are beyond the quantile for (19, 7) degrees
     // of freedom (12.99): poorly excited.
     let many: Vec<f64> = (0..20)
@@ -124,6 +128,27 @@ fn small_sets_use_the_f_quantile_before_calling_a_mode_poorly_excited() {
         .collect();
     let cmp = compare(&many, &[]);
     assert_eq!(cmp.modes[0].status, ModeStatus::PoorlyExcited);
+}
+
+#[test]
+fn a_mode_found_in_half_the_current_realizations_is_still_compared() {
+    let base = baseline();
+    let f = [Some(2.001), None, Some(1.999), None];
+    let current: Vec<Observation> = f
+        .iter()
+        .enumerate()
+        .map(|(k, f)| obs(60 + k, *f, 1.0))
+        .collect();
+    let cmp = base.compare(&current).unwrap();
+    assert_eq!(cmp.modes[0].present_fraction, 0.5);
+    assert_eq!(cmp.modes[0].status, ModeStatus::Included);
+    let fewer: Vec<Observation> = (0..4)
+        .map(|k| obs(70 + k, (k == 0).then_some(2.0), 1.0))
+        .collect();
+    assert_eq!(
+        base.compare(&fewer).unwrap().modes[0].status,
+        ModeStatus::Missing
+    );
 }
 
 #[test]
@@ -245,4 +270,17 @@ fn the_presets_are_the_named_settings() {
     }
     assert_eq!(StatsPreset::Robust.to_string(), "robust");
     assert!("fancy".parse::<StatsPreset>().is_err());
+}
+
+#[test]
+fn errors_name_the_group_and_slot() {
+    // 3 healthy realizations for slots of 2 variables: the sample covariance needs p + 2 <= N.
+    let healthy: Vec<Observation> = (0..3).map(|k| obs(k, Some(HEALTHY[k]), 1.0)).collect();
+    let e = Baseline::fit(&healthy, &StatsParams::paper())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("A row 1"), "{e}");
+    assert_eq!(Group::B.slot_name(), "B column");
+    assert_eq!(Group::C.slot_name(), "C row");
+    assert_eq!(Group::ALL.map(Group::index), [0, 1, 2]);
 }
