@@ -59,10 +59,15 @@ fn fixed_digits_round_to_that_many_significant_digits() {
 fn records_in_memory_are_a_source() {
     use fdi_data::{DataError, RecordSource};
     let records = vec![record(3, 1, 1, &[1.0], 0.1), record(4, 1, 1, &[2.0], 0.1)];
-    assert_eq!(records.len(), 2);
-    assert!(!records.is_empty());
-    assert!(Vec::<TestRecord>::new().is_empty());
-    assert_eq!(records.as_slice().len(), 2);
+    // Through the trait (the inherent `len` and `is_empty` of Vec and slices would shadow it).
+    let source: &dyn RecordSource = &records;
+    assert_eq!(source.len(), 2);
+    assert!(!source.is_empty());
+    assert!((&Vec::<TestRecord>::new() as &dyn RecordSource).is_empty());
+    let slice = records.as_slice();
+    assert_eq!(RecordSource::len(slice), 2);
+    assert!(!RecordSource::is_empty(slice));
+    assert!(RecordSource::is_empty(&records[..0]));
     assert_eq!(records.load(1).unwrap().samples(), 4);
     assert_eq!(records.name(1), "test 2");
     let e = records.load(2).unwrap_err();
