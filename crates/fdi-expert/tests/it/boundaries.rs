@@ -1,18 +1,14 @@
 use fdi_expert::{Class, Coefficients, Evidence, ExpertError, Thresholds, diagnose};
 use fdi_vocab::VocabError;
 
-/// A healthy set of coefficients: everything at 1.
+/// A healthy set of coefficients: everything at 1, C peaking weakly at row 3 (1-based), and
+/// neither the healthy n_cc nor the median f_chg known (the absolute Table 3 tests).
 fn healthy() -> Coefficients {
     Coefficients {
-        a_dis_chg: 1.0,
-        b_dis_chg: 1.0,
-        c_dis_chg: 1.0,
-        n_cc: 12.0,
-        c_disrow_peak: 1.0,
-        f_chg: 1.0,
         c_disrow_peak_row: Some(2),
         n_cc_healthy: None,
         f_chg_median: None,
+        ..crate::common::healthy()
     }
 }
 

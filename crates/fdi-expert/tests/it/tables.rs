@@ -48,24 +48,8 @@ fn every_row_of_table2_is_classified_as_the_paper_says() {
         let inputs = if &row[0] == "single" { 1 } else { 3 };
         let mut c = coefficients(row, 2);
         c.c_disrow_peak_row = Some(0);
-        for rules in [Rules::Paper, Rules::Improved] {
-            let d = rules
-                .diagnose(&c, &Evidence::inputs(inputs), &Thresholds::default())
-                .unwrap();
-            assert_eq!(
-                d.class,
-                class(&row[8]),
-                "{rules} {} {}: {:?}",
-                &row[0],
-                &row[1],
-                d.trace
-            );
-            if d.class == Class::Sensor {
-                assert_eq!(d.sensor, Some(0));
-            } else {
-                assert_eq!(d.sensor, None);
-            }
-        }
+        let label = format!("{} {}", &row[0], &row[1]);
+        both_rules_agree(&c, inputs, class(&row[8]), Some(0), &label);
     }
 }
 
@@ -76,20 +60,29 @@ fn every_row_of_table4_is_classified_as_the_paper_says() {
         let inputs = if &row[0] == "actuator_damaged" { 2 } else { 1 };
         let mut c = coefficients(row, 1);
         c.c_disrow_peak_row = Some(19);
-        for rules in [Rules::Paper, Rules::Improved] {
-            let d = rules
-                .diagnose(&c, &Evidence::inputs(inputs), &Thresholds::default())
-                .unwrap();
-            assert_eq!(
-                d.class,
-                class(&row[7]),
-                "{rules} {}: {:?}",
-                &row[0],
-                d.trace
-            );
-            if d.class == Class::Sensor {
-                assert_eq!(d.sensor, Some(19), "sensor 20 (1-based)");
-            }
-        }
+        // Sensor 20 (1-based) when a sensor is diagnosed.
+        both_rules_agree(&c, inputs, class(&row[7]), Some(19), &row[0]);
+    }
+}
+
+/// Both rule sets give `expected`, and name `sensor` exactly when they diagnose a sensor.
+fn both_rules_agree(
+    c: &Coefficients,
+    inputs: usize,
+    expected: Class,
+    sensor: Option<usize>,
+    label: &str,
+) {
+    for rules in [Rules::Paper, Rules::Improved] {
+        let d = rules
+            .diagnose(c, &Evidence::inputs(inputs), &Thresholds::default())
+            .unwrap();
+        assert_eq!(d.class, expected, "{rules} {label}: {:?}", d.trace);
+        let named = if d.class == Class::Sensor {
+            sensor
+        } else {
+            None
+        };
+        assert_eq!(d.sensor, named, "{rules} {label}");
     }
 }
