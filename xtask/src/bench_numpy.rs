@@ -7,11 +7,11 @@ use std::process::Command;
 use std::sync::Mutex;
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, ensure};
 use fdi_data::{Columns, CsvDirectory, RecordSource};
-use fdi_pipeline::{PipelineConfig, Silent};
+use fdi_pipeline::{Pipeline, PipelineConfig, Silent};
 
-use crate::{cargo, workspace_root};
+use crate::workspace_root;
 
 const REPEATS: usize = 7;
 
@@ -41,46 +41,12 @@ impl fdi_pipeline::Progress for StageTimes {
 pub fn run() -> Result<()> {
     let root = workspace_root();
     let dir = root.join("target/bench-numpy");
-    let model = root
-        .join("fixtures/models/foundation-chain-12.toml")
-        .display()
-        .to_string();
-    for (name, seed, fault) in [
-        ("healthy", "1", None),
-        ("current", "2", Some("sensor:7:gain=0.2")),
+    let model = root.join("fixtures/models/foundation-chain-12.toml");
+    for (name, seed, extra) in [
+        ("healthy", 1, &[][..]),
+        ("current", 2, &["--fault", "sensor:7:gain=0.2"][..]),
     ] {
-        let out = dir.join(name);
-        if out.exists() {
-            std::fs::remove_dir_all(&out)?;
-        }
-        let out_text = out.display().to_string();
-        let mut args = vec![
-            "run",
-            "--release",
-            "--quiet",
-            "-p",
-            "fdi-cli",
-            "--",
-            "simulate",
-            "--model",
-            &model,
-            "--duration",
-            "80",
-            "--dt",
-            "0.02",
-            "--noise",
-            "0.05",
-            "--tests",
-            "20",
-            "--seed",
-            seed,
-            "--out",
-            &out_text,
-        ];
-        if let Some(f) = fault {
-            args.extend(["--fault", f]);
-        }
-        cargo(&args)?;
+        crate::examples::simulate(&model, &dir.join(name), 80, 20, seed, extra)?;
     }
     let load = |name: &str| -> Result<Vec<fdi_data::TestRecord>> {
         let source = CsvDirectory::open(&dir.join(name), Columns::default())?;
@@ -91,7 +57,7 @@ pub fn run() -> Result<()> {
     let (healthy, current) = (load("healthy")?, load("current")?);
     let mut config = PipelineConfig::default();
     config.identification.order = Some(24);
-    let pipeline = config.check()?;
+    let pipeline = Pipeline::new(config)?;
     let mut times = Vec::new();
     let mut stages = Vec::new();
     let mut verdict = String::new();
@@ -149,12 +115,11 @@ pub fn run() -> Result<()> {
         ])
         .output()
         .context("cannot run python3 (numpy and scipy are needed)")?;
-    if !output.status.success() {
-        bail!(
-            "the numpy reference failed: {}",
-            String::from_utf8_lossy(&output.stderr).trim()
-        );
-    }
+    ensure!(
+        output.status.success(),
+        "the numpy reference failed: {}",
+        String::from_utf8_lossy(&output.stderr).trim()
+    );
     let text = String::from_utf8_lossy(&output.stdout);
     let numpy: f64 = text
         .split_whitespace()

@@ -23,7 +23,7 @@ use std::sync::Mutex;
 
 use fdi_data::{RecordSource, TestRecord};
 use fdi_era::Realization;
-use fdi_pipeline::{PipelineConfig, Progress};
+use fdi_pipeline::{Pipeline, PipelineConfig, Progress};
 use plotters::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -156,7 +156,7 @@ fn measure(m: usize, n: usize, count: usize, samples: usize) -> Result<([f64; 5]
     config.identification.alpha = Some(blocks);
     config.identification.beta = Some(blocks);
     config.identification.order = Some(n);
-    let pipeline = config.check()?;
+    let pipeline = Pipeline::new(config)?;
     let mut runs: Vec<[f64; 5]> = Vec::new();
     for repeat in 0..3u64 {
         let healthy = Synthetic {

@@ -2,38 +2,38 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use fdi_expert::{Class, Coefficient};
 use fdi_pipeline::Silent;
 use fdi_pipeline::study::{self, StudyConfig, StudyResult};
-use serde_json::json;
+use serde_json::{Value, json};
 
 use crate::workspace_root;
 
-/// Options of the task.
-pub struct Options {
+/// The options of both study tasks (reproduce-table2 and reproduce-table4).
+#[derive(Default)]
+pub(crate) struct StudyOptions {
     pub seed: Option<u64>,
     pub config: Option<PathBuf>,
     pub json: Option<PathBuf>,
     pub figures: Option<PathBuf>,
-    pub stats: Option<fdi_outlier::StatsPreset>,
-    pub realizations: Option<usize>,
     pub rules: Option<fdi_expert::Rules>,
 }
 
-impl Options {
-    pub fn parse(args: &[String]) -> Result<Self> {
-        let mut o = Options {
-            seed: None,
-            config: None,
-            json: None,
-            figures: None,
-            stats: None,
-            realizations: None,
-            rules: None,
-        };
+/// The source of a flag's value: the next argument.
+pub(crate) type FlagValue<'a, 'b> = &'b mut dyn FnMut() -> Result<&'a String>;
+
+impl StudyOptions {
+    /// Parses the flags of `task`: the common ones into the result, the others by `extra`,
+    /// which is given each flag with the source of its value and says whether it knows it.
+    pub(crate) fn parse<'a>(
+        task: &str,
+        args: &'a [String],
+        mut extra: impl FnMut(&str, FlagValue<'a, '_>) -> Result<bool>,
+    ) -> Result<Self> {
+        let mut o = Self::default();
         let mut it = args.iter();
         while let Some(flag) = it.next() {
             let mut value = || it.next().with_context(|| format!("{flag} needs a value"));
@@ -42,42 +42,97 @@ impl Options {
                 "--config" => o.config = Some(PathBuf::from(value()?)),
                 "--json" => o.json = Some(PathBuf::from(value()?)),
                 "--figures" => o.figures = Some(PathBuf::from(value()?)),
-                "--stats" => o.stats = Some(value()?.parse().context("--stats")?),
                 "--rules" => o.rules = Some(value()?.parse().context("--rules")?),
-                "--realizations" => {
-                    o.realizations = Some(value()?.parse().context("--realizations")?)
+                other => {
+                    if !extra(other, &mut value)? {
+                        bail!("unknown option '{other}' for {task}");
+                    }
                 }
-                other => bail!("unknown option '{other}' for reproduce-table2"),
             }
         }
         Ok(o)
     }
+
+    /// The study file (`--config`, or `default` in the workspace) with `--rules` applied, and
+    /// the seed (`--seed`, or the file's).
+    pub(crate) fn load(&self, default: &str) -> Result<(StudyConfig, u64)> {
+        let path = self
+            .config
+            .clone()
+            .unwrap_or_else(|| workspace_root().join(default));
+        let mut config = StudyConfig::from_file(&path)?;
+        if let Some(rules) = self.rules {
+            config.set_rules(rules);
+        }
+        let seed = self.seed.unwrap_or(config.seed);
+        Ok((config, seed))
+    }
+
+    /// Writes the figures of `result` where `--figures` says, if it says.
+    pub(crate) fn write_figures(&self, result: &StudyResult) -> Result<()> {
+        if let Some(dir) = &self.figures {
+            crate::figures::write_all(result, dir)?;
+        }
+        Ok(())
+    }
 }
 
-/// A row of the paper's Table 2.
+/// Options of the task.
+struct Options {
+    common: StudyOptions,
+    stats: Option<fdi_outlier::StatsPreset>,
+    realizations: Option<usize>,
+}
+
+impl Options {
+    fn parse(args: &[String]) -> Result<Self> {
+        let (mut stats, mut realizations) = (None, None);
+        let common = StudyOptions::parse("reproduce-table2", args, |flag, value| {
+            match flag {
+                "--stats" => stats = Some(value()?.parse().context("--stats")?),
+                "--realizations" => {
+                    realizations = Some(value()?.parse().context("--realizations")?)
+                }
+                _ => return Ok(false),
+            }
+            Ok(true)
+        })?;
+        Ok(Options {
+            common,
+            stats,
+            realizations,
+        })
+    }
+}
+
+/// A row of a paper table (Table 2 or 4): the six coefficients and the diagnosis.
 #[derive(Debug, Clone)]
-struct PaperRow {
-    values: [f64; 6],
-    diagnosis: String,
+pub(crate) struct PaperRow {
+    pub values: [f64; 6],
+    pub diagnosis: String,
 }
 
-fn paper_table(root: &Path) -> Result<BTreeMap<(String, String), PaperRow>> {
-    let path = root.join("fixtures/reference/table2.csv");
+fn paper_table() -> Result<BTreeMap<(String, String), PaperRow>> {
+    Ok(paper_rows("table2.csv", 2)?
+        .into_iter()
+        .map(|(key, row)| ((key[0].clone(), key[1].clone()), row))
+        .collect())
+}
+
+/// The rows of a paper table in `fixtures/reference/`, each after its `keys` leading columns.
+pub(crate) fn paper_rows(file: &str, keys: usize) -> Result<Vec<(Vec<String>, PaperRow)>> {
+    let path = workspace_root().join("fixtures/reference").join(file);
     let mut reader = csv::Reader::from_path(&path).with_context(|| path.display().to_string())?;
-    let mut out = BTreeMap::new();
+    let mut out = Vec::new();
     for row in reader.records() {
         let row = row?;
         let mut values = [0.0; 6];
         for (i, v) in values.iter_mut().enumerate() {
-            *v = row[2 + i].parse()?;
+            *v = row[keys + i].parse()?;
         }
-        out.insert(
-            (row[0].to_string(), row[1].to_string()),
-            PaperRow {
-                values,
-                diagnosis: row[8].to_string(),
-            },
-        );
+        let key = (0..keys).map(|i| row[i].to_string()).collect();
+        let diagnosis = row[keys + 6].to_string();
+        out.push((key, PaperRow { values, diagnosis }));
     }
     Ok(out)
 }
@@ -96,54 +151,37 @@ fn paper_row<'a>(
 
 pub fn run(args: &[String]) -> Result<()> {
     let o = Options::parse(args)?;
-    let root = workspace_root();
-    let path = o
-        .config
-        .clone()
-        .unwrap_or_else(|| root.join("fixtures/table2.toml"));
-    let mut config = StudyConfig::from_file(&path)?;
+    let (mut config, seed) = o.common.load("fixtures/table2.toml")?;
     if let Some(n) = o.realizations {
         config.realizations = n;
     }
     if let Some(preset) = o.stats {
         config.pipeline.statistics = preset.params();
     }
-    if let Some(rules) = o.rules {
-        config.set_rules(rules);
-    }
-    let seed = o.seed.unwrap_or(config.seed);
     let result = study::run(&config, seed, &Silent)?;
-    let table = paper_table(&root)?;
+    let table = paper_table()?;
     print!("{}", render(&result, &table, &config));
     let disagree = result
         .cases
         .iter()
         .filter(|c| !agrees(c, paper_row(&table, &c.system, &c.case)))
         .count();
-    if let Some(json_path) = &o.json {
+    if let Some(json_path) = &o.common.json {
         let rows: Vec<_> = result
             .cases
             .iter()
             .map(|c| {
                 let k = &c.report.comparison.coefficients;
-                let d = &c.report.diagnosis;
                 let paper = paper_row(&table, &c.system, &c.case);
                 json!({
                     "system": c.system,
                     "case": c.case,
                     "coefficients": k.to_json(),
                     "n_cc_relative": k.n_cc_healthy.map(|h| k.n_cc / h),
-                    "diagnosis": {"class": d.class, "sensor": d.sensor.map(|s| s + 1), "detail": d.detail},
+                    "diagnosis": diagnosis_json(&c.report.diagnosis),
                     "evidence": c.report.gains,
-                    "trace": d.trace,
-                    "paper": paper.map(|p| {
-                        let mut m = serde_json::Map::new();
-                        for (key, v) in Coefficient::ALL.iter().map(|c| c.key()).zip(p.values) {
-                            m.insert(key.to_string(), json!(v));
-                        }
-                        m.insert("diagnosis".into(), json!(p.diagnosis));
-                        m
-                    }),
+                    "trace": c.report.diagnosis.trace,
+                    "paper": paper.map(|p| paper_json(&p.values, &p.diagnosis)),
                 })
             })
             .collect();
@@ -151,9 +189,7 @@ pub fn run(args: &[String]) -> Result<()> {
         std::fs::write(json_path, serde_json::to_string_pretty(&value)?)
             .with_context(|| format!("cannot write {}", json_path.display()))?;
     }
-    if let Some(dir) = &o.figures {
-        crate::figures::write_all(&result, dir)?;
-    }
+    o.common.write_figures(&result)?;
     if disagree > 0 {
         bail!(
             "{disagree} of {} scenarios are not classified as in the paper",
@@ -161,6 +197,21 @@ pub fn run(args: &[String]) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// A diagnosis as JSON: class, 1-based sensor and detail.
+pub(crate) fn diagnosis_json(d: &fdi_expert::Diagnosis) -> Value {
+    json!({"class": d.class, "sensor": d.sensor.map(|s| s + 1), "detail": d.detail})
+}
+
+/// A paper row as JSON: each coefficient by key, then the diagnosis.
+pub(crate) fn paper_json(values: &[f64; 6], diagnosis: &str) -> serde_json::Map<String, Value> {
+    let mut m = serde_json::Map::new();
+    for (key, v) in Coefficient::ALL.iter().map(|c| c.key()).zip(values) {
+        m.insert(key.to_string(), json!(v));
+    }
+    m.insert("diagnosis".into(), json!(diagnosis));
+    m
 }
 
 /// The case is classified as the paper classifies it, a sensor fault at sensor 1.
@@ -181,7 +232,7 @@ pub(crate) fn coefficient_values(report: &fdi_pipeline::Report) -> [f64; 6] {
 
 /// The header of a table of the six: system, case, then each coefficient's symbol (n_cc as
 /// `n_cc_label`) right-aligned in `width` columns.
-pub(crate) fn coefficient_header(case_width: usize, width: usize, n_cc_label: &str) -> String {
+fn coefficient_header(case_width: usize, width: usize, n_cc_label: &str) -> String {
     let mut s = format!("{:<7} {:<case_width$}", "system", "case");
     for c in Coefficient::ALL {
         let name = if c == Coefficient::NCc {
@@ -210,54 +261,20 @@ fn render(
         config.pipeline.statistics.covariance,
         config.pipeline.statistics.healthy
     );
-    let _ = writeln!(
-        s,
-        "each cell: measured / paper; n_cc is relative to the healthy baseline (paper: n_cc / 11.8)"
+    let agree = write_cases(
+        &mut s,
+        result,
+        "n_cc is relative to the healthy baseline (paper: n_cc / 11.8)",
+        (17, 19, "n_cc (rel.)"),
+        |c| {
+            paper_row(table, &c.system, &c.case).map(|p| {
+                let mut v = p.values;
+                v[3] /= 11.8;
+                v
+            })
+        },
+        |c| agrees(c, paper_row(table, &c.system, &c.case)),
     );
-    let _ = writeln!(s);
-    let _ = writeln!(s, "{}", coefficient_header(17, 19, "n_cc (rel.)"));
-    let mut agree = 0;
-    for c in &result.cases {
-        let measured = coefficient_values(&c.report);
-        let paper = paper_row(table, &c.system, &c.case);
-        let _ = write!(s, "{:<7} {:<17}", c.system, c.case);
-        for (i, v) in measured.iter().enumerate() {
-            let p = paper.map(|p| {
-                if i == 3 {
-                    p.values[3] / 11.8
-                } else {
-                    p.values[i]
-                }
-            });
-            let cell = match p {
-                Some(p) => format!("{} / {}", sci(*v), sci(p)),
-                None => sci(*v),
-            };
-            let _ = write!(s, " {cell:>19}");
-        }
-        let d = &c.report.diagnosis;
-        let class = match d.class {
-            Class::Sensor => format!(
-                "sensor {}",
-                d.sensor.map_or("?".into(), |s| (s + 1).to_string())
-            ),
-            other => other.to_string(),
-        };
-        let ok = agrees(c, paper);
-        if ok {
-            agree += 1;
-        }
-        let _ = writeln!(
-            s,
-            "  {} {class}{}",
-            if ok { "ok " } else { "XX " },
-            d.detail
-                .as_ref()
-                .map_or(String::new(), |x| format!(" ({x})"))
-        );
-    }
-    write_notes(&mut s, result);
-    let _ = writeln!(s);
     let _ = writeln!(
         s,
         "{agree} of {} scenarios classified as in the paper",
@@ -273,12 +290,65 @@ fn render(
     s
 }
 
+/// The table of every case after a line on its cells that ends in `n_cc_note` and a blank
+/// line, its columns as [`coefficient_header`]'s `(case_width, width, n_cc_label)`: the six
+/// coefficients, each over the paper's value where `paper` has the case, and the diagnosis
+/// marked by `agrees`; then the notes and a blank line. Returns how many cases agree.
+pub(crate) fn write_cases(
+    s: &mut String,
+    result: &StudyResult,
+    n_cc_note: &str,
+    (case_width, width, n_cc_label): (usize, usize, &str),
+    paper: impl Fn(&study::CaseResult) -> Option<[f64; 6]>,
+    agrees: impl Fn(&study::CaseResult) -> bool,
+) -> usize {
+    let _ = writeln!(s, "each cell: measured / paper; {n_cc_note}");
+    let _ = writeln!(s);
+    let _ = writeln!(s, "{}", coefficient_header(case_width, width, n_cc_label));
+    let mut agree = 0;
+    for c in &result.cases {
+        let measured = coefficient_values(&c.report);
+        let paper = paper(c);
+        let _ = write!(s, "{:<7} {:<case_width$}", c.system, c.case);
+        for (i, v) in measured.iter().enumerate() {
+            let cell = match paper {
+                Some(p) => format!("{} / {}", sci(*v), sci(p[i])),
+                None => sci(*v),
+            };
+            let _ = write!(s, " {cell:>width$}");
+        }
+        let d = &c.report.diagnosis;
+        let class = match d.class {
+            Class::Sensor => format!(
+                "sensor {}",
+                d.sensor.map_or("?".into(), |s| (s + 1).to_string())
+            ),
+            other => other.to_string(),
+        };
+        let ok = agrees(c);
+        if ok {
+            agree += 1;
+        }
+        let _ = writeln!(
+            s,
+            "  {} {class}{}",
+            if ok { "ok " } else { "XX " },
+            d.detail
+                .as_ref()
+                .map_or(String::new(), |x| format!(" ({x})"))
+        );
+    }
+    write_notes(s, result);
+    let _ = writeln!(s);
+    agree
+}
+
 pub(crate) fn sci(v: f64) -> String {
     format!("{v:.2e}")
 }
 
 /// The statistics' remarks and the pipeline's warnings of every case, under "notes:".
-pub(crate) fn write_notes(s: &mut String, result: &StudyResult) {
+fn write_notes(s: &mut String, result: &StudyResult) {
     let notes: Vec<String> = result
         .cases
         .iter()

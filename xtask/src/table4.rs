@@ -2,78 +2,57 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use fdi_expert::{Class, Coefficient};
+use fdi_expert::Class;
 use fdi_outlier::{CovarianceEstimator, HealthyScoring, StatsParams};
 use fdi_pipeline::Silent;
 use fdi_pipeline::study::{self, StudyConfig, StudyResult};
 use serde_json::json;
 
-use crate::table2::{coefficient_header, coefficient_values, sci};
-use crate::workspace_root;
+use crate::table2::{
+    PaperRow, StudyOptions, coefficient_values, diagnosis_json, paper_json, paper_rows, sci,
+    write_cases,
+};
 
 struct Options {
-    seed: Option<u64>,
-    json: Option<PathBuf>,
-    figures: Option<PathBuf>,
+    common: StudyOptions,
     compare_stats: bool,
     verbose: bool,
-    config: Option<PathBuf>,
-    rules: Option<fdi_expert::Rules>,
 }
 
 fn parse(args: &[String]) -> Result<Options> {
-    let mut o = Options {
-        seed: None,
-        json: None,
-        figures: None,
-        compare_stats: false,
-        verbose: false,
-        config: None,
-        rules: None,
-    };
-    let mut it = args.iter();
-    while let Some(flag) = it.next() {
-        let mut value = || it.next().with_context(|| format!("{flag} needs a value"));
-        match flag.as_str() {
-            "--seed" => o.seed = Some(value()?.parse().context("--seed")?),
-            "--json" => o.json = Some(PathBuf::from(value()?)),
-            "--figures" => o.figures = Some(PathBuf::from(value()?)),
-            "--compare-stats" => o.compare_stats = true,
-            "--verbose" => o.verbose = true,
-            "--config" => o.config = Some(PathBuf::from(value()?)),
-            "--rules" => o.rules = Some(value()?.parse().context("--rules")?),
-            other => bail!("unknown option '{other}' for reproduce-table4"),
+    let (mut compare_stats, mut verbose) = (false, false);
+    let common = StudyOptions::parse("reproduce-table4", args, |flag, _| {
+        match flag {
+            "--compare-stats" => compare_stats = true,
+            "--verbose" => verbose = true,
+            _ => return Ok(false),
         }
-    }
-    Ok(o)
+        Ok(true)
+    })?;
+    Ok(Options {
+        common,
+        compare_stats,
+        verbose,
+    })
 }
 
 /// Paper values of Table 4 by case: six coefficients and the diagnosis.
-fn paper() -> Result<BTreeMap<String, ([f64; 6], String)>> {
-    let path = workspace_root().join("fixtures/reference/table4.csv");
-    let mut reader = csv::Reader::from_path(&path).with_context(|| path.display().to_string())?;
-    let mut out = BTreeMap::new();
-    for row in reader.records() {
-        let row = row?;
-        let mut v = [0.0; 6];
-        for (i, x) in v.iter_mut().enumerate() {
-            *x = row[1 + i].parse()?;
-        }
-        out.insert(row[0].to_string(), (v, row[7].to_string()));
-    }
-    Ok(out)
+fn paper() -> Result<BTreeMap<String, PaperRow>> {
+    Ok(paper_rows("table4.csv", 1)?
+        .into_iter()
+        .map(|(key, row)| (key[0].clone(), row))
+        .collect())
 }
 
 /// The case is classified as expected: as the paper says, healthy for the healthy checks, a
 /// sensor fault at the sensor it is on.
-fn agrees(c: &study::CaseResult, table: &BTreeMap<String, ([f64; 6], String)>) -> bool {
+fn agrees(c: &study::CaseResult, table: &BTreeMap<String, PaperRow>) -> bool {
     let d = &c.report.diagnosis;
     let expected = table
         .get(&c.case)
-        .map_or("healthy", |(_, diag)| diag.as_str());
+        .map_or("healthy", |p| p.diagnosis.as_str());
     let located = d.class != Class::Sensor || d.sensor.map(|x| x + 1) == expected_sensor(&c.case);
     d.class.to_string() == expected && located
 }
@@ -85,16 +64,7 @@ fn expected_sensor(case: &str) -> Option<usize> {
 
 pub fn run(args: &[String]) -> Result<()> {
     let o = parse(args)?;
-    let root = workspace_root();
-    let path = o
-        .config
-        .clone()
-        .unwrap_or_else(|| root.join("fixtures/table4.toml"));
-    let mut config = StudyConfig::from_file(&path)?;
-    if let Some(rules) = o.rules {
-        config.set_rules(rules);
-    }
-    let seed = o.seed.unwrap_or(config.seed);
+    let (config, seed) = o.common.load("fixtures/table4.toml")?;
     let result = study::run(&config, seed, &Silent)?;
     let table = paper()?;
     print!("{}", render(&result, &table));
@@ -113,25 +83,18 @@ pub fn run(args: &[String]) -> Result<()> {
         }
         print!("{}", modes(&result));
     }
-    if let Some(path) = &o.json {
+    if let Some(path) = &o.common.json {
         let rows: Vec<_> = result
             .cases
             .iter()
             .filter(|c| table.contains_key(&c.case))
             .map(|c| {
-                let k = &c.report.comparison.coefficients;
-                let d = &c.report.diagnosis;
-                let (values, diagnosis) = &table[&c.case];
-                let mut p = serde_json::Map::new();
-                for (key, v) in Coefficient::ALL.iter().map(|c| c.key()).zip(values) {
-                    p.insert(key.to_string(), json!(v));
-                }
-                p.insert("diagnosis".into(), json!(diagnosis));
+                let paper = &table[&c.case];
                 json!({
                     "case": c.case,
-                    "coefficients": k.to_json(),
-                    "diagnosis": {"class": d.class, "sensor": d.sensor.map(|s| s + 1), "detail": d.detail},
-                    "paper": p,
+                    "coefficients": c.report.comparison.coefficients.to_json(),
+                    "diagnosis": diagnosis_json(&c.report.diagnosis),
+                    "paper": paper_json(&paper.values, &paper.diagnosis),
                 })
             })
             .collect();
@@ -145,9 +108,7 @@ pub fn run(args: &[String]) -> Result<()> {
         std::fs::write(path, serde_json::to_string_pretty(&value)?)
             .with_context(|| path.display().to_string())?;
     }
-    if let Some(dir) = &o.figures {
-        crate::figures::write_all(&result, dir)?;
-    }
+    o.common.write_figures(&result)?;
     if o.compare_stats {
         print!("{}", compare_stats(&config, seed)?);
     }
@@ -160,7 +121,7 @@ pub fn run(args: &[String]) -> Result<()> {
     Ok(())
 }
 
-fn render(result: &StudyResult, table: &BTreeMap<String, ([f64; 6], String)>) -> String {
+fn render(result: &StudyResult, table: &BTreeMap<String, PaperRow>) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -172,45 +133,15 @@ fn render(result: &StudyResult, table: &BTreeMap<String, ([f64; 6], String)>) ->
             .map_or(0, |c| c.report.conditions.len()),
         result.seed
     );
-    let _ = writeln!(
-        s,
-        "each cell: measured / paper; n_cc here relative to the healthy baseline, the paper's absolute"
+    let agree = write_cases(
+        &mut s,
+        result,
+        "n_cc here relative to the healthy baseline, the paper's absolute",
+        (21, 21, "n_cc"),
+        |c| table.get(&c.case).map(|p| p.values),
+        |c| agrees(c, table),
     );
-    let _ = writeln!(s);
-    let _ = writeln!(s, "{}", coefficient_header(21, 21, "n_cc"));
-    let (mut agree, mut total) = (0, 0);
-    for c in &result.cases {
-        let measured = coefficient_values(&c.report);
-        let paper = table.get(&c.case);
-        let _ = write!(s, "{:<7} {:<21}", c.system, c.case);
-        for (i, v) in measured.iter().enumerate() {
-            let cell = paper.map_or(sci(*v), |(p, _)| format!("{} / {}", sci(*v), sci(p[i])));
-            let _ = write!(s, " {cell:>21}");
-        }
-        let d = &c.report.diagnosis;
-        let ok = agrees(c, table);
-        total += 1;
-        if ok {
-            agree += 1;
-        }
-        let class = match d.class {
-            Class::Sensor => format!(
-                "sensor {}",
-                d.sensor.map_or("?".into(), |x| (x + 1).to_string())
-            ),
-            other => other.to_string(),
-        };
-        let _ = writeln!(
-            s,
-            "  {} {class}{}",
-            if ok { "ok " } else { "XX " },
-            d.detail
-                .as_ref()
-                .map_or(String::new(), |x| format!(" ({x})"))
-        );
-    }
-    crate::table2::write_notes(&mut s, result);
-    let _ = writeln!(s);
+    let total = result.cases.len();
     let _ = writeln!(
         s,
         "{agree} of {total} cases classified as expected (the paper's three, and healthy for the healthy checks)"

@@ -149,7 +149,7 @@ impl Aligner {
                 reference.n_inputs()
             )));
         }
-        params.matching.validate()?;
+        params.matching.check()?;
         let (target, reference_modes) = match params.method {
             AlignmentMethod::Modal => {
                 let decomposition = reference.modal_decomposition()?;

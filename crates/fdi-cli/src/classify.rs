@@ -8,7 +8,7 @@ use clap::Args;
 use fdi_expert::{Coefficients, Diagnosis, Evidence, Thresholds, diagnose};
 use serde_json::json;
 
-use crate::output::write_atomic;
+use crate::output::{Inputs, write_atomic};
 
 /// Arguments of `fdi classify`.
 #[derive(Debug, Args)]
@@ -33,6 +33,14 @@ pub fn run(args: ClassifyArgs) -> Result<ExitCode> {
         bail!("--inputs must be at least 1");
     }
     let path = &args.coefficients;
+    if let Some(out) = &args.json {
+        let inputs = Inputs::default().file(path);
+        let inputs = match &args.thresholds {
+            Some(t) => inputs.file(t),
+            None => inputs,
+        };
+        inputs.check(&[("--json", out)])?;
+    }
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let value: serde_json::Value = serde_json::from_str(&text)

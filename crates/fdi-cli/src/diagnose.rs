@@ -11,7 +11,7 @@ use fdi_outlier::StatsPreset;
 use fdi_pipeline::{Baseline, PipelineConfig};
 use serde::{Deserialize, Serialize};
 
-use crate::output::{ensure_dir, write_all_atomic, write_atomic};
+use crate::output::{Inputs, check_parent, ensure_dir, write_all_atomic, write_atomic};
 use crate::progress::Bar;
 
 /// Exit code of `fdi diagnose --fail-on-fault` when a failure is diagnosed.
@@ -76,12 +76,17 @@ impl AnalysisArgs {
             || self.hankel.is_some()
     }
 
+    /// `inputs` and the settings file these options read.
+    fn inputs(&self, inputs: Inputs) -> Inputs {
+        match &self.config {
+            Some(path) => inputs.file(path),
+            None => inputs,
+        }
+    }
+
     fn apply(&self, mut config: PipelineConfig) -> Result<PipelineConfig> {
         if let Some(path) = &self.config {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            config =
-                PipelineConfig::from_toml_str(&text).with_context(|| path.display().to_string())?;
+            config = PipelineConfig::from_file(path)?;
         }
         if let Some(n) = self.order {
             config.identification.order = Some(n);
@@ -215,8 +220,11 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
         (None, None) => {}
         _ => bail!("--augment N and --noise LEVEL go together"),
     }
-    let pipeline = config.check()?;
+    let pipeline = fdi_pipeline::Pipeline::new(config)?;
     check_parent(&args.out)?;
+    args.analysis
+        .inputs(Inputs::default().dir(&args.healthy))
+        .check(&[("--out", &args.out)])?;
     let columns = args.columns.columns();
     let healthy = open(&args.healthy, &columns)?;
     let bar = Bar::new(args.quiet);
@@ -258,18 +266,32 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Fails unless the directory `path` is to be written in exists.
-fn check_parent(path: &Path) -> Result<()> {
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
-        && !parent.is_dir()
+/// Fails if an output of `diagnose` would land on one of its inputs, or two on one file.
+fn check_diagnose_outputs(args: &DiagnoseArgs) -> Result<()> {
+    let mut inputs = args.analysis.inputs(Inputs::default().dir(&args.current));
+    for path in [&args.healthy, &args.baseline, &args.thresholds]
+        .into_iter()
+        .flatten()
     {
-        bail!(
-            "cannot write {}: directory {} does not exist",
-            path.display(),
-            parent.display()
-        );
+        inputs = inputs.path(path);
     }
-    Ok(())
+    let plots: Vec<PathBuf> = args
+        .plots
+        .iter()
+        .flat_map(|dir| fdi_report::FIGURE_FILES.map(|f| dir.join(f)))
+        .collect();
+    let mut outputs: Vec<(&str, &Path)> = Vec::new();
+    if let Some(p) = &args.json {
+        outputs.push(("--json", p));
+    }
+    if let Some(p) = &args.report {
+        outputs.push(("--report", p));
+    }
+    if let Some(dir) = &args.plots {
+        outputs.push(("--plots", dir));
+    }
+    outputs.extend(plots.iter().map(|p| ("--plots", p.as_path())));
+    inputs.check(&outputs)
 }
 
 /// Reads and checks a baseline file.
@@ -279,7 +301,7 @@ pub fn load_baseline(path: &Path) -> Result<BaselineFile> {
     let file: BaselineFile = serde_json::from_str(&text)
         .with_context(|| format!("{}: not a valid baseline file", path.display()))?;
     file.baseline
-        .validate()
+        .check()
         .with_context(|| format!("{}", path.display()))?;
     Ok(file)
 }
@@ -294,6 +316,7 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     for path in [&args.json, &args.report].into_iter().flatten() {
         check_parent(path)?;
     }
+    check_diagnose_outputs(&args)?;
     let bar = Bar::new(args.quiet);
     let (baseline, healthy_label, healthy_count) = match (&args.baseline, &args.healthy) {
         (Some(path), _) => {
@@ -317,7 +340,8 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
             (file.baseline, format!("baseline {}", path.display()), n)
         }
         (None, Some(dir)) => {
-            let pipeline = args.analysis.apply(PipelineConfig::default())?.check()?;
+            let pipeline =
+                fdi_pipeline::Pipeline::new(args.analysis.apply(PipelineConfig::default())?)?;
             let healthy = open(dir, &columns)?;
             let n = healthy.len();
             (
@@ -335,14 +359,13 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     if let Some(rules) = args.rules {
         config.rules = rules;
     }
-    let pipeline = config.clone().check()?;
+    let pipeline = fdi_pipeline::Pipeline::new(config.clone())?;
     let current = open(&args.current, &columns)?;
     let report = pipeline.diagnose(&baseline, &current, &bar)?;
     // Every output is rendered before any is written, so a failure leaves the previous set of
     // files as it was rather than a new JSON next to an old report.
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
 
-    let settings = toml::to_string_pretty(&config).unwrap_or_else(|_| format!("{config:#?}"));
     let data = fdi_report::DataSet {
         healthy: healthy_label.clone(),
         healthy_files: healthy_count,
@@ -350,7 +373,7 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         current_files: current.len(),
     };
     if let Some(path) = &args.json {
-        let value = fdi_report::report_json(&report, &baseline, &config, &data);
+        let value = fdi_report::report_json(&report, &baseline, &data);
         outputs.push((
             path.clone(),
             serde_json::to_string_pretty(&value)?.into_bytes(),
@@ -367,13 +390,11 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         }
     }
     if let Some(path) = &args.report {
-        let dataset = data.rows(&report, &baseline);
         let html = fdi_report::render_html(&fdi_report::HtmlReport {
             title: "fdi diagnosis",
             report: &report,
-            thresholds: &config.thresholds,
-            dataset,
-            settings,
+            baseline: &baseline,
+            data: &data,
             figures,
         });
         outputs.push((path.clone(), html.into_bytes()));
@@ -382,10 +403,7 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         ensure_dir(dir)?;
     }
     write_all_atomic(&outputs)?;
-    out!(
-        "{}",
-        fdi_report::render_text(&report, &baseline, &config.thresholds)
-    );
+    out!("{}", fdi_report::render_text(&report, &baseline));
     if args.fail_on_fault && report.diagnosis.class != Class::Healthy {
         return Ok(ExitCode::from(EXIT_FAULT));
     }

@@ -7,11 +7,11 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use fdi_data::{Columns, TestRecord, read_test};
-use fdi_era::{MarkovParameters, Realization, Record, serde_mat};
-use fdi_pipeline::{MarkovMethod, PipelineConfig, Sizes};
+use fdi_era::serde_mat;
+use fdi_pipeline::{Identification, MarkovMethod, MarkovSource, Pipeline, PipelineConfig};
 use serde_json::json;
 
-use crate::output::write_atomic;
+use crate::output::{Inputs, check_parent, write_atomic};
 
 /// Arguments of `fdi identify`.
 #[derive(Debug, Args)]
@@ -19,8 +19,9 @@ pub struct IdentifyArgs {
     /// Test record (CSV with `time`, `u1..ur`, `y1..ym` columns).
     #[arg(long)]
     data: PathBuf,
-    /// Model order (number of states). Default: the even order at the largest drop of the
-    /// Hankel singular values.
+    /// Model order (number of states). Default: as `fdi baseline` chooses it, the Hankel
+    /// singular directions that stand 3 times above the record's noise (measured on 4 blocks of
+    /// it); for an impulse record, the even order at the largest drop of the singular values.
     #[arg(long)]
     order: Option<usize>,
     /// OKID observer order. Default: the minimum of the information criterion (BIC) of the
@@ -36,16 +37,13 @@ pub struct IdentifyArgs {
     json: Option<PathBuf>,
 }
 
-/// How the Markov parameters were obtained.
-enum Source {
-    Impulse,
-    Okid {
-        condition: f64,
-        deficient: Option<(usize, usize)>,
-    },
-}
-
 pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
+    if let Some(out) = &args.json {
+        check_parent(out)?;
+        Inputs::default()
+            .file(&args.data)
+            .check(&[("--json", out)])?;
+    }
     let data = read_test(&args.data, &Columns::default(), 0)?;
     let path = args.data.clone();
     let mut config = PipelineConfig::default();
@@ -56,77 +54,50 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
         config.identification.alpha = Some(alpha);
         config.identification.beta = Some(beta);
     }
-    if is_impulse(&data) {
+    if data.is_impulse() {
         config.identification.markov = MarkovMethod::Impulse;
     }
-    // The same rules as a baseline: the sizes come from this one record.
-    let pipeline = config.check()?;
-    let sizes = pipeline
-        .choose_sizes(&vec![data.clone()])
+    let id = Pipeline::new(config)?
+        .identify(&data)
         .with_context(|| path.display().to_string())?;
-    let prepared = sizes.decimated(&data);
-    let record = Record::new(
-        prepared.dt,
-        prepared.inputs.as_ref(),
-        prepared.outputs.as_ref(),
-    )
-    .with_context(|| path.display().to_string())?;
-    let (markov, source) = markov_parameters(&pipeline, &sizes, &record)
-        .with_context(|| path.display().to_string())?;
-    let selection = pipeline
-        .config()
-        .reference_order(sizes.observer_order, record.n_outputs());
-    let realization = sizes
-        .hankel
-        .era(selection)
-        .check()?
-        .realize(&markov)
-        .with_context(|| format!("{}: ERA", path.display()))?;
-    let modes = realization.modes()?;
-    out!(
-        "{}",
-        report(
-            &path,
-            &data,
-            &source,
-            &sizes,
-            args.order,
-            &realization,
-            &modes
-        )
-    );
+    out!("{}", report(&path, &data, &id));
     if let Some(path) = &args.json {
-        let value = json!({
-            "order": realization.order(),
-            "dt": realization.dt,
-            "observer_order": sizes.observer_order,
-            "observer_scan": sizes.observer_scan,
-            "hankel": sizes.hankel,
-            "hankel_choice": sizes.hankel_choice,
-            "modes": modes.iter().map(|m| json!({
-                "frequency_hz": m.frequency_hz,
-                "natural_frequency_hz": m.natural_frequency_hz,
-                "damping_ratio": m.damping_ratio,
-                "oscillatory": m.oscillatory,
-                "stable": m.stable,
-                "mpc": m.mpc,
-                "emac": m.emac,
-                "emac_output": m.emac_output,
-                "emac_input": m.emac_input,
-                "contribution": m.contribution,
-                "eigenvalue": [m.eigenvalue.re, m.eigenvalue.im],
-                "shape": m.shape.iter().map(|z| [z.re, z.im]).collect::<Vec<_>>(),
-            })).collect::<Vec<_>>(),
-            "hankel_singular_values": realization.hankel_singular_values,
-            "a": serde_mat::to_rows(&realization.a),
-            "b": serde_mat::to_rows(&realization.b),
-            "c": serde_mat::to_rows(&realization.c),
-            "d": serde_mat::to_rows(&realization.d),
-        });
-        let text = serde_json::to_string_pretty(&value)?;
+        let text = serde_json::to_string_pretty(&to_json(&id))?;
         write_atomic(path, text.as_bytes())?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn to_json(id: &Identification) -> serde_json::Value {
+    let (realization, sizes) = (&id.realization, &id.sizes);
+    json!({
+        "order": realization.order(),
+        "dt": realization.dt,
+        "observer_order": sizes.observer_order,
+        "observer_scan": sizes.observer_scan,
+        "hankel": sizes.hankel,
+        "hankel_choice": sizes.hankel_choice,
+        "order_rule": id.order_rule,
+        "modes": id.modes.iter().map(|m| json!({
+            "frequency_hz": m.frequency_hz,
+            "natural_frequency_hz": m.natural_frequency_hz,
+            "damping_ratio": m.damping_ratio,
+            "oscillatory": m.oscillatory,
+            "stable": m.stable,
+            "mpc": m.mpc,
+            "emac": m.emac,
+            "emac_output": m.emac_output,
+            "emac_input": m.emac_input,
+            "contribution": m.contribution,
+            "eigenvalue": [m.eigenvalue.re, m.eigenvalue.im],
+            "shape": m.shape.iter().map(|z| [z.re, z.im]).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+        "hankel_singular_values": realization.hankel_singular_values,
+        "a": serde_mat::to_rows(&realization.a),
+        "b": serde_mat::to_rows(&realization.b),
+        "c": serde_mat::to_rows(&realization.c),
+        "d": serde_mat::to_rows(&realization.d),
+    })
 }
 
 pub(crate) fn parse_pair(text: &str) -> Result<(usize, usize)> {
@@ -142,44 +113,8 @@ pub(crate) fn parse_pair(text: &str) -> Result<(usize, usize)> {
     }
 }
 
-/// True when every input column is zero but for at most one pulse, and some input is pulsed:
-/// then the record is an impulse test (and must pulse every input).
-fn is_impulse(data: &TestRecord) -> bool {
-    let counts: Vec<usize> = (0..data.inputs.ncols())
-        .map(|j| data.inputs.col(j).iter().filter(|x| **x != 0.0).count())
-        .collect();
-    counts.iter().all(|&c| c <= 1) && counts.contains(&1)
-}
-
-fn markov_parameters(
-    pipeline: &fdi_pipeline::Pipeline,
-    sizes: &Sizes,
-    record: &Record<'_>,
-) -> Result<(MarkovParameters, Source)> {
-    let count = sizes.markov_count();
-    let Some(p) = sizes.observer_order else {
-        let markov = MarkovParameters::from_impulse_records(std::slice::from_ref(record), count)?;
-        return Ok((markov, Source::Impulse));
-    };
-    let estimate = pipeline.config().okid(Some(p), count)?.estimate(record)?;
-    Ok((
-        estimate.markov,
-        Source::Okid {
-            condition: estimate.condition,
-            deficient: estimate.deficient_rank.map(|r| (r, estimate.unknowns)),
-        },
-    ))
-}
-
-fn report(
-    path: &std::path::Path,
-    data: &TestRecord,
-    source: &Source,
-    sizes: &Sizes,
-    order: Option<usize>,
-    realization: &Realization,
-    modes: &[fdi_era::Mode],
-) -> String {
+fn report(path: &std::path::Path, data: &TestRecord, id: &Identification) -> String {
+    let (sizes, realization, modes) = (&id.sizes, &id.realization, &id.modes);
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -190,11 +125,11 @@ fn report(
         data.outputs.ncols(),
         data.dt
     );
-    match source {
-        Source::Impulse => {
+    match id.source {
+        MarkovSource::Impulse => {
             let _ = writeln!(s, "Markov parameters: read from the impulse response");
         }
-        Source::Okid {
+        MarkovSource::Okid {
             condition,
             deficient,
         } => {
@@ -217,16 +152,7 @@ fn report(
         let _ = writeln!(s, "records {d}");
     }
     let _ = writeln!(s, "ERA: {}", sizes.describe_hankel(realization.dt));
-    let _ = writeln!(
-        s,
-        "order {} ({})",
-        realization.order(),
-        if order.is_some() {
-            "as requested"
-        } else {
-            "largest drop of the singular values"
-        }
-    );
+    let _ = writeln!(s, "order {} ({})", realization.order(), id.order_rule);
     let _ = writeln!(s);
     let _ = writeln!(
         s,

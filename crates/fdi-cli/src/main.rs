@@ -52,8 +52,35 @@ enum Command {
     Classify(classify::ClassifyArgs),
 }
 
+/// More worker threads than this many per core only add start-up time and memory: the work
+/// is split by test, and results do not depend on the count.
+const THREADS_PER_CORE: usize = 4;
+
+/// Clamps `RAYON_NUM_THREADS` to [`THREADS_PER_CORE`] per core, with a warning.
+fn clamp_threads() {
+    let Some(asked) = std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+    else {
+        return;
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let limit = THREADS_PER_CORE * cores;
+    if asked > limit {
+        eprintln!(
+            "warning: RAYON_NUM_THREADS={asked} is more than {THREADS_PER_CORE} per core; using \
+             {limit} threads"
+        );
+        // Building the global pool once, before any parallel work, cannot conflict.
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(limit)
+            .build_global();
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    clamp_threads();
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(args),
         Command::Identify(args) => identify::run(args),

@@ -1,10 +1,157 @@
-//! Writing output files so that an error or an interrupt never leaves a half-written file.
+//! Writing output files so that an error or an interrupt never leaves a half-written file,
+//! and no output ever lands on what the command reads.
+//!
+//! - Every output is checked before any computation against the command's inputs
+//!   ([`Inputs`]): an output that resolves (canonical path, or same device and inode: a hard
+//!   link) to an input file, or that lies inside an input directory, is refused, and so are two
+//!   outputs that name the same file.
+//! - A regular file (or a new one) is written to a temporary file beside it and renamed into
+//!   place. A symbolic link is followed: its target is replaced the same way and the link
+//!   stays. An existing file that is not regular (a character device such as `/dev/null`, a
+//!   FIFO) is written in place, never renamed over.
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
+
+/// What a command reads: no output may resolve to one of these files or lie in these
+/// directories.
+#[derive(Debug, Default)]
+pub struct Inputs {
+    files: Vec<(PathBuf, Option<FileId>)>,
+    dirs: Vec<PathBuf>,
+}
+
+/// Device and inode of a file, so that a hard link to an input is recognised.
+type FileId = (u64, u64);
+
+#[cfg(unix)]
+fn file_id(path: &Path) -> Option<FileId> {
+    use std::os::unix::fs::MetadataExt;
+    fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
+}
+
+#[cfg(not(unix))]
+fn file_id(_path: &Path) -> Option<FileId> {
+    None
+}
+
+/// `path` made absolute with every link resolved, as far as it exists: a file that does not
+/// exist yet resolves through its parent directory.
+fn resolved(path: &Path) -> PathBuf {
+    if let Ok(p) = fs::canonicalize(path) {
+        return p;
+    }
+    match (path.parent(), path.file_name()) {
+        (Some(parent), Some(name)) => {
+            let parent = if parent.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                parent
+            };
+            resolved(parent).join(name)
+        }
+        _ => std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf()),
+    }
+}
+
+impl Inputs {
+    /// Adds a file the command reads (a missing file is left to the reader to report).
+    pub fn file(mut self, path: &Path) -> Self {
+        self.files.push((resolved(path), file_id(path)));
+        self
+    }
+
+    /// Adds a directory the command reads files from.
+    pub fn dir(mut self, path: &Path) -> Self {
+        self.dirs.push(resolved(path));
+        self
+    }
+
+    /// Adds a file or a directory, whichever `path` is.
+    pub fn path(self, path: &Path) -> Self {
+        if path.is_dir() {
+            self.dir(path)
+        } else {
+            self.file(path)
+        }
+    }
+
+    /// Fails unless every output (named by its option, such as `--json`) is safe to write:
+    /// none is an input or inside an input directory, no two name the same file, and each one's
+    /// directory exists (or, for a directory output `dir`, can be created).
+    pub fn check(&self, outputs: &[(&str, &Path)]) -> Result<()> {
+        let mut seen: Vec<(&str, PathBuf, Option<FileId>)> = Vec::new();
+        for &(option, path) in outputs {
+            let target = resolved(path);
+            let id = file_id(path);
+            for (input, input_id) in &self.files {
+                if *input == target || (id.is_some() && id == *input_id) {
+                    bail!(
+                        "{option} {} would overwrite the input {}; write the output elsewhere",
+                        path.display(),
+                        input.display()
+                    );
+                }
+            }
+            if let Some(dir) = self.dirs.iter().find(|d| target.starts_with(d)) {
+                bail!(
+                    "{option} {} is inside the input directory {}; write the output elsewhere",
+                    path.display(),
+                    dir.display()
+                );
+            }
+            if let Some((other, _, _)) = seen
+                .iter()
+                .find(|(_, p, i)| *p == target || (id.is_some() && id == *i))
+            {
+                bail!(
+                    "{other} and {option} both name {}; give each output its own file",
+                    path.display()
+                );
+            }
+            seen.push((option, target, id));
+        }
+        Ok(())
+    }
+}
+
+/// Fails unless the directory that `path` is to be written in exists.
+pub fn check_parent(path: &Path) -> Result<()> {
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+        && !parent.is_dir()
+    {
+        bail!(
+            "cannot write {}: directory {} does not exist",
+            path.display(),
+            parent.display()
+        );
+    }
+    Ok(())
+}
+
+/// Where the bytes for `path` go: the file itself, or the target of the link it is.
+enum Destination {
+    /// Replaced by a temporary file renamed over it.
+    Replace(PathBuf),
+    /// Written in place: an existing device, FIFO or other non-regular file.
+    InPlace(PathBuf),
+}
+
+fn destination(path: &Path) -> Result<Destination> {
+    let target = match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => fs::canonicalize(path)
+            .with_context(|| format!("cannot write {}: a link to nothing", path.display()))?,
+        _ => path.to_path_buf(),
+    };
+    match fs::metadata(&target) {
+        Ok(m) if m.is_dir() => bail!("cannot write {}: it is a directory", path.display()),
+        Ok(m) if !m.is_file() => Ok(Destination::InPlace(target)),
+        _ => Ok(Destination::Replace(target)),
+    }
+}
 
 /// Writes `contents` to a temporary file next to `path`, then renames it into place.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
@@ -15,18 +162,34 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
 /// are written are they renamed into place. A failure while writing leaves every target as it
 /// was and removes the temporary files.
 pub fn write_all_atomic<P: AsRef<Path>, C: AsRef<[u8]>>(files: &[(P, C)]) -> Result<()> {
-    if let Some((path, _)) = files.iter().find(|(p, _)| p.as_ref().is_dir()) {
-        let path = path.as_ref();
-        anyhow::bail!("cannot write {}: it is a directory", path.display());
+    let mut regular: Vec<(PathBuf, &[u8])> = Vec::with_capacity(files.len());
+    let mut in_place: Vec<(PathBuf, &[u8])> = Vec::new();
+    for (path, contents) in files {
+        match destination(path.as_ref())? {
+            Destination::Replace(p) => regular.push((p, contents.as_ref())),
+            Destination::InPlace(p) => in_place.push((p, contents.as_ref())),
+        }
     }
+    replace_all(&regular)?;
+    for (path, contents) in &in_place {
+        fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|mut f| f.write_all(contents))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// Writes every file to a temporary file, then renames them all into place.
+fn replace_all(files: &[(PathBuf, &[u8])]) -> Result<()> {
     let mut written: Vec<PathBuf> = Vec::with_capacity(files.len());
     for (path, contents) in files {
-        let path = path.as_ref();
         let tmp = temporary_path(path);
         let result = (|| -> std::io::Result<()> {
             let mut file = fs::File::create(&tmp)?;
             written.push(tmp.clone());
-            file.write_all(contents.as_ref())?;
+            file.write_all(contents)?;
             file.sync_all()
         })();
         if let Err(e) = result {
@@ -37,7 +200,6 @@ pub fn write_all_atomic<P: AsRef<Path>, C: AsRef<[u8]>>(files: &[(P, C)]) -> Res
         }
     }
     for (k, (path, _)) in files.iter().enumerate() {
-        let path = path.as_ref();
         if let Err(e) = fs::rename(&written[k], path) {
             for t in &written[k..] {
                 let _ = fs::remove_file(t);
@@ -48,12 +210,12 @@ pub fn write_all_atomic<P: AsRef<Path>, C: AsRef<[u8]>>(files: &[(P, C)]) -> Res
     Ok(())
 }
 
+/// A hidden name beside `path`, short enough for any file system (a 255-byte output name
+/// leaves no room for a prefix and a suffix): the process id and a counter keep it unique.
 fn temporary_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "output".to_string());
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    path.with_file_name(format!(".fdi-tmp-{}-{k}", std::process::id()))
 }
 
 /// Writes to stdout; a closed pipe ends the program with success (the reader has what it

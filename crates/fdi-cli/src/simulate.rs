@@ -8,7 +8,7 @@ use clap::Args;
 use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
 use rayon::prelude::*;
 
-use crate::output::{ensure_dir, write_atomic};
+use crate::output::{Inputs, ensure_dir, write_atomic};
 
 /// Arguments of `fdi simulate`.
 #[derive(Debug, Args)]
@@ -49,9 +49,12 @@ pub struct SimulateArgs {
     /// Significant digits of the written values (default: as many as round-trip exactly).
     #[arg(long, value_name = "DIGITS")]
     precision: Option<usize>,
-    /// Output directory (created if missing).
+    /// Output directory (created if missing; an existing one must be empty).
     #[arg(long)]
     out: PathBuf,
+    /// Write into a non-empty output directory, replacing its `test-NNN.csv` files.
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: SimulateArgs) -> Result<ExitCode> {
@@ -78,6 +81,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
             args.dt
         );
     }
+    check_out_dir(&args)?;
     let model = Model::from_file(&args.model)?;
     let excitation: Excitation = args.excitation.parse().context("--excitation")?;
     let faults = args
@@ -113,4 +117,26 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         args.out.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Fails if the output directory holds anything (unless `--force`) or is the model's.
+fn check_out_dir(args: &SimulateArgs) -> Result<()> {
+    Inputs::default()
+        .file(&args.model)
+        .check(&[("--out", &args.out)])?;
+    if args.out.exists() && !args.out.is_dir() {
+        bail!("--out {} is a file, not a directory", args.out.display());
+    }
+    let entries = match std::fs::read_dir(&args.out) {
+        Ok(entries) => entries.count(),
+        Err(_) => 0,
+    };
+    if entries > 0 && !args.force {
+        bail!(
+            "--out {} is not empty ({entries} entries); choose a new directory, or give --force \
+             to replace its test files",
+            args.out.display()
+        );
+    }
+    Ok(())
 }

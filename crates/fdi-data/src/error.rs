@@ -8,20 +8,20 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum DataError {
     /// A file could not be opened or read.
-    #[error("{}: cannot read: {source}", path.display())]
+    #[error("{}: cannot read: {error}", path.display())]
     Unreadable {
         /// The file.
         path: PathBuf,
-        /// Why.
-        source: std::io::Error,
+        /// Why (part of the message, so not repeated as a source).
+        error: std::io::Error,
     },
     /// A directory could not be listed.
-    #[error("{}: cannot read the directory: {source}", path.display())]
+    #[error("{}: cannot read the directory: {error}", path.display())]
     UnreadableDirectory {
         /// The directory.
         path: PathBuf,
-        /// Why.
-        source: std::io::Error,
+        /// Why (part of the message, so not repeated as a source).
+        error: std::io::Error,
     },
     /// A directory holds no `.csv` file.
     #[error("{}: no .csv files in the directory", path.display())]

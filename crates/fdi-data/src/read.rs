@@ -144,9 +144,9 @@ fn numbered(headers: &csv::StringRecord, role: Role) -> Result<Vec<usize>, CsvPr
 /// Opens `path` for CSV reading after checking its first bytes: not empty, not binary, not
 /// bare-CR line ends; a UTF-8 byte-order mark is skipped. Also returns the file's length.
 fn open(path: &Path) -> Result<(csv::Reader<BufReader<File>>, u64)> {
-    let unreadable = |source| DataError::Unreadable {
+    let unreadable = |error| DataError::Unreadable {
         path: path.to_path_buf(),
-        source,
+        error,
     };
     let file = File::open(path).map_err(unreadable)?;
     let file_len = file.metadata().map_or(0, |m| m.len());
@@ -409,9 +409,9 @@ pub struct CsvDirectory {
 impl CsvDirectory {
     /// Lists the `.csv` files of `dir`.
     pub fn open(dir: &Path, columns: Columns) -> Result<Self> {
-        let unreadable = |source| DataError::UnreadableDirectory {
+        let unreadable = |error| DataError::UnreadableDirectory {
             path: dir.to_path_buf(),
-            source,
+            error,
         };
         let mut files = Vec::new();
         for entry in std::fs::read_dir(dir).map_err(unreadable)? {

@@ -21,4 +21,13 @@ impl TestRecord {
     pub fn samples(&self) -> usize {
         self.outputs.nrows()
     }
+
+    /// True when some input is a single pulse and no input has more than one nonzero sample:
+    /// an impulse test (which must then pulse every input, as the identification checks).
+    pub fn is_impulse(&self) -> bool {
+        let counts: Vec<usize> = (0..self.inputs.ncols())
+            .map(|j| self.inputs.col(j).iter().filter(|x| **x != 0.0).count())
+            .collect();
+        counts.iter().all(|&c| c <= 1) && counts.contains(&1)
+    }
 }

@@ -232,56 +232,8 @@ impl MarkovParameters {
                     rec.n_outputs()
                 )));
             }
-            let mut pulses: Vec<(usize, usize, f64)> = Vec::new();
-            for j in 0..r {
-                let nonzero: Vec<usize> = (0..rec.samples())
-                    .filter(|&k| rec.inputs[(k, j)] != 0.0)
-                    .collect();
-                match nonzero[..] {
-                    [] => {}
-                    [k] => pulses.push((k, j, rec.inputs[(k, j)])),
-                    _ => {
-                        return Err(EraError::Impulse(format!(
-                            "record {}, input {}: {} nonzero samples; an impulse input has one \
-                             (use OKID for general inputs)",
-                            n + 1,
-                            j + 1,
-                            nonzero.len()
-                        )));
-                    }
-                }
-            }
-            pulses.sort_by_key(|p| p.0);
-            for w in pulses.windows(2) {
-                if w[0].0 == w[1].0 {
-                    return Err(EraError::Impulse(format!(
-                        "record {}: inputs {} and {} are pulsed at the same sample {}; their \
-                         responses cannot be separated (pulse one input per record)",
-                        n + 1,
-                        w[0].1 + 1,
-                        w[1].1 + 1,
-                        w[0].0
-                    )));
-                }
-            }
-            for (p, &(start, j, amplitude)) in pulses.iter().enumerate() {
-                let end = pulses.get(p + 1).map_or(rec.samples(), |next| next.0);
-                if end - start < count {
-                    return Err(EraError::TooShort(format!(
-                        "record {}, input {}: {} samples after the pulse, {count} Markov \
-                         parameters need {count}",
-                        n + 1,
-                        j + 1,
-                        end - start
-                    )));
-                }
-                for (k, block) in sums.iter_mut().enumerate() {
-                    for i in 0..m {
-                        block[(i, j)] += rec.outputs[(start + k, i)] / amplitude;
-                    }
-                }
-                hits[j] += 1;
-            }
+            let pulses = pulses_of(rec, n)?;
+            add_pulse_responses(rec, n, &pulses, &mut sums, &mut hits)?;
         }
         if let Some(j) = hits.iter().position(|&h| h == 0) {
             return Err(EraError::Impulse(format!(
@@ -298,4 +250,73 @@ impl MarkovParameters {
         }
         Self::new(dt, sums)
     }
+}
+
+/// The pulses (sample, input, amplitude) of record `n` (0-based), in time order, after
+/// checking that each input has one pulse at most and no two share a sample.
+fn pulses_of(rec: &Record<'_>, n: usize) -> Result<Vec<(usize, usize, f64)>> {
+    let mut pulses: Vec<(usize, usize, f64)> = Vec::new();
+    for j in 0..rec.n_inputs() {
+        let nonzero: Vec<usize> = (0..rec.samples())
+            .filter(|&k| rec.inputs[(k, j)] != 0.0)
+            .collect();
+        match nonzero[..] {
+            [] => {}
+            [k] => pulses.push((k, j, rec.inputs[(k, j)])),
+            _ => {
+                return Err(EraError::Impulse(format!(
+                    "record {}, input {}: {} nonzero samples; an impulse input has one \
+                     (use OKID for general inputs)",
+                    n + 1,
+                    j + 1,
+                    nonzero.len()
+                )));
+            }
+        }
+    }
+    pulses.sort_by_key(|p| p.0);
+    for w in pulses.windows(2) {
+        if w[0].0 == w[1].0 {
+            return Err(EraError::Impulse(format!(
+                "record {}: inputs {} and {} are pulsed at the same sample {}; their \
+                 responses cannot be separated (pulse one input per record)",
+                n + 1,
+                w[0].1 + 1,
+                w[1].1 + 1,
+                w[0].0
+            )));
+        }
+    }
+    Ok(pulses)
+}
+
+/// Adds the response to each pulse of record `n`, per unit amplitude, to the column of its
+/// input in `sums`, and counts it in `hits`; the response runs until the next pulse.
+fn add_pulse_responses(
+    rec: &Record<'_>,
+    n: usize,
+    pulses: &[(usize, usize, f64)],
+    sums: &mut [Mat<f64>],
+    hits: &mut [usize],
+) -> Result<()> {
+    let count = sums.len();
+    for (p, &(start, j, amplitude)) in pulses.iter().enumerate() {
+        let end = pulses.get(p + 1).map_or(rec.samples(), |next| next.0);
+        if end - start < count {
+            return Err(EraError::TooShort(format!(
+                "record {}, input {}: {} samples after the pulse, {count} Markov \
+                 parameters need {count}",
+                n + 1,
+                j + 1,
+                end - start
+            )));
+        }
+        for (k, block) in sums.iter_mut().enumerate() {
+            for i in 0..rec.n_outputs() {
+                block[(i, j)] += rec.outputs[(start + k, i)] / amplitude;
+            }
+        }
+        hits[j] += 1;
+    }
+    Ok(())
 }

@@ -52,7 +52,7 @@ impl Default for ModeMatching {
 
 impl ModeMatching {
     /// Checks the settings.
-    pub fn validate(self) -> Result<Self> {
+    pub fn check(self) -> Result<Self> {
         let ok = self.frequency_scale.is_finite()
             && self.frequency_scale > 0.0
             && self.mac_weight.is_finite()

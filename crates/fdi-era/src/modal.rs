@@ -122,6 +122,22 @@ pub struct ModalDecomposition {
     pub left: Mat<c64>,
 }
 
+/// The eigen-decomposition of A and the products every mode is read from.
+struct ModalBasis {
+    /// Eigenvalues of A, in the order of the columns of `psi`.
+    lambdas: Vec<c64>,
+    /// Right eigenvectors.
+    psi: Mat<c64>,
+    /// Psi^-1.
+    psi_inv: Mat<c64>,
+    /// Psi^-1 [B, Q_last]: the participations, then (with Hankel data) the input EMAC block.
+    left: Mat<c64>,
+    /// C Psi: the unscaled mode shapes.
+    shapes: Mat<c64>,
+    /// O_last Psi, with Hankel data: the output EMAC block.
+    observed_last: Option<Mat<c64>>,
+}
+
 impl Realization {
     /// The modes, sorted by damped frequency. Real and unstable eigenvalues are kept and
     /// flagged, never dropped.
@@ -139,6 +155,31 @@ impl Realization {
                 left: Mat::zeros(0, 0),
             });
         }
+        let basis = self.modal_basis()?;
+        let horizon = self
+            .emac_blocks
+            .as_ref()
+            .map_or(1000, |e| (e.alpha + e.beta) * e.stride);
+        let mut modes = Vec::new();
+        let mut columns = Vec::new();
+        for (i, &lambda) in basis.lambdas.iter().enumerate() {
+            let scale = lambda.norm().max(1e-300);
+            let oscillatory = lambda.im.abs() > 1e-12 * scale;
+            // A pair is reported once, by its eigenvalue of positive imaginary part.
+            if oscillatory && lambda.im < 0.0 {
+                continue;
+            }
+            let pole = c64::new(scale.ln(), lambda.arg()) / self.dt;
+            columns.push(i);
+            modes.push(self.mode(&basis, i, pole, oscillatory, horizon));
+        }
+        Ok(sorted_by_frequency(modes, &columns, &basis))
+    }
+
+    /// Eigen-decomposes A and brings B, C and (with Hankel data) the last block row and column
+    /// of the Hankel factors into modal coordinates.
+    fn modal_basis(&self) -> Result<ModalBasis> {
+        let n = self.order();
         let eig = self
             .a
             .eigen()
@@ -165,99 +206,143 @@ impl Realization {
         if !(left.is_all_finite() && shapes.is_all_finite() && psi_inv.is_all_finite()) {
             return Err(EraError::NumericalFailure("the modal decomposition"));
         }
-        let two_pi = 2.0 * std::f64::consts::PI;
-        let horizon = self
-            .emac_blocks
-            .as_ref()
-            .map_or(1000, |e| (e.alpha + e.beta) * e.stride);
-        let m = self.n_outputs();
-        let mut modes = Vec::new();
-        let mut columns = Vec::new();
-        for (i, &lambda) in lambdas.iter().enumerate() {
-            let scale = lambda.norm().max(1e-300);
-            let oscillatory = lambda.im.abs() > 1e-12 * scale;
-            if oscillatory && lambda.im < 0.0 {
-                continue;
-            }
-            let pole = c64::new(scale.ln(), lambda.arg()) / self.dt;
-            let wn = pole.norm();
-            let mut shape: Vec<c64> = (0..m).map(|k| shapes[(k, i)]).collect();
-            let mut participation: Vec<c64> = (0..r).map(|j| left[(i, j)]).collect();
-            let norm_c: f64 = shape.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-            let norm_b: f64 = participation
-                .iter()
-                .map(|z| z.norm_sqr())
-                .sum::<f64>()
-                .sqrt();
-            let radius = lambda.norm();
-            let geometric: f64 = if (radius - 1.0).abs() < 1e-12 {
-                horizon as f64
-            } else {
-                (1.0 - radius.powi(horizon as i32)) / (1.0 - radius)
-            };
-            // An unstable pole's geometric sum can overflow: saturate, so that a report never
-            // shows inf (f64::min also maps a NaN to the bound).
-            let contribution =
-                (norm_c * norm_b * geometric * if oscillatory { 2.0 } else { 1.0 }).min(f64::MAX);
-            let (emac_output, emac_input) = match (&self.emac_blocks, &observed_last) {
-                (Some(e), Some(obs)) => {
-                    let out_id: Vec<c64> = (0..m).map(|k| obs[(k, i)]).collect();
-                    let grow_a = lambda.powu(((e.alpha - 1) * e.stride) as u32);
-                    let out_pred: Vec<c64> = shape.iter().map(|z| z * grow_a).collect();
-                    let in_id: Vec<c64> = (0..r).map(|j| left[(i, r + j)]).collect();
-                    let grow_b = lambda.powu(((e.beta - 1) * e.stride) as u32);
-                    let in_pred: Vec<c64> = participation.iter().map(|z| z * grow_b).collect();
-                    (
-                        Some(coherence(&out_id, &out_pred)),
-                        Some(coherence(&in_id, &in_pred)),
-                    )
-                }
-                _ => (None, None),
-            };
-            // Scale the shape so that its largest component is 1; the participation takes the
-            // inverse factor so that shape * participation (the residue) is unchanged.
-            if let Some(big) = shape
-                .iter()
-                .copied()
-                .max_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr()))
-                && big.norm() > 0.0
-            {
-                for z in &mut shape {
-                    *z /= big;
-                }
-                for z in &mut participation {
-                    *z *= big;
-                }
-            }
-            columns.push(i);
-            modes.push(Mode {
-                eigenvalue: lambda,
-                pole,
-                frequency_hz: pole.im.abs() / two_pi,
-                natural_frequency_hz: wn / two_pi,
-                damping_ratio: if wn > 0.0 { -pole.re / wn } else { 0.0 },
-                oscillatory,
-                stable: radius < 1.0,
-                mpc: mpc(&shape),
-                shape,
-                participation,
-                emac_output,
-                emac_input,
-                emac: emac_output.zip(emac_input).map(|(a, b)| a * b),
-                contribution,
-            });
-        }
-        let mut order: Vec<usize> = (0..modes.len()).collect();
-        order.sort_by(|&a, &b| modes[a].frequency_hz.total_cmp(&modes[b].frequency_hz));
-        let right = Mat::from_fn(n, order.len(), |i, k| psi[(i, columns[order[k]])]);
-        let left_rows = Mat::from_fn(order.len(), n, |k, j| psi_inv[(columns[order[k]], j)]);
-        let mut slots: Vec<Option<Mode>> = modes.into_iter().map(Some).collect();
-        let modes = order.iter().filter_map(|&k| slots[k].take()).collect();
-        Ok(ModalDecomposition {
-            modes,
-            right,
-            left: left_rows,
+        Ok(ModalBasis {
+            lambdas,
+            psi,
+            psi_inv,
+            left,
+            shapes,
+            observed_last,
         })
+    }
+
+    /// The mode of eigenvalue `i` of `basis`, with continuous pole `pole`.
+    fn mode(
+        &self,
+        basis: &ModalBasis,
+        i: usize,
+        pole: c64,
+        oscillatory: bool,
+        horizon: usize,
+    ) -> Mode {
+        let (m, r) = (self.n_outputs(), self.n_inputs());
+        let lambda = basis.lambdas[i];
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let wn = pole.norm();
+        let mut shape: Vec<c64> = (0..m).map(|k| basis.shapes[(k, i)]).collect();
+        let mut participation: Vec<c64> = (0..r).map(|j| basis.left[(i, j)]).collect();
+        let contribution = contribution(&shape, &participation, lambda, horizon, oscillatory);
+        let (emac_output, emac_input) = self.emac(basis, i, &shape, &participation);
+        unit_shape(&mut shape, &mut participation);
+        Mode {
+            eigenvalue: lambda,
+            pole,
+            frequency_hz: pole.im.abs() / two_pi,
+            natural_frequency_hz: wn / two_pi,
+            damping_ratio: if wn > 0.0 { -pole.re / wn } else { 0.0 },
+            oscillatory,
+            stable: lambda.norm() < 1.0,
+            mpc: mpc(&shape),
+            shape,
+            participation,
+            emac_output,
+            emac_input,
+            emac: emac_output.zip(emac_input).map(|(a, b)| a * b),
+            contribution,
+        }
+    }
+
+    /// Output and input EMAC of mode `i`: how well its shape and participation, grown over the
+    /// Hankel horizon, predict the last block row and column (`None` without Hankel data).
+    fn emac(
+        &self,
+        basis: &ModalBasis,
+        i: usize,
+        shape: &[c64],
+        participation: &[c64],
+    ) -> (Option<f64>, Option<f64>) {
+        let (m, r) = (self.n_outputs(), self.n_inputs());
+        let lambda = basis.lambdas[i];
+        match (&self.emac_blocks, &basis.observed_last) {
+            (Some(e), Some(obs)) => {
+                let out_id: Vec<c64> = (0..m).map(|k| obs[(k, i)]).collect();
+                let grow_a = lambda.powu(((e.alpha - 1) * e.stride) as u32);
+                let out_pred: Vec<c64> = shape.iter().map(|z| z * grow_a).collect();
+                let in_id: Vec<c64> = (0..r).map(|j| basis.left[(i, r + j)]).collect();
+                let grow_b = lambda.powu(((e.beta - 1) * e.stride) as u32);
+                let in_pred: Vec<c64> = participation.iter().map(|z| z * grow_b).collect();
+                (
+                    Some(coherence(&out_id, &out_pred)),
+                    Some(coherence(&in_id, &in_pred)),
+                )
+            }
+            _ => (None, None),
+        }
+    }
+}
+
+/// A mode's share of the impulse response, |c| |b| sum_{k < horizon} |lambda|^k (twice that
+/// for a pair), from its unscaled shape c and participation b.
+fn contribution(
+    shape: &[c64],
+    participation: &[c64],
+    lambda: c64,
+    horizon: usize,
+    oscillatory: bool,
+) -> f64 {
+    let norm_c: f64 = shape.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    let norm_b: f64 = participation
+        .iter()
+        .map(|z| z.norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    let radius = lambda.norm();
+    let geometric: f64 = if (radius - 1.0).abs() < 1e-12 {
+        horizon as f64
+    } else {
+        (1.0 - radius.powi(horizon as i32)) / (1.0 - radius)
+    };
+    // An unstable pole's geometric sum can overflow: saturate, so that a report never
+    // shows inf (f64::min also maps a NaN to the bound).
+    (norm_c * norm_b * geometric * if oscillatory { 2.0 } else { 1.0 }).min(f64::MAX)
+}
+
+/// Scales the shape so that its largest component is 1; the participation takes the inverse
+/// factor so that shape * participation (the residue) is unchanged.
+fn unit_shape(shape: &mut [c64], participation: &mut [c64]) {
+    if let Some(big) = shape
+        .iter()
+        .copied()
+        .max_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr()))
+        && big.norm() > 0.0
+    {
+        for z in shape.iter_mut() {
+            *z /= big;
+        }
+        for z in participation.iter_mut() {
+            *z *= big;
+        }
+    }
+}
+
+/// Sorts the modes by damped frequency, taking along the eigenvectors of their eigenvalues
+/// (`columns[k]` is the eigenvalue of `modes[k]`).
+fn sorted_by_frequency(
+    modes: Vec<Mode>,
+    columns: &[usize],
+    basis: &ModalBasis,
+) -> ModalDecomposition {
+    let n = basis.psi.nrows();
+    let mut order: Vec<usize> = (0..modes.len()).collect();
+    order.sort_by(|&a, &b| modes[a].frequency_hz.total_cmp(&modes[b].frequency_hz));
+    let right = Mat::from_fn(n, order.len(), |i, k| basis.psi[(i, columns[order[k]])]);
+    let left_rows = Mat::from_fn(order.len(), n, |k, j| basis.psi_inv[(columns[order[k]], j)]);
+    let mut slots: Vec<Option<Mode>> = modes.into_iter().map(Some).collect();
+    let modes = order.iter().filter_map(|&k| slots[k].take()).collect();
+    ModalDecomposition {
+        modes,
+        right,
+        left: left_rows,
     }
 }
 

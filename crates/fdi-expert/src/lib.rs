@@ -100,9 +100,7 @@ impl std::str::FromStr for Rules {
         match s {
             "paper" => Ok(Rules::Paper),
             "improved" => Ok(Rules::Improved),
-            other => Err(ExpertError::Invalid(format!(
-                "unknown rules '{other}' (paper or improved)"
-            ))),
+            other => Err(ExpertError::UnknownRules { name: other.into() }),
         }
     }
 }

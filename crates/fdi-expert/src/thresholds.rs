@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::Coefficient;
 use crate::error::{ExpertError, Result};
+use fdi_vocab::TomlError;
 
 /// Decision limits. The defaults are the paper's Table 3.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -64,16 +65,20 @@ impl Thresholds {
     /// errors) and validates them.
     pub fn from_toml_str(text: &str) -> Result<Self> {
         let t: Thresholds =
-            toml::from_str(text).map_err(|e| ExpertError::Parse(toml_error(text, &e)))?;
-        t.validate()
+            toml::from_str(text).map_err(|e| ExpertError::Parse(TomlError::new(text, &e)))?;
+        t.check()
     }
 
     /// Reads a thresholds file.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ExpertError::Parse(format!("cannot read {}: {e}", path.display())))?;
-        Self::from_toml_str(&text)
-            .map_err(|e| ExpertError::Parse(format!("{}: {e}", path.display())))
+        let text = std::fs::read_to_string(path).map_err(|e| ExpertError::Unreadable {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        Self::from_toml_str(&text).map_err(|e| ExpertError::InFile {
+            path: path.to_path_buf(),
+            error: Box::new(e),
+        })
     }
 
     /// The limit of one of the six coefficients (n_cc: the absolute one).
@@ -89,7 +94,7 @@ impl Thresholds {
     }
 
     /// Checks that every limit is finite and positive.
-    pub fn validate(self) -> Result<Self> {
+    pub fn check(self) -> Result<Self> {
         let six = Coefficient::ALL.map(|c| (c.key(), self.limit(c)));
         let others = [
             ("n_cc_relative", self.n_cc_relative),
@@ -100,28 +105,9 @@ impl Thresholds {
         ];
         for (name, v) in six.into_iter().chain(others) {
             if !(v.is_finite() && v > 0.0) {
-                return Err(ExpertError::Invalid(format!(
-                    "threshold {name} is {v}; it must be finite and positive"
-                )));
+                return Err(ExpertError::Threshold { name, value: v });
             }
         }
         Ok(self)
-    }
-}
-
-/// The TOML reader's error on one line, "line L, column C: what" (as `fdi-structure` reports
-/// model files; this crate does not depend on it).
-fn toml_error(text: &str, error: &toml::de::Error) -> String {
-    match error.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            format!(
-                "line {line}, column {column}: {}",
-                error.message().trim_end()
-            )
-        }
-        None => error.message().trim_end().replace('\n', " "),
     }
 }

@@ -173,7 +173,7 @@ impl StatsParams {
     }
 
     /// Checks the settings.
-    pub fn validate(&self) -> Result<()> {
+    pub fn check(&self) -> Result<()> {
         if !(self.excitation_variance_ratio.is_finite() && self.excitation_variance_ratio > 1.0) {
             return Err(OutlierError::InvalidSetting(format!(
                 "excitation_variance_ratio must exceed 1, got {}",
@@ -246,7 +246,7 @@ pub struct Baseline {
 impl Baseline {
     /// Fits the slots to the healthy observations and scores them.
     pub fn fit(healthy: &[Observation], params: &StatsParams) -> Result<Self> {
-        params.validate()?;
+        params.check()?;
         let Some(first) = healthy.first() else {
             return Err(OutlierError::Shape("no healthy realizations".into()));
         };

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fdi_pipeline::study::{self, StudyConfig};
-use fdi_pipeline::{Silent, SimulatedSource};
+use fdi_pipeline::{Pipeline, Silent, SimulatedSource};
 use fdi_structure::{Excitation, Model, SimulationParams, Simulator};
 
 fn fixtures() -> PathBuf {
@@ -33,7 +33,7 @@ fn bench(c: &mut Criterion) {
         seed: 1,
     };
     let healthy = Simulator::new(&model, &[], params).unwrap();
-    let pipeline = config.pipeline.clone().check().unwrap();
+    let pipeline = Pipeline::new(config.pipeline.clone()).unwrap();
     group.bench_function("baseline/100-tests/2000x3x5", |b| {
         b.iter(|| {
             pipeline
@@ -60,7 +60,7 @@ fn bench(c: &mut Criterion) {
         .simulate_batch(0, 20);
     let mut config = fdi_pipeline::PipelineConfig::default();
     config.identification.order = Some(24);
-    let pipeline = config.check().unwrap();
+    let pipeline = Pipeline::new(config).unwrap();
     group.bench_function(
         "diagnose/foundation-chain-12/20+20/4000x3x12/order24",
         |b| {
@@ -83,7 +83,7 @@ fn bench(c: &mut Criterion) {
     fixed.identification.beta = Some(sizes.hankel.beta);
     fixed.identification.stride = Some(sizes.hankel.stride);
     fixed.preparation.decimation = Some(sizes.decimation);
-    let fixed = fixed.check().unwrap();
+    let fixed = Pipeline::new(fixed).unwrap();
     group.bench_function(
         "diagnose/foundation-chain-12/20+20/4000x3x12/order24/sizes-given",
         |b| {

@@ -25,7 +25,7 @@ pub struct Baseline {
     /// Model order.
     pub order: usize,
     /// How the order was chosen.
-    pub order_rule: String,
+    pub order_rule: crate::OrderRule,
     /// The reference realization (ERA coordinates).
     pub reference: Realization,
     /// Damped frequencies of the reference's oscillatory modes (Hz).
@@ -55,7 +55,7 @@ pub struct Baseline {
 impl Baseline {
     /// Checks that a baseline read from a file is consistent with itself, so that a truncated
     /// or hand-edited file gives an error here rather than nonsense later.
-    pub fn validate(&self) -> Result<()> {
+    pub fn check(&self) -> Result<()> {
         let bad = |m: String| {
             Err(PipelineError::Mismatch(format!(
                 "inconsistent baseline: {m}"
@@ -143,7 +143,7 @@ impl Baseline {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         if let Err(m) = self
             .gains
-            .validate(self.outputs, self.inputs, self.sizes.markov_count())
+            .check(self.outputs, self.inputs, self.sizes.markov_count())
         {
             return bad(m);
         }
@@ -169,7 +169,7 @@ impl Baseline {
         {
             return bad("non-finite healthy summaries".into());
         }
-        st.params.validate()?;
+        st.params.check()?;
         Ok(())
     }
 }

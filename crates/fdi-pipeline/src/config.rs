@@ -8,6 +8,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{PipelineError, Result};
 
+/// The most noisy copies of one test (`--augment`).
+pub const MAX_COPIES: usize = 1000;
+
+/// The largest copy noise level, as a fraction of each output's RMS.
+pub const MAX_COPY_NOISE: f64 = 1.0;
+
 /// Where each test's Markov parameters come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -128,12 +134,25 @@ pub struct PipelineConfig {
 impl PipelineConfig {
     /// Parses settings from TOML (unknown keys are errors).
     pub fn from_toml_str(text: &str) -> Result<Self> {
-        toml::from_str(text)
-            .map_err(|e| PipelineError::Config(fdi_structure::describe_toml_error(text, &e)))
+        toml::from_str(text).map_err(|e| PipelineError::Toml {
+            path: None,
+            error: fdi_vocab::TomlError::new(text, &e),
+        })
     }
 
-    /// Validates the settings.
-    pub fn check(self) -> Result<crate::Pipeline> {
+    /// Reads a settings file; errors name it.
+    pub fn from_file(path: &std::path::Path) -> Result<Self> {
+        Self::from_toml_str(&read_settings(path)?).map_err(|e| match e {
+            PipelineError::Toml { error, .. } => PipelineError::Toml {
+                path: Some(path.to_path_buf()),
+                error,
+            },
+            other => other,
+        })
+    }
+
+    /// Checks every range and cross-condition; the thresholds come back checked.
+    fn checked(self) -> Result<Self> {
         let id = &self.identification;
         if id.alpha == Some(0) || id.beta == Some(0) || id.stride == Some(0) {
             return Err(PipelineError::Config(
@@ -167,6 +186,20 @@ impl PipelineConfig {
                 prep.augment_noise
             )));
         }
+        if prep.augment > MAX_COPIES {
+            return Err(PipelineError::Config(format!(
+                "{} noisy copies of each test asked; at most {MAX_COPIES}: the scatter of the \
+                 statistics settles long before, and each copy holds a whole record in memory",
+                prep.augment
+            )));
+        }
+        if prep.augment_noise > MAX_COPY_NOISE {
+            return Err(PipelineError::Config(format!(
+                "copy noise level {} is above {MAX_COPY_NOISE} (noise as large as the response \
+                 itself leaves nothing to identify)",
+                fdi_vocab::Number(prep.augment_noise)
+            )));
+        }
         if !(prep.augment_noise.is_finite() && prep.augment_noise >= 0.0) {
             return Err(PipelineError::Config(format!(
                 "the copy noise level must be non-negative, got {}",
@@ -181,13 +214,13 @@ impl PipelineConfig {
         self.okid(id.observer_order, 1)?;
         if let Some(size) = self.configured_hankel() {
             size.era(OrderSelection::Fixed(1)).check()?;
+            // Even one output and one input could not hold it.
+            crate::sizes::check_hankel_memory(size, 1, 1)?;
         }
-        self.matching.validate()?;
-        self.statistics.validate()?;
-        let thresholds = self.thresholds.clone().validate()?;
-        Ok(crate::Pipeline {
-            config: Self { thresholds, ..self },
-        })
+        self.matching.check()?;
+        self.statistics.check()?;
+        let thresholds = self.thresholds.clone().check()?;
+        Ok(Self { thresholds, ..self })
     }
 
     /// The Hankel size the settings fix, if they fix one.
@@ -223,5 +256,24 @@ impl PipelineConfig {
                 max: observer_order.map(|p| okid_order_limit(p, outputs)),
             },
         }
+    }
+}
+
+/// The text of a settings file.
+pub(crate) fn read_settings(path: &std::path::Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| PipelineError::Unreadable {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })
+}
+
+impl crate::Pipeline {
+    /// The pipeline of `config`, once every setting is checked: sizes at least 1, the Hankel
+    /// size given whole or not at all, a positive noise level for noisy copies, and valid
+    /// OKID, ERA, matching, statistics and threshold settings.
+    pub fn new(config: PipelineConfig) -> Result<Self> {
+        Ok(Self {
+            config: config.checked()?,
+        })
     }
 }

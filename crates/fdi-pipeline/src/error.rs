@@ -16,6 +16,61 @@ pub enum PipelineError {
     /// A data file is unreadable or malformed (the error names the file and line).
     #[error(transparent)]
     Data(#[from] fdi_data::DataError),
+    /// A settings file (pipeline, study or robustness matrix) cannot be read.
+    #[error("cannot read settings file {path}: {reason}")]
+    Unreadable {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The system's words.
+        reason: String,
+    },
+    /// Settings that are not valid TOML or have unknown keys.
+    #[error("invalid settings{}: {error}", path.as_ref().map(|p| format!(" in {}", p.display())).unwrap_or_default())]
+    Toml {
+        /// The file, when they came from one.
+        path: Option<std::path::PathBuf>,
+        /// Where and what.
+        error: fdi_vocab::TomlError,
+    },
+    /// A Hankel matrix longer than the records.
+    #[error(
+        "the {alpha} x {beta} block Hankel matrix (stride {stride}) needs {needed} Markov \
+         parameters, more than the {samples} samples of {name} can give; give a smaller \
+         --hankel (alpha + beta well below the record length)"
+    )]
+    HankelTooLong {
+        /// Block rows.
+        alpha: usize,
+        /// Block columns.
+        beta: usize,
+        /// Samples between blocks.
+        stride: usize,
+        /// Markov parameters it needs.
+        needed: usize,
+        /// Samples of the record (after decimation).
+        samples: usize,
+        /// The record.
+        name: String,
+    },
+    /// A Hankel matrix too large for memory.
+    #[error(
+        "the {alpha} x {beta} block Hankel matrix would be {rows} x {cols} ({gib:.1} GiB); \
+         at most {limit_gib} GiB is allowed: give a smaller --hankel"
+    )]
+    HankelTooLarge {
+        /// Block rows.
+        alpha: usize,
+        /// Block columns.
+        beta: usize,
+        /// Matrix rows (alpha x outputs).
+        rows: usize,
+        /// Matrix columns (beta x inputs).
+        cols: usize,
+        /// Its size in GiB.
+        gib: f64,
+        /// The limit in GiB.
+        limit_gib: f64,
+    },
     /// Settings out of range.
     #[error("invalid settings: {0}")]
     Config(String),

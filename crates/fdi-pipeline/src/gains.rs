@@ -391,7 +391,7 @@ impl GainBaseline {
 impl GainBaseline {
     /// `Err(what)` unless the shapes fit `outputs` x `inputs` with `count` Markov parameters and
     /// every number is finite.
-    pub(crate) fn validate(
+    pub(crate) fn check(
         &self,
         outputs: usize,
         inputs: usize,

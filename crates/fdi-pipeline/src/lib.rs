@@ -23,7 +23,7 @@
 //! # Example
 //!
 //! ```no_run
-//! use fdi_pipeline::{PipelineConfig, Silent, SimulatedSource};
+//! use fdi_pipeline::{Pipeline, PipelineConfig, Silent, SimulatedSource};
 //! use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
 //!
 //! let model = Model::from_file("fixtures/models/five-dof.toml")?;
@@ -33,7 +33,7 @@
 //! let healthy = Simulator::new(&model, &[], params.clone())?;
 //! let faulty = Simulator::new(&model, &["sensor:1:gain=0.2".parse::<Fault>()?], params)?;
 //!
-//! let pipeline = PipelineConfig::default().check()?;
+//! let pipeline = Pipeline::new(PipelineConfig::default())?;
 //! let baseline = pipeline.baseline(&SimulatedSource::new(&healthy, 0, 100), &Silent)?;
 //! let report = pipeline.diagnose(&baseline, &SimulatedSource::new(&faulty, 100, 100), &Silent)?;
 //! println!("{}", report.diagnosis); // sensor (sensor 1): damaged (gain 0.20)
@@ -52,6 +52,7 @@ mod reduce;
 mod report;
 pub mod robustness;
 mod run;
+mod single;
 mod sizes;
 mod source;
 pub mod study;
@@ -63,8 +64,10 @@ pub use config::{
 pub use decimation::decimation;
 pub use error::{PipelineError, Result};
 pub use fdi_data::{Columns, CsvDirectory, RecordSource, TestRecord, read_test};
+pub use noise::{NOISE_MARGIN, OrderRule};
 pub use reduce::Side;
 pub use report::Report;
+pub use single::{Identification, MarkovSource, NOISE_SEGMENTS};
 pub use sizes::{SIZING_TESTS, Sizes};
 pub use source::{Progress, Silent, SimulatedSource};
 

@@ -13,6 +13,9 @@
 
 use faer::Mat;
 use fdi_era::{HankelSize, MarkovParameters, hankel_strided};
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
 
 /// A direction is identified in a single test when its singular value is this many times the
 /// RMS of that test's noise along it.
@@ -21,14 +24,86 @@ pub const NOISE_MARGIN: f64 = 3.0;
 /// The noise is measured on at most this many tests, spread over the set.
 const NOISE_TESTS: usize = 8;
 
+/// How a model order was chosen. Stored in baselines as its sentence, so that a file written
+/// before the rule had a type still reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "String", try_from = "String")]
+pub enum OrderRule {
+    /// The order the settings (or `--order`) gave.
+    Configured,
+    /// The Hankel singular directions that stand [`NOISE_MARGIN`] times above one test's noise.
+    NoiseMargin,
+    /// The largest drop of the Hankel singular values: a single record too short, or an
+    /// impulse record, to measure its own noise.
+    LargestGap,
+}
+
+impl OrderRule {
+    const ALL: [OrderRule; 3] = [
+        OrderRule::Configured,
+        OrderRule::NoiseMargin,
+        OrderRule::LargestGap,
+    ];
+}
+
+impl std::fmt::Display for OrderRule {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            OrderRule::Configured => f.write_str("as configured"),
+            OrderRule::NoiseMargin => write!(
+                f,
+                "automatic: the Hankel singular directions that stand {NOISE_MARGIN} times above \
+                 a single test's noise"
+            ),
+            OrderRule::LargestGap => f.write_str("largest drop of the singular values"),
+        }
+    }
+}
+
+impl From<OrderRule> for String {
+    fn from(rule: OrderRule) -> Self {
+        rule.to_string()
+    }
+}
+
+impl TryFrom<String> for OrderRule {
+    type Error = String;
+
+    fn try_from(text: String) -> std::result::Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|r| r.to_string() == text)
+            .ok_or_else(|| format!("unknown order rule '{text}'"))
+    }
+}
+
+/// The even order (at least 2) of the reference `markov` that the noise of `tests` supports,
+/// among the leading `limit` directions of its Hankel matrix of `size`. `scale` converts the
+/// tests' deviations to the noise of one test: 1 when `tests` are tests like the reference's
+/// own, 1/sqrt(K - 1) when they are K segments of the one record `markov` came from (a segment's
+/// deviation from the whole has K - 1 times the whole's variance).
+pub(crate) fn noise_order(
+    tests: &[&MarkovParameters],
+    markov: &MarkovParameters,
+    size: HankelSize,
+    limit: usize,
+    scale: f64,
+) -> Result<usize> {
+    let identified = identified_order(tests, markov, size, limit, scale).ok_or(
+        fdi_era::EraError::Decomposition("the SVD of the reference's Hankel matrix"),
+    )?;
+    Ok((identified - identified % 2).max(2))
+}
+
 /// The last of the reference's leading `limit` Hankel singular directions whose singular value
-/// exceeds [`NOISE_MARGIN`] times the RMS of the tests' noise along it (0 if none), with the
-/// Hankel matrix of `size`; `None` if the reference's Hankel matrix has no SVD.
-pub(crate) fn identified_order(
+/// exceeds [`NOISE_MARGIN`] times the RMS of the tests' noise along it, times `scale` (0 if
+/// none), with the Hankel matrix of `size`; `None` if the reference's Hankel matrix has no SVD.
+fn identified_order(
     tests: &[&MarkovParameters],
     reference: &MarkovParameters,
     size: HankelSize,
     limit: usize,
+    scale: f64,
 ) -> Option<usize> {
     let h = hankel_strided(reference, size.alpha, size.beta, size.stride, 0);
     let svd = h.thin_svd().ok()?;
@@ -61,7 +136,7 @@ pub(crate) fn identified_order(
     }
     Some(
         (0..k)
-            .filter(|&j| sigma[j] > NOISE_MARGIN * (power[j] / used as f64).sqrt())
+            .filter(|&j| sigma[j] > NOISE_MARGIN * scale * (power[j] / used as f64).sqrt())
             .map(|j| j + 1)
             .max()
             .unwrap_or(0),

@@ -50,6 +50,7 @@ pub(crate) struct Reduced {
 /// How each piece is identified.
 struct Method<'a> {
     okid: Option<&'a Okid>,
+    sizes: &'a Sizes,
     count: usize,
     lags: usize,
     which: Side,
@@ -74,6 +75,7 @@ impl Pipeline {
         };
         let method = Method {
             okid: okid.as_ref(),
+            sizes,
             count,
             lags,
             which,
@@ -140,6 +142,12 @@ impl Pipeline {
                     source.name(k)
                 };
                 let piece = crate::decimation::decimate(piece, method.decimation);
+                method.sizes.check_record(
+                    piece.samples(),
+                    piece.outputs.ncols(),
+                    piece.inputs.ncols(),
+                    &label,
+                )?;
                 let (markov, dropped, deficient) =
                     identify(&piece, method).map_err(|m| fail(label.clone(), m))?;
                 Ok(Reduced {

@@ -1,6 +1,6 @@
 //! The outcome of a diagnosis.
 
-use fdi_expert::{Diagnosis, Evidence, Rules};
+use fdi_expert::{Diagnosis, Evidence};
 use fdi_outlier::{Comparison, Discordances};
 use serde::{Deserialize, Serialize};
 
@@ -9,8 +9,9 @@ use serde::{Deserialize, Serialize};
 pub struct Report {
     /// The verdict.
     pub diagnosis: Diagnosis,
-    /// The rules that reached it.
-    pub rules: Rules,
+    /// The settings that produced it: the rules that reached it, the thresholds they applied,
+    /// and how the tests were identified.
+    pub config: crate::PipelineConfig,
     /// Coefficients, per-row and per-mode details and the current discordances.
     pub comparison: Comparison,
     /// Healthy discordances (from the baseline).

@@ -109,14 +109,10 @@ pub struct RobustnessConfig {
 impl RobustnessConfig {
     /// Reads a matrix file; model paths are resolved against its directory.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| PipelineError::Config(format!("cannot read {}: {e}", path.display())))?;
-        let mut config: Self = toml::from_str(&text).map_err(|e| {
-            PipelineError::Config(format!(
-                "{}: {}",
-                path.display(),
-                fdi_structure::describe_toml_error(&text, &e)
-            ))
+        let text = crate::config::read_settings(path)?;
+        let mut config: Self = toml::from_str(&text).map_err(|e| PipelineError::Toml {
+            path: Some(path.to_path_buf()),
+            error: fdi_vocab::TomlError::new(&text, &e),
         })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         for s in &mut config.structures {
@@ -124,11 +120,11 @@ impl RobustnessConfig {
                 s.model = dir.join(&s.model);
             }
         }
-        config.validate()?;
+        config.check()?;
         Ok(config)
     }
 
-    fn validate(&self) -> Result<()> {
+    fn check(&self) -> Result<()> {
         let bad = |m: String| Err(PipelineError::Config(m));
         if self.healthy_tests < 3 || self.current_tests < 1 {
             return bad("the matrix needs 3 healthy tests and 1 current test at least".into());
@@ -332,7 +328,7 @@ pub fn run(
     let mut out = Vec::new();
     for s in &config.structures {
         let model = Model::from_file(&s.model)?;
-        let pipeline = s.pipeline.clone().unwrap_or_default().check()?;
+        let pipeline = crate::Pipeline::new(s.pipeline.clone().unwrap_or_default())?;
         let list: Vec<CaseSpec> = cases(config, s, model.sensors().len(), model.actuators().len())
             .into_iter()
             .filter(|c| keep(s, c))

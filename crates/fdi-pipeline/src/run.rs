@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use crate::error::{PipelineError, Result};
 use crate::evidence::{input_psd, mode_excitation, spectrum_lags};
 use crate::gains::{Band, GainBaseline};
+use crate::noise::OrderRule;
 use crate::reduce::{Reduced, Side, deficient_warning, dropped_channel_warnings, in_order};
 use crate::sizes::Sizes;
 use crate::{
@@ -152,28 +153,16 @@ impl Pipeline {
         sizes: &Sizes,
         reduced: &[Reduced],
         markov: &MarkovParameters,
-    ) -> Result<(fdi_era::Realization, String, Vec<String>)> {
+    ) -> Result<(fdi_era::Realization, OrderRule, Vec<String>)> {
         let outputs = markov.n_outputs();
         let (selection, rule) = match self.config.reference_order(sizes.observer_order, outputs) {
             OrderSelection::LargestGap { max, .. } => {
-                let h = sizes.hankel;
-                let limit = max
-                    .unwrap_or(usize::MAX)
-                    .min(h.alpha * outputs)
-                    .min(h.beta * markov.n_inputs());
+                let limit = sizes.order_limit(max, outputs, markov.n_inputs());
                 let markovs: Vec<&MarkovParameters> = reduced.iter().map(|r| &r.markov).collect();
-                let identified = crate::noise::identified_order(&markovs, markov, h, limit).ok_or(
-                    fdi_era::EraError::Decomposition("the SVD of the reference's Hankel matrix"),
-                )?;
-                let order = (identified - identified % 2).max(2);
-                let rule = format!(
-                    "automatic: the Hankel singular directions that stand {} times above a \
-                     single test's noise",
-                    crate::noise::NOISE_MARGIN
-                );
-                (OrderSelection::Fixed(order), rule)
+                let order = crate::noise::noise_order(&markovs, markov, sizes.hankel, limit, 1.0)?;
+                (OrderSelection::Fixed(order), OrderRule::NoiseMargin)
             }
-            other => (other, "as configured".to_string()),
+            other => (other, OrderRule::Configured),
         };
         let reference = sizes.hankel.era(selection).check()?.realize(markov)?;
         let order = reference.order();
@@ -300,7 +289,7 @@ impl Pipeline {
         };
         // What a stored baseline is checked for on reading holds for a new one too: this
         // catches a non-finite statistic before it is written anywhere.
-        baseline.validate()?;
+        baseline.check()?;
         Ok(baseline)
     }
 
@@ -313,7 +302,7 @@ impl Pipeline {
         progress: &dyn Progress,
     ) -> Result<Report> {
         let _seq = SequentialFaer::new();
-        baseline.validate()?;
+        baseline.check()?;
         if current.is_empty() {
             return Err(PipelineError::Mismatch("no current tests".into()));
         }
@@ -416,7 +405,7 @@ impl Pipeline {
         };
         let report = Report {
             diagnosis,
-            rules: self.config.rules,
+            config: self.config.clone(),
             healthy: baseline.statistics.healthy.clone(),
             current_frequencies: frequencies(&observations),
             healthy_frequencies: baseline.statistics.healthy_frequencies.clone(),

@@ -34,10 +34,66 @@ pub struct Sizes {
     pub band_top_hz: Option<f64>,
 }
 
+/// The largest Hankel matrix identified, in f64 entries (2 GiB): its SVD needs about three
+/// times as much again, which a workstation still has.
+pub const MAX_HANKEL_ENTRIES: usize = 1 << 28;
+
+/// Fails unless a Hankel matrix of `size` for `outputs` x `inputs` fits in memory.
+pub(crate) fn check_hankel_memory(size: HankelSize, outputs: usize, inputs: usize) -> Result<()> {
+    let rows = size.alpha.saturating_mul(outputs);
+    let cols = size.beta.saturating_mul(inputs);
+    let entries = rows.saturating_mul(cols);
+    if entries > MAX_HANKEL_ENTRIES {
+        let gib = |n: usize| n as f64 * 8.0 / (1u64 << 30) as f64;
+        return Err(PipelineError::HankelTooLarge {
+            alpha: size.alpha,
+            beta: size.beta,
+            rows,
+            cols,
+            gib: gib(entries),
+            limit_gib: gib(MAX_HANKEL_ENTRIES),
+        });
+    }
+    Ok(())
+}
+
 impl Sizes {
+    /// Fails unless a record of `samples` samples (after decimation) with `outputs` and
+    /// `inputs` can give the Markov parameters the Hankel matrix needs, and the matrix fits in
+    /// memory. Checked before anything is allocated: OKID can extrapolate any number of Markov
+    /// parameters, but beyond the record they describe nothing the data hold.
+    pub(crate) fn check_record(
+        &self,
+        samples: usize,
+        outputs: usize,
+        inputs: usize,
+        name: &str,
+    ) -> Result<()> {
+        let h = self.hankel;
+        if h.markov_count() > samples {
+            return Err(PipelineError::HankelTooLong {
+                alpha: h.alpha,
+                beta: h.beta,
+                stride: h.stride,
+                needed: h.markov_count(),
+                samples,
+                name: name.to_string(),
+            });
+        }
+        check_hankel_memory(h, outputs, inputs)
+    }
+
     /// Markov parameters each test needs.
     pub fn markov_count(&self) -> usize {
         self.hankel.markov_count()
+    }
+
+    /// How many Hankel singular directions an automatic order may keep: those of the Hankel
+    /// matrix (`alpha` x outputs by `beta` x inputs), below the observer's limit `max`.
+    pub(crate) fn order_limit(&self, max: Option<usize>, outputs: usize, inputs: usize) -> usize {
+        max.unwrap_or(usize::MAX)
+            .min(self.hankel.alpha * outputs)
+            .min(self.hankel.beta * inputs)
     }
 
     /// `test` as the pipeline identifies it: filtered and decimated by [`Sizes::decimation`].

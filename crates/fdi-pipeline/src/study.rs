@@ -95,19 +95,24 @@ impl StudyConfig {
     /// Reads a study file; the model path is resolved against the file's directory. The
     /// settings are validated ([`StudyConfig::validate`]); errors name the file.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| PipelineError::Config(format!("cannot read {}: {e}", path.display())))?;
+        let text = crate::config::read_settings(path)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self::from_toml_str(&text, &dir).map_err(|e| match e {
             PipelineError::Config(m) => PipelineError::Config(format!("{}: {m}", path.display())),
+            PipelineError::Toml { error, .. } => PipelineError::Toml {
+                path: Some(path.to_path_buf()),
+                error,
+            },
             other => other,
         })
     }
 
     /// Parses and validates a study; relative model paths are resolved against `dir`.
     pub fn from_toml_str(text: &str, dir: &Path) -> Result<Self> {
-        let mut config: StudyConfig = toml::from_str(text)
-            .map_err(|e| PipelineError::Config(fdi_structure::describe_toml_error(text, &e)))?;
+        let mut config: StudyConfig = toml::from_str(text).map_err(|e| PipelineError::Toml {
+            path: None,
+            error: fdi_vocab::TomlError::new(text, &e),
+        })?;
         let resolve = |m: &mut PathBuf| {
             if m.is_relative() {
                 *m = dir.join(&*m);
@@ -121,7 +126,7 @@ impl StudyConfig {
                 resolve(m);
             }
         }
-        config.validate()?;
+        config.check()?;
         Ok(config)
     }
 
@@ -137,7 +142,7 @@ impl StudyConfig {
 
     /// Checks everything that can be checked without reading the models: counts, simulation
     /// settings, windows, faults, pipeline settings and that every case names a system.
-    pub fn validate(&self) -> Result<()> {
+    pub fn check(&self) -> Result<()> {
         let bad = |m: String| Err(PipelineError::Config(m));
         if self.realizations < 3 {
             return bad(format!(
@@ -172,9 +177,7 @@ impl StudyConfig {
         if let Some(sim) = &self.simulation {
             check_sim("[simulation]", sim)?;
         }
-        self.pipeline
-            .clone()
-            .check()
+        crate::Pipeline::new(self.pipeline.clone())
             .map_err(|e| PipelineError::Config(format!("[pipeline]: {e}")))?;
         for (name, system) in &self.systems {
             let what = format!("system '{name}'");
@@ -203,8 +206,7 @@ impl StudyConfig {
                 return bad(format!("{what}: window [{a}, {b}] is empty"));
             }
             if let Some(p) = &system.pipeline {
-                p.clone()
-                    .check()
+                crate::Pipeline::new(p.clone())
                     .map_err(|e| PipelineError::Config(format!("{what}: pipeline: {e}")))?;
             }
         }
@@ -386,11 +388,11 @@ fn prepare(
         noise_level: sim.noise,
         seed,
     };
-    let pipeline = spec
-        .pipeline
-        .clone()
-        .unwrap_or_else(|| config.pipeline.clone())
-        .check()?;
+    let pipeline = crate::Pipeline::new(
+        spec.pipeline
+            .clone()
+            .unwrap_or_else(|| config.pipeline.clone()),
+    )?;
     let window = match spec.window {
         None => None,
         Some([a, b]) if a >= 0.0 && b > a => Some(Window { start: a, end: b }.samples(sim.dt)),

@@ -15,12 +15,19 @@ pub struct Figure {
     pub svg: String,
 }
 
+/// The files [`figures`] writes into a plots directory, in its order.
+pub const FIGURE_FILES: [&str; 3] = [
+    "discordances.svg",
+    "hankel-singular-values.svg",
+    "frequencies.svg",
+];
+
 /// The figures of a report: the discordance patterns, the Hankel singular values and the
 /// frequencies.
 pub fn figures(report: &Report) -> Result<Vec<Figure>> {
     Ok(vec![
         Figure {
-            file: "discordances.svg",
+            file: FIGURE_FILES[0],
             caption: "Discordances of the healthy realizations, then of the current ones (log scale)",
             svg: discordance_figure(
                 "discordance patterns",
@@ -29,12 +36,12 @@ pub fn figures(report: &Report) -> Result<Vec<Figure>> {
             )?,
         },
         Figure {
-            file: "hankel-singular-values.svg",
+            file: FIGURE_FILES[1],
             caption: "Hankel singular values of the reference realization",
             svg: hankel_figure(&report.hankel_singular_values, report.order)?,
         },
         Figure {
-            file: "frequencies.svg",
+            file: FIGURE_FILES[2],
             caption: "Identified frequency of each reference mode, healthy realizations then current ones",
             svg: frequency_figure(&report.healthy_frequencies, &report.current_frequencies)?,
         },

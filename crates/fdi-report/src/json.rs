@@ -2,7 +2,7 @@
 //! the description of the data sets that the JSON and HTML reports share.
 
 use fdi_outlier::ModeStatus;
-use fdi_pipeline::{Baseline, PipelineConfig, Report};
+use fdi_pipeline::{Baseline, Report};
 use serde_json::json;
 
 /// The data sets a diagnosis compared, as the reports describe them.
@@ -43,12 +43,7 @@ impl DataSet {
 }
 
 /// The JSON report.
-pub fn report_json(
-    report: &Report,
-    baseline: &Baseline,
-    config: &PipelineConfig,
-    data: &DataSet,
-) -> serde_json::Value {
+pub fn report_json(report: &Report, baseline: &Baseline, data: &DataSet) -> serde_json::Value {
     let d = &report.diagnosis;
     let k = &report.comparison.coefficients;
     let modes = &report.comparison.modes;
@@ -80,7 +75,7 @@ pub fn report_json(
         "coefficients": k.to_json(),
         "f_chg_median": k.f_chg_median,
         "evidence": evidence_json(&report.evidence),
-        "rules": report.rules,
+        "rules": report.config.rules,
         "c_disrow_peak_row": k.c_disrow_peak_row.map(|r| r + 1),
         "n_cc_healthy": k.n_cc_healthy,
         "c_disrow": report.comparison.c_disrow,
@@ -100,7 +95,7 @@ pub fn report_json(
             "outputs": baseline.outputs,
             "dt": baseline.dt,
             "order_rule": baseline.order_rule,
-            "pipeline": config,
+            "pipeline": report.config,
         },
         "warnings": warnings,
     })

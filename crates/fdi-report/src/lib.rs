@@ -31,11 +31,17 @@ mod json;
 mod plots;
 mod text;
 
-pub use figures::{Figure, figures};
+pub use figures::{FIGURE_FILES, Figure, figures};
 pub use html::{HtmlReport, escape, render_html};
 pub use json::{DataSet, report_json};
 pub use plots::{discordance_figure, frequency_figure, hankel_figure};
 pub use text::render_text;
+
+/// The settings of a diagnosis as the TOML a user could give back with `--config` (the Debug
+/// form if a setting has no TOML form).
+pub fn settings_toml(config: &fdi_pipeline::PipelineConfig) -> String {
+    toml::to_string_pretty(config).unwrap_or_else(|_| format!("{config:#?}"))
+}
 
 /// What can go wrong while drawing.
 #[derive(Debug, thiserror::Error)]

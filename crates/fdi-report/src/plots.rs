@@ -2,6 +2,7 @@
 
 use fdi_outlier::Discordances;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::{ReportError, Result};
@@ -32,6 +33,10 @@ fn plot_error<E: std::fmt::Debug>(figure: &str) -> impl Fn(E) -> ReportError + '
     }
 }
 
+/// A log panel's coordinates: trials (or indices) across, a log axis up.
+type LogChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, LogCoord<f64>>>;
+
 /// One panel: `series[s][k]` is the value of series s at trial k + 1 (`None` leaves a gap), on
 /// a log axis, with a vertical line after trial `boundary`.
 fn log_panel(
@@ -45,31 +50,7 @@ fn log_panel(
 ) -> Result<()> {
     let err = plot_error(title);
     let trials = series.iter().map(Vec::len).max().unwrap_or(0).max(1);
-    let positive: Vec<f64> = series
-        .iter()
-        .flatten()
-        .flatten()
-        .copied()
-        .filter(|v| v.is_finite() && *v > 0.0)
-        .collect();
-    let (lo, hi) = positive
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
-            (lo.min(*v), hi.max(*v))
-        });
-    let (lo, hi) = if positive.is_empty() {
-        (1e-2, 1e2)
-    } else {
-        (lo / 2.0, (hi * 2.0).max(lo * 10.0))
-    };
-    // Zero and non-finite values sit on the bottom of the axis rather than vanish.
-    let clamp = |v: f64| {
-        if v.is_finite() && v > lo {
-            v.min(hi)
-        } else {
-            lo
-        }
-    };
+    let (lo, hi) = log_range(series);
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 16))
         .margin(10)
@@ -87,39 +68,10 @@ fn log_panel(
         .draw()
         .map_err(&err)?;
     for (s, values) in series.iter().enumerate() {
-        let color = PALETTE[s % PALETTE.len()];
-        // Contiguous runs of present values become one line each.
-        let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
-        for (k, v) in values.iter().enumerate() {
-            match v {
-                Some(v) => runs
-                    .last_mut()
-                    .map_or((), |r| r.push(((k + 1) as f64, clamp(*v)))),
-                None => runs.push(Vec::new()),
-            }
-        }
-        let mut first = true;
-        for run in runs.into_iter().filter(|r| !r.is_empty()) {
-            let drawn = chart
-                .draw_series(LineSeries::new(run, color.stroke_width(1)))
-                .map_err(&err)?;
-            if first && s < LEGEND_LIMIT {
-                let label = labels.get(s).cloned().unwrap_or_default();
-                drawn.label(label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(2))
-                });
-            }
-            first = false;
-        }
+        draw_runs(&mut chart, title, s, labels, present_runs(values, lo, hi))?;
     }
     if boundary > 0 && boundary < trials {
-        let x = boundary as f64 + 0.5;
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(x, lo), (x, hi)],
-                BLACK.stroke_width(1),
-            )))
-            .map_err(&err)?;
+        draw_boundary(&mut chart, title, boundary as f64 + 0.5, lo, hi)?;
     }
     if !labels.is_empty() {
         chart
@@ -131,6 +83,97 @@ fn log_panel(
             .draw()
             .map_err(&err)?;
     }
+    Ok(())
+}
+
+/// The log axis's range: a factor 2 beyond the smallest and largest positive finite values, and
+/// at least a decade, so every point sits inside the frame; 1e-2..1e2 when there is none.
+fn log_range(series: &[Vec<Option<f64>>]) -> (f64, f64) {
+    let positive: Vec<f64> = series
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .collect();
+    let (lo, hi) = positive
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    if positive.is_empty() {
+        (1e-2, 1e2)
+    } else {
+        (lo / 2.0, (hi * 2.0).max(lo * 10.0))
+    }
+}
+
+/// The (trial, value) points of one series, split at its gaps so that a missing trial breaks
+/// the line instead of bridging it; zero and non-finite values sit on the bottom of the axis
+/// rather than vanish, and values are clamped into `lo..=hi`.
+fn present_runs(values: &[Option<f64>], lo: f64, hi: f64) -> Vec<Vec<(f64, f64)>> {
+    let clamp = |v: f64| {
+        if v.is_finite() && v > lo {
+            v.min(hi)
+        } else {
+            lo
+        }
+    };
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (k, v) in values.iter().enumerate() {
+        match v {
+            Some(v) => runs
+                .last_mut()
+                .map_or((), |r| r.push(((k + 1) as f64, clamp(*v)))),
+            None => runs.push(Vec::new()),
+        }
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
+}
+
+/// Series `s` as one line per run, in its palette colour; only its first line carries the
+/// legend entry, so a series broken by gaps is listed once, and series past `LEGEND_LIMIT` are
+/// not listed at all.
+fn draw_runs(
+    chart: &mut LogChart<'_, '_>,
+    title: &str,
+    s: usize,
+    labels: &[String],
+    runs: Vec<Vec<(f64, f64)>>,
+) -> Result<()> {
+    let color = PALETTE[s % PALETTE.len()];
+    let mut first = true;
+    for run in runs {
+        let drawn = chart
+            .draw_series(LineSeries::new(run, color.stroke_width(1)))
+            .map_err(plot_error(title))?;
+        if first && s < LEGEND_LIMIT {
+            let label = labels.get(s).cloned().unwrap_or_default();
+            drawn.label(label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(2))
+            });
+        }
+        first = false;
+    }
+    Ok(())
+}
+
+/// The vertical line at `x` that separates the healthy trials from the current ones (or marks
+/// the chosen order), across the whole log axis.
+fn draw_boundary(
+    chart: &mut LogChart<'_, '_>,
+    title: &str,
+    x: f64,
+    lo: f64,
+    hi: f64,
+) -> Result<()> {
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(x, lo), (x, hi)],
+            BLACK.stroke_width(1),
+        )))
+        .map_err(plot_error(title))?;
     Ok(())
 }
 

@@ -2,18 +2,19 @@
 
 use std::fmt::Write as _;
 
-use fdi_expert::{RuleTests, Thresholds};
+use fdi_expert::RuleTests;
 use fdi_pipeline::{Baseline, Report};
 
 /// The terminal report: the verdict first, then the coefficients, the trace and the modes.
-pub fn render_text(report: &Report, baseline: &Baseline, t: &Thresholds) -> String {
+pub fn render_text(report: &Report, baseline: &Baseline) -> String {
+    let t = &report.config.thresholds;
     let mut s = String::new();
     let d = &report.diagnosis;
     let _ = writeln!(s, "diagnosis: {d}");
     let _ = writeln!(s);
     let k = &report.comparison.coefficients;
     let _ = writeln!(s, "coefficient              value     rule");
-    for test in RuleTests::new(k, &report.evidence, t, report.rules).all() {
+    for test in RuleTests::new(k, &report.evidence, t, report.config.rules).all() {
         let rule = format!(
             "{} {:.0e} {}",
             if test.above { ">" } else { "<" },
@@ -73,7 +74,7 @@ pub fn render_text(report: &Report, baseline: &Baseline, t: &Thresholds) -> Stri
         "{}",
         baseline.sizes.describe_hankel(baseline.reference.dt)
     );
-    let _ = writeln!(s, "rules: {}", report.rules);
+    let _ = writeln!(s, "rules: {}", report.config.rules);
     for w in &report.warnings {
         let _ = writeln!(s, "warning: {w}");
     }

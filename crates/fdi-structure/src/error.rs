@@ -16,12 +16,12 @@ pub enum StructureError {
         error: std::io::Error,
     },
     /// The model file is not valid TOML or does not match the schema.
-    #[error("invalid model file {path}: {message}")]
+    #[error("invalid model file {path}: {error}")]
     Parse {
         /// File that failed.
         path: PathBuf,
-        /// What the TOML reader reported (includes line and column).
-        message: String,
+        /// Where and what the TOML reader reported.
+        error: fdi_vocab::TomlError,
     },
     /// A value in the model description is out of range or inconsistent.
     #[error("invalid model: {0}")]
@@ -69,20 +69,3 @@ pub enum StructureError {
 
 /// Result alias of this crate.
 pub type Result<T, E = StructureError> = std::result::Result<T, E>;
-
-/// A TOML reader's error on one line: "line L, column C: what" (the reader's own text spans
-/// several lines with a source excerpt). Settings files elsewhere in fdi report the same way.
-pub fn describe_toml_error(text: &str, error: &toml::de::Error) -> String {
-    match error.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            format!(
-                "line {line}, column {column}: {}",
-                error.message().trim_end()
-            )
-        }
-        None => error.message().trim_end().replace('\n', " "),
-    }
-}

@@ -143,113 +143,163 @@ impl FromStr for Fault {
     /// `spring:I:scale=F`, `element:I:scale=F`, `mass:I,J:scale=F` or `stiffness:I,J:scale=F`
     /// (1-based indices).
     fn from_str(spec: &str) -> Result<Self, Self::Err> {
-        let fail = |reason: &str| StructureError::InvalidFault {
-            spec: spec.to_string(),
-            reason: reason.to_string(),
-        };
         let parts: Vec<&str> = spec.trim().split(':').collect();
         let [kind, index, action] = parts[..] else {
-            return Err(fail("expected KIND:INDEX:ACTION, e.g. sensor:1:gain=0.2"));
+            return Err(invalid_fault(
+                spec,
+                "expected KIND:INDEX:ACTION, e.g. sensor:1:gain=0.2",
+            ));
         };
-        let (action, window) = match action.split_once('@') {
-            None => (action, None),
-            Some((a, w)) => {
-                let bad = || fail("a window is @START-END in seconds, e.g. @10-12.5");
-                let (start, end) = w.split_once('-').ok_or_else(bad)?;
-                let start: f64 = start.trim().parse().map_err(|_| bad())?;
-                let end: f64 = end.trim().parse().map_err(|_| bad())?;
-                if !(start.is_finite() && end.is_finite() && start >= 0.0 && end > start) {
-                    return Err(bad());
-                }
-                (a, Some(Window { start, end }))
-            }
-        };
+        let (action, window) = split_window(spec, action)?;
         if window.is_some() && !matches!(kind.trim(), "sensor" | "actuator") {
-            return Err(fail("only sensor and actuator faults take a time window"));
+            return Err(invalid_fault(
+                spec,
+                "only sensor and actuator faults take a time window",
+            ));
         }
-        let one_based = |text: &str| -> Result<usize, StructureError> {
-            match text.trim().parse::<usize>() {
-                Ok(0) => Err(fail("indices start at 1")),
-                Ok(i) => Ok(i - 1),
-                Err(_) => Err(fail(&format!("'{text}' is not a positive index"))),
-            }
-        };
-        let value = |key: &str| -> Result<f64, StructureError> {
-            let Some(text) = action.strip_prefix(key).and_then(|t| t.strip_prefix('=')) else {
-                return Err(fail(&format!("expected {key}=VALUE, found '{action}'")));
-            };
-            match text.trim().parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(fail(&format!("'{text}' is not a finite number"))),
-            }
-        };
-        let pair = |text: &str| -> Result<Option<(usize, usize)>, StructureError> {
-            match text.split_once(',') {
-                None => Ok(None),
-                Some((i, j)) => Ok(Some((one_based(i)?, one_based(j)?))),
-            }
-        };
+        let p = FaultParts { spec, action };
         match kind.trim() {
-            "sensor" | "actuator" => {
-                let i = one_based(index)?;
-                let sensor = kind.trim() == "sensor";
-                match action.trim() {
-                    "dead" if sensor => Ok(Fault::SensorDead { sensor: i, window }),
-                    "dead" => Ok(Fault::ActuatorDead {
-                        actuator: i,
-                        window,
-                    }),
-                    _ => {
-                        let gain = value("gain")?;
-                        Ok(if sensor {
-                            Fault::SensorGain {
-                                sensor: i,
-                                gain,
-                                window,
-                            }
-                        } else {
-                            Fault::ActuatorGain {
-                                actuator: i,
-                                gain,
-                                window,
-                            }
-                        })
-                    }
-                }
-            }
-            "mass" => {
-                let scale = value("scale")?;
-                Ok(Fault::Structural(match pair(index)? {
-                    Some((row, col)) => StructuralChange::MassEntry { row, col, scale },
-                    None => StructuralChange::Mass {
-                        index: one_based(index)?,
-                        scale,
-                    },
-                }))
-            }
+            "sensor" | "actuator" => p.channel(kind.trim() == "sensor", index, window),
+            "mass" => p.mass(index),
             "spring" => Ok(Fault::Structural(StructuralChange::Spring {
-                index: one_based(index)?,
-                scale: value("scale")?,
+                index: p.one_based(index)?,
+                scale: p.value("scale")?,
             })),
             "element" => Ok(Fault::Structural(StructuralChange::Element {
-                index: one_based(index)?,
-                scale: value("scale")?,
+                index: p.one_based(index)?,
+                scale: p.value("scale")?,
             })),
-            "stiffness" => {
-                let scale = value("scale")?;
-                let Some((row, col)) = pair(index)? else {
-                    return Err(fail("a stiffness entry needs ROW,COL"));
-                };
-                Ok(Fault::Structural(StructuralChange::StiffnessEntry {
-                    row,
-                    col,
-                    scale,
-                }))
-            }
-            other => Err(fail(&format!(
+            "stiffness" => p.stiffness_entry(index),
+            other => Err(p.fail(&format!(
                 "unknown kind '{other}' (sensor, actuator, mass, spring, element, stiffness)"
             ))),
         }
+    }
+}
+
+/// The error for a fault spec, which always quotes the whole spec.
+fn invalid_fault(spec: &str, reason: &str) -> StructureError {
+    StructureError::InvalidFault {
+        spec: spec.to_string(),
+        reason: reason.to_string(),
+    }
+}
+
+/// Splits `ACTION@START-END` into the action and its window (`None` without `@`).
+fn split_window<'a>(
+    spec: &str,
+    action: &'a str,
+) -> Result<(&'a str, Option<Window>), StructureError> {
+    let Some((a, w)) = action.split_once('@') else {
+        return Ok((action, None));
+    };
+    let bad = || invalid_fault(spec, "a window is @START-END in seconds, e.g. @10-12.5");
+    let (start, end) = w.split_once('-').ok_or_else(bad)?;
+    let start: f64 = start.trim().parse().map_err(|_| bad())?;
+    let end: f64 = end.trim().parse().map_err(|_| bad())?;
+    if !(start.is_finite() && end.is_finite() && start >= 0.0 && end > start) {
+        return Err(bad());
+    }
+    Ok((a, Some(Window { start, end })))
+}
+
+/// The whole spec (for error messages) and its action with any window removed.
+struct FaultParts<'a> {
+    spec: &'a str,
+    action: &'a str,
+}
+
+impl FaultParts<'_> {
+    /// The error for this spec.
+    fn fail(&self, reason: &str) -> StructureError {
+        invalid_fault(self.spec, reason)
+    }
+
+    /// A 1-based index in the text, returned 0-based.
+    fn one_based(&self, text: &str) -> Result<usize, StructureError> {
+        match text.trim().parse::<usize>() {
+            Ok(0) => Err(self.fail("indices start at 1")),
+            Ok(i) => Ok(i - 1),
+            Err(_) => Err(self.fail(&format!("'{text}' is not a positive index"))),
+        }
+    }
+
+    /// The finite number of an action `KEY=VALUE`.
+    fn value(&self, key: &str) -> Result<f64, StructureError> {
+        let action = self.action;
+        let Some(text) = action.strip_prefix(key).and_then(|t| t.strip_prefix('=')) else {
+            return Err(self.fail(&format!("expected {key}=VALUE, found '{action}'")));
+        };
+        match text.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(self.fail(&format!("'{text}' is not a finite number"))),
+        }
+    }
+
+    /// A matrix entry `ROW,COL` (0-based), or `None` for a single index.
+    fn pair(&self, text: &str) -> Result<Option<(usize, usize)>, StructureError> {
+        match text.split_once(',') {
+            None => Ok(None),
+            Some((i, j)) => Ok(Some((self.one_based(i)?, self.one_based(j)?))),
+        }
+    }
+
+    /// A sensor or actuator fault: `dead` or `gain=G`.
+    fn channel(
+        &self,
+        sensor: bool,
+        index: &str,
+        window: Option<Window>,
+    ) -> Result<Fault, StructureError> {
+        let i = self.one_based(index)?;
+        match self.action.trim() {
+            "dead" if sensor => Ok(Fault::SensorDead { sensor: i, window }),
+            "dead" => Ok(Fault::ActuatorDead {
+                actuator: i,
+                window,
+            }),
+            _ => {
+                let gain = self.value("gain")?;
+                Ok(if sensor {
+                    Fault::SensorGain {
+                        sensor: i,
+                        gain,
+                        window,
+                    }
+                } else {
+                    Fault::ActuatorGain {
+                        actuator: i,
+                        gain,
+                        window,
+                    }
+                })
+            }
+        }
+    }
+
+    /// A lumped mass `I` or a mass-matrix entry `I,J`.
+    fn mass(&self, index: &str) -> Result<Fault, StructureError> {
+        let scale = self.value("scale")?;
+        Ok(Fault::Structural(match self.pair(index)? {
+            Some((row, col)) => StructuralChange::MassEntry { row, col, scale },
+            None => StructuralChange::Mass {
+                index: self.one_based(index)?,
+                scale,
+            },
+        }))
+    }
+
+    /// A stiffness-matrix entry, which has no single-index form.
+    fn stiffness_entry(&self, index: &str) -> Result<Fault, StructureError> {
+        let scale = self.value("scale")?;
+        let Some((row, col)) = self.pair(index)? else {
+            return Err(self.fail("a stiffness entry needs ROW,COL"));
+        };
+        Ok(Fault::Structural(StructuralChange::StiffnessEntry {
+            row,
+            col,
+            scale,
+        }))
     }
 }
 

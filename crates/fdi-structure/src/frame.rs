@@ -13,8 +13,12 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, StructureError};
 
 mod springs;
+mod validate;
 
 pub use springs::SpringSpec;
+use validate::{
+    check_nodes, check_sections, checked_elements, checked_point_masses, fixed_dofs, number_dofs,
+};
 
 /// A translational or rotational direction at a node.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -172,113 +176,12 @@ impl FrameModel {
         supports: &[SupportSpec],
         point_masses: &[PointMass],
     ) -> Result<Self> {
-        if nodes.len() < 2 {
-            return Err(invalid("a frame needs at least two nodes"));
-        }
-        for (i, n) in nodes.iter().enumerate() {
-            if n.iter().any(|c| !c.is_finite()) {
-                return Err(invalid(format!(
-                    "node {} has a non-finite coordinate",
-                    i + 1
-                )));
-            }
-        }
-        for (name, s) in sections {
-            let basic = [("e", s.e), ("density", s.density), ("area", s.area)];
-            for (what, v) in basic {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(invalid(format!(
-                        "section '{name}': {what} is {v}; it must be positive"
-                    )));
-                }
-            }
-        }
-        let mut out = Vec::with_capacity(elements.len());
-        for (k, el) in elements.iter().enumerate() {
-            let label = format!("element {}", k + 1);
-            let section = *sections
-                .get(&el.section)
-                .ok_or_else(|| invalid(format!("{label} uses unknown section '{}'", el.section)))?;
-            let [a, b] = el.nodes;
-            if a == 0 || b == 0 || a > nodes.len() || b > nodes.len() || a == b {
-                return Err(invalid(format!(
-                    "{label} joins nodes {a} and {b}; nodes are numbered 1..{} and must differ",
-                    nodes.len()
-                )));
-            }
-            let length = distance(nodes[a - 1], nodes[b - 1]);
-            if length <= 1e-9 {
-                return Err(invalid(format!("{label} has zero length")));
-            }
-            if el.kind == ElementKind::Beam {
-                if dofs_per_node != 6 {
-                    return Err(invalid(format!(
-                        "{label} is a beam, but a truss has no rotations"
-                    )));
-                }
-                let props = [
-                    ("g", section.g),
-                    ("iy", section.iy),
-                    ("iz", section.iz),
-                    ("j", section.j),
-                ];
-                for (what, v) in props {
-                    if !(v.is_finite() && v > 0.0) {
-                        return Err(invalid(format!(
-                            "section '{}' of beam {label}: {what} is {v}; it must be positive",
-                            el.section
-                        )));
-                    }
-                }
-            }
-            out.push((el.kind, [a - 1, b - 1], section, 1.0));
-        }
-        let mut fixed = vec![[false; 6]; nodes.len()];
-        for s in supports {
-            if s.node == 0 || s.node > nodes.len() {
-                return Err(invalid(format!(
-                    "support at node {}; nodes are 1..{}",
-                    s.node,
-                    nodes.len()
-                )));
-            }
-            if s.fixed.is_empty() {
-                fixed[s.node - 1] = [true; 6];
-            }
-            for d in &s.fixed {
-                if d.offset() >= dofs_per_node {
-                    return Err(invalid(format!(
-                        "node {}: a truss has no rotation {d:?}",
-                        s.node
-                    )));
-                }
-                fixed[s.node - 1][d.offset()] = true;
-            }
-        }
-        let mut masses = Vec::new();
-        for p in point_masses {
-            if p.node == 0 || p.node > nodes.len() || !(p.mass.is_finite() && p.mass > 0.0) {
-                return Err(invalid(format!(
-                    "point mass {} kg at node {} is invalid",
-                    p.mass, p.node
-                )));
-            }
-            masses.push((p.node - 1, p.mass));
-        }
-        let mut dof_map = vec![[None; 6]; nodes.len()];
-        let mut n_free = 0;
-        let mut kept = Vec::new();
-        for (i, f) in fixed.iter().enumerate() {
-            for d in 0..dofs_per_node {
-                if !f[d] {
-                    dof_map[i][d] = Some(n_free);
-                    if mass_model == MassModel::Consistent || d < 3 {
-                        kept.push(n_free);
-                    }
-                    n_free += 1;
-                }
-            }
-        }
+        check_nodes(&nodes)?;
+        check_sections(sections)?;
+        let checked = checked_elements(dofs_per_node, &nodes, sections, elements)?;
+        let fixed = fixed_dofs(dofs_per_node, nodes.len(), supports)?;
+        let masses = checked_point_masses(nodes.len(), point_masses)?;
+        let (dof_map, n_free, kept) = number_dofs(&fixed, dofs_per_node, mass_model);
         if kept.is_empty() {
             return Err(invalid("every degree of freedom is supported"));
         }
@@ -286,7 +189,7 @@ impl FrameModel {
             dofs_per_node,
             mass_model,
             nodes,
-            elements: out,
+            elements: checked,
             point_masses: masses,
             springs: Vec::new(),
             dof_map,

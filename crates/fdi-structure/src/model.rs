@@ -438,9 +438,9 @@ impl Model {
             error,
         })?;
         Self::from_toml_str(&text).map_err(|e| match e {
-            StructureError::Parse { message, .. } => StructureError::Parse {
+            StructureError::Parse { error, .. } => StructureError::Parse {
                 path: path.to_path_buf(),
-                message,
+                error,
             },
             other => other,
         })
@@ -451,7 +451,7 @@ impl Model {
         ModelSpec::from_toml_str(text)
             .map_err(|e| StructureError::Parse {
                 path: "<string>".into(),
-                message: crate::error::describe_toml_error(text, &e),
+                error: fdi_vocab::TomlError::new(text, &e),
             })?
             .build()
     }

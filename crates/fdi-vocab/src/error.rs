@@ -10,7 +10,7 @@ pub enum VocabError {
         reason: String,
     },
     /// A coefficient is negative, NaN or infinite.
-    #[error("coefficient {name} is {value}; it must be finite and non-negative")]
+    #[error("coefficient {name} is {}; it must be finite and non-negative", crate::Number(*value))]
     Coefficient {
         /// Its key (`a_dis_chg`, ...).
         name: &'static str,
@@ -24,7 +24,7 @@ pub enum VocabError {
     #[error("the system must have at least one input")]
     NoInputs,
     /// A gain, deviation or misfit is NaN or infinite.
-    #[error("evidence value {value}; gains, deviations and misfit must be finite")]
+    #[error("evidence value {}; gains, deviations and misfit must be finite", crate::Number(*value))]
     Evidence {
         /// The value given.
         value: f64,

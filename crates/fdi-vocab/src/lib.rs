@@ -24,7 +24,11 @@
 
 mod coefficients;
 mod error;
+mod number;
 pub mod one_based;
+mod toml_error;
 
 pub use coefficients::{Coefficient, Coefficients, Evidence};
 pub use error::{Result, VocabError};
+pub use number::Number;
+pub use toml_error::TomlError;

@@ -1,30 +1,32 @@
 use std::fs;
+use std::path::Path;
+use std::process::Output;
 
 use crate::common::*;
 
 /// Damped frequencies of the 5-DOF model (shared/reference/README.md).
 const F_D: [f64; 5] = [2.52947, 4.15850, 6.04170, 8.14713, 9.59481];
 
-#[test]
-fn identifies_the_five_modes_and_writes_json() {
+/// Runs `fdi identify` on the record `data` with `extra`.
+fn identify(data: &Path, extra: &[&str]) -> Output {
+    fdi(&[&["identify", "--data", arg(data)], extra].concat(), None)
+}
+
+/// Identifies one simulated record of the 5-DOF model with `extra`, writing JSON; returns the
+/// printed text and the JSON.
+fn identify_five_dof(extra: &[&str]) -> (String, serde_json::Value) {
     let dir = tempfile::tempdir().unwrap();
     simulate_five_dof(dir.path(), 1, &[]);
-    let data = dir.path().join("test-001.csv");
     let json = dir.path().join("id.json");
-    let out = fdi(
-        &[
-            "identify",
-            "--data",
-            data.to_str().unwrap(),
-            "--json",
-            json.to_str().unwrap(),
-        ],
-        None,
-    );
-    assert!(out.status.success(), "{}", stderr(&out));
-    let text = String::from_utf8(out.stdout).unwrap();
+    let extra = [extra, &["--json", arg(&json)]].concat();
+    let text = succeeded(identify(&dir.path().join("test-001.csv"), &extra));
+    (text, read_json(&json))
+}
+
+#[test]
+fn identifies_the_five_modes_and_writes_json() {
+    let (text, v) = identify_five_dof(&[]);
     assert!(text.contains("order 10"), "{text}");
-    let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v["order"], 10);
     assert!((v["dt"].as_f64().unwrap() - 0.02).abs() < 1e-12);
     let modes = v["modes"].as_array().unwrap();
@@ -57,33 +59,18 @@ fn identifies_the_five_modes_and_writes_json() {
 
 #[test]
 fn options_override_the_defaults() {
-    let dir = tempfile::tempdir().unwrap();
-    simulate_five_dof(dir.path(), 1, &[]);
-    let data = dir.path().join("test-001.csv");
-    let json = dir.path().join("id.json");
-    let out = fdi(
-        &[
-            "identify",
-            "--data",
-            data.to_str().unwrap(),
-            "--order",
-            "12",
-            "--observer-order",
-            "6",
-            "--hankel",
-            "15,18",
-            "--json",
-            json.to_str().unwrap(),
-        ],
-        None,
-    );
-    assert!(out.status.success(), "{}", stderr(&out));
-    let text = String::from_utf8(out.stdout).unwrap();
+    let (text, v) = identify_five_dof(&[
+        "--order",
+        "12",
+        "--observer-order",
+        "6",
+        "--hankel",
+        "15,18",
+    ]);
     assert!(
         text.contains("observer order 6") && text.contains("15 x 18 block Hankel"),
         "{text}"
     );
-    let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v["order"], 12);
     assert_eq!(v["hankel_singular_values"].as_array().unwrap().len(), 54);
 }
@@ -91,51 +78,27 @@ fn options_override_the_defaults() {
 #[test]
 fn impulse_records_are_read_directly() {
     let dir = tempfile::tempdir().unwrap();
-    let model = fixture("models/five-dof.toml");
-    let single = dir.path().join("single.toml");
+    let model = fixture(FIVE_DOF);
     // One actuator at mass 1, so that one impulse record holds every input's response.
     let text = fs::read_to_string(&model).unwrap();
     let start = text.find("[[actuators]]").unwrap();
     let end = text.find("[[sensors]]").unwrap();
-    fs::write(
-        &single,
+    let single = write_file(
+        dir.path(),
+        "single.toml",
         format!(
             "{}[[actuators]]\ndof = 1\n\n{}",
             &text[..start],
             &text[end..]
         ),
-    )
-    .unwrap();
-    let out = fdi(
-        &[
-            "simulate",
-            "--model",
-            single.to_str().unwrap(),
-            "--excitation",
-            "impulse",
-            "--duration",
-            "4",
-            "--dt",
-            "0.02",
-            "--out",
-            dir.path().to_str().unwrap(),
-        ],
-        None,
     );
-    assert!(out.status.success(), "{}", stderr(&out));
-    let data = dir.path().join("test-001.csv");
-    let out = fdi(
-        &[
-            "identify",
-            "--data",
-            data.to_str().unwrap(),
-            "--order",
-            "10",
-        ],
-        None,
-    );
-    assert!(out.status.success(), "{}", stderr(&out));
-    let text = String::from_utf8(out.stdout).unwrap();
+    let impulse = |model: &Path, excitation: &str, out: &Path| {
+        let options = format!("--excitation {excitation} --duration 4 --dt 0.02");
+        succeeded(simulate(model, out, &options, &[], None));
+        out.join("test-001.csv")
+    };
+    let data = impulse(&single, "impulse", &dir.path().join("data"));
+    let text = succeeded(identify(&data, &["--order", "10"]));
     assert!(text.contains("read from the impulse response"), "{text}");
     // Exact data: the table's five decimals.
     let freqs: Vec<f64> = text
@@ -148,42 +111,10 @@ fn impulse_records_are_read_directly() {
     for (got, want) in freqs.iter().zip(F_D) {
         assert!((got - want).abs() < 1e-5, "{got} vs {want}");
     }
-    let out = fdi(
-        &[
-            "identify",
-            "--data",
-            dir.path().join("test-001.csv").to_str().unwrap(),
-        ],
-        None,
-    );
-    assert!(out.status.success());
+    succeeded(identify(&data, &[]));
     let three = tempfile::tempdir().unwrap();
-    let out = fdi(
-        &[
-            "simulate",
-            "--model",
-            model.to_str().unwrap(),
-            "--excitation",
-            "impulse:1",
-            "--duration",
-            "4",
-            "--dt",
-            "0.02",
-            "--out",
-            three.path().to_str().unwrap(),
-        ],
-        None,
-    );
-    assert!(out.status.success());
-    let out = fdi(
-        &[
-            "identify",
-            "--data",
-            three.path().join("test-001.csv").to_str().unwrap(),
-        ],
-        None,
-    );
-    assert_one_line_error(&out, "input 2 is never pulsed");
+    let data = impulse(&model, "impulse:1", three.path());
+    assert_one_line_error(&identify(&data, &[]), "input 2 is never pulsed");
 }
 
 /// `text` with the line starting with `prefix` replaced by `line`.
@@ -197,11 +128,7 @@ fn replace_line(text: &str, prefix: &str, line: &str) -> String {
 #[test]
 fn malformed_records_give_one_clear_error() {
     let dir = tempfile::tempdir().unwrap();
-    let write = |name: &str, body: &str| {
-        let p = dir.path().join(name);
-        fs::write(&p, body).unwrap();
-        p
-    };
+    let write = |name: &str, body: &str| write_file(dir.path(), name, body);
     let mut good = String::from("time,u1,y1\n");
     for k in 0..200 {
         good.push_str(&format!(
@@ -286,120 +213,57 @@ fn malformed_records_give_one_clear_error() {
             write("u2.csv", &good.replace("u1", "u2")),
             "column u1 is missing",
         ),
+        (
+            write(
+                "short.csv",
+                &good.lines().take(30).collect::<Vec<_>>().join("\n"),
+            ),
+            "short.csv",
+        ),
+        (dir.path().join("absent.csv"), "absent.csv"),
     ];
     for (path, needle) in cases {
-        let out = fdi(&["identify", "--data", path.to_str().unwrap()], None);
-        assert_one_line_error(&out, needle);
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        assert_case_error(&name, &identify(&path, &[]), needle);
     }
-    let short = write(
-        "short.csv",
-        &good.lines().take(30).collect::<Vec<_>>().join("\n"),
-    );
-    let out = fdi(&["identify", "--data", short.to_str().unwrap()], None);
-    assert_one_line_error(&out, "short.csv");
-    let out = fdi(
-        &[
-            "identify",
-            "--data",
-            dir.path().join("absent.csv").to_str().unwrap(),
-        ],
-        None,
-    );
-    assert_one_line_error(&out, "absent.csv");
     let path = write("ok.csv", &good);
-    let out = fdi(
-        &[
-            "identify",
-            "--data",
-            path.to_str().unwrap(),
-            "--hankel",
-            "20",
-        ],
-        None,
-    );
-    assert_one_line_error(&out, "ALPHA,BETA");
-    let out = fdi(
-        &["identify", "--data", path.to_str().unwrap(), "--order", "0"],
-        None,
-    );
-    assert_one_line_error(&out, "at least 1");
+    let options: [(&[&str], &str); 2] = [
+        (&["--hankel", "20"], "ALPHA,BETA"),
+        (&["--order", "0"], "at least 1"),
+    ];
+    for (extra, needle) in options {
+        assert_case_error(&extra.join(" "), &identify(&path, extra), needle);
+    }
 }
 
 /// Four equal storeys (m = 1000 kg, k = 1.6e6 N/m, fixed at the base), shakers on floors 2 and
 /// 4, accelerometers on every floor, 2 % damping on every mode.
 const FOUR_STOREYS: &str = r#"
 name = "four-storey"
-[structure]
-kind = "chain"
-masses = [1000.0, 1000.0, 1000.0, 1000.0]
-springs = [1.6e6, 1.6e6, 1.6e6, 1.6e6]
-grounded = "left"
-[damping]
-uniform = 0.02
-[[actuators]]
-dof = 2
-[[actuators]]
-dof = 4
-[[sensors]]
-dof = 1
-quantity = "acceleration"
-[[sensors]]
-dof = 2
-quantity = "acceleration"
-[[sensors]]
-dof = 3
-quantity = "acceleration"
-[[sensors]]
-dof = 4
-quantity = "acceleration"
+structure = { kind = "chain", masses = [1000.0, 1000.0, 1000.0, 1000.0], springs = [1.6e6, 1.6e6, 1.6e6, 1.6e6], grounded = "left" }
+damping = { uniform = 0.02 }
+actuators = [{ dof = 2 }, { dof = 4 }]
+sensors = [{ dof = 1, quantity = "acceleration" }, { dof = 2, quantity = "acceleration" }, { dof = 3, quantity = "acceleration" }, { dof = 4, quantity = "acceleration" }]
 "#;
 
 #[test]
 fn noise_free_data_give_the_exact_modes_with_the_default_settings() {
     let dir = tempfile::tempdir().unwrap();
-    let model = dir.path().join("four.toml");
-    fs::write(&model, FOUR_STOREYS).unwrap();
+    let model = write_file(dir.path(), "four.toml", FOUR_STOREYS);
     let data = dir.path().join("exact");
-    let out = fdi(
-        &[
-            "simulate",
-            "--model",
-            model.to_str().unwrap(),
-            "--duration",
-            "40",
-            "--dt",
-            "0.01",
-            "--noise",
-            "0",
-            "--tests",
-            "1",
-            "--seed",
-            "3",
-            "--out",
-            data.to_str().unwrap(),
-        ],
-        None,
-    );
-    assert!(out.status.success(), "{}", stderr(&out));
+    let options = "--duration 40 --dt 0.01 --noise 0 --tests 1 --seed 3";
+    succeeded(simulate(&model, &data, options, &[], None));
     let json = dir.path().join("id.json");
-    let out = fdi(
-        &[
-            "identify",
-            "--data",
-            data.join("test-001.csv").to_str().unwrap(),
-            "--json",
-            json.to_str().unwrap(),
-        ],
-        None,
-    );
-    assert!(out.status.success(), "{}", stderr(&out));
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = succeeded(identify(
+        &data.join("test-001.csv"),
+        &["--json", arg(&json)],
+    ));
     // The regression of noise-free data has no unique solution: said, and solved exactly.
     assert!(
         text.contains("noise-free data: one lag above the first exact fit"),
         "{text}"
     );
-    let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     assert_eq!(v["order"], 8, "{text}");
     // A fixed-free chain of N equal masses and springs: omega_j = 2 sqrt(k / m)
     // sin((2 j - 1) pi / (2 (2 N + 1))), damped by sqrt(1 - zeta^2).

@@ -4,6 +4,9 @@
 mod classify;
 mod common;
 mod diagnose;
+mod diagnose_errors;
 mod identify;
+mod outputs;
 mod reliability;
 mod simulate;
+mod sizes;

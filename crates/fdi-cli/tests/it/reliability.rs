@@ -27,41 +27,31 @@ fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
     files
 }
 
-fn diagnose_args(healthy: &Path, current: &Path, out: &Path) -> Vec<String> {
-    vec![
-        "diagnose".into(),
-        "--healthy".into(),
-        healthy.display().to_string(),
-        "--current".into(),
-        current.display().to_string(),
-        "--json".into(),
-        out.join("r.json").display().to_string(),
-        "--report".into(),
-        out.join("r.html").display().to_string(),
-        "--plots".into(),
-        out.join("plots").display().to_string(),
-        "--quiet".into(),
-    ]
+/// Healthy records and current ones with `fault`, `tests` of each, and an empty output
+/// directory, in a new temporary directory.
+fn data_sets(tests: usize, fault: &str) -> (tempfile::TempDir, PathBuf, PathBuf, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let [healthy, current, out] = ["h", "c", "out"].map(|name| dir.path().join(name));
+    simulate_five_dof(&healthy, tests, &[]);
+    simulate_five_dof(&current, tests, &["--fault", fault]);
+    fs::create_dir_all(&out).unwrap();
+    (dir, healthy, current, out)
 }
 
-fn run(args: &[String]) -> std::process::Output {
-    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-    fdi(&refs, None)
+/// [`diagnose_args`] with `--quiet`.
+fn quiet_diagnose_args(healthy: &Path, current: &Path, out: &Path) -> Vec<String> {
+    let mut args = diagnose_args(healthy, current, out);
+    args.push("--quiet".into());
+    args
 }
 
 #[test]
 fn a_failed_run_leaves_the_previous_outputs_as_they_were() {
-    let dir = tempfile::tempdir().unwrap();
-    let (healthy, current, out) = (
-        dir.path().join("h"),
-        dir.path().join("c"),
-        dir.path().join("out"),
-    );
-    simulate_five_dof(&healthy, 8, &[]);
-    simulate_five_dof(&current, 8, &["--fault", "sensor:2:gain=0.3"]);
-    fs::create_dir_all(&out).unwrap();
-    let first = run(&diagnose_args(&healthy, &current, &out));
-    assert!(first.status.success(), "{}", stderr(&first));
+    let (dir, healthy, current, out) = data_sets(8, "sensor:2:gain=0.3");
+    succeeded(fdi_owned(
+        &quiet_diagnose_args(&healthy, &current, &out),
+        None,
+    ));
     let before = snapshot(&out);
     assert_eq!(before.len(), 5, "JSON, HTML and three plots");
     // A broken current file: the error comes before anything is written.
@@ -70,16 +60,16 @@ fn a_failed_run_leaves_the_previous_outputs_as_they_were() {
     let file = broken.join("test-002.csv");
     let text = fs::read_to_string(&file).unwrap();
     fs::write(&file, &text[..text.len() / 2]).unwrap();
-    let failed = run(&diagnose_args(&healthy, &broken, &out));
+    let failed = fdi_owned(&quiet_diagnose_args(&healthy, &broken, &out), None);
     assert_eq!(failed.status.code(), Some(1), "{}", stderr(&failed));
     assert_eq!(snapshot(&out), before);
     // A write that cannot happen (the report path is a directory): nothing is replaced, not
     // even the JSON that could have been written, and no temporary file stays behind.
-    let mut args = diagnose_args(&healthy, &broken.join("..").join("h"), &out);
+    let mut args = quiet_diagnose_args(&healthy, &broken.join("..").join("h"), &out);
     let blocked = out.join("blocked");
     fs::create_dir_all(&blocked).unwrap();
     args[8] = blocked.display().to_string();
-    let failed = run(&args);
+    let failed = fdi_owned(&args, None);
     assert_one_line_error(&failed, "blocked: it is a directory");
     fs::remove_dir(&blocked).unwrap();
     assert_eq!(snapshot(&out), before);
@@ -87,23 +77,12 @@ fn a_failed_run_leaves_the_previous_outputs_as_they_were() {
 
 #[test]
 fn an_interrupted_run_leaves_the_old_file_or_a_complete_new_one() {
-    let dir = tempfile::tempdir().unwrap();
-    let (healthy, current, out) = (
-        dir.path().join("h"),
-        dir.path().join("c"),
-        dir.path().join("out"),
-    );
-    simulate_five_dof(&healthy, 20, &[]);
-    simulate_five_dof(&current, 20, &["--fault", "sensor:4:dead"]);
-    fs::create_dir_all(&out).unwrap();
+    let (_dir, healthy, current, out) = data_sets(20, "sensor:4:dead");
     let json = out.join("r.json");
     let old = b"{\"previous\": true}".to_vec();
-    let args = diagnose_args(&healthy, &current, &out);
-    let complete = {
-        let done = run(&args);
-        assert!(done.status.success(), "{}", stderr(&done));
-        fs::read(&json).unwrap()
-    };
+    let args = quiet_diagnose_args(&healthy, &current, &out);
+    succeeded(fdi_owned(&args, None));
+    let complete = fs::read(&json).unwrap();
     // Kill the program at different moments: the JSON is always either the old file or the
     // complete new one, never a prefix of it.
     let mut seen = [0usize; 2];

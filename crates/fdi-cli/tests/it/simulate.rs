@@ -1,46 +1,25 @@
 use std::fs;
+use std::path::Path;
+use std::process::Output;
 
 use crate::common::*;
 
-fn simulate(out: &std::path::Path, extra: &[&str], threads: Option<usize>) -> std::process::Output {
-    let model = fixture("models/five-dof.toml");
-    let mut args = vec![
-        "simulate",
-        "--model",
-        model.to_str().unwrap(),
-        "--excitation",
-        "white",
-        "--duration",
-        "10",
-        "--dt",
-        "0.02",
-        "--noise",
-        "0.05",
-        "--tests",
-        "4",
-        "--seed",
-        "11",
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    args.extend_from_slice(extra);
-    fdi(&args, threads)
+/// Four 10 s records of the 5-DOF model under white-noise excitation, into `out`.
+fn simulate_white(out: &Path, extra: &[&str], threads: Option<usize>) -> Output {
+    let options = "--excitation white --duration 10 --dt 0.02 --noise 0.05 --tests 4 --seed 11";
+    simulate(&fixture(FIVE_DOF), out, options, extra, threads)
 }
 
 #[test]
 fn writes_one_csv_per_test_with_the_documented_header() {
     let dir = tempfile::tempdir().unwrap();
-    let out = simulate(
-        dir.path(),
-        &[
-            "--fault",
-            "mass:4:scale=0.5",
-            "--fault",
-            "spring:2:scale=0.5",
-        ],
-        None,
-    );
-    assert!(out.status.success(), "{}", stderr(&out));
+    let faults = [
+        "--fault",
+        "mass:4:scale=0.5",
+        "--fault",
+        "spring:2:scale=0.5",
+    ];
+    succeeded(simulate_white(dir.path(), &faults, None));
     let mut names: Vec<String> = fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -74,16 +53,10 @@ fn writes_one_csv_per_test_with_the_documented_header() {
 #[test]
 fn files_are_identical_for_one_and_two_threads() {
     let (one, two) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-    assert!(
-        simulate(one.path(), &["--fault", "sensor:1:dead"], Some(1))
-            .status
-            .success()
-    );
-    assert!(
-        simulate(two.path(), &["--fault", "sensor:1:dead"], Some(2))
-            .status
-            .success()
-    );
+    for (dir, threads) in [(&one, 1), (&two, 2)] {
+        let out = simulate_white(dir.path(), &["--fault", "sensor:1:dead"], Some(threads));
+        assert!(out.status.success(), "{threads} threads: {}", stderr(&out));
+    }
     for k in 1..=4 {
         let name = format!("test-{k:03}.csv");
         let a = fs::read(one.path().join(&name)).unwrap();
@@ -95,41 +68,15 @@ fn files_are_identical_for_one_and_two_threads() {
 #[test]
 fn impulse_excitation_pulses_at_time_zero() {
     let dir = tempfile::tempdir().unwrap();
-    let model = fixture("models/five-dof.toml");
-    let out = fdi(
-        &[
-            "simulate",
-            "--model",
-            model.to_str().unwrap(),
-            "--excitation",
-            "impulse:2",
-            "--duration",
-            "1",
-            "--dt",
-            "0.01",
-            "--out",
-            dir.path().to_str().unwrap(),
-        ],
-        None,
-    );
-    assert!(out.status.success(), "{}", stderr(&out));
+    let options = "--excitation impulse:2 --duration 1 --dt 0.01";
+    succeeded(simulate(&fixture(FIVE_DOF), dir.path(), options, &[], None));
     let text = fs::read_to_string(dir.path().join("test-001.csv")).unwrap();
-    let first: Vec<f64> = text
-        .lines()
-        .nth(1)
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
-    assert_eq!(&first[1..4], &[0.0, 1.0, 0.0]);
-    let second: Vec<f64> = text
-        .lines()
-        .nth(2)
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
-    assert_eq!(&second[1..4], &[0.0, 0.0, 0.0]);
+    let row = |k: usize| -> Vec<f64> {
+        let line = text.lines().nth(k).unwrap();
+        line.split(',').map(|v| v.parse().unwrap()).collect()
+    };
+    assert_eq!(&row(1)[1..4], &[0.0, 1.0, 0.0]);
+    assert_eq!(&row(2)[1..4], &[0.0, 0.0, 0.0]);
 }
 
 #[test]
@@ -144,66 +91,27 @@ fn bad_input_gives_one_clear_error() {
         (&["--excitation", "sine"], "unknown excitation 'sine'"),
     ];
     for (extra, needle) in cases {
-        let out = simulate(dir.path(), extra, None);
-        assert_one_line_error(&out, needle);
+        let out = simulate_white(dir.path(), extra, None);
+        assert_case_error(&extra.join(" "), &out, needle);
     }
-    let out = fdi(
-        &[
-            "simulate",
-            "--model",
-            "/nonexistent.toml",
-            "--duration",
-            "1",
-            "--dt",
-            "0.01",
-            "--out",
-            "x",
-        ],
-        None,
-    );
-    assert_one_line_error(&out, "/nonexistent.toml");
-    let bad = dir.path().join("bad.toml");
-    fs::write(
-        &bad,
-        fs::read_to_string(fixture("models/five-dof.toml"))
+    let bad = write_file(
+        dir.path(),
+        "bad.toml",
+        fs::read_to_string(fixture(FIVE_DOF))
             .unwrap()
             .replace("100.0, 30.0", "-100.0, 30.0"),
-    )
-    .unwrap();
-    let out = fdi(
-        &[
-            "simulate",
-            "--model",
-            bad.to_str().unwrap(),
-            "--duration",
-            "1",
-            "--dt",
-            "0.01",
-            "--out",
-            "x",
-        ],
-        None,
     );
-    assert_one_line_error(&out, "mass 1 is -100");
-    let indefinite = dir.path().join("indef.toml");
-    fs::write(
-        &indefinite,
+    let indefinite = write_file(
+        dir.path(),
+        "indef.toml",
         "[structure]\nkind = \"matrices\"\nmass = [[1.0, 2.0], [2.0, 1.0]]\nstiffness = [[1.0, 0.0], [0.0, 1.0]]\n[damping]\nmodal = [0.01, 0.01]\n[[actuators]]\ndof = 1\n[[sensors]]\ndof = 1\nquantity = \"displacement\"\n",
-    )
-    .unwrap();
-    let out = fdi(
-        &[
-            "simulate",
-            "--model",
-            indefinite.to_str().unwrap(),
-            "--duration",
-            "1",
-            "--dt",
-            "0.01",
-            "--out",
-            "x",
-        ],
-        None,
     );
-    assert_one_line_error(&out, "not positive definite");
+    for (model, needle) in [
+        (Path::new("/nonexistent.toml"), "/nonexistent.toml"),
+        (&bad, "mass 1 is -100"),
+        (&indefinite, "not positive definite"),
+    ] {
+        let out = simulate(model, Path::new("x"), "--duration 1 --dt 0.01", &[], None);
+        assert_case_error(&model.display().to_string(), &out, needle);
+    }
 }

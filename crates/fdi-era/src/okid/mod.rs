@@ -172,13 +172,7 @@ impl Okid {
     ) -> Result<(OkidEstimate, DroppedChannels)> {
         let stats = ChannelStats::of(record);
         check_underflow(&stats)?;
-        let constant = |list: &[Stat]| -> Vec<usize> {
-            (0..list.len()).filter(|&j| list[j].is_constant()).collect()
-        };
-        let dropped = DroppedChannels {
-            inputs: constant(&stats.inputs),
-            outputs: constant(&stats.outputs),
-        };
+        let dropped = constant_channels(&stats);
         if dropped.is_empty() {
             let p = self.observer_order_for(record)?;
             check_length(record, p)?;
@@ -187,22 +181,9 @@ impl Okid {
                 .map_err(|e| explain_failure(e, record))?;
             return Ok((estimate, dropped));
         }
-        if dropped.inputs.len() == record.n_inputs() {
-            return Err(EraError::Shape(
-                "every input is constant over the record: nothing excites the structure".into(),
-            ));
-        }
-        if dropped.outputs.len() == record.n_outputs() {
-            return Err(EraError::Shape(
-                "every output is constant over the record: nothing was measured".into(),
-            ));
-        }
-        let keep_u: Vec<usize> = (0..record.n_inputs())
-            .filter(|j| !dropped.inputs.contains(j))
-            .collect();
-        let keep_y: Vec<usize> = (0..record.n_outputs())
-            .filter(|i| !dropped.outputs.contains(i))
-            .collect();
+        check_something_left(record, &dropped)?;
+        let keep_u = complement(record.n_inputs(), &dropped.inputs);
+        let keep_y = complement(record.n_outputs(), &dropped.outputs);
         let n = record.samples();
         let u = Mat::from_fn(n, keep_u.len(), |k, j| record.inputs[(k, keep_u[j])]);
         let y = Mat::from_fn(n, keep_y.len(), |k, i| record.outputs[(k, keep_y[i])]);
@@ -217,37 +198,7 @@ impl Okid {
         let estimate = self
             .solve(&sub, &sub_stats, p)
             .map_err(|e| explain_failure(e, &sub))?;
-        let (m, r) = (record.n_outputs(), record.n_inputs());
-        let blocks = estimate
-            .markov
-            .blocks()
-            .iter()
-            .map(|b| {
-                let mut full = Mat::<f64>::zeros(m, r);
-                for (bi, &i) in keep_y.iter().enumerate() {
-                    for (bj, &j) in keep_u.iter().enumerate() {
-                        full[(i, j)] = b[(bi, bj)];
-                    }
-                }
-                full
-            })
-            .collect();
-        let mut residual_rms = vec![0.0; m];
-        for (bi, &i) in keep_y.iter().enumerate() {
-            residual_rms[i] = estimate.residual_rms[bi];
-        }
-        Ok((
-            OkidEstimate {
-                markov: MarkovParameters::new(record.dt, blocks)?,
-                observer_order: p,
-                condition: estimate.condition,
-                residual_rms,
-                deficient_rank: estimate.deficient_rank,
-                unknowns: estimate.unknowns,
-                insignificant: estimate.insignificant,
-            },
-            dropped,
-        ))
+        Ok((widen(estimate, record, &keep_u, &keep_y)?, dropped))
     }
 
     /// The observer order for `record`: as configured, or chosen from the record itself by
@@ -267,28 +218,56 @@ impl Okid {
             .map_or(1, |order| (2 * order).div_ceil(record.n_outputs().max(1)))
     }
 
+    /// The estimate at observer order `p` from a record whose channels all carry information.
     fn solve(&self, record: &Record<'_>, stats: &ChannelStats, p: usize) -> Result<OkidEstimate> {
-        let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
-        let w = r + m;
+        let (r, m) = (record.n_inputs(), record.n_outputs());
         // Every channel is scaled by a power of two to a peak magnitude in [1, 2): exact in
         // floating point, so the estimate is unchanged, but sums of squares can no longer
         // overflow (forces in kN and accelerations in micro-g alike).
         let su: Vec<f64> = stats.inputs.iter().map(Stat::scale).collect();
         let sy: Vec<f64> = stats.outputs.iter().map(Stat::scale).collect();
-        let scales: Vec<f64> = su.iter().chain(&sy).copied().collect();
-        let scaled_channels = || {
-            (
-                Mat::from_fn(n, r, |k, j| record.inputs[(k, j)] / su[j]),
-                Mat::from_fn(n, m, |k, i| record.outputs[(k, i)] / sy[i]),
-            )
-        };
+        let mut fit = self.fit_scaled(record, &su, &sy, p)?;
+        unscale(&mut fit, &su, &sy);
+        if !fit.coeffs.is_all_finite() {
+            return Err(EraError::NumericalFailure("the OKID regression"));
+        }
+        // coeffs is q x m: row blocks [D'; Ybar_1'; ...; Ybar_p'].
+        let d = fit
+            .coeffs
+            .as_ref()
+            .submatrix(0, 0, r, m)
+            .transpose()
+            .to_owned();
+        let observer = observer_markov(&fit.coeffs, r, m, p);
+        let blocks = system_markov_from_observer(&d, &observer, self.params.markov_count);
+        Ok(OkidEstimate {
+            markov: MarkovParameters::new(record.dt, blocks)?,
+            observer_order: p,
+            condition: fit.condition,
+            residual_rms: fit.residual_rms,
+            deficient_rank: fit.deficient_rank,
+            unknowns: r + p * (r + m),
+            insignificant: fit.insignificant,
+        })
+    }
+
+    /// Solves the regression of the channels scaled by `su` and `sy` with the configured
+    /// solver, or by truncated SVD when it has no unique solution and no channel is to blame.
+    fn fit_scaled(
+        &self,
+        record: &Record<'_>,
+        su: &[f64],
+        sy: &[f64],
+        p: usize,
+    ) -> Result<ScaledFit> {
+        let scales: Vec<f64> = su.iter().chain(sy).copied().collect();
         let solved = match self.params.solver {
             OkidSolver::NormalEquations => {
                 solve_normal(record, &scales, p, self.params.regularization)
                     .map(|n| (n.x, n.condition, n.residual_rms, n.insignificant))
             }
             OkidSolver::Qr => {
-                let (u, y) = scaled_channels();
+                let (u, y) = scaled_channels(record, su, sy);
                 let scaled = Record {
                     dt: record.dt,
                     inputs: u.as_ref(),
@@ -300,9 +279,14 @@ impl Okid {
                 })
             }
         };
-        let (mut coeffs, condition, mut residual_rms, deficient_rank, insignificant) = match solved
-        {
-            Ok((x, condition, rms, insignificant)) => (x, condition, rms, None, insignificant),
+        match solved {
+            Ok((coeffs, condition, residual_rms, insignificant)) => Ok(ScaledFit {
+                coeffs,
+                condition,
+                residual_rms,
+                deficient_rank: None,
+                insignificant,
+            }),
             Err(e @ EraError::RankDeficient { .. }) => {
                 // A channel to blame (two proportional inputs, a spike) is an error no solver
                 // fixes; otherwise the regression merely has no unique solution.
@@ -310,72 +294,172 @@ impl Okid {
                 if !matches!(e, EraError::RankDeficient { .. }) {
                     return Err(e);
                 }
-                let (u, y) = scaled_channels();
-                let scaled = Record {
-                    dt: record.dt,
-                    inputs: u.as_ref(),
-                    outputs: y.as_ref(),
-                };
-                let t = solve_truncated(&scaled, p)?;
-                let rms = residuals(&scaled, p, &t.x);
-                let q = t.x.nrows();
-                let deficient = (t.rank < q).then_some(t.rank);
-                (t.x, t.condition, rms, deficient, t.insignificant)
+                minimum_norm_fit(record, su, sy, p)
             }
-            Err(e) => return Err(e),
-        };
-        // Row c of coeffs multiplies regressor c (an input or output at some lag), column i
-        // predicts output i: undo both scalings.
-        let regressor_scale = |c: usize| {
-            if c < r {
-                su[c]
+            Err(e) => Err(e),
+        }
+    }
+}
+
+/// The regression of the scaled channels, solved.
+struct ScaledFit {
+    /// q x m coefficients: row c multiplies regressor c, column i predicts output i.
+    coeffs: Mat<f64>,
+    /// Condition estimate of the scaled regression.
+    condition: f64,
+    /// One-step residual RMS per output.
+    residual_rms: Vec<f64>,
+    /// The rank of a truncated-SVD solution short of full.
+    deficient_rank: Option<usize>,
+    /// Directions set aside as insignificant.
+    insignificant: usize,
+}
+
+/// The inputs and outputs of `record` divided by their scales `su` and `sy`.
+fn scaled_channels(record: &Record<'_>, su: &[f64], sy: &[f64]) -> (Mat<f64>, Mat<f64>) {
+    let (r, m, n) = (record.n_inputs(), record.n_outputs(), record.samples());
+    (
+        Mat::from_fn(n, r, |k, j| record.inputs[(k, j)] / su[j]),
+        Mat::from_fn(n, m, |k, i| record.outputs[(k, i)] / sy[i]),
+    )
+}
+
+/// The minimum-norm solution of the truncated SVD, for a regression without a unique one.
+fn minimum_norm_fit(record: &Record<'_>, su: &[f64], sy: &[f64], p: usize) -> Result<ScaledFit> {
+    let (u, y) = scaled_channels(record, su, sy);
+    let scaled = Record {
+        dt: record.dt,
+        inputs: u.as_ref(),
+        outputs: y.as_ref(),
+    };
+    let t = solve_truncated(&scaled, p)?;
+    let rms = residuals(&scaled, p, &t.x);
+    let q = t.x.nrows();
+    let deficient = (t.rank < q).then_some(t.rank);
+    Ok(ScaledFit {
+        coeffs: t.x,
+        condition: t.condition,
+        residual_rms: rms,
+        deficient_rank: deficient,
+        insignificant: t.insignificant,
+    })
+}
+
+/// Undoes the channel scaling of a fit: its coefficients and residuals in the record's units.
+fn unscale(fit: &mut ScaledFit, su: &[f64], sy: &[f64]) {
+    let (r, m) = (su.len(), sy.len());
+    let w = r + m;
+    // Row c of coeffs multiplies regressor c (an input or output at some lag), column i
+    // predicts output i: undo both scalings.
+    let regressor_scale = |c: usize| {
+        if c < r {
+            su[c]
+        } else {
+            let within = (c - r) % w;
+            if within < r {
+                su[within]
             } else {
-                let within = (c - r) % w;
-                if within < r {
-                    su[within]
-                } else {
-                    sy[within - r]
+                sy[within - r]
+            }
+        }
+    };
+    for (i, &scale) in sy.iter().enumerate() {
+        for c in 0..fit.coeffs.nrows() {
+            fit.coeffs[(c, i)] *= scale / regressor_scale(c);
+        }
+        fit.residual_rms[i] *= scale;
+    }
+}
+
+/// The observer Markov parameters (Ybar_i^u, Ybar_i^y), i = 1..p, from the q x m
+/// coefficients, whose row blocks are [D'; Ybar_1'; ...; Ybar_p'].
+fn observer_markov(coeffs: &Mat<f64>, r: usize, m: usize, p: usize) -> Vec<(Mat<f64>, Mat<f64>)> {
+    let w = r + m;
+    (0..p)
+        .map(|i| {
+            let base = r + i * w;
+            let yu = coeffs
+                .as_ref()
+                .submatrix(base, 0, r, m)
+                .transpose()
+                .to_owned();
+            let yy = coeffs
+                .as_ref()
+                .submatrix(base + r, 0, m, m)
+                .transpose()
+                .to_owned();
+            (yu, yy)
+        })
+        .collect()
+}
+
+/// The channels of `stats` that are constant over the record.
+fn constant_channels(stats: &ChannelStats) -> DroppedChannels {
+    let constant = |list: &[Stat]| -> Vec<usize> {
+        (0..list.len()).filter(|&j| list[j].is_constant()).collect()
+    };
+    DroppedChannels {
+        inputs: constant(&stats.inputs),
+        outputs: constant(&stats.outputs),
+    }
+}
+
+/// Dropping every input or every output leaves nothing to identify: an error.
+fn check_something_left(record: &Record<'_>, dropped: &DroppedChannels) -> Result<()> {
+    if dropped.inputs.len() == record.n_inputs() {
+        return Err(EraError::Shape(
+            "every input is constant over the record: nothing excites the structure".into(),
+        ));
+    }
+    if dropped.outputs.len() == record.n_outputs() {
+        return Err(EraError::Shape(
+            "every output is constant over the record: nothing was measured".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The indices 0..count not in `dropped`, in order.
+fn complement(count: usize, dropped: &[usize]) -> Vec<usize> {
+    (0..count).filter(|j| !dropped.contains(j)).collect()
+}
+
+/// An estimate of the kept channels `keep_u`, `keep_y` of `record`, widened to all of them:
+/// dropped channels get zero Markov parameters and residuals.
+fn widen(
+    estimate: OkidEstimate,
+    record: &Record<'_>,
+    keep_u: &[usize],
+    keep_y: &[usize],
+) -> Result<OkidEstimate> {
+    let (m, r) = (record.n_outputs(), record.n_inputs());
+    let blocks = estimate
+        .markov
+        .blocks()
+        .iter()
+        .map(|b| {
+            let mut full = Mat::<f64>::zeros(m, r);
+            for (bi, &i) in keep_y.iter().enumerate() {
+                for (bj, &j) in keep_u.iter().enumerate() {
+                    full[(i, j)] = b[(bi, bj)];
                 }
             }
-        };
-        for i in 0..m {
-            for c in 0..coeffs.nrows() {
-                coeffs[(c, i)] *= sy[i] / regressor_scale(c);
-            }
-            residual_rms[i] *= sy[i];
-        }
-        if !coeffs.is_all_finite() {
-            return Err(EraError::NumericalFailure("the OKID regression"));
-        }
-        // coeffs is q x m: row blocks [D'; Ybar_1'; ...; Ybar_p'].
-        let d = coeffs.as_ref().submatrix(0, 0, r, m).transpose().to_owned();
-        let observer: Vec<(Mat<f64>, Mat<f64>)> = (0..p)
-            .map(|i| {
-                let base = r + i * w;
-                let yu = coeffs
-                    .as_ref()
-                    .submatrix(base, 0, r, m)
-                    .transpose()
-                    .to_owned();
-                let yy = coeffs
-                    .as_ref()
-                    .submatrix(base + r, 0, m, m)
-                    .transpose()
-                    .to_owned();
-                (yu, yy)
-            })
-            .collect();
-        let blocks = system_markov_from_observer(&d, &observer, self.params.markov_count);
-        Ok(OkidEstimate {
-            markov: MarkovParameters::new(record.dt, blocks)?,
-            observer_order: p,
-            condition,
-            residual_rms,
-            deficient_rank,
-            unknowns: r + p * w,
-            insignificant,
+            full
         })
+        .collect();
+    let mut residual_rms = vec![0.0; m];
+    for (bi, &i) in keep_y.iter().enumerate() {
+        residual_rms[i] = estimate.residual_rms[bi];
     }
+    Ok(OkidEstimate {
+        markov: MarkovParameters::new(record.dt, blocks)?,
+        observer_order: estimate.observer_order,
+        condition: estimate.condition,
+        residual_rms,
+        deficient_rank: estimate.deficient_rank,
+        unknowns: estimate.unknowns,
+        insignificant: estimate.insignificant,
+    })
 }
 
 /// Values lost to underflow are an error: their precision is gone.

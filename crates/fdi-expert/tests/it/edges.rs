@@ -1,7 +1,7 @@
 //! The edges of every limit the rules and the details use, the settings' checks and parsing:
 //! each test sits on a limit or on the one side of it a plausible mistake would move.
 
-use fdi_expert::{Class, Coefficients, Diagnosis, Evidence, Rules, Thresholds};
+use fdi_expert::{Class, Coefficients, Diagnosis, Evidence, ExpertError, Rules, Thresholds};
 
 use crate::common::{evidence, healthy};
 
@@ -26,8 +26,12 @@ fn rule_names_parse_and_print_back() {
     assert_eq!("improved".parse::<Rules>().unwrap(), Rules::Improved);
     assert_eq!(Rules::Paper.to_string(), "paper");
     assert_eq!(Rules::Improved.to_string(), "improved");
-    let e = "fig6".parse::<Rules>().unwrap_err().to_string();
-    assert!(e.contains("'fig6'"), "{e}");
+    let e = "fig6".parse::<Rules>().unwrap_err();
+    assert!(
+        matches!(&e, ExpertError::UnknownRules { name } if name == "fig6"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("'fig6'"), "{e}");
 }
 
 #[test]
@@ -216,20 +220,24 @@ fn a_collapsed_single_input_is_a_dead_actuator_even_when_the_frequencies_moved()
 #[test]
 fn zero_thresholds_are_refused() {
     let e = Thresholds::from_toml_str("gain_deviation = 0.0\n").unwrap_err();
-    assert!(e.to_string().contains("gain_deviation is 0"), "{e}");
+    assert!(
+        matches!(e, ExpertError::Threshold { name: "gain_deviation", value } if value == 0.0),
+        "{e}"
+    );
     assert!(Thresholds::from_toml_str("clean_misfit = 1e-300\n").is_ok());
 }
 
 #[test]
 fn toml_errors_give_line_and_column() {
-    let e = Thresholds::from_toml_str("f_chg = 5.0\n\nmisfit_chg = \"ten\"\n")
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("line 3, column 14"), "{e}");
-    let e = Thresholds::from_toml_str("f_chg = 5.0\n  n_cc = [\n")
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("line 2"), "{e}");
+    let place = |text: &str| match Thresholds::from_toml_str(text) {
+        Err(ExpertError::Parse(e)) => (e.line, e.column),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(
+        place("f_chg = 5.0\n\nmisfit_chg = \"ten\"\n"),
+        (Some(3), Some(14))
+    );
+    assert_eq!(place("f_chg = 5.0\n  n_cc = [\n").0, Some(2));
 }
 
 #[test]
@@ -241,11 +249,22 @@ fn thresholds_are_read_from_a_file_and_its_errors_name_it() {
     let t = Thresholds::from_file(&path).unwrap();
     assert_eq!((t.f_chg, t.dead_gain, t.a_dis_chg), (4.0, 0.05, 10.0));
     std::fs::write(&path, "f_chg = -4.0\n").unwrap();
-    let e = Thresholds::from_file(&path).unwrap_err().to_string();
-    assert!(e.contains("thresholds.toml"), "{e}");
-    let e = Thresholds::from_file(&dir.join("absent.toml"))
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("absent.toml"), "{e}");
+    match Thresholds::from_file(&path).unwrap_err() {
+        ExpertError::InFile { path: p, error } => {
+            assert_eq!(p, path);
+            assert!(matches!(
+                *error,
+                ExpertError::Threshold { name: "f_chg", .. }
+            ));
+        }
+        other => panic!("{other:?}"),
+    }
+    let absent = dir.join("absent.toml");
+    let e = Thresholds::from_file(&absent).unwrap_err();
+    assert!(
+        matches!(&e, ExpertError::Unreadable { path, .. } if *path == absent),
+        "{e}"
+    );
+    assert!(e.to_string().contains("absent.toml"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -178,10 +178,10 @@ fn excitation_evidence_decides_between_unexcited_scattered_and_shifted() {
     // Settings out of order are rejected.
     let mut p = StatsParams::robust();
     p.unexcited_fraction = 0.95;
-    assert!(p.validate().is_err());
+    assert!(p.check().is_err());
     p = StatsParams::robust();
     p.shift_scatter = 0.0;
-    assert!(p.validate().is_err());
+    assert!(p.check().is_err());
 }
 
 #[test]

@@ -188,17 +188,17 @@ fn statuses_have_their_report_labels() {
 #[test]
 fn the_excitation_fractions_must_be_ordered_within_zero_and_one() {
     let mut p = StatsParams::paper();
-    assert!(p.validate().is_ok());
+    assert!(p.check().is_ok());
     p.unexcited_fraction = 0.0;
-    assert!(p.validate().is_err());
+    assert!(p.check().is_err());
     let mut p = StatsParams::paper();
     p.unexcited_fraction = p.excited_fraction;
-    assert!(p.validate().is_err());
+    assert!(p.check().is_err());
     let mut p = StatsParams::paper();
     p.excited_fraction = 1.0;
-    assert!(p.validate().is_ok());
+    assert!(p.check().is_ok());
     p.excited_fraction = 1.0 + 1e-9;
-    assert!(p.validate().is_err());
+    assert!(p.check().is_err());
 }
 
 #[test]

@@ -1,4 +1,4 @@
-use fdi_pipeline::{Baseline, PipelineConfig, Progress, Silent, SimulatedSource};
+use fdi_pipeline::{Baseline, Pipeline, PipelineConfig, Progress, Silent, SimulatedSource};
 use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -38,7 +38,7 @@ impl Progress for Counter {
 
 #[test]
 fn a_stored_baseline_gives_the_same_diagnosis() {
-    let pipeline = PipelineConfig::default().check().unwrap();
+    let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
     let healthy = simulator(&[], 2000, 0.02);
     let progress = Counter::default();
     let baseline = pipeline
@@ -69,7 +69,7 @@ fn a_stored_baseline_gives_the_same_diagnosis() {
 
 #[test]
 fn mismatched_current_data_are_rejected() {
-    let pipeline = PipelineConfig::default().check().unwrap();
+    let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
     let healthy = simulator(&[], 2000, 0.02);
     let baseline = pipeline
         .baseline(&SimulatedSource::new(&healthy, 0, 20), &Silent)
@@ -93,15 +93,15 @@ fn mismatched_current_data_are_rejected() {
     edited.statistics.slots[0].pop();
     assert!(
         edited
-            .validate()
+            .check()
             .unwrap_err()
             .to_string()
             .contains("inconsistent baseline")
     );
     let mut edited = baseline.clone();
     edited.reference.a[(0, 0)] = f64::NAN;
-    assert!(edited.validate().is_err());
-    assert!(baseline.validate().is_ok());
+    assert!(edited.check().is_err());
+    assert!(baseline.check().is_ok());
     let err = pipeline
         .baseline(&SimulatedSource::new(&healthy, 0, 2), &Silent)
         .unwrap_err();

@@ -5,7 +5,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use fdi_pipeline::{
-    Columns, CsvDirectory, PipelineConfig, RecordSource, Silent, study::StudyConfig,
+    Columns, CsvDirectory, Pipeline, PipelineConfig, PipelineError, RecordSource, Silent,
+    study::StudyConfig,
 };
 
 /// Writes `record` as a CSV file, claiming sample interval `dt`.
@@ -43,7 +44,7 @@ fn a_directory_must_agree_on_sample_interval_and_channels() {
         let dt = if k == 2 { 0.025 } else { 0.02 };
         write_record(&dir.path().join(format!("t{k}.csv")), dt, &test);
     }
-    let pipeline = PipelineConfig::default().check().unwrap();
+    let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
     let source = CsvDirectory::open(dir.path(), Columns::default()).unwrap();
     assert_eq!(source.len(), 4);
     let err = pipeline.baseline(&source, &Silent).unwrap_err().to_string();
@@ -77,35 +78,43 @@ fn study_files_are_validated_on_load() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
     let text = fs::read_to_string(dir.join("table2.toml")).unwrap();
     assert!(StudyConfig::from_toml_str(&text, &dir).is_ok());
+    // Each edit (the first text becomes the second) and what the error says.
     let cases = [
-        (text.replacen("seed", "sede", 1), "unknown field `sede`"),
+        ("seed", "sede", "unknown field `sede`"),
         (
-            text.replacen("[simulation]", "[simulation]\nrate = 50", 1),
+            "[simulation]",
+            "[simulation]\nrate = 50",
             "unknown field `rate`",
         ),
         (
-            text.replacen("dt = 0.02", "dt = 0.0", 1),
+            "dt = 0.02",
+            "dt = 0.0",
             "[simulation]: dt must be positive, got 0",
         ),
         (
-            text.replacen("realizations = 100", "realizations = 2", 1),
+            "realizations = 100",
+            "realizations = 2",
             "realizations is 2; the statistics need at least 3",
         ),
         (
-            text.replacen("system = \"multi\"", "system = \"four\"", 1),
+            "system = \"multi\"",
+            "system = \"four\"",
             "uses unknown system 'four'",
         ),
         (
-            text.replacen("\"sensor:1:gain=0.2\"", "\"sensr:1:gain=0.2\"", 1),
+            "\"sensor:1:gain=0.2\"",
+            "\"sensr:1:gain=0.2\"",
             "case sensor_damaged: fault 'sensr:1:gain=0.2'",
         ),
         (
-            text.replacen("noise = ", "noise = -", 1),
+            "noise = ",
+            "noise = -",
             "noise must be finite and non-negative",
         ),
     ];
-    for (text, needle) in cases {
-        let err = StudyConfig::from_toml_str(&text, &dir)
+    for (from, to, needle) in cases {
+        let edited = text.replacen(from, to, 1);
+        let err = StudyConfig::from_toml_str(&edited, &dir)
             .unwrap_err()
             .to_string();
         assert!(err.contains(needle), "expected '{needle}' in: {err}");
@@ -120,17 +129,19 @@ fn pipeline_settings_reject_unknown_keys_and_bad_values() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("unknown field `alfa`"), "{err}");
-    let err = PipelineConfig::from_toml_str("[thresholds]\nf_chg = -1.0\n")
-        .unwrap()
-        .check()
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("f_chg"), "{err}");
-    let err = PipelineConfig::from_toml_str("[preparation]\nsegments = 0\n")
-        .unwrap()
-        .check()
-        .unwrap_err()
-        .to_string();
+    let err = Pipeline::new(PipelineConfig::from_toml_str("[thresholds]\nf_chg = -1.0\n").unwrap())
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            PipelineError::Expert(fdi_expert::ExpertError::Threshold { name: "f_chg", value }) if value == -1.0
+        ),
+        "{err}"
+    );
+    let err =
+        Pipeline::new(PipelineConfig::from_toml_str("[preparation]\nsegments = 0\n").unwrap())
+            .unwrap_err()
+            .to_string();
     assert!(err.contains("segments must be at least 1"), "{err}");
     let err = fdi_expert::Thresholds::from_toml_str("a_dis_chg = 10.0\nb_dis = 3.0\n")
         .unwrap_err()
@@ -171,7 +182,7 @@ fn stuck_sensors_in_impulse_tests_are_diagnosed_in_current_data_and_refused_in_h
     };
     let mut config = PipelineConfig::default();
     config.identification.markov = fdi_pipeline::MarkovMethod::Impulse;
-    let pipeline = config.check().unwrap();
+    let pipeline = Pipeline::new(config).unwrap();
     let baseline = pipeline.baseline(&tests(0), &Silent).unwrap();
     let healthy = pipeline.diagnose(&baseline, &tests(100), &Silent).unwrap();
     assert_eq!(healthy.diagnosis.class, fdi_expert::Class::Healthy);
@@ -181,12 +192,10 @@ fn stuck_sensors_in_impulse_tests_are_diagnosed_in_current_data_and_refused_in_h
             .unwrap();
         assert_eq!(report.diagnosis.class, fdi_expert::Class::Sensor, "{value}");
         assert_eq!(report.diagnosis.sensor, Some(2), "{value}");
+        let constant = |w: &String| w.starts_with("current output 3 is constant");
         assert!(
-            report
-                .warnings
-                .iter()
-                .any(|w| w.starts_with("current output 3 is constant")),
-            "{:?}",
+            report.warnings.iter().any(constant),
+            "{value}: {:?}",
             report.warnings
         );
     }

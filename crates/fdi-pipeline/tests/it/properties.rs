@@ -260,7 +260,7 @@ fn toml_readers_never_panic() {
     runner(300, 24)
         .run(&toml_cases(pipeline), |text| {
             let checked = catch_unwind(|| {
-                PipelineConfig::from_toml_str(&text).map(|c| c.check().map(|_| ()))
+                PipelineConfig::from_toml_str(&text).map(|c| Pipeline::new(c).map(|_| ()))
             });
             prop_assert!(checked.is_ok(), "PipelineConfig panicked on {:?}", text);
             Ok(())
@@ -292,7 +292,7 @@ fn toml_readers_never_panic() {
 fn example_baseline() -> &'static (Pipeline, Baseline) {
     static BASELINE: OnceLock<(Pipeline, Baseline)> = OnceLock::new();
     BASELINE.get_or_init(|| {
-        let pipeline = PipelineConfig::default().check().unwrap();
+        let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
         let healthy = CsvDirectory::open(&examples().join("healthy"), Columns::default()).unwrap();
         let baseline = pipeline.baseline(&healthy, &Silent).unwrap();
         (pipeline, baseline)

@@ -61,3 +61,5 @@ fn zeros_and_empty_sets_do_not_break_the_log_axes() {
         fdi_report::frequency_figure(&[vec![Some(2.5), None]], &[vec![None, Some(2.6)]]).unwrap();
     assert!(svg.contains("identified frequencies"));
 }
+
+mod snapshots;

@@ -2,54 +2,32 @@
 
 use fdi_structure::{Model, StructuralChange};
 
-const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+use crate::common::*;
 
-/// Two masses between three springs (ground-1, 1-2, 2-ground), as elements.
-const ELEMENTS: &str = r#"
-[structure]
-kind = "elements"
-masses = [2.0, 1.0]
-[[structure.elements]]
-name = "left wall"
-stiffness = 10.0
-dofs = [1]
-[[structure.elements]]
-stiffness = 20.0
-dofs = [2, 1]
-[[structure.elements]]
-stiffness = 30.0
-dofs = [2]
-[damping]
-uniform = 0.01
-[[actuators]]
-dof = 1
-[[sensors]]
-dof = 2
-quantity = "velocity"
-"#;
+/// Three springs (ground-1, 1-2, 2-ground) as elements.
+const SPRINGS: &str = "[[structure.elements]]\nname = \"left wall\"\nstiffness = 10.0\ndofs = [1]\n\
+                       [[structure.elements]]\nstiffness = 20.0\ndofs = [2, 1]\n\
+                       [[structure.elements]]\nstiffness = 30.0\ndofs = [2]";
 
-fn err(text: &str) -> String {
-    Model::from_toml_str(text).unwrap_err().to_string()
-}
-
+/// Two masses (2 and 1 kg) held by the elements `body`, with a velocity sensor at mass 2.
 fn with_elements(body: &str) -> String {
-    format!(
-        "[structure]\nkind = \"elements\"\nmasses = [2.0, 1.0]\n{body}\n[damping]\nuniform = \
-         0.01\n[[actuators]]\ndof = 1\n[[sensors]]\ndof = 2\nquantity = \"velocity\"\n"
+    model_file(
+        &format!("kind = \"elements\"\nmasses = [2.0, 1.0]\n{body}"),
+        "uniform = 0.01",
+        VELOCITY_AT_2,
     )
 }
 
 #[test]
 fn springs_as_elements_match_the_chain_and_the_closed_form() {
-    let elements = Model::from_toml_str(ELEMENTS).unwrap();
-    let chain = Model::from_toml_str(&ELEMENTS.replace(
-        "kind = \"elements\"\nmasses = [2.0, 1.0]\n[[structure.elements]]\nname = \"left \
-             wall\"\nstiffness = 10.0\ndofs = [1]\n[[structure.elements]]\nstiffness = 20.0\ndofs \
-             = [2, 1]\n[[structure.elements]]\nstiffness = 30.0\ndofs = [2]",
-        "kind = \"chain\"\nmasses = [2.0, 1.0]\nsprings = [10.0, 20.0, 30.0]\ngrounded = \
-             \"both\"",
-    ))
-    .unwrap();
+    let text = with_elements(SPRINGS);
+    let elements = Model::from_toml_str(&text).unwrap();
+    let chain = text.replace(
+        &format!("kind = \"elements\"\nmasses = [2.0, 1.0]\n{SPRINGS}"),
+        TWO_MASS_CHAIN,
+    );
+    assert_ne!(chain, text, "the chain replaces the elements");
+    let chain = Model::from_toml_str(&chain).unwrap();
     assert_eq!(elements.stiffness_matrix(), chain.stiffness_matrix());
     assert_eq!(elements.mass_matrix(), chain.mass_matrix());
     // det(K - w^2 M) = (30 - 2 w^2)(50 - w^2) - 400 = 0: w^2 = 10 and 55.
@@ -145,20 +123,10 @@ weights = [1.0]
 uniform = 0.02
 "#;
     let model = Model::from_toml_str(text).unwrap();
-    let fault: fdi_structure::Fault = "element:2:scale=0.5".parse().unwrap();
-    let fdi_structure::Fault::Structural(change) = fault else {
-        panic!("not structural")
-    };
-    let f = model.with_changes(&[change]).unwrap().modal().unwrap();
-    assert!((f.natural_frequencies_hz[0] - 350f64.sqrt() / TWO_PI).abs() < 1e-12);
+    let f = frequencies_after(&model, "element:2:scale=0.5")[0];
+    assert!((f - 350f64.sqrt() / TWO_PI).abs() < 1e-12);
     // A mass change of an elements model scales the diagonal of M: 400 N/m on 2 kg.
-    let heavier = model
-        .with_changes(&[StructuralChange::Mass {
-            index: 0,
-            scale: 2.0,
-        }])
-        .unwrap();
-    let f = heavier.modal().unwrap().natural_frequencies_hz[0];
+    let f = frequencies_after(&model, "mass:1:scale=2")[0];
     assert!((f - 200f64.sqrt() / TWO_PI).abs() < 1e-12);
     for (change, needle) in [
         (
@@ -227,12 +195,12 @@ fn invalid_elements_are_rejected_by_number() {
         ),
     ];
     for (body, needle) in cases {
-        let e = err(&with_elements(body));
+        let e = model_err(&with_elements(body));
         assert!(e.contains(needle), "expected '{needle}' in: {e}");
     }
     let both = with_elements("[[structure.elements]]\nstiffness = 1.0\ndofs = [1]")
         .replace("masses = [2.0, 1.0]", "masses = [2.0, 1.0]\nmass = [[2.0]]");
-    assert!(err(&both).contains("exactly one of `mass`"));
+    assert!(model_err(&both).contains("exactly one of `mass`"));
     // A spring network may still leave a mechanism; only a negative K is rejected.
     let free = Model::from_toml_str(&with_elements(
         "[[structure.elements]]\nstiffness = 6.0\ndofs = [1, 2]",

@@ -1,25 +1,20 @@
 use faer::Mat;
-use fdi_structure::{
-    Excitation, Fault, Model, SimulationParams, Simulator, StructuralChange, TestRecord, rms,
-};
+use fdi_structure::{Excitation, Fault, Model, Simulator, StructuralChange, TestRecord, rms};
 
 use crate::common::*;
 
-fn params(noise_level: f64) -> SimulationParams {
-    SimulationParams {
-        dt: 0.02,
-        samples: 2000,
-        excitation: Excitation::WhiteNoise,
-        noise_level,
-        seed: 42,
-    }
-}
-
 fn run(model: &Model, faults: &[&str], noise: f64) -> TestRecord {
     let faults: Vec<Fault> = faults.iter().map(|s| s.parse().unwrap()).collect();
-    Simulator::new(model, &faults, params(noise))
-        .unwrap()
-        .simulate(3)
+    let params = sim_params(Excitation::WhiteNoise, 0.02, 2000, noise, 42);
+    Simulator::new(model, &faults, params).unwrap().simulate(3)
+}
+
+/// The healthy record without and with 5 % noise, and the noise that was added.
+fn healthy_records(model: &Model) -> (TestRecord, TestRecord, Mat<f64>) {
+    let clean = run(model, &[], 0.0);
+    let noisy = run(model, &[], 0.05);
+    let noise = noise_of(&noisy, &clean);
+    (clean, noisy, noise)
 }
 
 fn col(m: &Mat<f64>, j: usize) -> Vec<f64> {
@@ -39,21 +34,22 @@ fn noise_of(noisy: &TestRecord, clean: &TestRecord) -> Mat<f64> {
     &noisy.outputs - &clean.outputs
 }
 
-#[test]
-fn healthy_noise_level_is_the_stated_fraction_of_the_rms() {
-    let model = five_dof();
-    let clean = run(&model, &[], 0.0);
-    let noisy = run(&model, &[], 0.05);
-    let noise = noise_of(&noisy, &clean);
-    for i in 0..5 {
-        let ratio = rms(noise.as_ref(), i) / rms(clean.outputs.as_ref(), i);
-        // 2000 Gaussian samples: the sample RMS is within 5 % of sigma far beyond 3 sigma.
+/// Sensors 2 to 5 of `faulty` read exactly what they read in `healthy`.
+fn assert_other_sensors_unchanged(faulty: &TestRecord, healthy: &TestRecord) {
+    for i in 1..5 {
         assert!(
-            (ratio - 0.05).abs() < 0.05 * 0.05,
-            "sensor {}: {ratio}",
+            col(&faulty.outputs, i) == col(&healthy.outputs, i),
+            "sensor {}",
             i + 1
         );
     }
+}
+
+#[test]
+fn healthy_noise_level_is_the_stated_fraction_of_the_rms() {
+    let (clean, noisy, noise) = healthy_records(&five_dof());
+    // 2000 Gaussian samples: the sample RMS is within 5 % of sigma far beyond 3 sigma.
+    assert_noise_level(noise.as_ref(), clean.outputs.as_ref(), 0.05, 0.05, "sensor");
     assert_eq!(
         clean.inputs, noisy.inputs,
         "noise must not disturb the command stream"
@@ -63,10 +59,8 @@ fn healthy_noise_level_is_the_stated_fraction_of_the_rms() {
 #[test]
 fn dead_sensor_reads_the_healthy_noise_floor_only() {
     let model = five_dof();
-    let healthy_clean = run(&model, &[], 0.0);
-    let healthy_noisy = run(&model, &[], 0.05);
+    let (healthy_clean, healthy_noisy, healthy_noise) = healthy_records(&model);
     let dead = run(&model, &["sensor:1:dead"], 0.05);
-    let healthy_noise = noise_of(&healthy_noisy, &healthy_clean);
     // Equal up to the rounding of (signal + noise) - signal.
     let err = max_diff(&col(&dead.outputs, 0), &col(&healthy_noise, 0));
     assert!(
@@ -79,22 +73,14 @@ fn dead_sensor_reads_the_healthy_noise_floor_only() {
         (ratio - 1.0).abs() < 0.05,
         "dead channel RMS / noise level = {ratio}"
     );
-    for i in 1..5 {
-        assert!(
-            col(&dead.outputs, i) == col(&healthy_noisy.outputs, i),
-            "sensor {}",
-            i + 1
-        );
-    }
+    assert_other_sensors_unchanged(&dead, &healthy_noisy);
 }
 
 #[test]
 fn sensor_gain_scales_the_signal_but_not_the_noise() {
     let model = five_dof();
-    let clean = run(&model, &[], 0.0);
-    let noisy = run(&model, &[], 0.05);
+    let (clean, noisy, noise) = healthy_records(&model);
     let damaged = run(&model, &["sensor:1:gain=0.2"], 0.05);
-    let noise = noise_of(&noisy, &clean);
     for k in 0..2000 {
         let expected = 0.2 * clean.outputs[(k, 0)] + noise[(k, 0)];
         let tol = 1e-12 * clean.outputs.norm_max();
@@ -103,13 +89,7 @@ fn sensor_gain_scales_the_signal_but_not_the_noise() {
             "sample {k}"
         );
     }
-    for i in 1..5 {
-        assert!(
-            col(&damaged.outputs, i) == col(&noisy.outputs, i),
-            "sensor {}",
-            i + 1
-        );
-    }
+    assert_other_sensors_unchanged(&damaged, &noisy);
 }
 
 #[test]
@@ -175,9 +155,8 @@ fn structural_change_moves_the_response_and_keeps_the_healthy_noise_level() {
     assert!(clean.outputs == d.simulate(clean.inputs.as_ref()));
     // Same record index, so the same noise draws as the healthy test: the level comes from
     // the healthy structure, not the damaged one.
-    let healthy_clean = run(&model, &[], 0.0);
-    let healthy_noisy = run(&model, &[], 0.05);
-    let diff = &noise_of(&noisy, &clean) - &noise_of(&healthy_noisy, &healthy_clean);
+    let (_, _, healthy_noise) = healthy_records(&model);
+    let diff = &noise_of(&noisy, &clean) - &healthy_noise;
     assert!(diff.norm_max() < 1e-12 * clean.outputs.norm_max());
 }
 

@@ -1,6 +1,6 @@
 use faer::Mat;
 use fdi_structure::{
-    Butterworth, Direction, Excitation, Fault, Model, SimulationParams, Simulator, StructuralChange,
+    Butterworth, Direction, Excitation, Fault, Model, Simulator, StructuralChange,
 };
 
 use crate::common::*;
@@ -47,14 +47,7 @@ fn modal_and_dense_simulations_agree() {
 #[test]
 fn steel_frame_fixture_is_what_it_says() {
     let model = Model::from_file(fixture("models/steel-frame-32.toml")).unwrap();
-    assert_eq!(
-        (
-            model.n_dof(),
-            model.actuators().len(),
-            model.sensors().len()
-        ),
-        (36, 1, 32)
-    );
+    assert_sizes(&model, (36, 1, 32));
     let modal = model.modal().unwrap();
     assert!(
         modal
@@ -75,13 +68,7 @@ fn steel_frame_fixture_is_what_it_says() {
     assert_eq!(w[frame.dof(17, Direction::Y).unwrap()], 0.7);
     assert_eq!(w.iter().filter(|x| **x != 0.0).count(), 2);
     // A loosened brace lowers frequencies and never raises them.
-    let loose = model
-        .with_changes(&[StructuralChange::Element {
-            index: 26,
-            scale: 0.625,
-        }])
-        .unwrap();
-    let g = loose.modal().unwrap().natural_frequencies_hz;
+    let g = frequencies_after(&model, "element:27:scale=0.625");
     assert!(g.iter().zip(f).all(|(a, b)| *a <= *b * (1.0 + 1e-12)));
     assert!(g.iter().zip(f).any(|(a, b)| (b - a) / b > 0.01));
 }
@@ -89,24 +76,12 @@ fn steel_frame_fixture_is_what_it_says() {
 #[test]
 fn truss_fixture_and_a_windowed_actuator_fault() {
     let model = Model::from_file(fixture("models/truss-4m.toml")).unwrap();
-    assert_eq!(
-        (
-            model.n_dof(),
-            model.actuators().len(),
-            model.sensors().len()
-        ),
-        (63, 2, 12)
-    );
-    let params = SimulationParams {
-        dt: 1e-3,
-        samples: 3000,
-        excitation: Excitation::LowPass {
-            cutoff_hz: 250.0,
-            order: 4,
-        },
-        noise_level: 0.0,
-        seed: 3,
+    assert_sizes(&model, (63, 2, 12));
+    let excitation = Excitation::LowPass {
+        cutoff_hz: 250.0,
+        order: 4,
     };
+    let params = sim_params(excitation, 1e-3, 3000, 0.0, 3);
     let healthy = Simulator::new(&model, &[], params.clone())
         .unwrap()
         .simulate(0);
@@ -134,30 +109,28 @@ fn truss_fixture_and_a_windowed_actuator_fault() {
 #[test]
 fn frame_toml_errors_are_named() {
     let text = std::fs::read_to_string(fixture("models/truss-4m.toml")).unwrap();
+    // (what the file says, what it says instead, what the error says)
     let cases = [
         (
-            text.replacen("nodes = [1, 2]", "nodes = [1, 99]", 1),
+            "nodes = [1, 2]",
+            "nodes = [1, 99]",
             "nodes are numbered 1..27",
         ),
         (
-            text.replacen("section = \"tube\"", "section = \"pipe\"", 1),
+            "section = \"tube\"",
+            "section = \"pipe\"",
             "unknown section 'pipe'",
         ),
         (
-            text.replacen("direction = \"z\"", "direction = \"rz\"", 1),
+            "direction = \"z\"",
+            "direction = \"rz\"",
             "supported or does not exist",
         ),
-        (
-            text.replacen("area = 8.72e-5", "area = -1.0", 1),
-            "area is -1",
-        ),
-        (
-            text.replacen("uniform = 0.01", "uniform = 1.5", 1),
-            "[0, 1)",
-        ),
+        ("area = 8.72e-5", "area = -1.0", "area is -1"),
+        ("uniform = 0.01", "uniform = 1.5", "[0, 1)"),
     ];
-    for (t, needle) in cases {
-        let e = Model::from_toml_str(&t).unwrap_err().to_string();
+    for (from, to, needle) in cases {
+        let e = model_err(&text.replacen(from, to, 1));
         assert!(e.contains(needle), "expected '{needle}' in: {e}");
     }
     let model = Model::from_toml_str(&text).unwrap();

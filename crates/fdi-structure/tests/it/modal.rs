@@ -1,5 +1,4 @@
 use faer::Mat;
-use fdi_structure::{Fault, StructuralChange};
 
 use crate::common::*;
 
@@ -42,17 +41,7 @@ fn five_dof_frequencies_match_the_reference_table() {
 #[test]
 fn damaged_five_dof_frequencies_match_the_reference_table() {
     // The paper's structural case: m4 and k2 halved (1-based, as in the CLI spec).
-    let faults: Vec<Fault> = ["mass:4:scale=0.5", "spring:2:scale=0.5"]
-        .iter()
-        .map(|s| s.parse().unwrap())
-        .collect();
-    let changes: Vec<StructuralChange> = faults
-        .iter()
-        .map(|f| match f {
-            Fault::Structural(c) => *c,
-            _ => unreachable!(),
-        })
-        .collect();
+    let changes = ["mass:4:scale=0.5", "spring:2:scale=0.5"].map(structural);
     let damaged = five_dof().with_changes(&changes).unwrap();
     let modal = damaged.modal().unwrap();
     assert_table(&modal.natural_frequencies_hz, &F_N_DAMAGED, "f_n damaged");

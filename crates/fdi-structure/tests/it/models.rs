@@ -1,33 +1,21 @@
+use std::sync::LazyLock;
+
 use fdi_structure::{Model, StructureError};
 
 use crate::common::*;
 
-const BASE: &str = r#"
-[structure]
-kind = "chain"
-masses = [2.0, 1.0]
-springs = [10.0, 20.0, 30.0]
-grounded = "both"
-[damping]
-modal = [0.01, 0.02]
-[[actuators]]
-dof = 1
-[[sensors]]
-dof = 2
-quantity = "velocity"
-"#;
-
-fn err(text: &str) -> String {
-    Model::from_toml_str(text).unwrap_err().to_string()
-}
+/// The two-mass chain with modal damping and a velocity sensor at mass 2.
+static BASE: LazyLock<String> =
+    LazyLock::new(|| model_file(TWO_MASS_CHAIN, "modal = [0.01, 0.02]", VELOCITY_AT_2));
 
 #[test]
 fn chain_and_matrix_forms_agree() {
-    let chain = Model::from_toml_str(BASE).unwrap();
+    let chain = Model::from_toml_str(&BASE).unwrap();
     let matrices = BASE.replace(
-        "kind = \"chain\"\nmasses = [2.0, 1.0]\nsprings = [10.0, 20.0, 30.0]\ngrounded = \"both\"",
+        TWO_MASS_CHAIN,
         "kind = \"matrices\"\nmass = [[2.0, 0.0], [0.0, 1.0]]\nstiffness = [[30.0, -20.0], [-20.0, 50.0]]",
     );
+    assert_ne!(matrices, *BASE, "the matrices replace the chain");
     let full = Model::from_toml_str(&matrices).unwrap();
     let (a, b) = (chain.modal().unwrap(), full.modal().unwrap());
     for (x, y) in a
@@ -66,9 +54,9 @@ fn grounding_sets_the_spring_count() {
 
 #[test]
 fn unknown_keys_are_named() {
-    let e = err(&BASE.replace("grounded = \"both\"", "grounded = \"both\"\nstifness = 3"));
+    let e = model_err(&BASE.replace("grounded = \"both\"", "grounded = \"both\"\nstifness = 3"));
     assert!(e.contains("stifness"), "{e}");
-    let e = err(&format!("colour = \"red\"\n{BASE}"));
+    let e = model_err(&format!("colour = \"red\"\n{}", *BASE));
     assert!(e.contains("colour"), "{e}");
 }
 
@@ -93,7 +81,7 @@ fn out_of_range_values_are_rejected() {
         ),
     ];
     for (text, needle) in cases {
-        let e = err(&text);
+        let e = model_err(&text);
         assert!(e.contains(needle), "expected '{needle}' in: {e}");
     }
 }
@@ -102,16 +90,16 @@ fn out_of_range_values_are_rejected() {
 fn matrices_must_be_square_symmetric_and_definite() {
     let with = |m: &str, k: &str| {
         BASE.replace(
-            "kind = \"chain\"\nmasses = [2.0, 1.0]\nsprings = [10.0, 20.0, 30.0]\ngrounded = \"both\"",
+            TWO_MASS_CHAIN,
             &format!("kind = \"matrices\"\nmass = {m}\nstiffness = {k}"),
         )
     };
-    let e = err(&with(
+    let e = model_err(&with(
         "[[1.0, 0.0], [0.0, 1.0]]",
         "[[2.0, -1.0], [-1.5, 2.0]]",
     ));
     assert!(e.contains("not symmetric"), "{e}");
-    let e = err(&with("[[1.0, 0.0], [0.0]]", "[[2.0, -1.0], [-1.0, 2.0]]"));
+    let e = model_err(&with("[[1.0, 0.0], [0.0]]", "[[2.0, -1.0], [-1.0, 2.0]]"));
     assert!(e.contains("row 2"), "{e}");
     let e = Model::from_toml_str(&with(
         "[[1.0, 2.0], [2.0, 1.0]]",
@@ -132,10 +120,9 @@ fn matrices_must_be_square_symmetric_and_definite() {
 
 #[test]
 fn missing_file_and_bad_toml_name_the_file() {
-    let e = Model::from_file("/nonexistent/model.toml")
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("/nonexistent/model.toml"), "{e}");
+    let missing = "/nonexistent/model.toml";
+    let e = Model::from_file(missing).unwrap_err().to_string();
+    assert!(e.contains(missing), "{e}");
     let dir = std::env::temp_dir().join(format!("fdi-structure-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("broken.toml");

@@ -1,5 +1,5 @@
 use faer::Mat;
-use fdi_structure::{Excitation, SimulationParams, Simulator, expm};
+use fdi_structure::{Excitation, Simulator, expm};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
@@ -7,13 +7,8 @@ use crate::common::*;
 
 fn runner(cases: u32) -> TestRunner {
     // A fixed seed keeps the suite deterministic.
-    TestRunner::new_with_rng(
-        Config {
-            cases,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
-    )
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]);
+    TestRunner::new_with_rng(Config::with_cases(cases), rng)
 }
 
 /// A random matrix shifted so that its spectral abscissa is at most -margin.
@@ -78,13 +73,7 @@ fn expm_of_negated_matrix_is_the_inverse() {
 #[test]
 fn records_depend_only_on_seed_and_index() {
     let model = five_dof();
-    let params = SimulationParams {
-        dt: 0.02,
-        samples: 300,
-        excitation: Excitation::WhiteNoise,
-        noise_level: 0.05,
-        seed: 9,
-    };
+    let params = sim_params(Excitation::WhiteNoise, 0.02, 300, 0.05, 9);
     let sim = Simulator::new(&model, &["sensor:1:dead".parse().unwrap()], params).unwrap();
     let batch = sim.simulate_batch(0, 16);
     let sequential = rayon::ThreadPoolBuilder::new()

@@ -3,26 +3,23 @@ use fdi_structure::{Excitation, Model, SimulationParams, Simulator};
 
 use crate::common::*;
 
-const SDOF: &str = r#"
-[structure]
-kind = "chain"
-masses = [2.0]
-springs = [800.0]
-grounded = "left"
-[damping]
-modal = [0.05]
-[[actuators]]
-dof = 1
-[[sensors]]
-dof = 1
-quantity = "displacement"
-[[sensors]]
-dof = 1
-quantity = "velocity"
-[[sensors]]
-dof = 1
-quantity = "acceleration"
-"#;
+/// 2 kg on an 800 N/m spring with 5 % damping, pushed and measured in displacement, velocity
+/// and acceleration.
+fn sdof() -> Model {
+    let sensors = ["displacement", "velocity", "acceleration"]
+        .map(|q| format!("[[sensors]]\ndof = 1\nquantity = \"{q}\"\n"))
+        .concat();
+    let structure = "kind = \"chain\"\nmasses = [2.0]\nsprings = [800.0]\ngrounded = \"left\"";
+    Model::from_toml_str(&model_file(structure, "modal = [0.05]", &sensors)).unwrap()
+}
+
+/// The outputs of the first record of `model` without faults.
+fn outputs(model: &Model, params: SimulationParams) -> Mat<f64> {
+    Simulator::new(model, &[], params)
+        .unwrap()
+        .simulate(0)
+        .outputs
+}
 
 #[test]
 fn one_dof_free_response_matches_the_analytical_solution() {
@@ -46,18 +43,8 @@ fn one_dof_free_response_matches_the_analytical_solution() {
         }
     };
     let dt = 0.01;
-    let params = SimulationParams {
-        dt,
-        samples: 400,
-        excitation: Excitation::Impulse { actuator: None },
-        noise_level: 0.0,
-        seed: 0,
-    };
-    let model = Model::from_toml_str(SDOF).unwrap();
-    let y = Simulator::new(&model, &[], params)
-        .unwrap()
-        .simulate(0)
-        .outputs;
+    let params = sim_params(Excitation::Impulse { actuator: None }, dt, 400, 0.0, 0);
+    let y = outputs(&sdof(), params);
     let peak = (0..400).map(|k| y[(k, 0)].abs()).fold(0.0, f64::max);
     for s in 1..400 {
         let t = s as f64 * dt;
@@ -82,17 +69,8 @@ fn impulse_response_equals_the_markov_parameters() {
     let d = model.state_space().unwrap().discretize(0.02).unwrap();
     let markov = d.markov_parameters(60);
     for j in 0..3 {
-        let params = SimulationParams {
-            dt: 0.02,
-            samples: 60,
-            excitation: Excitation::Impulse { actuator: Some(j) },
-            noise_level: 0.0,
-            seed: 0,
-        };
-        let y = Simulator::new(&model, &[], params)
-            .unwrap()
-            .simulate(0)
-            .outputs;
+        let params = sim_params(Excitation::Impulse { actuator: Some(j) }, 0.02, 60, 0.0, 0);
+        let y = outputs(&model, params);
         for (k, yk) in markov.iter().enumerate() {
             for i in 0..5 {
                 assert!((y[(k, i)] - yk[(i, j)]).abs() <= 1e-15 + 1e-12 * yk.norm_max());
@@ -103,15 +81,9 @@ fn impulse_response_equals_the_markov_parameters() {
 
 #[test]
 fn supplied_excitation_is_used_as_given() {
-    let model = Model::from_toml_str(SDOF).unwrap();
+    let model = sdof();
     let u = Mat::from_fn(100, 1, |k, _| ((k as f64) * 0.3).sin());
-    let params = SimulationParams {
-        dt: 0.01,
-        samples: 100,
-        excitation: Excitation::Supplied(u.clone()),
-        noise_level: 0.0,
-        seed: 0,
-    };
+    let params = sim_params(Excitation::Supplied(u.clone()), 0.01, 100, 0.0, 0);
     let test = Simulator::new(&model, &[], params).unwrap().simulate(5);
     assert_eq!(test.inputs, u);
     let d = model.state_space().unwrap().discretize(0.01).unwrap();
@@ -121,13 +93,7 @@ fn supplied_excitation_is_used_as_given() {
 #[test]
 fn invalid_settings_are_errors() {
     let model = five_dof();
-    let good = SimulationParams {
-        dt: 0.02,
-        samples: 100,
-        excitation: Excitation::WhiteNoise,
-        noise_level: 0.05,
-        seed: 1,
-    };
+    let good = sim_params(Excitation::WhiteNoise, 0.02, 100, 0.05, 1);
     let cases = [
         SimulationParams {
             dt: 0.0,

@@ -1,11 +1,12 @@
 //! The four robustness-study models written by `fixtures/models/robustness.py`.
 
-use fdi_structure::{Fault, Model, Structure};
+use fdi_structure::{Model, Structure};
 
 use crate::common::*;
 
-/// The model and the frequencies robustness.py computed with its own assembly and eigensolver
-/// (the header lines after "computed independently by robustness.py:").
+/// The model and its frequencies, checked against those robustness.py computed with its own
+/// assembly and eigensolver (the header lines after "computed independently by
+/// robustness.py:").
 fn load(name: &str) -> (Model, Vec<f64>) {
     let path = fixture(&format!("models/{name}.toml"));
     let text = std::fs::read_to_string(&path).unwrap();
@@ -20,8 +21,10 @@ fn load(name: &str) -> (Model, Vec<f64>) {
                 .map(|x| x.trim().parse::<f64>().unwrap())
                 .collect::<Vec<_>>()
         })
-        .collect();
-    (Model::from_file(&path).unwrap(), freqs)
+        .collect::<Vec<f64>>();
+    let model = Model::from_file(&path).unwrap();
+    let got = check_frequencies(&model, &freqs);
+    (model, got)
 }
 
 /// Frequencies agree with the independent ones (printed with six decimals).
@@ -41,16 +44,8 @@ fn check_frequencies(model: &Model, want: &[f64]) -> Vec<f64> {
 
 /// A stiffness loss never raises a frequency (Rayleigh quotient) and lowers at least one.
 fn damage_lowers_frequencies(model: &Model, spec: &str) {
-    let Fault::Structural(change) = spec.parse::<Fault>().unwrap() else {
-        panic!("{spec} is not structural")
-    };
     let before = model.modal().unwrap().natural_frequencies_hz;
-    let after = model
-        .with_changes(&[change])
-        .unwrap()
-        .modal()
-        .unwrap()
-        .natural_frequencies_hz;
+    let after = frequencies_after(model, spec);
     assert!(
         after
             .iter()
@@ -64,34 +59,24 @@ fn damage_lowers_frequencies(model: &Model, spec: &str) {
     );
 }
 
+/// The model `name` loaded (see [`load`]), with its (DOFs, actuators, sensors) checked and a
+/// check that the structural fault `spec` lowers its frequencies.
+fn load_sized(name: &str, sizes: (usize, usize, usize), spec: &str) -> (Model, Vec<f64>) {
+    let (model, f) = load(name);
+    assert_sizes(&model, sizes);
+    damage_lowers_frequencies(&model, spec);
+    (model, f)
+}
+
 #[test]
 fn shear_frame_6() {
-    let (model, want) = load("shear-frame-6");
-    let f = check_frequencies(&model, &want);
-    assert_eq!(
-        (
-            model.n_dof(),
-            model.actuators().len(),
-            model.sensors().len()
-        ),
-        (6, 2, 6)
-    );
+    let (_, f) = load_sized("shear-frame-6", (6, 2, 6), "spring:3:scale=0.7");
     assert!(f[0] > 1.0 && f[0] < 1.5 && f[5] < 10.0, "{f:?}");
-    damage_lowers_frequencies(&model, "spring:3:scale=0.7");
 }
 
 #[test]
 fn diaphragm_building_3() {
-    let (model, want) = load("diaphragm-building-3");
-    let f = check_frequencies(&model, &want);
-    assert_eq!(
-        (
-            model.n_dof(),
-            model.actuators().len(),
-            model.sensors().len()
-        ),
-        (9, 3, 12)
-    );
+    let (model, f) = load_sized("diaphragm-building-3", (9, 3, 12), "element:2:scale=0.5");
     assert!(f[0] > 1.0 && f[0] < 2.0, "{f:?}");
     // Floor mass 1.2e5 kg with its centre at e = (0.6, 0.4) m from the DOFs' point:
     // M_x,theta = -m e_y, M_y,theta = m e_x, M_theta = m (a^2 + b^2) / 12 + m |e|^2.
@@ -111,13 +96,11 @@ fn diaphragm_building_3() {
     assert_eq!((s.weights[0], s.weights[1], s.weights[2]), (1.0, 0.0, 4.0));
     let s = &model.sensors()[1];
     assert_eq!((s.weights[0], s.weights[1], s.weights[2]), (0.0, 1.0, -6.0));
-    damage_lowers_frequencies(&model, "element:2:scale=0.5");
 }
 
 #[test]
 fn truss_spring_supported() {
-    let (model, want) = load("truss-spring-supported");
-    let f = check_frequencies(&model, &want);
+    let (model, f) = load("truss-spring-supported");
     assert_eq!((model.actuators().len(), model.sensors().len()), (1, 8));
     assert!(model.n_dof() <= 40, "{} DOF", model.n_dof());
     // One rocking mode on the springs far below the flexible modes.
@@ -135,16 +118,7 @@ fn truss_spring_supported() {
 
 #[test]
 fn close_modes_tower() {
-    let (model, want) = load("close-modes-tower");
-    let f = check_frequencies(&model, &want);
-    assert_eq!(
-        (
-            model.n_dof(),
-            model.actuators().len(),
-            model.sensors().len()
-        ),
-        (8, 2, 8)
-    );
+    let (model, f) = load_sized("close-modes-tower", (8, 2, 8), "element:4:scale=0.6");
     assert!(f[0] > 2.0 && f[7] < 15.0, "{f:?}");
     let modal = model.modal().unwrap();
     let m = model.mass_matrix();
@@ -165,5 +139,4 @@ fn close_modes_tower() {
             );
         }
     }
-    damage_lowers_frequencies(&model, "element:4:scale=0.6");
 }

@@ -1,7 +1,7 @@
 //! Sensors that read a weighted combination of the degrees of freedom.
 
 use faer::Mat;
-use fdi_structure::{Excitation, Model, Quantity, Sensor, SimulationParams, Simulator};
+use fdi_structure::{Excitation, Model, Quantity, Sensor, Simulator};
 
 use crate::common::*;
 
@@ -27,13 +27,7 @@ fn point_and_weighted(model: &Model, weights: &[f64], dt: f64, samples: usize) -
         });
     }
     let model = model.with_sensors(sensors).unwrap();
-    let params = SimulationParams {
-        dt,
-        samples,
-        excitation: Excitation::WhiteNoise,
-        noise_level: 0.0,
-        seed: 9,
-    };
+    let params = sim_params(Excitation::WhiteNoise, dt, samples, 0.0, 9);
     Simulator::new(&model, &[], params)
         .unwrap()
         .simulate(2)
@@ -82,25 +76,14 @@ fn a_weighted_sensor_reads_the_weighted_sum_of_point_sensors() {
 
 #[test]
 fn weighted_sensors_come_from_the_model_file() {
-    let text = r#"
-[structure]
-kind = "chain"
-masses = [2.0, 1.0]
-springs = [10.0, 20.0, 30.0]
-grounded = "both"
-[damping]
-uniform = 0.02
-[[actuators]]
-dof = 1
-[[sensors]]
-dof = 2
-quantity = "displacement"
-[[sensors]]
-name = "difference"
-weights = [-1.0, 1.0]
-quantity = "displacement"
-"#;
-    let model = Model::from_toml_str(text).unwrap();
+    // A displacement sensor at mass 2 and one of the difference of the two.
+    let text = model_file(
+        TWO_MASS_CHAIN,
+        "uniform = 0.02",
+        "[[sensors]]\ndof = 2\nquantity = \"displacement\"\n\
+         [[sensors]]\nname = \"difference\"\nweights = [-1.0, 1.0]\nquantity = \"displacement\"",
+    );
+    let model = Model::from_toml_str(&text).unwrap();
     assert_eq!(model.sensors()[0].dof(), Some(1));
     assert_eq!(model.sensors()[1].dof(), None);
     assert_eq!(model.sensors()[1].name, "difference");
@@ -119,9 +102,7 @@ quantity = "displacement"
             "sensor 2 needs exactly one of",
         ),
     ] {
-        let e = Model::from_toml_str(&text.replace("weights = [-1.0, 1.0]", bad))
-            .unwrap_err()
-            .to_string();
+        let e = model_err(&text.replace("weights = [-1.0, 1.0]", bad));
         assert!(e.contains(needle), "expected '{needle}' in: {e}");
     }
     let e = model

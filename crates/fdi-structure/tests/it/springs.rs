@@ -3,7 +3,8 @@
 use faer::Mat;
 use fdi_structure::{Direction, Model, StructuralChange, Structure};
 
-const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+use crate::common::*;
+
 const E: f64 = 7.0e10;
 const AREA: f64 = 1.0e-4;
 const DENSITY: f64 = 2700.0;
@@ -67,13 +68,7 @@ fn a_bar_on_springs_has_the_exact_frequencies() {
         );
     }
     // spring:N scales support spring N of a frame or truss.
-    let soft = model
-        .with_changes(&[StructuralChange::Spring {
-            index: 1,
-            scale: 0.25,
-        }])
-        .unwrap();
-    let f = soft.modal().unwrap().natural_frequencies_hz[0];
+    let f = frequencies_after(&model, "spring:2:scale=0.25")[0];
     assert!((f * TWO_PI - (0.25 * ky / m2).sqrt()).abs() < 1e-12 * f * TWO_PI);
 }
 
@@ -156,9 +151,7 @@ fn invalid_springs_are_rejected() {
         ),
     ];
     for (springs, needle) in cases {
-        let e = Model::from_toml_str(&bar("\"y\", \"z\"", &springs))
-            .unwrap_err()
-            .to_string();
+        let e = model_err(&bar("\"y\", \"z\"", &springs));
         assert!(e.contains(needle), "expected '{needle}' in: {e}");
     }
     // A frame without springs still says how to damage it.

@@ -1,7 +1,7 @@
 //! Swept-sine excitation, the documented random streams, and input measurement noise.
 
 use faer::Mat;
-use fdi_structure::{Excitation, Fault, SimulationParams, Simulator, TestRecord, rms};
+use fdi_structure::{Excitation, Fault, SimulationParams, Simulator, TestRecord};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
@@ -9,13 +9,7 @@ use rand_distr::{Distribution, StandardNormal, StandardUniform};
 use crate::common::*;
 
 fn params(excitation: Excitation, dt: f64, samples: usize, noise: f64) -> SimulationParams {
-    SimulationParams {
-        dt,
-        samples,
-        excitation,
-        noise_level: noise,
-        seed: 21,
-    }
+    sim_params(excitation, dt, samples, noise, 21)
 }
 
 fn run(p: SimulationParams, input_noise: f64, faults: &[Fault], index: u64) -> TestRecord {
@@ -195,15 +189,9 @@ fn input_noise_has_the_stated_level_and_leaves_the_outputs_alone() {
             "{excitation:?}: outputs changed"
         );
         let noise: Mat<f64> = &noisy.inputs - &clean.inputs;
-        for j in 0..3 {
-            let ratio = rms(noise.as_ref(), j) / rms(clean.inputs.as_ref(), j);
-            // 20000 Gaussian samples: the sample RMS is within 3 % of sigma far beyond 3 sigma.
-            assert!(
-                (ratio - 0.1).abs() < 0.1 * 0.03,
-                "{excitation:?}, actuator {}: {ratio}",
-                j + 1
-            );
-        }
+        // 20000 Gaussian samples: the sample RMS is within 3 % of sigma far beyond 3 sigma.
+        let what = format!("{excitation:?}, actuator");
+        assert_noise_level(noise.as_ref(), clean.inputs.as_ref(), 0.1, 0.03, &what);
     }
     // Level 0 is the simulator without the builder.
     let p = params(Excitation::WhiteNoise, 0.02, 500, 0.05);

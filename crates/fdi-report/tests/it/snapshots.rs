@@ -1,0 +1,131 @@
+//! The reports of one diagnosis as snapshots, so that a change of presentation is a reviewed
+//! diff (`cargo insta review`): the terminal text in full, the JSON as its shape (keys and value
+//! types, so that a re-measured number does not churn it), and the HTML as its skeleton
+//! (headings, table headers, row counts and classes).
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use fdi_data::{Columns, CsvDirectory};
+use fdi_pipeline::{Baseline, Pipeline, PipelineConfig, Report, Silent};
+use fdi_report::{DataSet, HtmlReport};
+use serde_json::Value;
+
+fn examples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/examples")
+}
+
+/// The walk-through's diagnosis: the example healthy tests against the damaged sensor 2.
+fn diagnosis() -> &'static (Baseline, Report, DataSet) {
+    static RUN: OnceLock<(Baseline, Report, DataSet)> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let open = |name: &str| CsvDirectory::open(&examples().join(name), Columns::default());
+        let (healthy, current) = (open("healthy").unwrap(), open("sensor-2-damaged").unwrap());
+        let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
+        let baseline = pipeline.baseline(&healthy, &Silent).unwrap();
+        let report = pipeline.diagnose(&baseline, &current, &Silent).unwrap();
+        let data = DataSet {
+            healthy: "healthy".into(),
+            healthy_files: fdi_data::RecordSource::len(&healthy),
+            current: "sensor-2-damaged".into(),
+            current_files: fdi_data::RecordSource::len(&current),
+        };
+        (baseline, report, data)
+    })
+}
+
+#[test]
+fn terminal_report() {
+    let (baseline, report, _) = diagnosis();
+    insta::assert_snapshot!(fdi_report::render_text(report, baseline));
+}
+
+/// Every key with the type of its value; arrays as their length and their first element's shape.
+fn shape(value: &Value, indent: usize, out: &mut String) {
+    let pad = "  ".repeat(indent);
+    match value {
+        Value::Object(map) => {
+            for (key, v) in map {
+                let kind = match v {
+                    Value::Object(_) => "object".to_string(),
+                    Value::Array(a) => format!("array of {}", a.len()),
+                    Value::String(_) => "string".into(),
+                    Value::Number(_) => "number".into(),
+                    Value::Bool(_) => "bool".into(),
+                    Value::Null => "null".into(),
+                };
+                out.push_str(&format!("{pad}{key}: {kind}\n"));
+                shape(v, indent + 1, out);
+            }
+        }
+        Value::Array(items) => {
+            if let Some(first) = items.first()
+                && (first.is_object() || first.is_array())
+            {
+                out.push_str(&format!("{pad}[0]:\n"));
+                shape(first, indent + 1, out);
+            }
+        }
+        _ => {}
+    }
+}
+
+#[test]
+fn json_report_shape() {
+    let (baseline, report, data) = diagnosis();
+    let value = fdi_report::report_json(report, baseline, data);
+    let mut out = String::new();
+    shape(&value, 0, &mut out);
+    insta::assert_snapshot!(out);
+}
+
+/// The text between `open` and `close` tags, for every occurrence after `from`.
+fn between<'a>(html: &'a str, open: &str, close: &str) -> Vec<&'a str> {
+    html.split(open)
+        .skip(1)
+        .filter_map(|rest| rest.split_once(close).map(|(inner, _)| inner))
+        .collect()
+}
+
+#[test]
+fn html_report_skeleton() {
+    let (baseline, report, data) = diagnosis();
+    let html = fdi_report::render_html(&HtmlReport {
+        title: "fdi diagnosis",
+        report,
+        baseline,
+        data,
+        figures: fdi_report::figures(report).unwrap(),
+    });
+    assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
+    let mut out = String::new();
+    for section in html.split("<h2>").skip(1) {
+        let (title, body) = section.split_once("</h2>").unwrap();
+        out.push_str(&format!("h2 {title}\n"));
+        for table in between(body, "<table>", "</table>") {
+            let headers: Vec<&str> = between(table, "<th", "</th>")
+                .into_iter()
+                .map(|h| h.rsplit('>').next().unwrap_or(h))
+                .collect();
+            let rows = table.matches("<tr>").count();
+            out.push_str(&format!(
+                "  table of {rows} rows: {}\n",
+                headers.join(" | ")
+            ));
+        }
+        let figures = body.matches("<figure>").count();
+        if figures > 0 {
+            out.push_str(&format!("  {figures} figures, captions:\n"));
+            for caption in between(body, "<figcaption>", "</figcaption>") {
+                out.push_str(&format!("    {caption}\n"));
+            }
+        }
+        let items = body.matches("<li>").count();
+        if items > 0 {
+            out.push_str(&format!("  list of {items}\n"));
+        }
+    }
+    let verdict = between(&html, "<p class=\"verdict ", "\">");
+    out.push_str(&format!("verdict class: {}\n", verdict.join(",")));
+    insta::assert_snapshot!(out);
+}
