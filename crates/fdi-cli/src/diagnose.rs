@@ -8,7 +8,7 @@ use clap::Args;
 use fdi_data::{Columns, CsvDirectory, RecordSource};
 use fdi_expert::{Class, Rules, Thresholds};
 use fdi_outlier::StatsPreset;
-use fdi_pipeline::{Baseline, PipelineConfig};
+use fdi_pipeline::{Baseline, PipelineConfig, Report};
 use serde::{Deserialize, Serialize};
 
 use crate::output::{Inputs, check_parent, ensure_dir, write_all_atomic, write_atomic};
@@ -198,8 +198,19 @@ pub struct BaselineFile {
     pub baseline: Baseline,
 }
 
+/// The CSV files of `dir`, saying how many hidden ones were skipped.
 fn open(dir: &Path, columns: &Columns) -> Result<CsvDirectory> {
-    Ok(CsvDirectory::open(dir, columns.clone())?)
+    let source = CsvDirectory::open(dir, columns.clone())?;
+    let hidden = source.hidden_skipped();
+    if hidden > 0 {
+        eprintln!(
+            "note: {hidden} hidden .csv file{} skipped in {} (names starting with '.', such as \
+             macOS ._ files)",
+            if hidden == 1 { " was" } else { "s were" },
+            dir.display()
+        );
+    }
+    Ok(source)
 }
 
 fn file_names(dir: &CsvDirectory) -> Vec<String> {
@@ -318,40 +329,8 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     }
     check_diagnose_outputs(&args)?;
     let bar = Bar::new(args.quiet);
-    let (baseline, healthy_label, healthy_count) = match (&args.baseline, &args.healthy) {
-        (Some(path), _) => {
-            if args.analysis.given() {
-                bail!(
-                    "--order, --segments, --stats, --observer-order, --hankel and --config are \
-                     fixed by the baseline {}; build a new baseline to change them",
-                    path.display()
-                );
-            }
-            let file = load_baseline(path)?;
-            if file.columns != columns {
-                bail!(
-                    "the baseline {} was built from columns {:?}, not {:?}",
-                    path.display(),
-                    file.columns,
-                    columns
-                );
-            }
-            let n = file.healthy_files.len();
-            (file.baseline, format!("baseline {}", path.display()), n)
-        }
-        (None, Some(dir)) => {
-            let pipeline =
-                fdi_pipeline::Pipeline::new(args.analysis.apply(PipelineConfig::default())?)?;
-            let healthy = open(dir, &columns)?;
-            let n = healthy.len();
-            (
-                pipeline.baseline(&healthy, &bar)?,
-                dir.display().to_string(),
-                n,
-            )
-        }
-        (None, None) => bail!("give --healthy DIR or --baseline FILE"),
-    };
+    let healthy = healthy_side(&args, &columns, &bar)?;
+    let baseline = &healthy.baseline;
     let mut config = baseline.config.clone();
     if let Some(t) = thresholds {
         config.thresholds = t;
@@ -361,26 +340,98 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     }
     let pipeline = fdi_pipeline::Pipeline::new(config.clone())?;
     let current = open(&args.current, &columns)?;
-    let report = pipeline.diagnose(&baseline, &current, &bar)?;
-    // Every output is rendered before any is written, so a failure leaves the previous set of
-    // files as it was rather than a new JSON next to an old report.
-    let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
-
+    let report = pipeline.diagnose(baseline, &current, &bar)?;
     let data = fdi_report::DataSet {
-        healthy: healthy_label.clone(),
-        healthy_files: healthy_count,
+        healthy: healthy.label.clone(),
+        healthy_files: healthy.files,
         current: args.current.display().to_string(),
         current_files: current.len(),
     };
+    // Every output is rendered before any is written, so a failure leaves the previous set of
+    // files as it was rather than a new JSON next to an old report.
+    let outputs = render_outputs(&args, &report, baseline, &data)?;
+    if let Some(dir) = &args.plots {
+        ensure_dir(dir)?;
+    }
+    write_all_atomic(&outputs)?;
+    out!("{}", fdi_report::render_text(&report, baseline));
+    if args.fail_on_fault && report.diagnosis.class != Class::Healthy {
+        return Ok(ExitCode::from(EXIT_FAULT));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The healthy side of a diagnosis: its baseline and how the reports name where it came from.
+struct HealthySide {
+    baseline: Baseline,
+    /// The healthy directory, or "baseline FILE".
+    label: String,
+    /// Healthy files the baseline was built from.
+    files: usize,
+}
+
+/// Loads the stored baseline (`--baseline`, checked against the columns and fixed settings)
+/// or computes one from the healthy directory (`--healthy`).
+fn healthy_side(args: &DiagnoseArgs, columns: &Columns, bar: &Bar) -> Result<HealthySide> {
+    match (&args.baseline, &args.healthy) {
+        (Some(path), _) => {
+            if args.analysis.given() {
+                bail!(
+                    "--order, --segments, --stats, --observer-order, --hankel and --config are \
+                     fixed by the baseline {}; build a new baseline to change them",
+                    path.display()
+                );
+            }
+            let file = load_baseline(path)?;
+            if file.columns != *columns {
+                bail!(
+                    "the baseline {} was built from {}, not {}; give the same --inputs and \
+                     --outputs, or build a new baseline",
+                    path.display(),
+                    file.columns,
+                    columns
+                );
+            }
+            let files = file.healthy_files.len();
+            Ok(HealthySide {
+                baseline: file.baseline,
+                label: format!("baseline {}", path.display()),
+                files,
+            })
+        }
+        (None, Some(dir)) => {
+            let pipeline =
+                fdi_pipeline::Pipeline::new(args.analysis.apply(PipelineConfig::default())?)?;
+            let healthy = open(dir, columns)?;
+            let files = healthy.len();
+            Ok(HealthySide {
+                baseline: pipeline.baseline(&healthy, bar)?,
+                label: dir.display().to_string(),
+                files,
+            })
+        }
+        (None, None) => bail!("give --healthy DIR or --baseline FILE"),
+    }
+}
+
+/// Renders every requested output (JSON, SVG plots, HTML report) with the file it goes to,
+/// without writing any.
+fn render_outputs(
+    args: &DiagnoseArgs,
+    report: &Report,
+    baseline: &Baseline,
+    data: &fdi_report::DataSet,
+) -> Result<Vec<(PathBuf, Vec<u8>)>> {
+    let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     if let Some(path) = &args.json {
-        let value = fdi_report::report_json(&report, &baseline, &data);
+        let value = fdi_report::report_json(report, baseline, data);
         outputs.push((
             path.clone(),
             serde_json::to_string_pretty(&value)?.into_bytes(),
         ));
     }
     let figures = if args.plots.is_some() || args.report.is_some() {
-        fdi_report::figures(&report)?
+        fdi_report::figures(report)?
     } else {
         Vec::new()
     };
@@ -392,20 +443,12 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     if let Some(path) = &args.report {
         let html = fdi_report::render_html(&fdi_report::HtmlReport {
             title: "fdi diagnosis",
-            report: &report,
-            baseline: &baseline,
-            data: &data,
+            report,
+            baseline,
+            data,
             figures,
         });
         outputs.push((path.clone(), html.into_bytes()));
     }
-    if let Some(dir) = &args.plots {
-        ensure_dir(dir)?;
-    }
-    write_all_atomic(&outputs)?;
-    out!("{}", fdi_report::render_text(&report, &baseline));
-    if args.fail_on_fault && report.diagnosis.class != Class::Healthy {
-        return Ok(ExitCode::from(EXIT_FAULT));
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(outputs)
 }

@@ -1,15 +1,12 @@
 //! `fdi identify`: the realization and modes of one test.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_data::{Columns, TestRecord, read_test};
-use fdi_era::serde_mat;
-use fdi_pipeline::{Identification, MarkovMethod, MarkovSource, Pipeline, PipelineConfig};
-use serde_json::json;
+use fdi_data::{Columns, read_test};
+use fdi_pipeline::{MarkovMethod, Pipeline, PipelineConfig};
 
 use crate::output::{Inputs, check_parent, write_atomic};
 
@@ -60,44 +57,15 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
     let id = Pipeline::new(config)?
         .identify(&data)
         .with_context(|| path.display().to_string())?;
-    out!("{}", report(&path, &data, &id));
+    out!(
+        "{}",
+        fdi_report::render_identification(&path.display().to_string(), &data, &id)
+    );
     if let Some(path) = &args.json {
-        let text = serde_json::to_string_pretty(&to_json(&id))?;
+        let text = serde_json::to_string_pretty(&fdi_report::identification_json(&id))?;
         write_atomic(path, text.as_bytes())?;
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn to_json(id: &Identification) -> serde_json::Value {
-    let (realization, sizes) = (&id.realization, &id.sizes);
-    json!({
-        "order": realization.order(),
-        "dt": realization.dt,
-        "observer_order": sizes.observer_order,
-        "observer_scan": sizes.observer_scan,
-        "hankel": sizes.hankel,
-        "hankel_choice": sizes.hankel_choice,
-        "order_rule": id.order_rule,
-        "modes": id.modes.iter().map(|m| json!({
-            "frequency_hz": m.frequency_hz,
-            "natural_frequency_hz": m.natural_frequency_hz,
-            "damping_ratio": m.damping_ratio,
-            "oscillatory": m.oscillatory,
-            "stable": m.stable,
-            "mpc": m.mpc,
-            "emac": m.emac,
-            "emac_output": m.emac_output,
-            "emac_input": m.emac_input,
-            "contribution": m.contribution,
-            "eigenvalue": [m.eigenvalue.re, m.eigenvalue.im],
-            "shape": m.shape.iter().map(|z| [z.re, z.im]).collect::<Vec<_>>(),
-        })).collect::<Vec<_>>(),
-        "hankel_singular_values": realization.hankel_singular_values,
-        "a": serde_mat::to_rows(&realization.a),
-        "b": serde_mat::to_rows(&realization.b),
-        "c": serde_mat::to_rows(&realization.c),
-        "d": serde_mat::to_rows(&realization.d),
-    })
 }
 
 pub(crate) fn parse_pair(text: &str) -> Result<(usize, usize)> {
@@ -111,99 +79,4 @@ pub(crate) fn parse_pair(text: &str) -> Result<(usize, usize)> {
         Some((a, b)) => Ok((parse(a)?, parse(b)?)),
         None => bail!("expected ALPHA,BETA (e.g. 20,20), got '{text}'"),
     }
-}
-
-fn report(path: &std::path::Path, data: &TestRecord, id: &Identification) -> String {
-    let (sizes, realization, modes) = (&id.sizes, &id.realization, &id.modes);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{}: {} samples, {} inputs, {} outputs, dt {} s",
-        path.display(),
-        data.inputs.nrows(),
-        data.inputs.ncols(),
-        data.outputs.ncols(),
-        data.dt
-    );
-    match id.source {
-        MarkovSource::Impulse => {
-            let _ = writeln!(s, "Markov parameters: read from the impulse response");
-        }
-        MarkovSource::Okid {
-            condition,
-            deficient,
-        } => {
-            let _ = writeln!(
-                s,
-                "Markov parameters: OKID, {} (condition {condition:.1e})",
-                sizes.describe_observer()
-            );
-            if let Some((rank, unknowns)) = deficient {
-                let _ = writeln!(
-                    s,
-                    "warning: the regression has no unique solution (rank {rank} of {unknowns} \
-                     unknowns: noise-free data, or more lags than the data support); the \
-                     minimum-norm solution was used"
-                );
-            }
-        }
-    }
-    if let Some(d) = sizes.describe_decimation(data.dt) {
-        let _ = writeln!(s, "records {d}");
-    }
-    let _ = writeln!(s, "ERA: {}", sizes.describe_hankel(realization.dt));
-    let _ = writeln!(s, "order {} ({})", realization.order(), id.order_rule);
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "mode  frequency (Hz)  damping (%)    MPC   EMAC  contribution  notes"
-    );
-    for (i, m) in modes.iter().enumerate() {
-        let mut notes = Vec::new();
-        if !m.oscillatory {
-            notes.push("real pole");
-        }
-        if !m.stable {
-            notes.push("unstable");
-        }
-        if m.oscillatory && m.stable && !m.is_consistent(0.5, 0.5) {
-            notes.push("low consistency");
-        }
-        let _ = writeln!(
-            s,
-            "{:>4}  {:>14.5}  {:>11.3}  {:>5.3}  {:>5}  {:>12.3e}  {}",
-            i + 1,
-            m.frequency_hz,
-            100.0 * m.damping_ratio,
-            m.mpc,
-            m.emac.map_or("-".to_string(), |e| format!("{e:.3}")),
-            m.contribution,
-            notes.join(", ")
-        );
-    }
-    let _ = writeln!(s);
-    let sv = &realization.hankel_singular_values;
-    let first = sv.first().copied().unwrap_or(1.0);
-    let shown = sv.len().min(2 * realization.order() + 10);
-    let _ = writeln!(
-        s,
-        "Hankel singular values / first ({} of {}; the order is marked |):",
-        shown,
-        sv.len()
-    );
-    let mut line = String::from(" ");
-    for (i, v) in sv.iter().take(shown).enumerate() {
-        if i == realization.order() {
-            line.push_str(" |");
-        }
-        let _ = write!(line, " {:.2e}", v / first);
-        if line.len() > 80 {
-            let _ = writeln!(s, "{line}");
-            line = String::from(" ");
-        }
-    }
-    if !line.trim().is_empty() {
-        let _ = writeln!(s, "{line}");
-    }
-    s
 }

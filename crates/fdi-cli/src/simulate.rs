@@ -101,11 +101,18 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         .context("--input-noise")?;
     ensure_dir(&args.out)?;
     let width = args.tests.to_string().len().max(3);
-    (0..args.tests).into_par_iter().try_for_each(|k| {
-        let record = simulator.simulate(k as u64);
-        let path = args.out.join(format!("test-{:0width$}.csv", k + 1));
-        write_atomic(&path, fdi_data::to_csv(&record, args.precision).as_bytes())
-    })?;
+    // Every test is attempted, and the first failure in test order is reported, whichever
+    // thread met it first.
+    (0..args.tests)
+        .into_par_iter()
+        .map(|k| {
+            let record = simulator.simulate(k as u64);
+            let path = args.out.join(format!("test-{:0width$}.csv", k + 1));
+            write_atomic(&path, fdi_data::to_csv(&record, args.precision).as_bytes())
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect::<Result<()>>()?;
     outln!(
         "wrote {} test{} of {} samples ({} inputs, {} outputs, dt {} s) to {}",
         args.tests,

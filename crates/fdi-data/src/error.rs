@@ -104,6 +104,13 @@ pub enum CsvProblem {
     /// The header is not UTF-8.
     #[error("the header is not UTF-8 text (is this a CSV file?)")]
     HeaderNotUtf8,
+    /// A line longer than any valid line of the file (the header's columns at most 64
+    /// bytes each): refused before it is held in memory.
+    #[error("a line longer than {limit} bytes, more than any valid line of this file")]
+    LineTooLong {
+        /// The longest line allowed.
+        limit: usize,
+    },
     /// The header could not be parsed.
     #[error("cannot read the header: {reason}")]
     Header {
@@ -164,6 +171,28 @@ pub enum CsvProblem {
     #[error("column `{}` cannot be both time and a channel", shown(name))]
     TimeIsChannel {
         /// The column.
+        name: String,
+    },
+    /// A column named twice in one `--inputs` or `--outputs` list.
+    #[error(
+        "column `{}` is listed twice as an {role} (positions {} and {})",
+        shown(name), positions[0], positions[1]
+    )]
+    ListedTwice {
+        /// The column.
+        name: String,
+        /// Input or output.
+        role: Role,
+        /// Its 1-based positions in the list.
+        positions: [usize; 2],
+    },
+    /// A channel header numbered with non-ASCII digits.
+    #[error(
+        "column `{}` is numbered with non-ASCII digits; write its number with 0-9",
+        shown(name)
+    )]
+    NumberNotAscii {
+        /// The header.
         name: String,
     },
     /// A column was named as an input and as an output.

@@ -32,6 +32,7 @@
 //! ```
 
 mod error;
+mod limit;
 mod read;
 mod record;
 mod source;

@@ -9,6 +9,7 @@ use faer::Mat;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CsvProblem, DataError, Result, Role};
+use crate::limit::{LineLimited, MAX_HEADER_LINE, max_data_line};
 use crate::{RecordSource, TestRecord};
 
 /// Which columns hold the inputs and the outputs.
@@ -18,6 +19,22 @@ pub struct Columns {
     pub inputs: Option<Vec<String>>,
     /// Output column names in output order; `None`: `y1`, `y2`, ... by number.
     pub outputs: Option<Vec<String>>,
+}
+
+impl std::fmt::Display for Columns {
+    /// "inputs u1, u2, ... and outputs y1, y2, ..." or with the names given.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let list = |names: &Option<Vec<String>>, prefix: &str| match names {
+            Some(names) => names.join(", "),
+            None => format!("{prefix}1, {prefix}2, ..."),
+        };
+        write!(
+            f,
+            "inputs {} and outputs {}",
+            list(&self.inputs, "u"),
+            list(&self.outputs, "y")
+        )
+    }
 }
 
 /// Rows read before the column vectors are sized for the whole file.
@@ -87,6 +104,18 @@ fn named(
     if names.is_empty() {
         return Err(CsvProblem::NoneNamed { role });
     }
+    if let Some((k, name)) = names
+        .iter()
+        .enumerate()
+        .find(|(k, n)| names[..*k].contains(n))
+    {
+        let first = names.iter().position(|n| n == name).unwrap_or(0);
+        return Err(CsvProblem::ListedTwice {
+            name: name.clone(),
+            role,
+            positions: [first + 1, k + 1],
+        });
+    }
     names
         .iter()
         .map(|n| {
@@ -123,6 +152,20 @@ fn numbered(headers: &csv::StringRecord, role: Role) -> Result<Vec<usize>, CsvPr
             (k >= 1).then_some((k, col))
         })
         .collect();
+    // `y５` (a full-width digit) reads as a channel to a person but not as a number.
+    if let Some(name) = headers.iter().find(|name| {
+        name.to_lowercase()
+            .strip_prefix(prefix)
+            .is_some_and(|rest| {
+                !rest.is_empty()
+                    && rest.chars().all(char::is_numeric)
+                    && !rest.chars().all(|c| c.is_ascii_digit())
+            })
+    }) {
+        return Err(CsvProblem::NumberNotAscii {
+            name: name.to_string(),
+        });
+    }
     found.sort();
     if found.is_empty() {
         return Err(CsvProblem::NoNumberedColumns { role });
@@ -141,16 +184,19 @@ fn numbered(headers: &csv::StringRecord, role: Role) -> Result<Vec<usize>, CsvPr
     Ok(found.into_iter().map(|(_, c)| c).collect())
 }
 
+/// The CSV reader of one file, its lines bounded.
+type Csv = csv::Reader<BufReader<LineLimited<File>>>;
+
 /// Opens `path` for CSV reading after checking its first bytes: not empty, not binary, not
 /// bare-CR line ends; a UTF-8 byte-order mark is skipped. Also returns the file's length.
-fn open(path: &Path) -> Result<(csv::Reader<BufReader<File>>, u64)> {
+fn open(path: &Path) -> Result<(Csv, u64)> {
     let unreadable = |error| DataError::Unreadable {
         path: path.to_path_buf(),
         error,
     };
     let file = File::open(path).map_err(unreadable)?;
     let file_len = file.metadata().map_or(0, |m| m.len());
-    let mut buffered = BufReader::with_capacity(1 << 16, file);
+    let mut buffered = BufReader::with_capacity(1 << 16, LineLimited::new(file, MAX_HEADER_LINE));
     let head = buffered.fill_buf().map_err(unreadable)?;
     let refuse = |p| Err(problem(path, None, p));
     if head.is_empty() {
@@ -176,10 +222,19 @@ fn open(path: &Path) -> Result<(csv::Reader<BufReader<File>>, u64)> {
     Ok((reader, file_len))
 }
 
+/// The line limit that was exceeded, if one was.
+fn line_limit(reader: &Csv) -> Option<usize> {
+    reader.get_ref().get_ref().exceeded()
+}
+
 /// The header's names, unquoted.
-fn header(path: &Path, reader: &mut csv::Reader<BufReader<File>>) -> Result<csv::StringRecord> {
-    let headers = reader.headers().map_err(|e| {
+fn header(path: &Path, reader: &mut Csv) -> Result<csv::StringRecord> {
+    let read = reader.headers().cloned();
+    let headers = read.map_err(|e| {
         let p = match e.kind() {
+            _ if line_limit(reader).is_some() => CsvProblem::LineTooLong {
+                limit: MAX_HEADER_LINE,
+            },
             csv::ErrorKind::Utf8 { .. } => CsvProblem::HeaderNotUtf8,
             _ => CsvProblem::Header {
                 reason: e.to_string(),
@@ -187,6 +242,10 @@ fn header(path: &Path, reader: &mut csv::Reader<BufReader<File>>) -> Result<csv:
         };
         problem(path, Some(1), p)
     })?;
+    reader
+        .get_mut()
+        .get_mut()
+        .set_limit(max_data_line(headers.len()));
     // `"u1"` stays quoted when a space precedes the quote; such names are meant unquoted.
     let headers: csv::StringRecord = headers
         .iter()
@@ -211,6 +270,8 @@ struct Columnar {
     // each such shift is kept as (first row, extra lines) so the uniformity check, which needs
     // the whole time column, can still name a line without storing one per row.
     shifts: Vec<(usize, u64)>,
+    /// The most decimal places a time stamp was printed with: the stamps are rounded to that.
+    time_decimals: i32,
 }
 
 impl Columnar {
@@ -265,7 +326,7 @@ fn cell(
 /// Reads every data row into columns.
 fn rows(
     path: &Path,
-    reader: &mut csv::Reader<BufReader<File>>,
+    reader: &mut Csv,
     headers: &csv::StringRecord,
     layout: &Layout,
     file_len: u64,
@@ -275,6 +336,7 @@ fn rows(
         u: vec![Vec::new(); layout.inputs.len()],
         y: vec![Vec::new(); layout.outputs.len()],
         shifts: Vec::new(),
+        time_decimals: 0,
     };
     let mut record = csv::ByteRecord::new();
     let mut line: u64 = 1;
@@ -282,7 +344,13 @@ fn rows(
         match reader.read_byte_record(&mut record) {
             Ok(true) => {}
             Ok(false) => break,
-            Err(e) => return Err(problem(path, Some(line + 1), csv_problem(&e))),
+            Err(e) => {
+                let p = match line_limit(reader) {
+                    Some(limit) => CsvProblem::LineTooLong { limit },
+                    None => csv_problem(&e),
+                };
+                return Err(problem(path, Some(line + 1), p));
+            }
         }
         line = record.position().map_or(line + 1, |p| p.line());
         let at = |p| problem(path, Some(line), p);
@@ -297,6 +365,9 @@ fn rows(
             }));
         }
         let t = cell(&record, headers, layout.time).map_err(at)?;
+        data.time_decimals = data
+            .time_decimals
+            .max(printed_decimals(&record[layout.time]));
         if let Some(&previous) = data.time.last()
             && t <= previous
         {
@@ -322,8 +393,47 @@ fn rows(
     Ok(data)
 }
 
+/// The decimal places a number was printed with (`0.000333` and `3.33e-4` both 6; `12` 0).
+fn printed_decimals(text: &[u8]) -> i32 {
+    let (mantissa, exponent) = match text.iter().position(|b| matches!(b, b'e' | b'E')) {
+        Some(e) => (
+            &text[..e],
+            std::str::from_utf8(&text[e + 1..])
+                .ok()
+                .and_then(|x| x.parse::<i32>().ok())
+                .unwrap_or(0),
+        ),
+        None => (text, 0),
+    };
+    let places = mantissa.iter().position(|&b| b == b'.').map_or(0, |dot| {
+        mantissa[dot + 1..]
+            .iter()
+            .take_while(|b| b.is_ascii_digit())
+            .count()
+    });
+    (places as i32 - exponent).clamp(0, 400)
+}
+
+/// Time stamps rounded to a quantum coarser than this fraction of the step are not trusted to
+/// show a uniform step within their rounding.
+const COARSEST_QUANTUM: f64 = 0.01;
+
+/// The step deviation a time column may show: [`TIME_TOLERANCE`] of the median step, or, for
+/// stamps printed to a quantum q (one unit in their last place, at most 1 % of the step), q
+/// itself: two stamps each rounded by up to q/2 differ from the true step by up to q. A 3 kHz
+/// record printed to microseconds steps 333 and 334 us.
+fn allowed_deviation(median: f64, decimals: i32) -> f64 {
+    let quantum = 10f64.powi(-decimals);
+    let relative = TIME_TOLERANCE * median;
+    if quantum <= COARSEST_QUANTUM * median {
+        relative.max(quantum * (1.0 + 1e-9))
+    } else {
+        relative
+    }
+}
+
 /// The sample interval of a time column with at least two samples, which must step
-/// uniformly: a row whose step is off the median by more than [`TIME_TOLERANCE`] is named.
+/// uniformly: a row whose step is off the median by more than [`allowed_deviation`] is named.
 fn interval(path: &Path, data: &Columnar) -> Result<f64> {
     let time = &data.time;
     let n = time.len();
@@ -337,9 +447,12 @@ fn interval(path: &Path, data: &Columnar) -> Result<f64> {
         .collect();
     let middle = steps.len() / 2;
     let median = *steps.select_nth_unstable_by(middle, f64::total_cmp).1;
+    // Plus the rounding of the subtraction itself, which grows with the time stamps.
+    let allowed = allowed_deviation(median, data.time_decimals)
+        + 4.0 * f64::EPSILON * time[n - 1].abs().max(time[0].abs());
     for k in 1..n {
         let step = time[k] - time[k - 1];
-        if (step - median).abs() > TIME_TOLERANCE * median {
+        if (step - median).abs() > allowed {
             return Err(problem(
                 path,
                 Some(data.line_of(k)),
@@ -363,7 +476,8 @@ fn to_matrix(n: usize, columns: Vec<Vec<f64>>) -> Mat<f64> {
 }
 
 /// Reads one test. The sample interval comes from the time column, which must increase
-/// uniformly (every step within 0.1 % of the median step). A UTF-8 byte-order mark, CRLF line
+/// uniformly (every step within 0.1 % of the median step, or within the rounding of the
+/// printed time stamps when that is finer than 1 % of the step). A UTF-8 byte-order mark, CRLF line
 /// ends, blank lines and quoted header names are accepted; every cell used must be a finite
 /// number. Errors name the file, and the line where there is one.
 ///
@@ -404,23 +518,31 @@ fn csv_problem(e: &csv::Error) -> CsvProblem {
 pub struct CsvDirectory {
     files: Vec<PathBuf>,
     columns: Columns,
+    hidden: usize,
 }
 
 impl CsvDirectory {
-    /// Lists the `.csv` files of `dir`.
+    /// Lists the `.csv` files of `dir`. Hidden files (a name starting with `.`, such as the
+    /// `._test-001.csv` resource forks macOS leaves on shared drives) are skipped and counted.
     pub fn open(dir: &Path, columns: Columns) -> Result<Self> {
         let unreadable = |error| DataError::UnreadableDirectory {
             path: dir.to_path_buf(),
             error,
         };
         let mut files = Vec::new();
+        let mut hidden = 0;
         for entry in std::fs::read_dir(dir).map_err(unreadable)? {
             let path = entry.map_err(unreadable)?.path();
             let is_csv = path
                 .extension()
                 .and_then(|e| e.to_str())
                 .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
-            if is_csv && path.is_file() {
+            let is_hidden = path
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with('.'));
+            if is_csv && is_hidden {
+                hidden += 1;
+            } else if is_csv && path.is_file() {
                 files.push(path);
             }
         }
@@ -430,7 +552,16 @@ impl CsvDirectory {
                 path: dir.to_path_buf(),
             });
         }
-        Ok(Self { files, columns })
+        Ok(Self {
+            files,
+            columns,
+            hidden,
+        })
+    }
+
+    /// How many hidden `.csv` files were skipped.
+    pub fn hidden_skipped(&self) -> usize {
+        self.hidden
     }
 
     /// The files, in test order.

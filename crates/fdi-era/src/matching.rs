@@ -53,20 +53,45 @@ impl Default for ModeMatching {
 impl ModeMatching {
     /// Checks the settings.
     pub fn check(self) -> Result<Self> {
-        let ok = self.frequency_scale.is_finite()
-            && self.frequency_scale > 0.0
-            && self.mac_weight.is_finite()
-            && self.mac_weight >= 0.0
-            && self.max_cost.is_finite()
-            && self.max_cost > 0.0
-            && (0.0..=1.0).contains(&self.min_consistency)
-            && (0.0..=1.0).contains(&self.min_reference_consistency);
-        if ok {
-            Ok(self)
-        } else {
-            Err(EraError::InvalidSetting(format!(
-                "invalid mode matching settings {self:?}"
-            )))
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let fraction = |v: f64| (0.0..=1.0).contains(&v);
+        let rules: [(&str, f64, bool, &str); 5] = [
+            (
+                "frequency_scale",
+                self.frequency_scale,
+                positive(self.frequency_scale),
+                "finite and positive",
+            ),
+            (
+                "mac_weight",
+                self.mac_weight,
+                self.mac_weight.is_finite() && self.mac_weight >= 0.0,
+                "finite and non-negative",
+            ),
+            (
+                "max_cost",
+                self.max_cost,
+                positive(self.max_cost),
+                "finite and positive",
+            ),
+            (
+                "min_consistency",
+                self.min_consistency,
+                fraction(self.min_consistency),
+                "between 0 and 1",
+            ),
+            (
+                "min_reference_consistency",
+                self.min_reference_consistency,
+                fraction(self.min_reference_consistency),
+                "between 0 and 1",
+            ),
+        ];
+        match rules.into_iter().find(|r| !r.2) {
+            None => Ok(self),
+            Some((name, value, _, must)) => Err(EraError::InvalidSetting(format!(
+                "mode matching: {name} is {value}; it must be {must}"
+            ))),
         }
     }
 

@@ -56,48 +56,79 @@ impl Baseline {
     /// Checks that a baseline read from a file is consistent with itself, so that a truncated
     /// or hand-edited file gives an error here rather than nonsense later.
     pub fn check(&self) -> Result<()> {
-        let bad = |m: String| {
-            Err(PipelineError::Mismatch(format!(
-                "inconsistent baseline: {m}"
-            )))
-        };
+        self.check_consistent()
+            .map_err(|m| PipelineError::Mismatch(format!("inconsistent baseline: {m}")))?;
+        self.statistics.params.check()?;
+        Ok(())
+    }
+
+    /// The first inconsistency among the stored fields, unprefixed; always checked in the same
+    /// order (format, reference, slot models, summary shapes, gains, summary values) so that
+    /// one file always gives one message.
+    fn check_consistent(&self) -> std::result::Result<(), String> {
         if self.format_version != BASELINE_FORMAT_VERSION {
-            return bad(format!(
+            return Err(format!(
                 "format version {}, this program reads version {}",
                 self.format_version, BASELINE_FORMAT_VERSION
             ));
         }
+        self.check_reference()?;
+        self.check_slot_models()?;
+        self.check_summary_shapes()?;
+        self.gains
+            .check(self.outputs, self.inputs, self.sizes.markov_count())?;
+        self.check_summaries_finite()
+    }
+
+    /// Slots of each group of the statistics (A, B, C, frequencies) and the variables of each
+    /// slot's model.
+    fn slot_counts(&self) -> ([usize; 4], [usize; 4]) {
+        let modes = self.reference_frequencies_hz.len();
+        (
+            [self.order, self.inputs, self.outputs, modes],
+            [self.order, self.order, self.order, 1],
+        )
+    }
+
+    /// The reference realization's shapes against the stated order and channels, its sample
+    /// interval against the baseline's, and its finiteness.
+    fn check_reference(&self) -> std::result::Result<(), String> {
         let r = &self.reference;
         if (r.order(), r.n_inputs(), r.n_outputs()) != (self.order, self.inputs, self.outputs)
             || r.a.ncols() != self.order
             || r.d.nrows() != self.outputs
             || r.d.ncols() != self.inputs
         {
-            return bad(
+            return Err(
                 "the reference realization does not match the stated order and channels".into(),
             );
         }
         let step = self.dt * self.sizes.decimation.max(1) as f64;
         if !(self.dt.is_finite() && self.dt > 0.0 && crate::same_interval(r.dt, step)) {
-            return bad(format!("sample interval {}", self.dt));
+            return Err(format!("sample interval {}", self.dt));
         }
         if !(r.a.is_all_finite()
             && r.b.is_all_finite()
             && r.c.is_all_finite()
             && r.d.is_all_finite())
         {
-            return bad("the reference realization holds non-finite values".into());
+            return Err("the reference realization holds non-finite values".into());
         }
-        let modes = self.reference_frequencies_hz.len();
+        Ok(())
+    }
+
+    /// The statistics' shape and every slot model: sizes that agree, kept variables that
+    /// exist, finite values and a factor with a positive diagonal.
+    fn check_slot_models(&self) -> std::result::Result<(), String> {
         let st = &self.statistics;
+        let modes = self.reference_frequencies_hz.len();
         if st.shape != (self.order, self.inputs, self.outputs, modes) {
-            return bad(format!("statistics of shape {:?}", st.shape));
+            return Err(format!("statistics of shape {:?}", st.shape));
         }
-        let slots = [self.order, self.inputs, self.outputs, modes];
-        let variables = [self.order, self.order, self.order, 1];
+        let (slots, variables) = self.slot_counts();
         for g in 0..4 {
             if st.slots[g].len() != slots[g] {
-                return bad(format!(
+                return Err(format!(
                     "{} slot models for {} slots",
                     st.slots[g].len(),
                     slots[g]
@@ -113,10 +144,19 @@ impl Baseline {
                     && m.factor.is_all_finite()
                     && (0..p).all(|i| m.factor[(i, i)] > 0.0);
                 if !ok {
-                    return bad("a slot model is malformed".into());
+                    return Err("a slot model is malformed".into());
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The healthy discordances (finite, one per slot and realization) and the lengths of the
+    /// other healthy summaries.
+    fn check_summary_shapes(&self) -> std::result::Result<(), String> {
+        let st = &self.statistics;
+        let modes = self.reference_frequencies_hz.len();
+        let (slots, _) = self.slot_counts();
         let n = st.healthy.len();
         let groups = [&st.healthy.a, &st.healthy.b, &st.healthy.c];
         for (g, group) in groups.iter().enumerate() {
@@ -125,7 +165,7 @@ impl Baseline {
                     .iter()
                     .any(|v| v.len() != n || v.iter().any(|x| !x.is_finite()))
             {
-                return bad("healthy discordances of the wrong shape".into());
+                return Err("healthy discordances of the wrong shape".into());
             }
         }
         if st.healthy.f.len() != modes
@@ -138,15 +178,15 @@ impl Baseline {
             || self.input_autocorrelation.ncols() != self.inputs
             || self.input_autocorrelation.nrows() == 0
         {
-            return bad("healthy summaries of the wrong length".into());
+            return Err("healthy summaries of the wrong length".into());
         }
+        Ok(())
+    }
+
+    /// The finiteness of every healthy summary the shapes did not already cover.
+    fn check_summaries_finite(&self) -> std::result::Result<(), String> {
+        let st = &self.statistics;
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if let Err(m) = self
-            .gains
-            .check(self.outputs, self.inputs, self.sizes.markov_count())
-        {
-            return bad(m);
-        }
         if !(finite(&self.reference_frequencies_hz)
             && self.input_psd.iter().all(|v| finite(v))
             && self.input_autocorrelation.is_all_finite()
@@ -167,9 +207,8 @@ impl Baseline {
                 .flatten()
                 .all(|x| x.is_finite()))
         {
-            return bad("non-finite healthy summaries".into());
+            return Err("non-finite healthy summaries".into());
         }
-        st.params.check()?;
         Ok(())
     }
 }

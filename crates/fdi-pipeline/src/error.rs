@@ -35,8 +35,7 @@ pub enum PipelineError {
     /// A Hankel matrix longer than the records.
     #[error(
         "the {alpha} x {beta} block Hankel matrix (stride {stride}) needs {needed} Markov \
-         parameters, more than the {samples} samples of {name} can give; give a smaller \
-         --hankel (alpha + beta well below the record length)"
+         parameters, more than the {samples} samples of {name} can give; {hint}"
     )]
     HankelTooLong {
         /// Block rows.
@@ -51,6 +50,8 @@ pub enum PipelineError {
         samples: usize,
         /// The record.
         name: String,
+        /// What to do about it.
+        hint: &'static str,
     },
     /// A Hankel matrix too large for memory.
     #[error(

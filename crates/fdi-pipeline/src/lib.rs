@@ -47,6 +47,7 @@ mod error;
 pub mod evidence;
 pub mod gains;
 mod noise;
+mod observe;
 mod prepare;
 mod reduce;
 mod report;

@@ -45,6 +45,8 @@ pub struct Identification {
     pub realization: Realization,
     /// Its modes.
     pub modes: Vec<Mode>,
+    /// What could make the result wrong: unstable modes, or negative damping.
+    pub warnings: Vec<String>,
 }
 
 impl Pipeline {
@@ -82,12 +84,14 @@ impl Pipeline {
             };
         let realization = sizes.hankel.era(selection).check()?.realize(&markov)?;
         let modes = realization.modes()?;
+        let warnings = unphysical_modes(&modes);
         Ok(Identification {
             sizes,
             source,
             order_rule,
             realization,
             modes,
+            warnings,
         })
     }
 
@@ -139,5 +143,67 @@ impl Pipeline {
                 e.deficient_rank.is_none().then_some(e.markov)
             })
             .collect()
+    }
+}
+
+/// A warning for each mode a structure at rest cannot have: one that grows (an unstable pole,
+/// or negative damping). A record too short for its sizes, or an order too high, gives them.
+fn unphysical_modes(modes: &[Mode]) -> Vec<String> {
+    modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| !m.stable || m.damping_ratio < 0.0)
+        .map(|(k, m)| {
+            format!(
+                "mode {} ({:.4} Hz) grows (damping {:.1} %): no structure at rest has it; the \
+                 record may be too short or the order too high, so treat the result with care",
+                k + 1,
+                m.frequency_hz,
+                100.0 * m.damping_ratio
+            )
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use faer::Mat;
+    use fdi_era::Realization;
+
+    /// The modes of two 2 x 2 rotation blocks with radii `r1` and `r2` (r > 1 grows).
+    fn modes(r1: f64, r2: f64) -> Vec<fdi_era::Mode> {
+        let block = |r: f64, angle: f64| [r * angle.cos(), -r * angle.sin(), r * angle.sin()];
+        let (p, q) = (block(r1, 0.3), block(r2, 0.9));
+        let a = Mat::from_fn(4, 4, |i, j| match (i, j) {
+            (0, 0) | (1, 1) => p[0],
+            (0, 1) => p[1],
+            (1, 0) => p[2],
+            (2, 2) | (3, 3) => q[0],
+            (2, 3) => q[1],
+            (3, 2) => q[2],
+            _ => 0.0,
+        });
+        let realization = Realization {
+            a,
+            b: Mat::from_fn(4, 1, |i, _| 1.0 + i as f64),
+            c: Mat::from_fn(1, 4, |_, j| 1.0 - 0.1 * j as f64),
+            d: Mat::zeros(1, 1),
+            dt: 0.01,
+            hankel_singular_values: vec![1.0; 4],
+            emac_blocks: None,
+        };
+        realization.modes().unwrap()
+    }
+
+    #[test]
+    fn a_growing_mode_is_flagged_and_decaying_ones_are_not() {
+        assert!(super::unphysical_modes(&modes(0.99, 0.98)).is_empty());
+        let warnings = super::unphysical_modes(&modes(0.99, 1.02));
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        // The growing block turns 0.9 rad per 0.01 s step: 14.32 Hz, the 2nd mode by frequency.
+        assert!(
+            warnings[0].starts_with("mode 2 (14.3239 Hz) grows (damping -"),
+            "{warnings:?}"
+        );
     }
 }

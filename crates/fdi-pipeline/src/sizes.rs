@@ -78,6 +78,12 @@ impl Sizes {
                 needed: h.markov_count(),
                 samples,
                 name: name.to_string(),
+                hint: if self.hankel_choice.is_some() {
+                    "the records are too short for the slowest mode (record longer tests, or give \
+                     a smaller --hankel)"
+                } else {
+                    "give a smaller --hankel (alpha + beta well below the record length)"
+                },
             });
         }
         check_hankel_memory(h, outputs, inputs)
@@ -280,7 +286,9 @@ impl Pipeline {
                         .map_err(|e| fail(k, e.to_string()))
                 }
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect::<Vec<_>>();
+        // The first failing test in test order, whichever thread failed first.
+        let markovs = crate::reduce::in_order(markovs)?;
         // Impulse records may leave the tests different lengths of response: use the shortest.
         let shortest = markovs.iter().map(MarkovParameters::len).min().unwrap_or(0);
         let markovs = markovs

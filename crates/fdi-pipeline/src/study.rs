@@ -143,88 +143,105 @@ impl StudyConfig {
     /// Checks everything that can be checked without reading the models: counts, simulation
     /// settings, windows, faults, pipeline settings and that every case names a system.
     pub fn check(&self) -> Result<()> {
-        let bad = |m: String| Err(PipelineError::Config(m));
         if self.realizations < 3 {
-            return bad(format!(
+            return Err(PipelineError::Config(format!(
                 "realizations is {}; the statistics need at least 3",
                 self.realizations
-            ));
+            )));
         }
         if self.cases.is_empty() {
-            return bad("the study has no [[case]]".into());
+            return Err(PipelineError::Config("the study has no [[case]]".into()));
         }
-        let check_sim = |what: &str, sim: &SimulationSettings| -> Result<()> {
-            if !(sim.dt.is_finite() && sim.dt > 0.0) {
-                return bad(format!("{what}: dt must be positive, got {}", sim.dt));
-            }
-            if sim.samples < 2 {
-                return bad(format!(
-                    "{what}: samples must be at least 2, got {}",
-                    sim.samples
-                ));
-            }
-            if !(sim.noise.is_finite() && sim.noise >= 0.0) {
-                return bad(format!(
-                    "{what}: noise must be finite and non-negative, got {}",
-                    sim.noise
-                ));
-            }
-            sim.excitation
-                .parse::<Excitation>()
-                .map_err(|e| PipelineError::Config(format!("{what}: excitation: {e}")))?;
-            Ok(())
-        };
         if let Some(sim) = &self.simulation {
-            check_sim("[simulation]", sim)?;
+            check_simulation("[simulation]", sim)?;
         }
         crate::Pipeline::new(self.pipeline.clone())
             .map_err(|e| PipelineError::Config(format!("[pipeline]: {e}")))?;
         for (name, system) in &self.systems {
-            let what = format!("system '{name}'");
-            match (&system.simulation, &self.simulation) {
-                (Some(sim), _) => check_sim(&what, sim)?,
-                (None, Some(_)) => {}
-                (None, None) => {
-                    return bad(format!(
-                        "{what} has no simulation settings (and the study none)"
-                    ));
-                }
-            }
-            if system.model.is_none() && self.model.is_none() {
-                return bad(format!("{what} has no model (and the study none)"));
-            }
-            if let Some(dofs) = &system.actuators
-                && (dofs.is_empty() || dofs.contains(&0))
-            {
-                return bad(format!(
-                    "{what}: actuators are 1-based degrees of freedom, at least one"
-                ));
-            }
-            if let Some([a, b]) = system.window
-                && !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a)
-            {
-                return bad(format!("{what}: window [{a}, {b}] is empty"));
-            }
-            if let Some(p) = &system.pipeline {
-                crate::Pipeline::new(p.clone())
-                    .map_err(|e| PipelineError::Config(format!("{what}: pipeline: {e}")))?;
-            }
+            self.check_system(name, system)?;
         }
         for case in &self.cases {
-            if !self.systems.contains_key(&case.system) {
-                return bad(format!(
-                    "case {} uses unknown system '{}'",
-                    case.name, case.system
-                ));
-            }
-            for f in &case.faults {
-                f.parse::<Fault>().map_err(|e| {
-                    PipelineError::Config(format!("case {}: fault '{f}': {e}", case.name))
-                })?;
-            }
+            self.check_case(case)?;
         }
         Ok(())
     }
+
+    /// Checks one system: its simulation settings (or the study's), a model, its actuators,
+    /// its window and its own pipeline settings.
+    fn check_system(&self, name: &str, system: &SystemSettings) -> Result<()> {
+        let bad = |m: String| Err(PipelineError::Config(m));
+        let what = format!("system '{name}'");
+        match (&system.simulation, &self.simulation) {
+            (Some(sim), _) => check_simulation(&what, sim)?,
+            (None, Some(_)) => {}
+            (None, None) => {
+                return bad(format!(
+                    "{what} has no simulation settings (and the study none)"
+                ));
+            }
+        }
+        if system.model.is_none() && self.model.is_none() {
+            return bad(format!("{what} has no model (and the study none)"));
+        }
+        if let Some(dofs) = &system.actuators
+            && (dofs.is_empty() || dofs.contains(&0))
+        {
+            return bad(format!(
+                "{what}: actuators are 1-based degrees of freedom, at least one"
+            ));
+        }
+        if let Some([a, b]) = system.window
+            && !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a)
+        {
+            return bad(format!("{what}: window [{a}, {b}] is empty"));
+        }
+        if let Some(p) = &system.pipeline {
+            crate::Pipeline::new(p.clone())
+                .map_err(|e| PipelineError::Config(format!("{what}: pipeline: {e}")))?;
+        }
+        Ok(())
+    }
+
+    /// Checks that a case names a known system and that its faults parse.
+    fn check_case(&self, case: &CaseSettings) -> Result<()> {
+        if !self.systems.contains_key(&case.system) {
+            return Err(PipelineError::Config(format!(
+                "case {} uses unknown system '{}'",
+                case.name, case.system
+            )));
+        }
+        for f in &case.faults {
+            f.parse::<Fault>().map_err(|e| {
+                PipelineError::Config(format!("case {}: fault '{f}': {e}", case.name))
+            })?;
+        }
+        Ok(())
+    }
+}
+
+/// Checks simulation settings, named `what` in the message: a positive interval, at least two
+/// samples, a usable noise level and an excitation that parses.
+fn check_simulation(what: &str, sim: &SimulationSettings) -> Result<()> {
+    let bad = |m: String| Err(PipelineError::Config(m));
+    if !(sim.dt.is_finite() && sim.dt > 0.0) {
+        return bad(format!("{what}: dt must be positive, got {}", sim.dt));
+    }
+    if sim.samples < 2 {
+        return bad(format!(
+            "{what}: samples must be at least 2, got {}",
+            sim.samples
+        ));
+    }
+    if !(sim.noise.is_finite() && sim.noise >= 0.0) {
+        return bad(format!(
+            "{what}: noise must be finite and non-negative, got {}",
+            sim.noise
+        ));
+    }
+    sim.excitation
+        .parse::<Excitation>()
+        .map_err(|e| PipelineError::Config(format!("{what}: excitation: {e}")))?;
+    Ok(())
 }
 
 /// The result of one scenario.

@@ -111,5 +111,8 @@ fn evidence_json(e: &fdi_expert::Evidence) -> serde_json::Value {
         "output_deviations": e.output_deviations,
         "input_deviations": e.input_deviations,
         "misfit_chg": e.misfit_chg,
+        // What the rules were told about modes left out, so that `fdi classify` on this
+        // report traces the same way.
+        "notes": e.notes,
     })
 }

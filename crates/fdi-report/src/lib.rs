@@ -27,12 +27,14 @@
 
 mod figures;
 mod html;
+mod identify;
 mod json;
 mod plots;
 mod text;
 
 pub use figures::{FIGURE_FILES, Figure, figures};
 pub use html::{HtmlReport, escape, render_html};
+pub use identify::{identification_json, render_identification};
 pub use json::{DataSet, report_json};
 pub use plots::{discordance_figure, frequency_figure, hankel_figure};
 pub use text::render_text;

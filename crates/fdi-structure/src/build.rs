@@ -36,9 +36,84 @@ impl ModelSpec {
             sensors,
         };
         // Catch an indefinite mass or stiffness now rather than at first use.
-        model.modal()?;
+        let modal = model.modal()?;
+        check_frequency_range(&modal.natural_frequencies_hz)?;
+        check_no_mode_lost(&modal.natural_frequencies_hz, &model.stiffness_matrix())?;
         Ok(model)
     }
+}
+
+/// The highest natural frequency may be at most this many times the lowest non-rigid one.
+pub const MAX_FREQUENCY_SPREAD: f64 = 1e8;
+
+/// The highest natural frequency a model may have (Hz).
+pub const MAX_FREQUENCY_HZ: f64 = 1e9;
+
+/// Refuses a model whose low modes drowned in the round-off of its high ones: they come out
+/// at 0 Hz like rigid-body modes, but the stiffness matrix has fewer null directions than
+/// there are such modes (2 kg beside 1e-17 kg, say).
+fn check_no_mode_lost(frequencies_hz: &[f64], stiffness: &Mat<f64>) -> Result<()> {
+    let highest = frequencies_hz.iter().copied().fold(0.0, f64::max);
+    let at_zero = frequencies_hz
+        .iter()
+        .filter(|f| **f <= 1e-9 * highest)
+        .count();
+    if at_zero == 0 {
+        return Ok(());
+    }
+    let eigenvalues = stiffness
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .map_err(|_| StructureError::Decomposition {
+            operation: "the eigenvalues of the stiffness matrix",
+        })?;
+    let largest = eigenvalues.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let null = eigenvalues
+        .iter()
+        .filter(|v| v.abs() <= 1e-10 * largest)
+        .count();
+    if at_zero > null {
+        return Err(StructureError::InvalidModel(format!(
+            "{} of its modes come out at 0 Hz although the stiffness matrix allows {null} \
+             rigid-body modes: masses or stiffnesses spread over so many orders of magnitude \
+             (highest mode {} Hz) that the low modes are lost to round-off; check for a unit \
+             error",
+            at_zero,
+            fdi_vocab::Number(highest)
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses dynamics no test can record: a mass of 1e-300 kg puts a mode at 1e150 Hz, and
+/// every sample interval that resolves the structure's other modes then simulates it as zero.
+fn check_frequency_range(frequencies_hz: &[f64]) -> Result<()> {
+    let highest = frequencies_hz.iter().copied().fold(0.0, f64::max);
+    // Rigid-body modes of a free structure sit at round-off above 0 Hz.
+    let lowest = frequencies_hz
+        .iter()
+        .copied()
+        .filter(|f| *f > 1e-9 * highest)
+        .fold(f64::INFINITY, f64::min);
+    let spread = highest / lowest;
+    if !highest.is_finite() || highest > MAX_FREQUENCY_HZ {
+        return Err(StructureError::InvalidModel(format!(
+            "a natural frequency of {} Hz, above {} Hz: check the masses and stiffnesses \
+             for a unit error",
+            fdi_vocab::Number(highest),
+            fdi_vocab::Number(MAX_FREQUENCY_HZ)
+        )));
+    }
+    if lowest.is_finite() && spread > MAX_FREQUENCY_SPREAD {
+        return Err(StructureError::InvalidModel(format!(
+            "natural frequencies from {} to {} Hz, a spread of {} (at most {}): no sample \
+             interval records both ends; check the masses and stiffnesses for a unit error",
+            fdi_vocab::Number(lowest),
+            fdi_vocab::Number(highest),
+            fdi_vocab::Number(spread),
+            fdi_vocab::Number(MAX_FREQUENCY_SPREAD)
+        )));
+    }
+    Ok(())
 }
 
 fn build_structure(spec: StructureSpec) -> Result<Structure> {

@@ -3,7 +3,8 @@
 
 use std::fmt;
 
-/// `value` for a message: `0.05`, `12.5`, `1e300`, `2.5e-9`, `NaN`.
+/// `value` for a message: `0.05`, `25000`, `1e6`, `1e300`, `2.5e-9`, `NaN` (exponent form
+/// from 1e6 up and below 1e-4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Number(pub f64);
 
@@ -11,7 +12,7 @@ impl fmt::Display for Number {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let v = self.0;
         let magnitude = v.abs();
-        if !v.is_finite() || v == 0.0 || (1e-4..1e15).contains(&magnitude) {
+        if !v.is_finite() || v == 0.0 || (1e-4..1e6).contains(&magnitude) {
             write!(f, "{v}")
         } else {
             write!(f, "{v:e}")
@@ -32,8 +33,9 @@ mod tests {
         assert_eq!(shown(0.0), "0");
         assert_eq!(shown(1e300), "1e300");
         assert_eq!(shown(-2.5e-9), "-2.5e-9");
-        assert_eq!(shown(1e15), "1e15");
-        assert_eq!(shown(999999999999999.0), "999999999999999");
+        assert_eq!(shown(1e6), "1e6");
+        assert_eq!(shown(999999.0), "999999");
+        assert_eq!(shown(2.5e4), "25000");
         assert_eq!(shown(f64::NAN), "NaN");
         assert_eq!(shown(f64::INFINITY), "inf");
     }

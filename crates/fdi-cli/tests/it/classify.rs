@@ -94,3 +94,50 @@ fn bad_inputs_are_one_line_errors() {
         assert_case_error(case, &classify(coeffs, extra), needle);
     }
 }
+
+#[test]
+fn a_diagnose_report_classifies_to_the_verdict_diagnose_gave() {
+    let dir = tempfile::tempdir().unwrap();
+    let healthy = fixture("examples/healthy");
+    for (case, rules) in [
+        ("sensor-2-damaged", "improved"),
+        ("actuator-2-dead", "improved"),
+        ("structural", "improved"),
+        ("sensor-2-damaged", "paper"),
+        ("actuator-2-dead", "paper"),
+    ] {
+        let report = dir.path().join(format!("{case}-{rules}.json"));
+        succeeded(fdi(
+            &[
+                "diagnose",
+                "--healthy",
+                arg(&healthy),
+                "--current",
+                arg(&fixture(&format!("examples/{case}"))),
+                "--rules",
+                rules,
+                "--json",
+                arg(&report),
+                "--quiet",
+            ],
+            None,
+        ));
+        let again = dir.path().join(format!("{case}-{rules}-classified.json"));
+        // No --inputs: the report's settings give them.
+        succeeded(fdi(
+            &[
+                "classify",
+                "--coefficients",
+                arg(&report),
+                "--json",
+                arg(&again),
+            ],
+            None,
+        ));
+        let (a, b) = (read_json(&report), read_json(&again));
+        assert_eq!(
+            a["diagnosis"], b["diagnosis"],
+            "{case} with the {rules} rules"
+        );
+    }
+}

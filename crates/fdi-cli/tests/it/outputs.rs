@@ -317,3 +317,47 @@ fn simulate_refuses_a_non_empty_directory_unless_forced() {
         "is a file, not a directory",
     );
 }
+
+#[test]
+fn hidden_files_are_skipped_and_columns_named_in_words() {
+    let s = Sets::new();
+    let (b, c) = (s.path("b.json"), s.path("current"));
+    // A macOS resource fork beside the tests: not CSV, and hidden.
+    fs::write(c.join("._test-001.csv"), b"\x00\x05\x16\x07\x00\x02").unwrap();
+    let out = fdi(
+        &[
+            "diagnose",
+            "--baseline",
+            arg(&b),
+            "--current",
+            arg(&c),
+            "--quiet",
+        ],
+        None,
+    );
+    let text = stderr(&out);
+    assert!(out.status.success(), "{text}");
+    assert!(
+        text.contains("note: 1 hidden .csv file was skipped"),
+        "{text}"
+    );
+    let out = fdi(
+        &[
+            "diagnose",
+            "--baseline",
+            arg(&b),
+            "--current",
+            arg(&c),
+            "--outputs",
+            "y1,y2,y3,y4",
+            "--quiet",
+        ],
+        None,
+    );
+    assert_one_line_error(
+        &out,
+        "was built from inputs u1, u2, ... and outputs y1, y2, ..., not inputs u1, u2, ... and \
+         outputs y1, y2, y3, y4",
+    );
+    assert!(!stderr(&out).contains("Columns {"));
+}

@@ -32,3 +32,17 @@ fn a_second_nonzero_sample_or_no_pulse_is_not_an_impulse() {
     assert!(!record(noise).is_impulse());
     assert_eq!(record(Mat::zeros(50, 1)).samples(), 50);
 }
+
+#[test]
+fn columns_read_as_the_names_a_user_gives() {
+    use fdi_data::Columns;
+    assert_eq!(
+        Columns::default().to_string(),
+        "inputs u1, u2, ... and outputs y1, y2, ..."
+    );
+    let named = Columns {
+        inputs: Some(vec!["force".into()]),
+        outputs: Some(vec!["a1".into(), "a2".into()]),
+    };
+    assert_eq!(named.to_string(), "inputs force and outputs a1, a2");
+}

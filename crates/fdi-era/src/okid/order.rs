@@ -137,13 +137,19 @@ pub fn scan_observer_order(records: &[Record<'_>], min: usize) -> Result<Observe
         };
         // Records, and below the outputs left out, are independent: they run in parallel
         // (collected in order, so the result does not depend on the threads).
+        // A parallel collect into one Result keeps whichever error came first in time: collect
+        // every result, then take the first error in record order.
         let equations = records
             .par_iter()
             .map(|rec| Equations::of(rec, cap))
+            .collect::<Vec<_>>()
+            .into_iter()
             .collect::<Result<Vec<_>>>()?;
         let curves = equations
             .par_iter()
             .map(|e| e.curve(None))
+            .collect::<Vec<_>>()
+            .into_iter()
             .collect::<Result<Vec<_>>>()?;
         let mut scan = choose(&curves, r, m, &bounds);
         let wider = !scan.exact && !interior(scan.chosen, cap) && cap < supported;
@@ -176,6 +182,8 @@ fn raise_for_sensor_loss(
                 .collect::<Result<Vec<_>>>()?;
             Ok(choose(&curves, r, m - 1, bounds).chosen)
         })
+        .collect::<Vec<_>>()
+        .into_iter()
         .collect::<Result<Vec<usize>>>()?;
     for (lost, needed) in needs.into_iter().enumerate() {
         scan.loss_orders.push(needed);

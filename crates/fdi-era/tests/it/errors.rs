@@ -332,3 +332,51 @@ fn constant_channels_can_be_dropped_with_zero_response() {
         "{err}"
     );
 }
+
+#[test]
+fn a_bad_matching_setting_is_named_with_its_value_and_range() {
+    let cases = [
+        (
+            "max_cost",
+            f64::NAN,
+            "max_cost is NaN; it must be finite and positive",
+        ),
+        (
+            "frequency_scale",
+            0.0,
+            "frequency_scale is 0; it must be finite and positive",
+        ),
+        (
+            "mac_weight",
+            -1.0,
+            "mac_weight is -1; it must be finite and non-negative",
+        ),
+        (
+            "min_consistency",
+            1.5,
+            "min_consistency is 1.5; it must be between 0 and 1",
+        ),
+        (
+            "min_reference_consistency",
+            -0.1,
+            "min_reference_consistency is -0.1; it must be between 0 and 1",
+        ),
+    ];
+    for (field, value, message) in cases {
+        let mut m = fdi_era::ModeMatching::default();
+        match field {
+            "max_cost" => m.max_cost = value,
+            "frequency_scale" => m.frequency_scale = value,
+            "mac_weight" => m.mac_weight = value,
+            "min_consistency" => m.min_consistency = value,
+            _ => m.min_reference_consistency = value,
+        }
+        match m.check() {
+            Err(EraError::InvalidSetting(text)) => {
+                assert_eq!(text, format!("mode matching: {message}"), "{field}");
+            }
+            other => panic!("{field}: {other:?}"),
+        }
+    }
+    assert!(fdi_era::ModeMatching::default().check().is_ok());
+}

@@ -62,4 +62,6 @@ fn zeros_and_empty_sets_do_not_break_the_log_axes() {
     assert!(svg.contains("identified frequencies"));
 }
 
+mod identify;
+mod shape;
 mod snapshots;

@@ -9,7 +9,8 @@ use std::sync::OnceLock;
 use fdi_data::{Columns, CsvDirectory};
 use fdi_pipeline::{Baseline, Pipeline, PipelineConfig, Report, Silent};
 use fdi_report::{DataSet, HtmlReport};
-use serde_json::Value;
+
+use crate::shape::shape;
 
 fn examples() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/examples")
@@ -38,36 +39,6 @@ fn diagnosis() -> &'static (Baseline, Report, DataSet) {
 fn terminal_report() {
     let (baseline, report, _) = diagnosis();
     insta::assert_snapshot!(fdi_report::render_text(report, baseline));
-}
-
-/// Every key with the type of its value; arrays as their length and their first element's shape.
-fn shape(value: &Value, indent: usize, out: &mut String) {
-    let pad = "  ".repeat(indent);
-    match value {
-        Value::Object(map) => {
-            for (key, v) in map {
-                let kind = match v {
-                    Value::Object(_) => "object".to_string(),
-                    Value::Array(a) => format!("array of {}", a.len()),
-                    Value::String(_) => "string".into(),
-                    Value::Number(_) => "number".into(),
-                    Value::Bool(_) => "bool".into(),
-                    Value::Null => "null".into(),
-                };
-                out.push_str(&format!("{pad}{key}: {kind}\n"));
-                shape(v, indent + 1, out);
-            }
-        }
-        Value::Array(items) => {
-            if let Some(first) = items.first()
-                && (first.is_object() || first.is_array())
-            {
-                out.push_str(&format!("{pad}[0]:\n"));
-                shape(first, indent + 1, out);
-            }
-        }
-        _ => {}
-    }
 }
 
 #[test]

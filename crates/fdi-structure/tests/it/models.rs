@@ -144,3 +144,27 @@ fn fixture_is_the_papers_configuration() {
     assert_eq!(dofs, vec![1, 3, 5]);
     assert_eq!(model.sensors().len(), 5);
 }
+
+#[test]
+fn dynamics_no_test_can_record_are_refused() {
+    // The two-mass chain's masses are 2 and 1 kg (modes near 0.6 and 1.0 Hz).
+    let cases = [
+        // 1e-300 kg: a mode near 1e150 Hz.
+        ("masses = [2.0, 1.0e-300]", "above 1e9 Hz"),
+        // 1e-17 kg: a mode near 3.6e8 Hz, and the 0.73 Hz one lost to round-off.
+        ("masses = [2.0, 1.0e-17]", "lost to round-off"),
+    ];
+    for (masses, needle) in cases {
+        let text = BASE.replace("masses = [2.0, 1.0]", masses);
+        assert_ne!(text, *BASE, "{masses}");
+        match Model::from_toml_str(&text) {
+            Err(StructureError::InvalidModel(m)) => assert!(m.contains(needle), "{masses}: {m}"),
+            other => panic!("{masses}: {other:?}"),
+        }
+    }
+    // A spread of 1e4 (a stiff and a soft part) is a structure, not a unit error.
+    let text = BASE.replace("masses = [2.0, 1.0]", "masses = [2.0, 1.0e-7]");
+    let model = Model::from_toml_str(&text).unwrap();
+    let f = model.modal().unwrap().natural_frequencies_hz;
+    assert!(f[1] / f[0] > 1e3 && f[1] / f[0] < 1e5, "{f:?}");
+}
