@@ -32,6 +32,7 @@
 //! ```
 
 mod error;
+mod glitch;
 mod limit;
 mod read;
 mod record;
@@ -39,6 +40,7 @@ mod source;
 mod write;
 
 pub use error::{CsvProblem, DataError, Result, Role};
+pub use glitch::{GLITCH_Z, Glitch};
 pub use read::{Columns, CsvDirectory, TIME_TOLERANCE, read_test};
 pub use record::TestRecord;
 pub use source::RecordSource;

@@ -228,6 +228,7 @@ pub struct Comparison {
 
 /// Everything the healthy realizations determine.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Baseline {
     /// Settings used.
     pub params: StatsParams,

@@ -33,6 +33,7 @@ pub enum HealthyScoring {
 
 /// Fitted statistics of one slot.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SlotModel {
     /// Variables that vary in the healthy set (constant ones carry no information).
     pub kept: Vec<usize>,

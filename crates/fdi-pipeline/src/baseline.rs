@@ -11,6 +11,7 @@ use crate::{BASELINE_FORMAT_VERSION, PipelineConfig};
 
 /// Everything the healthy tests determine, reusable for any number of diagnoses.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Baseline {
     /// File format version ([`BASELINE_FORMAT_VERSION`]).
     pub format_version: u32,
@@ -77,7 +78,63 @@ impl Baseline {
         self.check_summary_shapes()?;
         self.gains
             .check(self.outputs, self.inputs, self.sizes.markov_count())?;
-        self.check_summaries_finite()
+        self.check_summaries_finite()?;
+        self.check_ranges()
+    }
+
+    /// Values that are finite but impossible: fewer than 3 realizations, a frequency that is
+    /// not positive, a shrinkage outside [0, 1], a healthy discordance above the cap (1e100) or a
+    /// negative one, a condition number below 1.
+    fn check_ranges(&self) -> std::result::Result<(), String> {
+        let st = &self.statistics;
+        // Realizations set aside as unalignable leave fewer discordances than realizations.
+        if st.healthy.len() < 3 || st.healthy.len() > self.tests {
+            return Err(format!(
+                "{} healthy realizations stated, {} with discordances (at least 3 are needed, \
+                 and no more than the realizations)",
+                self.tests,
+                st.healthy.len()
+            ));
+        }
+        if self.reference_frequencies_hz.iter().any(|f| *f <= 0.0)
+            || st
+                .healthy_frequencies
+                .iter()
+                .flatten()
+                .flatten()
+                .any(|f| *f <= 0.0)
+        {
+            return Err("a frequency that is not positive".into());
+        }
+        if st
+            .slots
+            .iter()
+            .flatten()
+            .flatten()
+            .any(|m| !(0.0..=1.0).contains(&m.shrinkage))
+        {
+            return Err("a shrinkage intensity outside [0, 1]".into());
+        }
+        let groups = [&st.healthy.a, &st.healthy.b, &st.healthy.c];
+        let discordances = groups
+            .into_iter()
+            .flatten()
+            .flatten()
+            .copied()
+            .chain(st.healthy.f.iter().flatten().flatten().copied());
+        if discordances
+            .into_iter()
+            .any(|d| !(0.0..=fdi_outlier::DISCORDANCE_CAP).contains(&d))
+        {
+            return Err(format!(
+                "a healthy discordance that is negative or above the cap {}",
+                fdi_vocab::Number(fdi_outlier::DISCORDANCE_CAP)
+            ));
+        }
+        if self.conditions.iter().any(|c| *c < 1.0) || st.healthy_c_norms.iter().any(|c| *c < 0.0) {
+            return Err("a condition number below 1 or a negative norm".into());
+        }
+        Ok(())
     }
 
     /// Slots of each group of the statistics (A, B, C, frequencies) and the variables of each

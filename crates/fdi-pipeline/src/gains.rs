@@ -48,6 +48,7 @@ const SWEEPS: usize = 60;
 /// The frequencies of the fit and each input's weight there: its healthy power spectral
 /// density, scaled to a mean of 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Band {
     /// Sample interval of the Markov parameters (s).
     pub dt: f64,
@@ -251,6 +252,7 @@ fn fit(p: &Products) -> GainFit {
 
 /// The healthy side: the mean Markov parameters and the scatter of the leave-one-out fits.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GainBaseline {
     /// Mean healthy Markov parameters, the reference of every fit.
     pub mean: MarkovParameters,
@@ -424,6 +426,15 @@ impl GainBaseline {
             && self.tests >= 2)
         {
             return Err("non-finite gain statistics".into());
+        }
+        // A healthy response of zero size would make every current gain 0/0.
+        let positive = |v: &[f64]| v.iter().all(|x| *x > 0.0);
+        let spread = |v: &[f64]| v.iter().all(|x| *x >= 0.0);
+        if !(positive(&self.output_mean) && positive(&self.input_mean)) {
+            return Err("a healthy output or input response that is not positive".into());
+        }
+        if !(spread(&self.output_sd) && spread(&self.input_sd)) {
+            return Err("a negative scatter of the healthy gains".into());
         }
         Ok(())
     }

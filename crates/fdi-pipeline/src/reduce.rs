@@ -45,6 +45,8 @@ pub(crate) struct Reduced {
     pub(crate) input_autocorrelation: Mat<f64>,
     /// `Some((rank, unknowns))` when the OKID regression had no unique solution.
     pub(crate) deficient: Option<(usize, usize)>,
+    /// Gross outliers of the source test (current tests only: a healthy one is refused).
+    pub(crate) glitches: Vec<fdi_data::Glitch>,
 }
 
 /// How each piece is identified.
@@ -110,6 +112,23 @@ impl Pipeline {
             message,
         };
         let test = source.load(k)?;
+        // Free decays (impulse records) have no stationary spread to judge a sample against.
+        let glitches = if method.okid.is_some() {
+            test.gross_outliers()
+        } else {
+            Vec::new()
+        };
+        if which == Side::Healthy
+            && let Some(g) = glitches.first()
+        {
+            return Err(fail(
+                source.name(k),
+                format!(
+                    "{g}: a recording fault (a glitch); repair or remove the sample, since a \
+                     healthy test defines what normal is"
+                ),
+            ));
+        }
         let prep = &self.config.preparation;
         let augment = if which == Side::Healthy {
             prep.augment
@@ -160,6 +179,7 @@ impl Pipeline {
                         method.lags,
                     ),
                     deficient,
+                    glitches: glitches.clone(),
                 })
             })
             .collect()
@@ -284,6 +304,24 @@ fn zero_outputs(
 /// on the thread count.
 pub(crate) fn in_order<T>(results: Vec<Result<T>>) -> Result<Vec<T>> {
     results.into_iter().collect()
+}
+
+/// One warning per current test with gross outliers: kept, but the result may be wrong.
+pub(crate) fn glitch_warnings(reduced: &[Reduced], source: &dyn RecordSource) -> Vec<String> {
+    let mut seen = std::collections::BTreeSet::new();
+    reduced
+        .iter()
+        .filter(|r| !r.glitches.is_empty() && seen.insert(r.test))
+        .map(|r| {
+            let list: Vec<String> = r.glitches.iter().map(ToString::to_string).collect();
+            format!(
+                "{}: {} (a recording fault?); the diagnosis may be wrong: repair the sample or \
+                 leave the test out",
+                source.name(r.test),
+                list.join("; ")
+            )
+        })
+        .collect()
 }
 
 /// One warning per constant channel of the current tests, listing where it was constant.

@@ -11,7 +11,7 @@ use crate::error::{PipelineError, Result};
 use crate::evidence::{input_psd, mode_excitation, spectrum_lags};
 use crate::gains::{Band, GainBaseline, GainComparison};
 use crate::noise::OrderRule;
-use crate::reduce::{Reduced, Side, deficient_warning, dropped_channel_warnings};
+use crate::reduce::{Reduced, Side, deficient_warning, dropped_channel_warnings, glitch_warnings};
 use crate::sizes::Sizes;
 use crate::{
     BASELINE_FORMAT_VERSION, Baseline, Pipeline, PipelineConfig, Progress, RecordSource,
@@ -266,6 +266,7 @@ impl Pipeline {
         let comparison = comparison?;
         let mut warnings = baseline.warnings.clone();
         warnings.extend(unaligned);
+        warnings.extend(glitch_warnings(&reduced, current));
         warnings.extend(dropped_channel_warnings(&reduced));
         warnings.extend(deficient_warning(&reduced, Side::Current));
         warnings.extend(ill_conditioned_warning(&conditions));

@@ -19,6 +19,7 @@ pub const SIZING_TESTS: usize = 4;
 
 /// How the observer order and the Hankel size were found, and what they are.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Sizes {
     /// OKID observer order (`None` for impulse records).
     pub observer_order: Option<usize>,

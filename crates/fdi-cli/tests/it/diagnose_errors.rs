@@ -242,3 +242,125 @@ fn degenerate_channels_are_diagnosed_or_rejected() {
     );
     assert_one_line_error(&out, "every input is constant over the record");
 }
+
+/// `path` with field `field` (0-based) of line `line` (1-based) replaced by `value`.
+fn glitch(path: &std::path::Path, line: usize, field: usize, value: &str) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let edited: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(k, l)| {
+            if k + 1 != line {
+                return l.to_string();
+            }
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells[field] = value;
+            cells.join(",")
+        })
+        .collect();
+    std::fs::write(path, edited.join("\n") + "\n").unwrap();
+}
+
+#[test]
+fn a_glitch_is_refused_in_healthy_data_and_flagged_in_current_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let (h, c) = (dir.path().join("healthy"), dir.path().join("current"));
+    simulate_records(FIVE_DOF, &h, 6, 1, "20", &[]);
+    simulate_records(FIVE_DOF, &c, 2, 2, "20", &[]);
+    // Line 201 is sample 200; field 6 is y3 (time, u1..u3, y1..y5).
+    glitch(&h.join("test-003.csv"), 201, 6, "1e300");
+    let base = dir.path().join("b.json");
+    let out = baseline_run(&h, &base, &["--quiet"]);
+    assert_one_line_error(&out, "test-003.csv: output 3 sample 200 is 1.000e300");
+    assert!(stderr(&out).contains("a recording fault"));
+    assert!(!base.exists());
+    // Repaired, the baseline builds; a glitch in current data is kept and flagged.
+    simulate_records(FIVE_DOF, &h, 6, 1, "20", &["--force"]);
+    baseline(&h, &base, &[]);
+    glitch(&c.join("test-002.csv"), 301, 4, "-3e12");
+    let json = dir.path().join("d.json");
+    let v = diagnose(&base, &c, &json);
+    let warnings = v["warnings"].as_array().unwrap();
+    assert!(
+        warnings.iter().any(|w| {
+            let w = w.as_str().unwrap();
+            w.contains("test-002.csv: output 1 sample 300 is -3.000e12")
+                && w.contains("may be wrong")
+        }),
+        "{warnings:?}"
+    );
+}
+
+#[test]
+fn tampered_baselines_are_refused_with_what_is_wrong() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = dir.path().join("b.json");
+    baseline(&fixture("examples/healthy"), &base, &[]);
+    let good = read_json(&base);
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(&str, Edit, &str); 7] = [
+        (
+            "an unknown key",
+            |v| v["baseline"]["extra"] = 1.into(),
+            "unknown field `extra`",
+        ),
+        (
+            "a zero healthy response",
+            |v| v["baseline"]["gains"]["output_mean"][0] = 0.0.into(),
+            "a healthy output or input response that is not positive",
+        ),
+        (
+            "a negative input response",
+            |v| v["baseline"]["gains"]["input_mean"][1] = (-1.0).into(),
+            "a healthy output or input response that is not positive",
+        ),
+        (
+            "a healthy discordance of 1e308",
+            |v| v["baseline"]["statistics"]["healthy"]["a"][0][0] = 1e308.into(),
+            "above the cap 1e100",
+        ),
+        (
+            "no realizations",
+            |v| v["baseline"]["tests"] = 0.into(),
+            "at least 3 are needed",
+        ),
+        (
+            "a negative frequency",
+            |v| v["baseline"]["reference_frequencies_hz"][0] = (-2.5).into(),
+            "a frequency that is not positive",
+        ),
+        (
+            "a negative shrinkage",
+            |v| {
+                let slots = v["baseline"]["statistics"]["slots"][0]
+                    .as_array_mut()
+                    .unwrap();
+                let slot = slots.iter_mut().find(|s| !s.is_null()).unwrap();
+                slot["shrinkage"] = (-0.5).into();
+            },
+            "a shrinkage intensity outside [0, 1]",
+        ),
+    ];
+    for (case, edit, needle) in cases {
+        let mut v = good.clone();
+        edit(&mut v);
+        assert_ne!(v, good, "{case}: the edit changed the baseline");
+        let path = write_file(
+            dir.path(),
+            "tampered.json",
+            serde_json::to_string(&v).unwrap(),
+        );
+        let out = fdi(
+            &[
+                "diagnose",
+                "--baseline",
+                arg(&path),
+                "--current",
+                arg(&fixture("examples/structural")),
+                "--quiet",
+            ],
+            None,
+        );
+        assert_case_error(case, &out, needle);
+    }
+}

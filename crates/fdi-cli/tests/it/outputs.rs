@@ -29,6 +29,13 @@ impl Sets {
     }
 }
 
+/// `fdi diagnose --baseline B --current C` and then `extra`.
+fn diagnose_with<'a>(b: &'a Path, c: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec!["diagnose", "--baseline", arg(b), "--current", arg(c)];
+    args.extend_from_slice(extra);
+    args
+}
+
 /// Runs `args`, expects one error line with `needle`, and checks that `kept` is unchanged.
 fn refused(case: &str, args: &[&str], needle: &str, kept: &Path) {
     let before = fs::read(kept).unwrap();
@@ -55,43 +62,19 @@ fn an_output_that_is_an_input_is_refused_and_the_input_kept() {
     let cases: Vec<(&str, Vec<&str>, &str, &Path)> = vec![
         (
             "json onto a current test",
-            vec![
-                "diagnose",
-                "--baseline",
-                arg(&b),
-                "--current",
-                arg(&c),
-                "--json",
-                arg(&test),
-            ],
+            diagnose_with(&b, &c, &["--json", arg(&test)]),
             "is inside the input directory",
             &test,
         ),
         (
             "json onto the baseline read",
-            vec![
-                "diagnose",
-                "--baseline",
-                arg(&b),
-                "--current",
-                arg(&c),
-                "--json",
-                arg(&b),
-            ],
+            diagnose_with(&b, &c, &["--json", arg(&b)]),
             "would overwrite the input",
             &b,
         ),
         (
             "report inside the current directory",
-            vec![
-                "diagnose",
-                "--baseline",
-                arg(&b),
-                "--current",
-                arg(&c),
-                "--report",
-                "x",
-            ],
+            diagnose_with(&b, &c, &["--report", "x"]),
             "",
             &test,
         ),
@@ -121,15 +104,7 @@ fn an_output_that_is_an_input_is_refused_and_the_input_kept() {
         ),
         (
             "plots into the current directory",
-            vec![
-                "diagnose",
-                "--baseline",
-                arg(&b),
-                "--current",
-                arg(&c),
-                "--plots",
-                arg(&c),
-            ],
+            diagnose_with(&b, &c, &["--plots", arg(&c)]),
             "is inside the input directory",
             &test,
         ),
@@ -152,15 +127,7 @@ fn an_output_that_is_an_input_is_refused_and_the_input_kept() {
     #[cfg(unix)]
     refused(
         "json onto a link to the baseline read",
-        &[
-            "diagnose",
-            "--baseline",
-            arg(&b),
-            "--current",
-            arg(&c),
-            "--json",
-            arg(&s.path("b-link.json")),
-        ],
+        &diagnose_with(&b, &c, &["--json", arg(&s.path("b-link.json"))]),
         "would overwrite the input",
         &b,
     );
@@ -172,17 +139,7 @@ fn two_outputs_on_one_file_are_refused_before_any_work() {
     let (b, c) = (s.path("b.json"), s.path("current"));
     let x = s.path("x.html");
     let out = fdi(
-        &[
-            "diagnose",
-            "--baseline",
-            arg(&b),
-            "--current",
-            arg(&c),
-            "--json",
-            arg(&x),
-            "--report",
-            arg(&x),
-        ],
+        &diagnose_with(&b, &c, &["--json", arg(&x), "--report", arg(&x)]),
         None,
     );
     assert_one_line_error(&out, "--json and --report both name");
@@ -191,17 +148,7 @@ fn two_outputs_on_one_file_are_refused_before_any_work() {
     let clash = plots.join("frequencies.svg");
     fs::create_dir(&plots).unwrap();
     let out = fdi(
-        &[
-            "diagnose",
-            "--baseline",
-            arg(&b),
-            "--current",
-            arg(&c),
-            "--json",
-            arg(&clash),
-            "--plots",
-            arg(&plots),
-        ],
+        &diagnose_with(&b, &c, &["--json", arg(&clash), "--plots", arg(&plots)]),
         None,
     );
     assert_one_line_error(&out, "--json and --plots both name");
@@ -219,16 +166,7 @@ fn links_are_followed_and_devices_written_in_place() {
     std::os::unix::fs::symlink(&target, &link).unwrap();
     let diagnose_to = |json: &Path| {
         succeeded(fdi(
-            &[
-                "diagnose",
-                "--baseline",
-                arg(&b),
-                "--current",
-                arg(&c),
-                "--json",
-                arg(json),
-                "--quiet",
-            ],
+            &diagnose_with(&b, &c, &["--json", arg(json), "--quiet"]),
             None,
         ))
     };
@@ -251,18 +189,7 @@ fn links_are_followed_and_devices_written_in_place() {
     // A link to nothing is refused rather than replaced by a file.
     let dangling = s.path("dangling.json");
     std::os::unix::fs::symlink(s.path("absent/x.json"), &dangling).unwrap();
-    let out = fdi(
-        &[
-            "diagnose",
-            "--baseline",
-            arg(&b),
-            "--current",
-            arg(&c),
-            "--json",
-            arg(&dangling),
-        ],
-        None,
-    );
+    let out = fdi(&diagnose_with(&b, &c, &["--json", arg(&dangling)]), None);
     assert_one_line_error(&out, "a link to nothing");
     assert!(
         fs::symlink_metadata(&dangling)
@@ -324,17 +251,7 @@ fn hidden_files_are_skipped_and_columns_named_in_words() {
     let (b, c) = (s.path("b.json"), s.path("current"));
     // A macOS resource fork beside the tests: not CSV, and hidden.
     fs::write(c.join("._test-001.csv"), b"\x00\x05\x16\x07\x00\x02").unwrap();
-    let out = fdi(
-        &[
-            "diagnose",
-            "--baseline",
-            arg(&b),
-            "--current",
-            arg(&c),
-            "--quiet",
-        ],
-        None,
-    );
+    let out = fdi(&diagnose_with(&b, &c, &["--quiet"]), None);
     let text = stderr(&out);
     assert!(out.status.success(), "{text}");
     assert!(
@@ -342,16 +259,7 @@ fn hidden_files_are_skipped_and_columns_named_in_words() {
         "{text}"
     );
     let out = fdi(
-        &[
-            "diagnose",
-            "--baseline",
-            arg(&b),
-            "--current",
-            arg(&c),
-            "--outputs",
-            "y1,y2,y3,y4",
-            "--quiet",
-        ],
+        &diagnose_with(&b, &c, &["--outputs", "y1,y2,y3,y4", "--quiet"]),
         None,
     );
     assert_one_line_error(

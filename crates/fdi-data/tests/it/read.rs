@@ -520,6 +520,23 @@ fn time_stamps_rounded_to_their_printed_places_still_step_uniformly() {
             record.dt
         );
     }
+    // The same stamps written as whole microseconds in exponent form ("333e-6"): the exponent
+    // sets the places.
+    let micro = fast_record(6000, 0.0, 6, None)
+        .lines()
+        .enumerate()
+        .map(|(k, l)| {
+            if k == 0 {
+                return l.to_string();
+            }
+            let (t, rest) = l.split_once(',').unwrap();
+            let us = (t.parse::<f64>().unwrap() * 1e6).round() as u64;
+            format!("{us}e-6,{rest}")
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let record = read(&write(dir.path(), "micro.csv", micro.as_bytes())).unwrap();
+    assert!((record.dt * 3000.0 - 1.0).abs() < 1e-6, "dt {}", record.dt);
     // A dropped sample is still a gap, named where it is.
     let path = write(
         dir.path(),

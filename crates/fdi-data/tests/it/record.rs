@@ -46,3 +46,59 @@ fn columns_read_as_the_names_a_user_gives() {
     };
     assert_eq!(named.to_string(), "inputs force and outputs a1, a2");
 }
+
+/// Deterministic noise in [-1, 1): a linear congruential sequence.
+fn noise(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    (0..n)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        })
+        .collect()
+}
+
+#[test]
+fn a_glitch_stands_out_and_ordinary_signals_do_not() {
+    let n = 4000;
+    let (u, y) = (noise(n, 1), noise(n, 2));
+    let sine: Vec<f64> = (0..n).map(|k| (0.05 * k as f64).sin()).collect();
+    let clean = TestRecord {
+        index: 0,
+        dt: 0.01,
+        inputs: Mat::from_fn(n, 1, |i, _| u[i]),
+        outputs: Mat::from_fn(n, 2, |i, j| if j == 0 { y[i] } else { sine[i] }),
+    };
+    assert!(clean.gross_outliers().is_empty());
+    let mut glitched = clean.clone();
+    glitched.outputs[(1234, 1)] = 1e300;
+    let found = glitched.gross_outliers();
+    assert_eq!(found.len(), 1, "{found:?}");
+    let g = &found[0];
+    assert_eq!(
+        (g.role, g.channel, g.sample, g.value),
+        (fdi_data::Role::Output, 1, 1234, 1e300)
+    );
+    assert!(
+        g.to_string()
+            .starts_with("output 2 sample 1235 is 1.000e300"),
+        "{g}"
+    );
+    // A spike of 500 robust standard deviations is a large response, not a glitch; 2000 is.
+    for (size, flagged) in [(500.0, false), (2000.0, true)] {
+        let mut spiked = clean.clone();
+        // The uniform noise's robust standard deviation: 1.4826 x its MAD of 0.5.
+        spiked.inputs[(10, 0)] = size * 1.4826 * 0.5;
+        assert_eq!(
+            !spiked.gross_outliers().is_empty(),
+            flagged,
+            "spike of {size}"
+        );
+    }
+    // A pulse (all but one sample zero) has no spread to stand out from: not judged.
+    let mut pulse = clean.clone();
+    pulse.inputs = Mat::from_fn(n, 1, |i, _| if i == 0 { 1.0 } else { 0.0 });
+    assert!(pulse.gross_outliers().is_empty());
+}
