@@ -23,6 +23,7 @@ macro_rules! outln {
 mod classify;
 mod diagnose;
 mod identify;
+mod lock;
 mod modal;
 mod output;
 mod progress;

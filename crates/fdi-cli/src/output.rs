@@ -170,6 +170,12 @@ pub fn write_all_atomic<P: AsRef<Path>, C: AsRef<[u8]>>(files: &[(P, C)]) -> Res
             Destination::InPlace(p) => in_place.push((p, contents.as_ref())),
         }
     }
+    let targets: Vec<&Path> = regular.iter().map(|(p, _)| p.as_path()).collect();
+    let _lock = if targets.len() > 1 {
+        Some(crate::lock::lock_set(&targets)?)
+    } else {
+        None
+    };
     replace_all(&regular)?;
     for (path, contents) in &in_place {
         fs::OpenOptions::new()

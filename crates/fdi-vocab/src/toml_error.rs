@@ -20,7 +20,9 @@ impl TomlError {
         let message = error.message().trim_end().replace('\n', " ");
         match error.span() {
             Some(span) => {
-                let before = &text[..floor_char_boundary(text, span.start)];
+                // The reader's spans fall on character boundaries; were one not to, the place
+                // would be counted to the end rather than panic.
+                let before = text.get(..span.start).unwrap_or(text);
                 let line = before.matches('\n').count() + 1;
                 let column = before[before.rfind('\n').map_or(0, |i| i + 1)..]
                     .chars()
@@ -39,15 +41,6 @@ impl TomlError {
             },
         }
     }
-}
-
-/// The largest char boundary at or below `at` (a span may point into a multi-byte character).
-fn floor_char_boundary(text: &str, at: usize) -> usize {
-    let mut at = at.min(text.len());
-    while !text.is_char_boundary(at) {
-        at -= 1;
-    }
-    at
 }
 
 impl fmt::Display for TomlError {

@@ -269,3 +269,41 @@ fn hidden_files_are_skipped_and_columns_named_in_words() {
     );
     assert!(!stderr(&out).contains("Columns {"));
 }
+
+#[cfg(unix)]
+#[test]
+fn a_run_waits_while_another_writes_the_same_directory() {
+    use std::io::BufRead;
+    let s = Sets::new();
+    let out_dir = s.path("out");
+    fs::create_dir(&out_dir).unwrap();
+    // Another run's lock, as `fdi` takes it: on the directory itself.
+    let held = fs::File::open(&out_dir).unwrap();
+    held.lock().unwrap();
+    let (json, html) = (out_dir.join("d.json"), out_dir.join("d.html"));
+    let (b, c) = (s.path("b.json"), s.path("current"));
+    let args = diagnose_with(
+        &b,
+        &c,
+        &["--json", arg(&json), "--report", arg(&html), "--quiet"],
+    );
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_fdi"))
+        .args(&args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The first line on stderr is the wait: without a lock the run would end with none.
+    let mut lines = std::io::BufReader::new(child.stderr.take().unwrap()).lines();
+    let first = lines.next().map(|l| l.unwrap()).unwrap_or_default();
+    assert!(first.contains("another fdi run is writing to"), "{first:?}");
+    assert!(!json.exists() && !html.exists());
+    drop(held);
+    assert!(child.wait().unwrap().success());
+    assert!(read_json(&json)["diagnosis"].is_object());
+    assert!(
+        fs::read_to_string(&html)
+            .unwrap()
+            .starts_with("<!DOCTYPE html>")
+    );
+}
