@@ -112,23 +112,7 @@ impl Pipeline {
             message,
         };
         let test = source.load(k)?;
-        // Free decays (impulse records) have no stationary spread to judge a sample against.
-        let glitches = if method.okid.is_some() {
-            test.gross_outliers()
-        } else {
-            Vec::new()
-        };
-        if which == Side::Healthy
-            && let Some(g) = glitches.first()
-        {
-            return Err(fail(
-                source.name(k),
-                format!(
-                    "{g}: a recording fault (a glitch); repair or remove the sample, since a \
-                     healthy test defines what normal is"
-                ),
-            ));
-        }
+        let glitches = glitches(&test, method).map_err(|m| fail(source.name(k), m))?;
         let prep = &self.config.preparation;
         let augment = if which == Side::Healthy {
             prep.augment
@@ -183,6 +167,25 @@ impl Pipeline {
                 })
             })
             .collect()
+    }
+}
+
+/// The gross outliers of a current test; for a healthy one, the first is an error. Free
+/// decays (impulse records) have no stationary spread to judge a sample against.
+fn glitches(
+    test: &TestRecord,
+    method: &Method<'_>,
+) -> std::result::Result<Vec<fdi_data::Glitch>, String> {
+    if method.okid.is_none() {
+        return Ok(Vec::new());
+    }
+    let found = test.gross_outliers();
+    match found.first() {
+        Some(g) if method.which == Side::Healthy => Err(format!(
+            "{g}: a recording fault (a glitch); repair or remove the sample, since a healthy \
+             test defines what normal is"
+        )),
+        _ => Ok(found),
     }
 }
 
