@@ -32,6 +32,32 @@ pub enum PipelineError {
         /// Where and what.
         error: fdi_vocab::TomlError,
     },
+    /// A current test with other channels than the baseline's.
+    #[error("channel mismatch: {expected} {what} in the baseline, {found} in {name}")]
+    ChannelMismatch {
+        /// `inputs` or `outputs`.
+        what: &'static str,
+        /// The baseline's count.
+        expected: usize,
+        /// The test's count.
+        found: usize,
+        /// The test.
+        name: String,
+    },
+    /// A current test sampled at another interval than the baseline's.
+    #[error(
+        "sample interval mismatch: {} s in the baseline, {} s in {name}",
+        fdi_vocab::Number(*expected),
+        fdi_vocab::Number(*found)
+    )]
+    IntervalMismatch {
+        /// The baseline's interval (s).
+        expected: f64,
+        /// The test's interval (s).
+        found: f64,
+        /// The test.
+        name: String,
+    },
     /// A Hankel matrix longer than the records.
     #[error(
         "the {alpha} x {beta} block Hankel matrix (stride {stride}) needs {needed} Markov \

@@ -49,9 +49,46 @@ pub(crate) struct Reduced {
     pub(crate) glitches: Vec<fdi_data::Glitch>,
 }
 
+/// The channels and sample interval current tests must have: the baseline's.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Expected {
+    pub(crate) inputs: usize,
+    pub(crate) outputs: usize,
+    pub(crate) dt: f64,
+}
+
+impl Expected {
+    /// Fails, naming the test, unless `test` has these channels and this interval: checked
+    /// before any identification, whose own complaint would hide the mismatch.
+    fn check(&self, test: &TestRecord, name: String) -> Result<()> {
+        for (what, expected, found) in [
+            ("inputs", self.inputs, test.inputs.ncols()),
+            ("outputs", self.outputs, test.outputs.ncols()),
+        ] {
+            if expected != found {
+                return Err(PipelineError::ChannelMismatch {
+                    what,
+                    expected,
+                    found,
+                    name,
+                });
+            }
+        }
+        if !crate::same_interval(test.dt, self.dt) {
+            return Err(PipelineError::IntervalMismatch {
+                expected: self.dt,
+                found: test.dt,
+                name,
+            });
+        }
+        Ok(())
+    }
+}
+
 /// How each piece is identified.
 struct Method<'a> {
     okid: Option<&'a Okid>,
+    expected: Option<Expected>,
     sizes: &'a Sizes,
     count: usize,
     lags: usize,
@@ -67,6 +104,7 @@ impl Pipeline {
         source: &dyn RecordSource,
         which: Side,
         sizes: &Sizes,
+        expected: Option<Expected>,
         lags: usize,
         progress: &dyn Progress,
     ) -> Result<Vec<Reduced>> {
@@ -77,6 +115,7 @@ impl Pipeline {
         };
         let method = Method {
             okid: okid.as_ref(),
+            expected,
             sizes,
             count,
             lags,
@@ -112,6 +151,9 @@ impl Pipeline {
             message,
         };
         let test = source.load(k)?;
+        if let Some(expected) = &method.expected {
+            expected.check(&test, source.name(k))?;
+        }
         let glitches = glitches(&test, method).map_err(|m| fail(source.name(k), m))?;
         let prep = &self.config.preparation;
         let augment = if which == Side::Healthy {

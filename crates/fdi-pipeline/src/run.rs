@@ -106,7 +106,7 @@ impl Pipeline {
         progress.finish();
         let sizes = sizes?;
         let lags = spectrum_lags(sizes.hankel.span());
-        let reduced = self.reduce(healthy, Side::Healthy, &sizes, lags, progress)?;
+        let reduced = self.reduce(healthy, Side::Healthy, &sizes, None, lags, progress)?;
         if reduced.len() < 3 {
             return Err(PipelineError::Mismatch(format!(
                 "{} healthy realizations; at least 3 are needed for statistics (more tests, \
@@ -239,8 +239,20 @@ impl Pipeline {
             return Err(PipelineError::Mismatch("no current tests".into()));
         }
         let lags = baseline.input_autocorrelation.nrows() - 1;
-        let reduced = self.reduce(current, Side::Current, &baseline.sizes, lags, progress)?;
-        check_like_baseline(&reduced[0].markov, baseline)?;
+        let expected = crate::reduce::Expected {
+            inputs: baseline.inputs,
+            outputs: baseline.outputs,
+            dt: baseline.dt,
+        };
+        let sizes = &baseline.sizes;
+        let reduced = self.reduce(
+            current,
+            Side::Current,
+            sizes,
+            Some(expected),
+            lags,
+            progress,
+        )?;
         let aligner = Aligner::new(
             &baseline.reference,
             self.alignment(baseline.sizes.hankel.stride),
@@ -332,29 +344,6 @@ struct HealthyInputs {
     input_autocorrelation: Mat<f64>,
     reference_frequencies_hz: Vec<f64>,
     input_psd: Vec<Vec<f64>>,
-}
-
-/// Checks that the current tests have the baseline's channels and sample interval, so that
-/// they can be compared with it at all.
-fn check_like_baseline(first: &MarkovParameters, baseline: &Baseline) -> Result<()> {
-    if first.n_inputs() != baseline.inputs || first.n_outputs() != baseline.outputs {
-        return Err(PipelineError::Mismatch(format!(
-            "the current tests have {} inputs and {} outputs, the baseline {} and {}",
-            first.n_inputs(),
-            first.n_outputs(),
-            baseline.inputs,
-            baseline.outputs
-        )));
-    }
-    let decimation = baseline.sizes.decimation as f64;
-    if !crate::same_interval(first.dt() / decimation, baseline.dt) {
-        return Err(PipelineError::Mismatch(format!(
-            "the current tests have sample interval {} s, the baseline {} s",
-            first.dt() / decimation,
-            baseline.dt
-        )));
-    }
-    Ok(())
 }
 
 /// A warning when some current alignments are ill-conditioned: their discordances then say

@@ -29,20 +29,36 @@ fn bad_inputs_give_one_clear_error() {
     let slow = dir.path().join("slow");
     let options = "--duration 40 --dt 0.04 --noise 0.05 --tests 2";
     succeeded(simulate(&fixture(FIVE_DOF), &slow, options, &[], None));
+    let named = |dir: &std::path::Path, file: &str| dir.join(file).display().to_string();
     for (current, needle) in [
-        (&empty, "no .csv files"),
+        (&empty, "no .csv files".to_string()),
         (
             &other,
-            "the current tests have 3 inputs and 8 outputs, the baseline 3 and 5",
+            format!(
+                "channel mismatch: 5 outputs in the baseline, 8 in {}",
+                named(&other, "test-001.csv")
+            ),
         ),
-        (&mixed, "test-003.csv has 3 inputs and 8 outputs"),
-        (&slow, "sample interval 0.04 s, the baseline 0.02 s"),
+        (
+            &mixed,
+            format!(
+                "channel mismatch: 5 outputs in the baseline, 8 in {}",
+                named(&mixed, "test-003.csv")
+            ),
+        ),
+        (
+            &slow,
+            format!(
+                "sample interval mismatch: 0.02 s in the baseline, 0.04 s in {}",
+                named(&slow, "test-001.csv")
+            ),
+        ),
     ] {
         let out = fdi(
             &["diagnose", "--baseline", b, "--current", arg(current)],
             None,
         );
-        assert_case_error(&current.display().to_string(), &out, needle);
+        assert_case_error(&current.display().to_string(), &out, &needle);
     }
     // A truncated baseline, one from another format version, and hand edits: a stated order
     // that the stored matrices do not have, a number out of range.

@@ -79,8 +79,11 @@ fn mismatched_current_data_are_rejected() {
         .diagnose(&baseline, &SimulatedSource::new(&other_dt, 0, 5), &Silent)
         .unwrap_err();
     assert!(
-        err.to_string()
-            .contains("sample interval 0.01 s, the baseline 0.02 s"),
+        matches!(
+            &err,
+            fdi_pipeline::PipelineError::IntervalMismatch { expected, found, name }
+                if *expected == 0.02 && *found == 0.01 && name == "test 1"
+        ),
         "{err}"
     );
     let mut old = baseline.clone();
