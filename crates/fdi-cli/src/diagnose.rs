@@ -125,7 +125,7 @@ pub struct BaselineArgs {
     #[arg(long, value_name = "N")]
     augment: Option<usize>,
     /// Noise of those copies, as a fraction of each output's RMS (e.g. 0.05).
-    #[arg(long, value_name = "LEVEL")]
+    #[arg(long, allow_negative_numbers = true, value_name = "LEVEL")]
     noise: Option<f64>,
     /// Seed of that noise.
     #[arg(long, default_value_t = 0)]

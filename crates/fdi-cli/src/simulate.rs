@@ -24,17 +24,22 @@ pub struct SimulateArgs {
     #[arg(long, default_value = "white")]
     excitation: String,
     /// Length of each test (s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     duration: f64,
     /// Sample interval (s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     dt: f64,
     /// Measurement noise as a fraction of each channel's healthy RMS (0.05 = 5 %).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     noise: f64,
     /// Measurement noise on the recorded inputs as a fraction of each command's RMS; the
     /// structure still feels the command itself.
-    #[arg(long, default_value_t = 0.0, value_name = "LEVEL")]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        default_value_t = 0.0,
+        value_name = "LEVEL"
+    )]
     input_noise: f64,
     /// Number of tests to write.
     #[arg(long, default_value_t = 1)]

@@ -115,3 +115,25 @@ fn bad_input_gives_one_clear_error() {
         assert_case_error(&model.display().to_string(), &out, needle);
     }
 }
+
+#[test]
+fn negative_numbers_reach_the_range_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("data");
+    for (options, needle) in [
+        (
+            "--duration 2 --dt -0.01",
+            "--dt must be a positive number of seconds, got -0.01",
+        ),
+        (
+            "--duration -2 --dt 0.01",
+            "--duration must be a positive number of seconds, got -2",
+        ),
+        ("--duration 2 --dt 0.01 --noise -0.1", "noise"),
+    ] {
+        let run = simulate(&fixture(FIVE_DOF), &out, options, &[], None);
+        // A range error (exit 1), not the argument parser's "unexpected argument '-0'" (2).
+        assert_eq!(run.status.code(), Some(1), "{options}: {}", stderr(&run));
+        assert_case_error(options, &run, needle);
+    }
+}
