@@ -351,3 +351,88 @@ fn mutated_current_data_give_an_error_or_a_finite_diagnosis() {
     let [ok, err] = outcomes.map(AtomicUsize::into_inner);
     assert!(ok > 5 && err > 5, "{ok} diagnoses, {err} errors");
 }
+
+/// The JSON pointer of every number in `value`.
+fn number_pointers(value: &serde_json::Value, at: String, out: &mut Vec<String>) {
+    match value {
+        serde_json::Value::Number(_) => out.push(at),
+        serde_json::Value::Array(items) => {
+            for (k, v) in items.iter().enumerate() {
+                number_pointers(v, format!("{at}/{k}"), out);
+            }
+        }
+        serde_json::Value::Object(map) => {
+            for (k, v) in map {
+                number_pointers(v, format!("{at}/{k}"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// One edit of a stored baseline: a number replaced, a value's type changed, or a key added.
+#[derive(Debug, Clone)]
+enum BaselineEdit {
+    Number(f64, f64),
+    Null(f64),
+    Text(f64),
+    UnknownKey,
+}
+
+#[test]
+fn mutated_baselines_are_refused_or_give_a_finite_diagnosis() {
+    let (pipeline, baseline) = example_baseline();
+    let good = serde_json::to_value(baseline).unwrap();
+    let mut pointers = Vec::new();
+    number_pointers(&good, String::new(), &mut pointers);
+    let current = CsvDirectory::open(&examples().join("structural"), Columns::default()).unwrap();
+    let values = [0.0, -1.0, 1e308, -1e308, 1e-308, 1e100, 2.5, -0.5, 7e3];
+    let edit = prop_oneof![
+        (0.0..1.0f64, proptest::sample::select(values.to_vec()))
+            .prop_map(|(at, v)| BaselineEdit::Number(at, v)),
+        (0.0..1.0f64).prop_map(BaselineEdit::Null),
+        (0.0..1.0f64).prop_map(BaselineEdit::Text),
+        Just(BaselineEdit::UnknownKey),
+    ];
+    let outcomes = [AtomicUsize::new(0), AtomicUsize::new(0)];
+    runner(96, 28)
+        .run(&edit, |edit| {
+            let mut v = good.clone();
+            let pick = |at: f64| {
+                &pointers[((at * pointers.len() as f64) as usize).min(pointers.len() - 1)]
+            };
+            match &edit {
+                BaselineEdit::Number(at, x) => *v.pointer_mut(pick(*at)).unwrap() = (*x).into(),
+                BaselineEdit::Null(at) => {
+                    *v.pointer_mut(pick(*at)).unwrap() = serde_json::Value::Null
+                }
+                BaselineEdit::Text(at) => *v.pointer_mut(pick(*at)).unwrap() = "x".into(),
+                BaselineEdit::UnknownKey => v["sizes"]["extra"] = 1.into(),
+            }
+            let run = catch_unwind(AssertUnwindSafe(|| {
+                let edited: Baseline = serde_json::from_value(v).map_err(|e| e.to_string())?;
+                edited.check().map_err(|e| e.to_string())?;
+                pipeline
+                    .diagnose(&edited, &current, &Silent)
+                    .map_err(|e| e.to_string())
+            }));
+            let Ok(result) = run else {
+                return Err(TestCaseError::fail(format!("panicked: {edit:?}")));
+            };
+            match result {
+                Ok(report) => {
+                    outcomes[0].fetch_add(1, Ordering::Relaxed);
+                    prop_assert_eq!(report.first_non_finite(), None, "{:?}", edit);
+                }
+                Err(e) => {
+                    outcomes[1].fetch_add(1, Ordering::Relaxed);
+                    prop_assert!(!e.contains('\n'), "one line: {e}");
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    // Edits the checks let through (a harmless number) and edits they refuse both occur.
+    let [ok, err] = outcomes.map(AtomicUsize::into_inner);
+    assert!(ok > 5 && err > 5, "{ok} diagnoses, {err} refusals");
+}
