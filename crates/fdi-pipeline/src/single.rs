@@ -70,7 +70,7 @@ impl Pipeline {
                     match self.segment_markovs(&sizes, &prepared) {
                         Some(blocks) => {
                             let blocks: Vec<&MarkovParameters> = blocks.iter().collect();
-                            let scale = 1.0 / ((NOISE_SEGMENTS - 1) as f64).sqrt();
+                            let scale = block_noise_scale(NOISE_SEGMENTS);
                             let order = noise_order(&blocks, &markov, sizes.hankel, limit, scale)?;
                             (OrderSelection::Fixed(order), OrderRule::NoiseMargin)
                         }
@@ -146,13 +146,21 @@ impl Pipeline {
     }
 }
 
-/// A warning for each mode a structure at rest cannot have: one that grows (an unstable pole,
-/// or negative damping). A record too short for its sizes, or an order too high, gives them.
+/// The factor from the RMS deviation of `blocks` equal blocks' estimates from the whole
+/// record's to the whole record's own noise: a block holds 1/K of the data, so its deviation
+/// from the whole has K - 1 times the whole's variance.
+fn block_noise_scale(blocks: usize) -> f64 {
+    1.0 / (blocks.saturating_sub(1).max(1) as f64).sqrt()
+}
+
+/// A warning for each mode a structure at rest cannot have: one that grows (a pole on or
+/// outside the unit circle, which is negative damping). A record too short for its sizes, or
+/// an order too high, gives them.
 fn unphysical_modes(modes: &[Mode]) -> Vec<String> {
     modes
         .iter()
         .enumerate()
-        .filter(|(_, m)| !m.stable || m.damping_ratio < 0.0)
+        .filter(|(_, m)| !m.stable)
         .map(|(k, m)| {
             format!(
                 "mode {} ({:.4} Hz) grows (damping {:.1} %): no structure at rest has it; the \
@@ -193,6 +201,38 @@ mod tests {
             emac_blocks: None,
         };
         realization.modes().unwrap()
+    }
+
+    #[test]
+    fn block_deviations_scaled_give_the_whole_records_noise() {
+        // Monte Carlo of the closed form: K blocks of n samples of unit-variance noise; the
+        // whole record's mean has variance 1/(nK); each block mean's deviation from it, scaled,
+        // must have the same.
+        let (k, n, trials) = (super::NOISE_SEGMENTS, 50, 4000);
+        let mut state = 7u64;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            // Uniform on [-sqrt 3, sqrt 3): unit variance.
+            ((state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * 3f64.sqrt()
+        };
+        let (mut whole_var, mut scaled_var) = (0.0, 0.0);
+        for _ in 0..trials {
+            let means: Vec<f64> = (0..k)
+                .map(|_| (0..n).map(|_| uniform()).sum::<f64>() / n as f64)
+                .collect();
+            let whole = means.iter().sum::<f64>() / k as f64;
+            whole_var += whole * whole;
+            let dev = means.iter().map(|m| (m - whole).powi(2)).sum::<f64>() / k as f64;
+            scaled_var += dev * super::block_noise_scale(k).powi(2);
+        }
+        let expected = 1.0 / (n * k) as f64;
+        // Two estimates of one variance over 4000 trials (sampling error about 2 %; measured
+        // 0.5 % and 0.2 % off).
+        assert!((whole_var / trials as f64 / expected - 1.0).abs() < 0.06);
+        assert!((scaled_var / trials as f64 / expected - 1.0).abs() < 0.06);
+        assert_eq!(super::block_noise_scale(4), 1.0 / 3f64.sqrt());
     }
 
     #[test]
