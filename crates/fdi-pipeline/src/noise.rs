@@ -152,3 +152,60 @@ fn difference(a: &MarkovParameters, b: &MarkovParameters) -> Option<MarkovParame
         .collect();
     MarkovParameters::new(a.dt(), blocks).ok()
 }
+
+#[cfg(test)]
+mod tests {
+    use faer::Mat;
+    use fdi_era::{HankelSize, MarkovParameters};
+
+    /// The Markov parameters Y0 = 0, Yk = C A^(k-1) B of a 3-state system: a damped rotation
+    /// (one mode, two states) and a real pole (one state), plus `noise` times a fixed pattern.
+    fn markov(noise: f64, seed: u64) -> MarkovParameters {
+        let (r, angle, real) = (0.95f64, 0.4f64, 0.6f64);
+        let mut blocks = vec![Mat::<f64>::zeros(1, 1)];
+        let mut state = seed;
+        for k in 1..24 {
+            let j = (k - 1) as f64;
+            let rotation = r.powf(j) * (angle * j).cos();
+            let pole = 0.8 * real.powf(j);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let e = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            blocks.push(Mat::from_fn(1, 1, |_, _| rotation + pole + noise * e));
+        }
+        MarkovParameters::new(0.01, blocks).unwrap()
+    }
+
+    #[test]
+    fn an_odd_count_of_identified_directions_rounds_down_to_even() {
+        let reference = markov(0.0, 1);
+        let tests: Vec<MarkovParameters> = (2..6).map(|s| markov(1e-9, s)).collect();
+        let tests: Vec<&MarkovParameters> = tests.iter().collect();
+        let size = HankelSize {
+            alpha: 8,
+            beta: 8,
+            stride: 1,
+        };
+        // Three directions stand far above noise of 1e-9: the mode's two and the pole's one.
+        assert_eq!(
+            super::identified_order(&tests, &reference, size, 8, 1.0),
+            Some(3)
+        );
+        assert_eq!(
+            super::noise_order(&tests, &reference, size, 8, 1.0).unwrap(),
+            2
+        );
+        // Noise as large as the response leaves nothing identified: at least 2 all the same.
+        let loud: Vec<MarkovParameters> = (2..6).map(|s| markov(50.0, s)).collect();
+        let loud: Vec<&MarkovParameters> = loud.iter().collect();
+        assert_eq!(
+            super::identified_order(&loud, &reference, size, 8, 1.0),
+            Some(0)
+        );
+        assert_eq!(
+            super::noise_order(&loud, &reference, size, 8, 1.0).unwrap(),
+            2
+        );
+    }
+}
