@@ -93,7 +93,6 @@ struct Method<'a> {
     count: usize,
     lags: usize,
     which: Side,
-    decimation: usize,
 }
 
 impl Pipeline {
@@ -120,7 +119,6 @@ impl Pipeline {
             count,
             lags,
             which,
-            decimation: sizes.decimation,
         };
         progress.start(&format!("{} tests: Markov parameters", which), source.len());
         let out = (0..source.len())
@@ -186,7 +184,7 @@ impl Pipeline {
                 } else {
                     source.name(k)
                 };
-                let piece = crate::decimation::decimate(piece, method.decimation);
+                let piece = method.sizes.decimated(piece);
                 method.sizes.check_record(
                     piece.samples(),
                     piece.outputs.ncols(),
