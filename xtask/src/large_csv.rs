@@ -114,12 +114,7 @@ fn run_child(args: &[&str]) -> Result<Vec<f64>> {
 }
 
 /// The task.
-pub fn run(args: &[String]) -> Result<()> {
-    let rows = match args {
-        [] => 1_000_000,
-        [flag, n] if flag == "--rows" => n.parse().context("--rows N")?,
-        _ => bail!("usage: cargo xtask bench-large-csv [--rows N]"),
-    };
+pub fn run(rows: usize) -> Result<()> {
     let dir = workspace_root().join("target").join("bench-large-csv");
     std::fs::create_dir_all(&dir)?;
     let path = dir.join(format!("large-{rows}.csv"));

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use anyhow::{Context, Result, bail};
+use clap::Parser;
 
 mod bench_numpy;
 mod examples;
@@ -15,62 +16,90 @@ mod scaling;
 mod table2;
 mod table4;
 
-const USAGE: &str = "usage: cargo xtask <task> [options]
+/// Project tasks of fdi.
+#[derive(Debug, Parser)]
+#[command(
+    name = "cargo xtask",
+    about = "Project tasks of fdi",
+    disable_version_flag = true
+)]
+enum Task {
+    /// The paper's simulation study (Table 2).
+    ReproduceTable2(table2::Options),
+    /// Analogues of the paper's experiments (Table 4).
+    ReproduceTable4(table4::Options),
+    /// The robustness matrix: every sensor and actuator failed, stiffness losses and healthy
+    /// sets on four structures under several conditions.
+    Robustness(robustness::Options),
+    /// Time fdi diagnose's computation against a numpy/scipy implementation.
+    BenchNumpy,
+    /// Time every stage against sensors, order, realizations and record length.
+    BenchScaling,
+    /// One point of bench-scaling, run in its own process.
+    #[command(hide = true)]
+    BenchScalingPoint {
+        /// Sensors, order, realizations and samples.
+        sizes: Vec<usize>,
+    },
+    /// Peak memory and speed of reading a 1,000,000-row test file.
+    BenchLargeCsv {
+        /// Rows of the file.
+        #[arg(long, default_value_t = 1_000_000)]
+        rows: usize,
+    },
+    /// One read of bench-large-csv, run in its own process.
+    #[command(hide = true)]
+    BenchLargeCsvChild {
+        /// The file (or `-`) and the number of reads.
+        args: Vec<String>,
+    },
+    /// Regenerate fixtures/examples/ with fdi simulate.
+    Examples,
+    /// Run what CI runs: cargo fmt --check, clippy -D warnings, the test suite, a build of the
+    /// benchmarks.
+    Ci,
+}
 
-tasks:
-  reproduce-table2 [--seed S] [--config FILE] [--json OUT] [--figures DIR] [--stats paper|robust]
-                   [--rules improved|paper]
-                   the paper's simulation study (Table 2)
-  reproduce-table4 [--seed S] [--config FILE] [--json OUT] [--figures DIR] [--compare-stats] [--verbose]
-                   [--rules improved|paper]
-                   analogues of the paper's experiments (Table 4)
-  robustness [--config FILE] [--seed S] [--structure NAME]... [--json OUT]
-                   the robustness matrix: every sensor and actuator failed, stiffness losses and
-                   healthy sets on four structures under several conditions
-  bench-numpy      time fdi diagnose's computation against a numpy/scipy implementation
-  bench-scaling    time every stage against sensors, order, realizations and record length
-  bench-large-csv [--rows N]
-                   peak memory and speed of reading a 1,000,000-row test file
-  examples         regenerate fixtures/examples/ with fdi simulate
-  ci               run what CI runs: cargo fmt --check, clippy -D warnings, the test suite,
-                   a build of the benchmarks";
-
-/// Tasks that time or reproduce numerical runs: they run in an optimised build, like a user's.
-const OPTIMISED: [&str; 6] = [
-    "reproduce-table2",
-    "reproduce-table4",
-    "robustness",
-    "bench-numpy",
-    "bench-scaling",
-    "bench-large-csv",
-];
+impl Task {
+    /// Tasks that time or reproduce numerical runs: they run in an optimised build, like a
+    /// user's.
+    fn is_optimised(&self) -> bool {
+        matches!(
+            self,
+            Task::ReproduceTable2(_)
+                | Task::ReproduceTable4(_)
+                | Task::Robustness(_)
+                | Task::BenchNumpy
+                | Task::BenchScaling
+                | Task::BenchLargeCsv { .. }
+        )
+    }
+}
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    // Parsed before any rebuild, so that a typo is refused at once.
+    let task = match Task::try_parse_from(
+        std::iter::once("cargo xtask".to_string()).chain(args.clone()),
+    ) {
+        Ok(task) => task,
+        Err(e) => e.exit(),
+    };
     // `cargo xtask` builds in the dev profile; its times would be those of unoptimised code.
-    if cfg!(debug_assertions)
-        && args
-            .first()
-            .is_some_and(|task| OPTIMISED.contains(&task.as_str()))
-    {
+    if cfg!(debug_assertions) && task.is_optimised() {
         return rerun_optimised(&args);
     }
-    let result = match args.first().map(String::as_str) {
-        Some("ci") => ci(),
-        Some("reproduce-table2") => table2::run(&args[1..]),
-        Some("reproduce-table4") => table4::run(&args[1..]),
-        Some("robustness") => robustness::run(&args[1..]),
-        Some("examples") => examples::run(),
-        Some("bench-numpy") => bench_numpy::run(),
-        Some("bench-scaling") => scaling::run(&args[1..]),
-        Some("bench-scaling-point") => scaling::point(&args[1..]),
-        Some("bench-large-csv") => large_csv::run(&args[1..]),
-        Some("bench-large-csv-child") => large_csv::child(&args[1..]),
-        Some("-h" | "--help" | "help") | None => {
-            println!("{USAGE}");
-            Ok(())
-        }
-        Some(other) => Err(anyhow::anyhow!("unknown task '{other}'\n{USAGE}")),
+    let result = match task {
+        Task::Ci => ci(),
+        Task::ReproduceTable2(o) => table2::run(&o),
+        Task::ReproduceTable4(o) => table4::run(&o),
+        Task::Robustness(o) => robustness::run(&o),
+        Task::Examples => examples::run(),
+        Task::BenchNumpy => bench_numpy::run(),
+        Task::BenchScaling => scaling::run(),
+        Task::BenchScalingPoint { sizes } => scaling::point(&sizes),
+        Task::BenchLargeCsv { rows } => large_csv::run(rows),
+        Task::BenchLargeCsvChild { args } => large_csv::child(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,36 +16,24 @@ use crate::workspace_root;
 /// The goal: this fraction of the cases right, and no false alarm.
 const GOAL: f64 = 0.98;
 
-struct Options {
+/// Options of the task.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Options {
+    /// The matrix file (default: fixtures/robustness.toml).
+    #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
+    /// Seed of every simulation (default: the file's).
+    #[arg(long)]
     seed: Option<u64>,
+    /// Only this structure (repeatable).
+    #[arg(long = "structure", value_name = "NAME")]
     structures: Vec<String>,
+    /// Write the results as JSON.
+    #[arg(long, value_name = "OUT")]
     json: Option<PathBuf>,
 }
 
-fn parse(args: &[String]) -> Result<Options> {
-    let mut o = Options {
-        config: None,
-        seed: None,
-        structures: Vec::new(),
-        json: None,
-    };
-    let mut it = args.iter();
-    while let Some(flag) = it.next() {
-        let mut value = || it.next().with_context(|| format!("{flag} needs a value"));
-        match flag.as_str() {
-            "--config" => o.config = Some(PathBuf::from(value()?)),
-            "--seed" => o.seed = Some(value()?.parse().context("--seed")?),
-            "--structure" => o.structures.push(value()?.clone()),
-            "--json" => o.json = Some(PathBuf::from(value()?)),
-            other => bail!("unknown option '{other}' for robustness"),
-        }
-    }
-    Ok(o)
-}
-
-pub fn run(args: &[String]) -> Result<()> {
-    let o = parse(args)?;
+pub fn run(o: &Options) -> Result<()> {
     let path = o
         .config
         .clone()

@@ -207,13 +207,8 @@ pub(crate) fn peak_memory_mb() -> f64 {
 }
 
 /// `bench-scaling-point m n N L`: one point, printed as a line of numbers.
-pub fn point(args: &[String]) -> Result<()> {
-    let v: Vec<usize> = args
-        .iter()
-        .map(|a| a.parse())
-        .collect::<Result<_, _>>()
-        .context("four sizes")?;
-    let [m, n, count, samples] = v[..] else {
+pub fn point(sizes: &[usize]) -> Result<()> {
+    let [m, n, count, samples] = sizes[..] else {
         bail!("usage: bench-scaling-point M N REALIZATIONS SAMPLES");
     };
     let (t, mem) = measure(m, n, count, samples)?;
@@ -258,7 +253,7 @@ fn exponent(points: &[(f64, f64)]) -> f64 {
     if sxx > 0.0 { sxy / sxx } else { 0.0 }
 }
 
-pub fn run(_args: &[String]) -> Result<()> {
+pub fn run() -> Result<()> {
     let exe = std::env::current_exe()?;
     let sweeps: [(&str, usize, Vec<usize>); 4] = [
         ("sensors m", 0, vec![4, 8, 16, 32, 64]),

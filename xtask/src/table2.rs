@@ -13,46 +13,26 @@ use serde_json::{Value, json};
 use crate::workspace_root;
 
 /// The options of both study tasks (reproduce-table2 and reproduce-table4).
-#[derive(Default)]
+#[derive(Debug, Default, clap::Args)]
 pub(crate) struct StudyOptions {
+    /// Seed of every simulation (default: the study file's).
+    #[arg(long)]
     pub seed: Option<u64>,
+    /// The study file (default: the task's file in fixtures/).
+    #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
+    /// Write the results as JSON.
+    #[arg(long, value_name = "OUT")]
     pub json: Option<PathBuf>,
+    /// Write the figures into this directory.
+    #[arg(long, value_name = "DIR")]
     pub figures: Option<PathBuf>,
+    /// Decision rules: improved or paper (default: the study file's).
+    #[arg(long, value_name = "improved|paper")]
     pub rules: Option<fdi_expert::Rules>,
 }
 
-/// The source of a flag's value: the next argument.
-pub(crate) type FlagValue<'a, 'b> = &'b mut dyn FnMut() -> Result<&'a String>;
-
 impl StudyOptions {
-    /// Parses the flags of `task`: the common ones into the result, the others by `extra`,
-    /// which is given each flag with the source of its value and says whether it knows it.
-    pub(crate) fn parse<'a>(
-        task: &str,
-        args: &'a [String],
-        mut extra: impl FnMut(&str, FlagValue<'a, '_>) -> Result<bool>,
-    ) -> Result<Self> {
-        let mut o = Self::default();
-        let mut it = args.iter();
-        while let Some(flag) = it.next() {
-            let mut value = || it.next().with_context(|| format!("{flag} needs a value"));
-            match flag.as_str() {
-                "--seed" => o.seed = Some(value()?.parse().context("--seed")?),
-                "--config" => o.config = Some(PathBuf::from(value()?)),
-                "--json" => o.json = Some(PathBuf::from(value()?)),
-                "--figures" => o.figures = Some(PathBuf::from(value()?)),
-                "--rules" => o.rules = Some(value()?.parse().context("--rules")?),
-                other => {
-                    if !extra(other, &mut value)? {
-                        bail!("unknown option '{other}' for {task}");
-                    }
-                }
-            }
-        }
-        Ok(o)
-    }
-
     /// The study file (`--config`, or `default` in the workspace) with `--rules` applied, and
     /// the seed (`--seed`, or the file's).
     pub(crate) fn load(&self, default: &str) -> Result<(StudyConfig, u64)> {
@@ -78,31 +58,16 @@ impl StudyOptions {
 }
 
 /// Options of the task.
-struct Options {
+#[derive(Debug, clap::Args)]
+pub(crate) struct Options {
+    #[command(flatten)]
     common: StudyOptions,
+    /// Statistics: robust or paper (default: the study file's).
+    #[arg(long, value_name = "robust|paper")]
     stats: Option<fdi_outlier::StatsPreset>,
+    /// Realizations of each healthy and current set (default: the study file's).
+    #[arg(long, value_name = "N")]
     realizations: Option<usize>,
-}
-
-impl Options {
-    fn parse(args: &[String]) -> Result<Self> {
-        let (mut stats, mut realizations) = (None, None);
-        let common = StudyOptions::parse("reproduce-table2", args, |flag, value| {
-            match flag {
-                "--stats" => stats = Some(value()?.parse().context("--stats")?),
-                "--realizations" => {
-                    realizations = Some(value()?.parse().context("--realizations")?)
-                }
-                _ => return Ok(false),
-            }
-            Ok(true)
-        })?;
-        Ok(Options {
-            common,
-            stats,
-            realizations,
-        })
-    }
 }
 
 /// A row of a paper table (Table 2 or 4): the six coefficients and the diagnosis.
@@ -149,8 +114,7 @@ fn paper_row<'a>(
     }
 }
 
-pub fn run(args: &[String]) -> Result<()> {
-    let o = Options::parse(args)?;
+pub fn run(o: &Options) -> Result<()> {
     let (mut config, seed) = o.common.load("fixtures/table2.toml")?;
     if let Some(n) = o.realizations {
         config.realizations = n;

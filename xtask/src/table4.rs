@@ -15,27 +15,17 @@ use crate::table2::{
     write_cases,
 };
 
-struct Options {
+/// Options of the task.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Options {
+    #[command(flatten)]
     common: StudyOptions,
+    /// Also run each case with the paper's statistics and compare.
+    #[arg(long)]
     compare_stats: bool,
+    /// Print every case's coefficients.
+    #[arg(long)]
     verbose: bool,
-}
-
-fn parse(args: &[String]) -> Result<Options> {
-    let (mut compare_stats, mut verbose) = (false, false);
-    let common = StudyOptions::parse("reproduce-table4", args, |flag, _| {
-        match flag {
-            "--compare-stats" => compare_stats = true,
-            "--verbose" => verbose = true,
-            _ => return Ok(false),
-        }
-        Ok(true)
-    })?;
-    Ok(Options {
-        common,
-        compare_stats,
-        verbose,
-    })
 }
 
 /// Paper values of Table 4 by case: six coefficients and the diagnosis.
@@ -62,8 +52,7 @@ fn expected_sensor(case: &str) -> Option<usize> {
     (case == "sensor_damaged").then_some(20)
 }
 
-pub fn run(args: &[String]) -> Result<()> {
-    let o = parse(args)?;
+pub fn run(o: &Options) -> Result<()> {
     let (config, seed) = o.common.load("fixtures/table4.toml")?;
     let result = study::run(&config, seed, &Silent)?;
     let table = paper()?;

@@ -131,7 +131,7 @@ impl Aligner {
     pub fn new(reference: &Realization, params: AlignParams) -> Result<Self> {
         let n = reference.order();
         if n == 0 {
-            return Err(AlignError::Shape("the reference has no states".into()));
+            return Err(AlignError::NoStates);
         }
         let channels = match params.method {
             AlignmentMethod::Observability => reference.n_outputs(),
@@ -139,15 +139,19 @@ impl Aligner {
         };
         let blocks = params.blocks.unwrap_or_else(|| default_blocks(n, channels));
         if blocks == 0 {
-            return Err(AlignError::InvalidSetting(
-                "blocks must be at least 1".into(),
-            ));
+            return Err(AlignError::Setting {
+                name: "blocks",
+                value: blocks,
+                rule: "be at least 1",
+            });
         }
         if blocks * reference.n_inputs() < n {
-            return Err(AlignError::InvalidSetting(format!(
-                "{blocks} blocks of {} inputs cannot determine {n} states",
-                reference.n_inputs()
-            )));
+            return Err(AlignError::TooFewBlocks {
+                blocks,
+                channels: reference.n_inputs(),
+                what: "inputs",
+                states: n,
+            });
         }
         params.matching.check()?;
         let (target, reference_modes) = match params.method {
@@ -170,10 +174,12 @@ impl Aligner {
         let p_ref_pinv = match params.method {
             AlignmentMethod::Observability => {
                 if blocks * target.n_outputs() < n {
-                    return Err(AlignError::InvalidSetting(format!(
-                        "{blocks} blocks of {} outputs cannot determine {n} states",
-                        target.n_outputs()
-                    )));
+                    return Err(AlignError::TooFewBlocks {
+                        blocks,
+                        channels: target.n_outputs(),
+                        what: "outputs",
+                        states: n,
+                    });
                 }
                 let (p, cond) = pinv(target.observability_strided(blocks, stride).as_ref())?;
                 if too_ill(cond) {
@@ -217,15 +223,14 @@ impl Aligner {
             || realization.n_inputs() != self.reference.n_inputs()
             || realization.n_outputs() != self.reference.n_outputs()
         {
-            return Err(AlignError::Shape(format!(
-                "cannot align a realization with {} states, {} inputs and {} outputs to a \
-                 reference with {n}, {} and {}",
-                realization.order(),
-                realization.n_inputs(),
-                realization.n_outputs(),
-                self.reference.n_inputs(),
-                self.reference.n_outputs()
-            )));
+            return Err(AlignError::ShapeMismatch {
+                expected: (n, self.reference.n_inputs(), self.reference.n_outputs()),
+                found: (
+                    realization.order(),
+                    realization.n_inputs(),
+                    realization.n_outputs(),
+                ),
+            });
         }
         let q2 = realization.controllability_strided(self.blocks, self.stride);
         let (t, t_inv) = match self.params.method {
@@ -236,9 +241,9 @@ impl Aligner {
             }
             AlignmentMethod::Observability => {
                 let p2 = realization.observability_strided(self.blocks, self.stride);
-                let p_pinv = self.p_ref_pinv.as_ref().ok_or(AlignError::InvalidSetting(
-                    "observability data missing".into(),
-                ))?;
+                let p_pinv = self.p_ref_pinv.as_ref().ok_or(AlignError::Unprepared {
+                    what: "observability pseudo-inverse",
+                })?;
                 let t = p_pinv * &p2;
                 let t_inv = invert(t.as_ref())?;
                 (t, t_inv)
@@ -272,13 +277,12 @@ impl Aligner {
         let count =
             |ms: &[fdi_era::Mode], osc: bool| ms.iter().filter(|m| m.oscillatory == osc).count();
         if count(refs, true) != count(modes, true) || count(refs, false) != count(modes, false) {
-            return Err(AlignError::ModeMismatch(format!(
-                "the reference has {} oscillatory and {} real modes, the realization {} and {}",
-                count(refs, true),
-                count(refs, false),
-                count(modes, true),
-                count(modes, false)
-            )));
+            return Err(AlignError::ModeCounts {
+                reference_oscillatory: count(refs, true),
+                reference_real: count(refs, false),
+                oscillatory: count(modes, true),
+                real: count(modes, false),
+            });
         }
         let relaxed = ModeMatching {
             min_consistency: 0.0,
@@ -295,11 +299,9 @@ impl Aligner {
         let mut order = vec![usize::MAX; refs.len()];
         for (i, p) in paired.iter().enumerate() {
             if refs[i].oscillatory {
-                order[i] = p.ok_or_else(|| {
-                    AlignError::ModeMismatch(format!(
-                        "no mode pairs with the reference mode at {:.4} Hz",
-                        refs[i].frequency_hz
-                    ))
+                order[i] = p.ok_or(AlignError::UnpairedMode {
+                    mode: i + 1,
+                    frequency_hz: refs[i].frequency_hz,
                 })?;
             }
         }
@@ -418,6 +420,13 @@ fn modal_transform(
     let n = realization.order();
     let mut t = Mat::<f64>::zeros(n, n);
     let mut t_inv = Mat::<f64>::zeros(n, n);
+    let spanned: usize = order
+        .iter()
+        .map(|&k| 1 + usize::from(decomposition.modes[k].oscillatory))
+        .sum();
+    if spanned != n {
+        return Err(AlignError::ModesSpan { spanned, states: n });
+    }
     let mut row = 0;
     for &k in order {
         let mode = &decomposition.modes[k];
@@ -452,11 +461,6 @@ fn modal_transform(
         } else {
             c64::new(phase.re.signum() * norm.max(1e-300), 0.0)
         };
-        if row + usize::from(mode.oscillatory) >= n {
-            return Err(AlignError::ModeMismatch(
-                "the modes do not fill the state".into(),
-            ));
-        }
         for j in 0..n {
             let wk = w[j] / kappa;
             let pk = psi[j] * kappa;
@@ -471,11 +475,6 @@ fn modal_transform(
             }
         }
         row += if mode.oscillatory { 2 } else { 1 };
-    }
-    if row != n {
-        return Err(AlignError::ModeMismatch(format!(
-            "the modes span {row} of {n} states"
-        )));
     }
     Ok((t, t_inv))
 }

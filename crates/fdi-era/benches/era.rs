@@ -26,6 +26,13 @@ fn test_record(model: &str, samples: usize) -> fdi_structure::TestRecord {
 
 fn bench(c: &mut Criterion) {
     faer::set_global_parallelism(faer::Par::Seq);
+    bench_five_dof(c);
+    bench_twelve_outputs(c);
+    bench_sizing(c);
+}
+
+/// The sizes of the paper's study: 3 inputs, 5 outputs, 2000 samples.
+fn bench_five_dof(c: &mut Criterion) {
     let test = test_record("five-dof.toml", 2000);
     let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap();
     for (name, solver) in [
@@ -67,8 +74,10 @@ fn bench(c: &mut Criterion) {
     c.bench_function("modes/order10", |b| {
         b.iter(|| black_box(&realization).modes().unwrap())
     });
+}
 
-    // The size of the `fdi diagnose` performance target: 3 inputs, 12 accelerometers.
+/// The size of the `fdi diagnose` performance target: 3 inputs, 12 accelerometers.
+fn bench_twelve_outputs(c: &mut Criterion) {
     let big = test_record("foundation-chain-12.toml", 4000);
     let record = Record::new(big.dt, big.inputs.as_ref(), big.outputs.as_ref()).unwrap();
     let okid = OkidParams {
@@ -96,9 +105,12 @@ fn bench(c: &mut Criterion) {
     c.bench_function("modes/order24", |b| {
         b.iter(|| black_box(&realization).modes().unwrap())
     });
+}
 
-    // Choosing the sizes on four such records: the observer order (information criterion,
-    // with every output left out in turn) and the Hankel size from long Markov parameters.
+/// Choosing the sizes on four records of the `fdi diagnose` target: the observer order
+/// (information criterion, with every output left out in turn) and the Hankel size from long
+/// Markov parameters.
+fn bench_sizing(c: &mut Criterion) {
     let tests: Vec<_> = (0..4)
         .map(|k| {
             let model = Model::from_file(

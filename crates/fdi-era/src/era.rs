@@ -104,30 +104,47 @@ impl EraParams {
     /// Validates the settings.
     pub fn check(self) -> Result<Era> {
         if self.stride == 0 {
-            return Err(EraError::InvalidSetting(
-                "the Hankel stride must be at least 1 sample".into(),
-            ));
+            return Err(EraError::CountSetting {
+                name: "the Hankel stride",
+                value: 0,
+                rule: "be at least 1 sample",
+            });
         }
-        if self.alpha == Some(0) || self.beta == Some(0) {
-            return Err(EraError::InvalidSetting(
-                "the Hankel matrix needs at least one block row and one block column".into(),
-            ));
+        if self.alpha == Some(0) {
+            return Err(EraError::CountSetting {
+                name: "the Hankel block rows (alpha)",
+                value: 0,
+                rule: "be at least 1",
+            });
+        }
+        if self.beta == Some(0) {
+            return Err(EraError::CountSetting {
+                name: "the Hankel block columns (beta)",
+                value: 0,
+                rule: "be at least 1",
+            });
         }
         match self.order {
             OrderSelection::Fixed(0) => {
-                return Err(EraError::InvalidSetting(
-                    "the model order must be at least 1".into(),
-                ));
+                return Err(EraError::CountSetting {
+                    name: "the model order",
+                    value: 0,
+                    rule: "be at least 1",
+                });
             }
             OrderSelection::Energy { fraction } if !(fraction > 0.0 && fraction < 1.0) => {
-                return Err(EraError::InvalidSetting(format!(
-                    "the energy fraction must lie in (0, 1), got {fraction}"
-                )));
+                return Err(EraError::Setting {
+                    name: "the energy fraction",
+                    value: fraction,
+                    rule: "lie in (0, 1)",
+                });
             }
             OrderSelection::AboveNoise { level, .. } if !(level.is_finite() && level >= 0.0) => {
-                return Err(EraError::InvalidSetting(format!(
-                    "the noise level must be finite and non-negative, got {level}"
-                )));
+                return Err(EraError::Setting {
+                    name: "the noise level",
+                    value: level,
+                    rule: "be finite and non-negative",
+                });
             }
             _ => {}
         }
@@ -157,23 +174,20 @@ impl Era {
             .beta
             .unwrap_or(self.params.alpha.unwrap_or(default));
         if alpha == 0 || beta == 0 {
-            return Err(EraError::TooShort(format!(
-                "{} Markov parameters cannot fill a Hankel matrix (at least 3 are needed)",
-                markov.len()
-            )));
+            return Err(EraError::TooFewMarkov {
+                count: markov.len(),
+                needed: hankel_markov_count(1, 1, 1),
+            });
         }
         let needed = hankel_markov_count(alpha, beta, self.params.stride);
         if needed > markov.len() {
-            return Err(EraError::TooShort(format!(
-                "a {alpha} x {beta} block Hankel pair{} needs Markov parameters Y0..Y{}, but only \
-                 Y0..Y{available} are available",
-                if self.params.stride > 1 {
-                    format!(" with stride {}", self.params.stride)
-                } else {
-                    String::new()
-                },
-                needed - 1
-            )));
+            return Err(EraError::HankelTooLarge {
+                alpha,
+                beta,
+                stride: self.params.stride,
+                needed,
+                available: markov.len(),
+            });
         }
         Ok((alpha, beta))
     }
@@ -200,11 +214,11 @@ impl Era {
         let rank = numerical_rank(&sigma, alpha * m, beta * r);
         let n = select_order(&sigma, rank, self.params.order)?;
         if n > alpha * m || n > beta * r {
-            return Err(EraError::InvalidSetting(format!(
-                "order {n} needs alpha * outputs and beta * inputs of at least {n} (have {} and {})",
-                alpha * m,
-                beta * r
-            )));
+            return Err(EraError::OrderExceedsHankel {
+                order: n,
+                rows: alpha * m,
+                columns: beta * r,
+            });
         }
         if n > rank {
             return Err(EraError::OrderTooHigh { requested: n, rank });

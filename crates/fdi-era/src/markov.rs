@@ -19,28 +19,32 @@ impl MarkovParameters {
     /// Wraps blocks Y0.. after checking they are non-empty, equally shaped and finite.
     pub fn new(dt: f64, blocks: Vec<Mat<f64>>) -> Result<Self> {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(EraError::InvalidSetting(format!(
-                "the sample interval must be positive, got {dt}"
-            )));
+            return Err(EraError::Setting {
+                name: "the sample interval",
+                value: dt,
+                rule: "be positive",
+            });
         }
         let Some(first) = blocks.first() else {
-            return Err(EraError::Shape("no Markov parameters given".into()));
+            return Err(EraError::Empty {
+                what: "Markov parameters given",
+            });
         };
         let shape = (first.nrows(), first.ncols());
         if shape.0 == 0 || shape.1 == 0 {
-            return Err(EraError::Shape(
-                "Markov parameters must be non-empty matrices".into(),
-            ));
+            return Err(EraError::NoChannels {
+                what: "a Markov parameter",
+                inputs: shape.1,
+                outputs: shape.0,
+            });
         }
         for (k, b) in blocks.iter().enumerate() {
             if (b.nrows(), b.ncols()) != shape {
-                return Err(EraError::Shape(format!(
-                    "Markov parameter {k} is {}x{}, expected {}x{}",
-                    b.nrows(),
-                    b.ncols(),
-                    shape.0,
-                    shape.1
-                )));
+                return Err(EraError::BlockShape {
+                    block: k,
+                    expected: shape,
+                    found: (b.nrows(), b.ncols()),
+                });
             }
             if !b.is_all_finite() {
                 return Err(EraError::NumericalFailure("Markov parameter estimation"));
@@ -87,10 +91,10 @@ impl MarkovParameters {
     /// The first `count` blocks.
     pub fn truncated(&self, count: usize) -> Result<Self> {
         if count == 0 || count > self.len() {
-            return Err(EraError::InvalidSetting(format!(
-                "cannot keep {count} of {} Markov parameters",
-                self.len()
-            )));
+            return Err(EraError::CannotKeep {
+                count,
+                available: self.len(),
+            });
         }
         Ok(Self {
             dt: self.dt,
@@ -101,33 +105,29 @@ impl MarkovParameters {
     /// The element-wise mean of several sets (e.g. a low-noise reference from healthy tests).
     pub fn average(sets: &[MarkovParameters]) -> Result<Self> {
         let Some(first) = sets.first() else {
-            return Err(EraError::Shape(
-                "no Markov parameter sets to average".into(),
-            ));
+            return Err(EraError::Empty {
+                what: "Markov parameter sets to average",
+            });
         };
         for (i, s) in sets.iter().enumerate() {
             if s.len() != first.len()
                 || s.n_inputs() != first.n_inputs()
                 || s.n_outputs() != first.n_outputs()
             {
-                return Err(EraError::Shape(format!(
-                    "set {} has {} blocks of {}x{}, the first has {} of {}x{}",
-                    i + 1,
-                    s.len(),
-                    s.n_outputs(),
-                    s.n_inputs(),
-                    first.len(),
-                    first.n_outputs(),
-                    first.n_inputs()
-                )));
+                return Err(EraError::SetsDiffer {
+                    set: i + 1,
+                    blocks: s.len(),
+                    shape: (s.n_outputs(), s.n_inputs()),
+                    first_blocks: first.len(),
+                    first_shape: (first.n_outputs(), first.n_inputs()),
+                });
             }
             if !crate::same_interval(s.dt, first.dt) {
-                return Err(EraError::Shape(format!(
-                    "set {} has sample interval {} s, the first {} s",
-                    i + 1,
-                    s.dt,
-                    first.dt
-                )));
+                return Err(EraError::IntervalsDiffer {
+                    set: i + 1,
+                    dt: s.dt,
+                    first: first.dt,
+                });
             }
         }
         let scale = 1.0 / sets.len() as f64;
@@ -179,23 +179,26 @@ impl MarkovParameters {
         count: usize,
     ) -> Result<Self> {
         let Some(first) = responses.first() else {
-            return Err(EraError::Impulse("no impulse responses given".into()));
+            return Err(EraError::Empty {
+                what: "impulse responses given",
+            });
         };
         let m = first.ncols();
         for (j, r) in responses.iter().enumerate() {
             if r.ncols() != m {
-                return Err(EraError::Impulse(format!(
-                    "response {} has {} outputs, the first has {m}",
-                    j + 1,
-                    r.ncols()
-                )));
+                return Err(EraError::ResponsesDiffer {
+                    response: j + 1,
+                    outputs: r.ncols(),
+                    first: m,
+                });
             }
             if r.nrows() < count {
-                return Err(EraError::TooShort(format!(
-                    "response {} has {} samples; {count} Markov parameters need {count}",
-                    j + 1,
-                    r.nrows()
-                )));
+                return Err(EraError::ImpulseTooShort {
+                    record: None,
+                    input: j + 1,
+                    samples: r.nrows(),
+                    needed: count,
+                });
             }
         }
         let blocks = (0..count)
@@ -213,33 +216,33 @@ impl MarkovParameters {
     /// separated and are an error. Inputs pulsed in several records are averaged.
     pub fn from_impulse_records(records: &[Record<'_>], count: usize) -> Result<Self> {
         let Some(first) = records.first() else {
-            return Err(EraError::Impulse("no records given".into()));
+            return Err(EraError::Empty {
+                what: "impulse records given",
+            });
         };
         if count == 0 {
-            return Err(EraError::InvalidSetting(
-                "at least one Markov parameter is needed".into(),
-            ));
+            return Err(EraError::CountSetting {
+                name: "the number of Markov parameters",
+                value: count,
+                rule: "be at least 1",
+            });
         }
         let (r, m, dt) = (first.n_inputs(), first.n_outputs(), first.dt);
         let mut sums: Vec<Mat<f64>> = vec![Mat::zeros(m, r); count];
         let mut hits = vec![0usize; r];
         for (n, rec) in records.iter().enumerate() {
             if rec.n_inputs() != r || rec.n_outputs() != m {
-                return Err(EraError::Impulse(format!(
-                    "record {} has {} inputs and {} outputs, the first has {r} and {m}",
-                    n + 1,
-                    rec.n_inputs(),
-                    rec.n_outputs()
-                )));
+                return Err(EraError::RecordsDiffer {
+                    record: n + 1,
+                    channels: (rec.n_inputs(), rec.n_outputs()),
+                    first: (r, m),
+                });
             }
             let pulses = pulses_of(rec, n)?;
             add_pulse_responses(rec, n, &pulses, &mut sums, &mut hits)?;
         }
         if let Some(j) = hits.iter().position(|&h| h == 0) {
-            return Err(EraError::Impulse(format!(
-                "input {} is never pulsed",
-                j + 1
-            )));
+            return Err(EraError::NeverPulsed { input: j + 1 });
         }
         for block in &mut sums {
             for (j, &h) in hits.iter().enumerate() {
@@ -264,27 +267,22 @@ fn pulses_of(rec: &Record<'_>, n: usize) -> Result<Vec<(usize, usize, f64)>> {
             [] => {}
             [k] => pulses.push((k, j, rec.inputs[(k, j)])),
             _ => {
-                return Err(EraError::Impulse(format!(
-                    "record {}, input {}: {} nonzero samples; an impulse input has one \
-                     (use OKID for general inputs)",
-                    n + 1,
-                    j + 1,
-                    nonzero.len()
-                )));
+                return Err(EraError::NotImpulse {
+                    record: n + 1,
+                    input: j + 1,
+                    nonzero: nonzero.len(),
+                });
             }
         }
     }
     pulses.sort_by_key(|p| p.0);
     for w in pulses.windows(2) {
         if w[0].0 == w[1].0 {
-            return Err(EraError::Impulse(format!(
-                "record {}: inputs {} and {} are pulsed at the same sample {}; their \
-                 responses cannot be separated (pulse one input per record)",
-                n + 1,
-                w[0].1 + 1,
-                w[1].1 + 1,
-                w[0].0
-            )));
+            return Err(EraError::SimultaneousPulses {
+                record: n + 1,
+                inputs: (w[0].1 + 1, w[1].1 + 1),
+                sample: w[0].0,
+            });
         }
     }
     Ok(pulses)
@@ -303,13 +301,12 @@ fn add_pulse_responses(
     for (p, &(start, j, amplitude)) in pulses.iter().enumerate() {
         let end = pulses.get(p + 1).map_or(rec.samples(), |next| next.0);
         if end - start < count {
-            return Err(EraError::TooShort(format!(
-                "record {}, input {}: {} samples after the pulse, {count} Markov \
-                 parameters need {count}",
-                n + 1,
-                j + 1,
-                end - start
-            )));
+            return Err(EraError::ImpulseTooShort {
+                record: Some(n + 1),
+                input: j + 1,
+                samples: end - start,
+                needed: count,
+            });
         }
         for (k, block) in sums.iter_mut().enumerate() {
             for i in 0..rec.n_outputs() {

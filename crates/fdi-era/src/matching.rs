@@ -55,43 +55,41 @@ impl ModeMatching {
     pub fn check(self) -> Result<Self> {
         let positive = |v: f64| v.is_finite() && v > 0.0;
         let fraction = |v: f64| (0.0..=1.0).contains(&v);
-        let rules: [(&str, f64, bool, &str); 5] = [
+        let rules: [(&'static str, f64, bool, &'static str); 5] = [
             (
-                "frequency_scale",
+                "mode matching: frequency_scale",
                 self.frequency_scale,
                 positive(self.frequency_scale),
-                "finite and positive",
+                "be finite and positive",
             ),
             (
-                "mac_weight",
+                "mode matching: mac_weight",
                 self.mac_weight,
                 self.mac_weight.is_finite() && self.mac_weight >= 0.0,
-                "finite and non-negative",
+                "be finite and non-negative",
             ),
             (
-                "max_cost",
+                "mode matching: max_cost",
                 self.max_cost,
                 positive(self.max_cost),
-                "finite and positive",
+                "be finite and positive",
             ),
             (
-                "min_consistency",
+                "mode matching: min_consistency",
                 self.min_consistency,
                 fraction(self.min_consistency),
-                "between 0 and 1",
+                "lie between 0 and 1",
             ),
             (
-                "min_reference_consistency",
+                "mode matching: min_reference_consistency",
                 self.min_reference_consistency,
                 fraction(self.min_reference_consistency),
-                "between 0 and 1",
+                "lie between 0 and 1",
             ),
         ];
         match rules.into_iter().find(|r| !r.2) {
             None => Ok(self),
-            Some((name, value, _, must)) => Err(EraError::InvalidSetting(format!(
-                "mode matching: {name} is {value}; it must be {must}"
-            ))),
+            Some((name, value, _, rule)) => Err(EraError::Setting { name, value, rule }),
         }
     }
 

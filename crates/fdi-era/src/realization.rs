@@ -62,29 +62,25 @@ impl Realization {
     pub fn new(a: Mat<f64>, b: Mat<f64>, c: Mat<f64>, d: Mat<f64>, dt: f64) -> Result<Self> {
         let n = a.nrows();
         if a.ncols() != n || b.nrows() != n || c.ncols() != n {
-            return Err(EraError::Shape(format!(
-                "inconsistent realization: A {}x{}, B {}x{}, C {}x{}",
-                a.nrows(),
-                a.ncols(),
-                b.nrows(),
-                b.ncols(),
-                c.nrows(),
-                c.ncols()
-            )));
+            return Err(EraError::InconsistentRealization {
+                a: (a.nrows(), a.ncols()),
+                b: (b.nrows(), b.ncols()),
+                c: (c.nrows(), c.ncols()),
+            });
         }
         if d.nrows() != c.nrows() || d.ncols() != b.ncols() {
-            return Err(EraError::Shape(format!(
-                "D is {}x{}, expected {}x{}",
-                d.nrows(),
-                d.ncols(),
-                c.nrows(),
-                b.ncols()
-            )));
+            return Err(EraError::ShapeMismatch {
+                what: "D",
+                expected: (c.nrows(), b.ncols()),
+                found: (d.nrows(), d.ncols()),
+            });
         }
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(EraError::InvalidSetting(format!(
-                "the sample interval must be positive, got {dt}"
-            )));
+            return Err(EraError::Setting {
+                name: "the sample interval",
+                value: dt,
+                rule: "be positive",
+            });
         }
         let r = Self {
             a,
@@ -203,10 +199,17 @@ impl Realization {
     /// `t_inv` must be the inverse of `t`; the caller has usually computed both already.
     pub fn similarity(&self, t: MatRef<'_, f64>, t_inv: MatRef<'_, f64>) -> Result<Self> {
         let n = self.order();
-        if t.nrows() != n || t.ncols() != n || t_inv.nrows() != n || t_inv.ncols() != n {
-            return Err(EraError::Shape(format!(
-                "a similarity transform of a {n}-state realization must be {n}x{n}"
-            )));
+        for (what, m) in [
+            ("the similarity transform", t),
+            ("the inverse similarity transform", t_inv),
+        ] {
+            if (m.nrows(), m.ncols()) != (n, n) {
+                return Err(EraError::ShapeMismatch {
+                    what,
+                    expected: (n, n),
+                    found: (m.nrows(), m.ncols()),
+                });
+            }
         }
         let out = Self {
             a: t * &self.a * t_inv,

@@ -29,26 +29,29 @@ impl<'a> Record<'a> {
     /// Wraps a record after checking shapes, the sample interval and that every value is finite.
     pub fn new(dt: f64, inputs: MatRef<'a, f64>, outputs: MatRef<'a, f64>) -> Result<Self> {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(EraError::InvalidSetting(format!(
-                "the sample interval must be positive, got {dt}"
-            )));
+            return Err(EraError::Setting {
+                name: "the sample interval",
+                value: dt,
+                rule: "be positive",
+            });
         }
         if inputs.nrows() != outputs.nrows() {
-            return Err(EraError::Shape(format!(
-                "inputs have {} samples but outputs have {}",
-                inputs.nrows(),
-                outputs.nrows()
-            )));
+            return Err(EraError::LengthMismatch {
+                inputs: inputs.nrows(),
+                outputs: outputs.nrows(),
+            });
         }
         if inputs.ncols() == 0 || outputs.ncols() == 0 {
-            return Err(EraError::Shape(format!(
-                "a record needs at least one input and one output (has {} and {})",
-                inputs.ncols(),
-                outputs.ncols()
-            )));
+            return Err(EraError::NoChannels {
+                what: "a record",
+                inputs: inputs.ncols(),
+                outputs: outputs.ncols(),
+            });
         }
         if inputs.nrows() == 0 {
-            return Err(EraError::TooShort("the record has no samples".into()));
+            return Err(EraError::Empty {
+                what: "samples in the record",
+            });
         }
         check_finite("inputs", inputs)?;
         check_finite("outputs", outputs)?;

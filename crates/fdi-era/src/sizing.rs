@@ -153,9 +153,9 @@ pub fn choose_hankel(
 ) -> Result<HankelChoice> {
     let mean = match markovs {
         [] => {
-            return Err(EraError::Shape(
-                "no Markov parameters to size a Hankel matrix".into(),
-            ));
+            return Err(EraError::Empty {
+                what: "Markov parameters to size a Hankel matrix",
+            });
         }
         [one] => one.clone(),
         many => MarkovParameters::average(many)?,
@@ -186,11 +186,10 @@ pub fn choose_hankel(
         }
         _ => {
             let first = FIRST_BLOCKS.min(available.saturating_sub(1)).max(2);
-            let (alpha, beta) = balanced(first, m, r, 1).ok_or_else(|| {
-                EraError::TooShort(format!(
-                    "{} Markov parameters cannot fill a Hankel matrix",
-                    mean.len()
-                ))
+            // Only a single block over the budget leaves no split.
+            let (alpha, beta) = balanced(first, m, r, 1).ok_or(EraError::HankelBudget {
+                outputs: m,
+                inputs: r,
             })?;
             Ok(HankelChoice {
                 size: HankelSize {

@@ -113,28 +113,31 @@ fn lone_channel(outs: &[usize], ins: &[usize]) -> Option<Channel> {
 /// of the others lose signal, and the misfit and frequencies may move with them; none of that
 /// is the structure's.
 fn collapsed_channel(e: &Evidence, t: &Thresholds, channel: Channel) -> Option<(Channel, String)> {
-    let why = match channel {
-        Channel::Output(i) => {
-            let gain = *e.output_gains.get(i).filter(|g| **g < t.dead_gain)?;
-            format!(
-                "gain test: output {} collapsed (gain {:.3e}, {:.3e} standard errors) and no other \
-                 output or input left its range: one sensor is dead",
-                i + 1,
-                gain,
-                e.output_deviations[i]
-            )
-        }
-        Channel::Input(j) => {
-            let gain = *e.input_gains.get(j).filter(|g| **g < t.dead_gain)?;
-            format!(
-                "gain test: input {} collapsed (gain {:.3e}, {:.3e} standard errors) and no output \
-                 or other input left its range: one actuator is dead",
-                j + 1,
-                gain,
-                e.input_deviations[j]
-            )
-        }
+    let (gains, deviations, index, what, others, device) = match channel {
+        Channel::Output(i) => (
+            &e.output_gains,
+            &e.output_deviations,
+            i,
+            "output",
+            "no other output or input",
+            "sensor",
+        ),
+        Channel::Input(j) => (
+            &e.input_gains,
+            &e.input_deviations,
+            j,
+            "input",
+            "no output or other input",
+            "actuator",
+        ),
     };
+    let gain = *gains.get(index).filter(|g| **g < t.dead_gain)?;
+    let why = format!(
+        "gain test: {what} {} collapsed (gain {gain:.3e}, {:.3e} standard errors) and {others} \
+         left its range: one {device} is dead",
+        index + 1,
+        deviations[index]
+    );
     Some((channel, why))
 }
 

@@ -126,9 +126,9 @@ impl std::str::FromStr for StatsPreset {
         match s {
             "paper" => Ok(StatsPreset::Paper),
             "robust" => Ok(StatsPreset::Robust),
-            other => Err(OutlierError::InvalidSetting(format!(
-                "unknown statistics '{other}' (robust or paper)"
-            ))),
+            other => Err(OutlierError::UnknownPreset {
+                name: other.to_string(),
+            }),
         }
     }
 }
@@ -175,37 +175,41 @@ impl StatsParams {
     /// Checks the settings.
     pub fn check(&self) -> Result<()> {
         if !(self.excitation_variance_ratio.is_finite() && self.excitation_variance_ratio > 1.0) {
-            return Err(OutlierError::InvalidSetting(format!(
-                "excitation_variance_ratio must exceed 1, got {}",
-                self.excitation_variance_ratio
-            )));
+            return Err(OutlierError::Setting {
+                name: "excitation_variance_ratio",
+                value: self.excitation_variance_ratio,
+                rule: "exceed 1",
+            });
         }
         if !(self.excitation_false_alarm > 0.0 && self.excitation_false_alarm < 1.0) {
-            return Err(OutlierError::InvalidSetting(format!(
-                "excitation_false_alarm must lie in (0, 1), got {}",
-                self.excitation_false_alarm
-            )));
+            return Err(OutlierError::Setting {
+                name: "excitation_false_alarm",
+                value: self.excitation_false_alarm,
+                rule: "lie in (0, 1)",
+            });
         }
         if !(0.0 < self.unexcited_fraction
             && self.unexcited_fraction < self.excited_fraction
             && self.excited_fraction <= 1.0)
         {
-            return Err(OutlierError::InvalidSetting(format!(
-                "need 0 < unexcited_fraction < excited_fraction <= 1, got {} and {}",
-                self.unexcited_fraction, self.excited_fraction
-            )));
+            return Err(OutlierError::FractionOrder {
+                unexcited: self.unexcited_fraction,
+                excited: self.excited_fraction,
+            });
         }
         if !(self.shift_scatter.is_finite() && self.shift_scatter > 0.0) {
-            return Err(OutlierError::InvalidSetting(format!(
-                "shift_scatter must be positive, got {}",
-                self.shift_scatter
-            )));
+            return Err(OutlierError::Setting {
+                name: "shift_scatter",
+                value: self.shift_scatter,
+                rule: "be positive",
+            });
         }
         if !(0.0..=1.0).contains(&self.min_present_fraction) {
-            return Err(OutlierError::InvalidSetting(format!(
-                "min_present_fraction must lie in [0, 1], got {}",
-                self.min_present_fraction
-            )));
+            return Err(OutlierError::Setting {
+                name: "min_present_fraction",
+                value: self.min_present_fraction,
+                rule: "lie in [0, 1]",
+            });
         }
         Ok(())
     }
@@ -249,7 +253,9 @@ impl Baseline {
     pub fn fit(healthy: &[Observation], params: &StatsParams) -> Result<Self> {
         params.check()?;
         let Some(first) = healthy.first() else {
-            return Err(OutlierError::Shape("no healthy realizations".into()));
+            return Err(OutlierError::Empty {
+                what: "healthy realizations",
+            });
         };
         let shape = first.shape();
         check_shapes(healthy, shape)?;
@@ -355,7 +361,9 @@ impl Baseline {
         excitation: &[Option<f64>],
     ) -> Result<Comparison> {
         if current.is_empty() {
-            return Err(OutlierError::Shape("no current realizations".into()));
+            return Err(OutlierError::Empty {
+                what: "current realizations",
+            });
         }
         let disc = self.score(current)?;
         let h = &self.healthy;
@@ -416,15 +424,11 @@ fn check_shapes(obs: &[Observation], shape: (usize, usize, usize, usize)) -> Res
         let (n, r, m, f) = o.shape();
         let consistent = o.a.ncols() == n && o.b.nrows() == n && o.c.ncols() == n;
         if (n, r, m, f) != shape || !consistent {
-            return Err(OutlierError::Shape(format!(
-                "realization {} has {n} states, {r} inputs, {m} outputs and {f} modes; \
-                 expected {}, {}, {} and {}",
-                k + 1,
-                shape.0,
-                shape.1,
-                shape.2,
-                shape.3
-            )));
+            return Err(OutlierError::ShapeMismatch {
+                realization: k + 1,
+                expected: shape,
+                found: (n, r, m, f),
+            });
         }
         if !(o.a.is_all_finite()
             && o.b.is_all_finite()

@@ -64,10 +64,12 @@ impl SlotModel {
         let n = samples.len();
         let p_all = samples.first().map_or(0, Vec::len);
         if n < 3 {
-            return Err(OutlierError::Shape(format!(
-                "{group} {}: {n} healthy values; at least 3 are needed",
-                slot + 1
-            )));
+            return Err(OutlierError::TooFewRealizations {
+                group,
+                slot: slot + 1,
+                count: n,
+                needed: 3,
+            });
         }
         let mean_all: Vec<f64> = (0..p_all)
             .map(|j| samples.iter().map(|s| s[j]).sum::<f64>() / n as f64)
@@ -122,17 +124,7 @@ impl SlotModel {
             shrinkage,
             count: n,
         };
-        // The leave-one-out downdate needs M = (1-d)(N-1)/(N-2) S + d diag(S) factored.
-        let loo = if n > 3 {
-            let scale = (1.0 - shrinkage) * (n - 1) as f64 / (n - 2) as f64;
-            let mut m = scale * &s;
-            for j in 0..p {
-                m[(j, j)] = scale * s[(j, j)] + shrinkage * s[(j, j)];
-            }
-            cholesky(&m).map(|f| (f, (1.0 - shrinkage) * n as f64 / ((n - 1) * (n - 2)) as f64))
-        } else {
-            None
-        };
+        let loo = leave_one_out_factor(&s, shrinkage, n);
         Ok((model, Fitted { centred: xc, loo }))
     }
 
@@ -193,6 +185,21 @@ fn forward_norm_sq(l: &Mat<f64>, u: &[f64]) -> f64 {
         total += z[i] * z[i];
     }
     total
+}
+
+/// What the leave-one-out downdate of `n` realizations with sample covariance `s` and
+/// shrinkage `shrinkage` needs: the factor of M = (1-d)(N-1)/(N-2) S + d diag(S), and its
+/// scale. `None` for three realizations or fewer, or when M is singular.
+fn leave_one_out_factor(s: &Mat<f64>, shrinkage: f64, n: usize) -> Option<(Mat<f64>, f64)> {
+    if n <= 3 {
+        return None;
+    }
+    let scale = (1.0 - shrinkage) * (n - 1) as f64 / (n - 2) as f64;
+    let mut m = scale * s;
+    for j in 0..s.nrows() {
+        m[(j, j)] = scale * s[(j, j)] + shrinkage * s[(j, j)];
+    }
+    cholesky(&m).map(|f| (f, (1.0 - shrinkage) * n as f64 / ((n - 1) * (n - 2)) as f64))
 }
 
 /// The lower Cholesky factor, or `None` when the matrix is not numerically positive definite
@@ -317,8 +324,15 @@ mod tests {
             .err()
             .unwrap();
         assert!(
-            err.to_string()
-                .contains("C row 3 is singular (6 variables from 4"),
+            matches!(
+                err,
+                OutlierError::SingularCovariance {
+                    group: "C row",
+                    slot: 3,
+                    variables: 6,
+                    realizations: 4
+                }
+            ),
             "{err}"
         );
         let (model, _) =

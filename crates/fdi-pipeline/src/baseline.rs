@@ -4,7 +4,7 @@ use faer::Mat;
 use fdi_era::Realization;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{PipelineError, Result};
+use crate::error::{BaselinePart, PipelineError, Result};
 use crate::gains::GainBaseline;
 use crate::sizes::Sizes;
 use crate::{BASELINE_FORMAT_VERSION, PipelineConfig};
@@ -58,7 +58,7 @@ impl Baseline {
     /// or hand-edited file gives an error here rather than nonsense later.
     pub fn check(&self) -> Result<()> {
         self.check_consistent()
-            .map_err(|m| PipelineError::Mismatch(format!("inconsistent baseline: {m}")))?;
+            .map_err(|(part, detail)| PipelineError::InconsistentBaseline { part, detail })?;
         self.statistics.params.check()?;
         Ok(())
     }
@@ -66,20 +66,29 @@ impl Baseline {
     /// The first inconsistency among the stored fields, unprefixed; always checked in the same
     /// order (format, reference, slot models, summary shapes, gains, summary values) so that
     /// one file always gives one message.
-    fn check_consistent(&self) -> std::result::Result<(), String> {
+    fn check_consistent(&self) -> std::result::Result<(), (BaselinePart, String)> {
+        let at = |part| move |detail| (part, detail);
         if self.format_version != BASELINE_FORMAT_VERSION {
-            return Err(format!(
-                "format version {}, this program reads version {}",
-                self.format_version, BASELINE_FORMAT_VERSION
+            return Err((
+                BaselinePart::Format,
+                format!(
+                    "format version {}, this program reads version {}",
+                    self.format_version, BASELINE_FORMAT_VERSION
+                ),
             ));
         }
-        self.check_reference()?;
-        self.check_slot_models()?;
-        self.check_summary_shapes()?;
+        self.check_reference()
+            .map_err(at(BaselinePart::Reference))?;
+        self.check_slot_models()
+            .map_err(at(BaselinePart::SlotModels))?;
+        self.check_summary_shapes()
+            .map_err(at(BaselinePart::Shapes))?;
         self.gains
-            .check(self.outputs, self.inputs, self.sizes.markov_count())?;
-        self.check_summaries_finite()?;
-        self.check_ranges()
+            .check(self.outputs, self.inputs, self.sizes.markov_count())
+            .map_err(at(BaselinePart::Gains))?;
+        self.check_summaries_finite()
+            .map_err(at(BaselinePart::Values))?;
+        self.check_ranges().map_err(at(BaselinePart::Ranges))
     }
 
     /// Values that are finite but impossible: fewer than 3 realizations, a frequency that is

@@ -6,7 +6,7 @@ use fdi_expert::{Rules, Thresholds};
 use fdi_outlier::StatsParams;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{PipelineError, Result};
+use crate::error::{PipelineError, Result, SettingProblem};
 
 /// The most noisy copies of one test (`--augment`).
 pub const MAX_COPIES: usize = 1000;
@@ -154,61 +154,32 @@ impl PipelineConfig {
     /// Checks every range and cross-condition; the thresholds come back checked.
     fn checked(self) -> Result<Self> {
         let id = &self.identification;
-        if id.alpha == Some(0) || id.beta == Some(0) || id.stride == Some(0) {
-            return Err(PipelineError::Config(
-                "alpha, beta and stride must be at least 1".into(),
-            ));
-        }
+        let at_least = |key, min, found: Option<usize>| match found {
+            Some(found) if found < min => Err(setting(key, SettingProblem::AtLeast { min, found })),
+            _ => Ok(()),
+        };
+        at_least("alpha", 1, id.alpha)?;
+        at_least("beta", 1, id.beta)?;
+        at_least("stride", 1, id.stride)?;
         if id.alpha.is_none() && (id.beta.is_some() || id.stride.is_some()) {
-            return Err(PipelineError::Config(
-                "beta and stride need alpha; give alpha (and beta) to fix the Hankel size, or \
-                 none of them to choose it from the data"
-                    .into(),
+            return Err(setting(
+                "beta and stride",
+                SettingProblem::Needs {
+                    other: "alpha",
+                    hint: "give alpha (and beta) to fix the Hankel size, or none of them to \
+                           choose it from the data",
+                },
             ));
         }
-        if id.order == Some(0) {
-            return Err(PipelineError::Config(
-                "the model order must be at least 1".into(),
-            ));
-        }
+        at_least("order", 1, id.order)?;
         let prep = &self.preparation;
-        if prep.decimation == Some(0) {
-            return Err(PipelineError::Config(
-                "decimation must be at least 1".into(),
-            ));
-        }
-        if prep.segments == 0 {
-            return Err(PipelineError::Config("segments must be at least 1".into()));
-        }
-        if prep.augment > 0 && !(prep.augment_noise.is_finite() && prep.augment_noise > 0.0) {
-            return Err(PipelineError::Config(format!(
-                "noisy copies need a positive noise level, got {}",
-                prep.augment_noise
-            )));
-        }
-        if prep.augment > MAX_COPIES {
-            return Err(PipelineError::Config(format!(
-                "{} noisy copies of each test asked; at most {MAX_COPIES}: the scatter of the \
-                 statistics settles long before, and each copy holds a whole record in memory",
-                prep.augment
-            )));
-        }
-        if prep.augment_noise > MAX_COPY_NOISE {
-            return Err(PipelineError::Config(format!(
-                "copy noise level {} is above {MAX_COPY_NOISE} (noise as large as the response \
-                 itself leaves nothing to identify)",
-                fdi_vocab::Number(prep.augment_noise)
-            )));
-        }
-        if !(prep.augment_noise.is_finite() && prep.augment_noise >= 0.0) {
-            return Err(PipelineError::Config(format!(
-                "the copy noise level must be non-negative, got {}",
-                prep.augment_noise
-            )));
-        }
+        at_least("decimation", 1, prep.decimation)?;
+        at_least("segments", 1, Some(prep.segments))?;
+        check_copies(prep)?;
         if self.reference == ReferenceChoice::Test(0) {
-            return Err(PipelineError::Config(
-                "reference tests are numbered from 1".into(),
+            return Err(setting(
+                "reference",
+                SettingProblem::AtLeast { min: 1, found: 0 },
             ));
         }
         self.okid(id.observer_order, 1)?;
@@ -276,4 +247,47 @@ impl crate::Pipeline {
             config: config.checked()?,
         })
     }
+}
+
+fn setting(key: &'static str, problem: SettingProblem) -> PipelineError {
+    PipelineError::Setting { key, problem }
+}
+
+/// Noisy copies: at most [`MAX_COPIES`], with a noise level in (0, [`MAX_COPY_NOISE`]].
+fn check_copies(prep: &Preparation) -> Result<()> {
+    let noise = prep.augment_noise;
+    if !(noise.is_finite() && noise >= 0.0) {
+        return Err(setting(
+            "augment_noise",
+            SettingProblem::Negative { found: noise },
+        ));
+    }
+    if prep.augment > 0 && noise <= 0.0 {
+        return Err(setting(
+            "augment_noise",
+            SettingProblem::NotPositive { found: noise },
+        ));
+    }
+    if prep.augment > MAX_COPIES {
+        return Err(setting(
+            "augment",
+            SettingProblem::AtMost {
+                max: MAX_COPIES,
+                found: prep.augment,
+                why: "the scatter of the statistics settles long before, and each copy holds a \
+                      whole record in memory",
+            },
+        ));
+    }
+    if noise > MAX_COPY_NOISE {
+        return Err(setting(
+            "augment_noise",
+            SettingProblem::Above {
+                limit: MAX_COPY_NOISE,
+                found: noise,
+                why: "noise as large as the response itself leaves nothing to identify",
+            },
+        ));
+    }
+    Ok(())
 }

@@ -308,9 +308,7 @@ impl GainBaseline {
     pub fn fit(healthy: &[&MarkovParameters], band: Band) -> Result<Self> {
         let n = healthy.len();
         if n < 2 {
-            return Err(PipelineError::Mismatch(
-                "the gain scatter needs at least two healthy tests".into(),
-            ));
+            return Err(PipelineError::TooFewForGains { found: n });
         }
         let owned: Vec<MarkovParameters> = healthy.iter().map(|m| (*m).clone()).collect();
         let mean = MarkovParameters::average(&owned)?;

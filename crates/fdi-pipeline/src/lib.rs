@@ -63,7 +63,7 @@ pub use config::{
     IdentificationConfig, MarkovMethod, PipelineConfig, Preparation, ReferenceChoice,
 };
 pub use decimation::decimation;
-pub use error::{PipelineError, Result};
+pub use error::{BaselinePart, PipelineError, RecordProblem, Result, SettingProblem};
 pub use fdi_data::{Columns, CsvDirectory, RecordSource, TestRecord, read_test};
 pub use noise::{NOISE_MARGIN, OrderRule};
 pub use reduce::Side;

@@ -7,7 +7,7 @@ use fdi_era::{Era, HankelSize, OrderSelection, Realization};
 use fdi_outlier::Observation;
 use rayon::prelude::*;
 
-use crate::error::{PipelineError, Result};
+use crate::error::{PipelineError, RecordProblem, Result};
 use crate::reduce::{Reduced, Side, in_order};
 use crate::{Pipeline, Progress};
 
@@ -69,12 +69,12 @@ impl Pipeline {
                         progress.advance();
                         return Ok(None);
                     }
-                    Err(e) => return Err(record_error(which, &reduced[k], &e)),
+                    Err(e) => return Err(record_error(which, &reduced[k], e)),
                 };
                 let modes = aligned
                     .realization
                     .modes()
-                    .map_err(|e| record_error(which, &reduced[k], &e))?;
+                    .map_err(|e| record_error(which, &reduced[k], e))?;
                 let observation = Observation::from_realization(
                     &aligned.realization,
                     &modes,
@@ -104,7 +104,7 @@ fn realize_all(
         .map(|r| {
             let realization = era
                 .realize(&r.markov)
-                .map_err(|e| record_error(which, r, &e));
+                .map_err(|e| record_error(which, r, e));
             progress.advance();
             realization
         })
@@ -114,11 +114,11 @@ fn realize_all(
 }
 
 /// The error of one test, named by its label so that the user can find it.
-fn record_error(which: Side, test: &Reduced, e: &dyn std::fmt::Display) -> PipelineError {
+fn record_error(which: Side, test: &Reduced, problem: impl Into<RecordProblem>) -> PipelineError {
     PipelineError::Record {
         side: which,
         name: test.label.clone(),
-        message: e.to_string(),
+        problem: problem.into(),
     }
 }
 
@@ -136,11 +136,7 @@ fn without_unaligned(
         .map(|(_, r)| r.label.as_str())
         .collect();
     if unaligned.len() == out.len() {
-        return Err(PipelineError::Mismatch(format!(
-            "no {} realization can be brought into the reference's coordinates (every \
-             similarity transform is singular)",
-            which
-        )));
+        return Err(PipelineError::NoneAligned { side: which });
     }
     let mut warnings: Vec<String> = (!unaligned.is_empty())
         .then(|| {

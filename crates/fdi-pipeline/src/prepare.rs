@@ -17,13 +17,14 @@ pub fn expand(
     copies: usize,
     level: f64,
     seed: u64,
-) -> Result<Vec<TestRecord>, String> {
+) -> Result<Vec<TestRecord>, crate::RecordProblem> {
     let n = test.inputs.nrows();
     let length = n / segments.max(1);
     if length < 2 {
-        return Err(format!(
-            "{n} samples cannot be cut into {segments} segments of at least 2 samples"
-        ));
+        return Err(crate::RecordProblem::TooShortToCut {
+            samples: n,
+            segments,
+        });
     }
     let mut out = Vec::with_capacity(segments * copies.max(1));
     for s in 0..segments {

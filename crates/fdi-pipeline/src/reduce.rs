@@ -6,13 +6,10 @@ use fdi_data::TestRecord;
 use fdi_era::{DroppedChannels, MarkovParameters, Okid, Record};
 use rayon::prelude::*;
 
-use crate::error::{PipelineError, Result};
+use crate::error::{PipelineError, RecordProblem, Result};
 use crate::evidence::input_autocorrelation;
 use crate::sizes::Sizes;
 use crate::{Pipeline, Progress, RecordSource, prepare};
-
-/// Appended to a constant-channel error in healthy data, where no fallback applies.
-pub(crate) const HEALTHY_CHANNELS: &str = "; a baseline needs every channel working";
 
 /// The set a test belongs to: the healthy baseline or the current state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -143,10 +140,10 @@ impl Pipeline {
         method: &Method<'_>,
     ) -> Result<Vec<Reduced>> {
         let which = method.which;
-        let fail = |name: String, message: String| PipelineError::Record {
+        let fail = |name: String, problem: RecordProblem| PipelineError::Record {
             side: which,
             name,
-            message,
+            problem,
         };
         let test = source.load(k)?;
         if let Some(expected) = &method.expected {
@@ -215,16 +212,15 @@ impl Pipeline {
 fn glitches(
     test: &TestRecord,
     method: &Method<'_>,
-) -> std::result::Result<Vec<fdi_data::Glitch>, String> {
+) -> std::result::Result<Vec<fdi_data::Glitch>, RecordProblem> {
     if method.okid.is_none() {
         return Ok(Vec::new());
     }
     let found = test.gross_outliers();
     match found.first() {
-        Some(g) if method.which == Side::Healthy => Err(format!(
-            "{g}: a recording fault (a glitch); repair or remove the sample, since a healthy \
-             test defines what normal is"
-        )),
+        Some(g) if method.which == Side::Healthy => {
+            Err(RecordProblem::HealthyGlitch { glitch: g.clone() })
+        }
         _ => Ok(found),
     }
 }
@@ -233,15 +229,15 @@ type Identified = (MarkovParameters, DroppedChannels, Option<(usize, usize)>);
 
 /// The Markov parameters of one piece: OKID (constant channels of current data given zero
 /// response) or the impulse response (stuck outputs of current data zeroed likewise).
-fn identify(piece: &TestRecord, method: &Method<'_>) -> std::result::Result<Identified, String> {
-    let record = Record::new(piece.dt, piece.inputs.as_ref(), piece.outputs.as_ref())
-        .map_err(|e| e.to_string())?;
+fn identify(
+    piece: &TestRecord,
+    method: &Method<'_>,
+) -> std::result::Result<Identified, RecordProblem> {
+    let record = Record::new(piece.dt, piece.inputs.as_ref(), piece.outputs.as_ref())?;
     let current = method.which == Side::Current;
     match method.okid {
         Some(okid) if current => {
-            let (e, dropped) = okid
-                .estimate_dropping_constant(&record)
-                .map_err(|e| e.to_string())?;
+            let (e, dropped) = okid.estimate_dropping_constant(&record)?;
             let deficient = e.deficient_rank.map(|r| (r, e.unknowns));
             Ok((e.markov, dropped, deficient))
         }
@@ -251,15 +247,16 @@ fn identify(piece: &TestRecord, method: &Method<'_>) -> std::result::Result<Iden
                 Ok((e.markov, DroppedChannels::default(), deficient))
             }
             Err(
-                e @ (fdi_era::EraError::SilentChannel { .. }
+                error @ (fdi_era::EraError::SilentChannel { .. }
                 | fdi_era::EraError::ConstantChannel { .. }),
-            ) => Err(format!("{e}{HEALTHY_CHANNELS}")),
-            Err(e) => Err(e.to_string()),
+            ) => Err(RecordProblem::HealthyChannel { error }),
+            Err(e) => Err(e.into()),
         },
         None => {
-            let m =
-                MarkovParameters::from_impulse_records(std::slice::from_ref(&record), method.count)
-                    .map_err(|e| e.to_string())?;
+            let m = MarkovParameters::from_impulse_records(
+                std::slice::from_ref(&record),
+                method.count,
+            )?;
             // As with OKID, a stuck sensor of the current data has no response (its constant
             // reading would pass for one).
             let stuck = if current {
@@ -267,7 +264,7 @@ fn identify(piece: &TestRecord, method: &Method<'_>) -> std::result::Result<Iden
             } else {
                 Vec::new()
             };
-            let m = zero_outputs(m, &stuck).map_err(|e| e.to_string())?;
+            let m = zero_outputs(m, &stuck)?;
             let dropped = DroppedChannels {
                 inputs: Vec::new(),
                 outputs: stuck,
@@ -277,15 +274,19 @@ fn identify(piece: &TestRecord, method: &Method<'_>) -> std::result::Result<Iden
     }
 }
 
-fn check_healthy_channels(test: &TestRecord, okid: bool) -> std::result::Result<(), String> {
-    let raw = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref())
-        .map_err(|e| e.to_string())?;
+/// A healthy record's channels are all alive: OKID needs every input and output, impulse
+/// records every output.
+pub(crate) fn check_healthy_channels(
+    test: &TestRecord,
+    okid: bool,
+) -> std::result::Result<(), RecordProblem> {
+    let raw = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref())?;
     let checked = if okid {
         fdi_era::check_channels(&raw)
     } else {
         fdi_era::check_outputs(&raw)
     };
-    checked.map_err(|e| format!("{e}{HEALTHY_CHANNELS}"))
+    checked.map_err(|error| RecordProblem::HealthyChannel { error })
 }
 
 /// Every piece has the first one's channels and sample interval.
@@ -293,31 +294,61 @@ fn check_consistent(out: &[Reduced], source: &dyn RecordSource, which: Side) -> 
     let Some(first) = out.first() else {
         return Ok(());
     };
+    let shape = |m: &MarkovParameters| Shape {
+        inputs: m.n_inputs(),
+        outputs: m.n_outputs(),
+        dt: m.dt(),
+    };
+    let first_shape = shape(&first.markov);
+    let first_name = source.name(first.test);
     for r in out {
-        let (a, b) = (&r.markov, &first.markov);
-        let name = source.name(r.test);
-        if a.n_inputs() != b.n_inputs() || a.n_outputs() != b.n_outputs() {
-            return Err(PipelineError::Mismatch(format!(
-                "{} {name} has {} inputs and {} outputs, {} has {} and {}",
-                which,
-                a.n_inputs(),
-                a.n_outputs(),
-                source.name(first.test),
-                b.n_inputs(),
-                b.n_outputs()
-            )));
-        }
-        if !crate::same_interval(a.dt(), b.dt()) {
-            return Err(PipelineError::Mismatch(format!(
-                "{} {name} has sample interval {} s, {} has {} s",
-                which,
-                a.dt(),
-                source.name(first.test),
-                b.dt()
-            )));
-        }
+        first_shape.check(&shape(&r.markov), which, &source.name(r.test), &first_name)?;
     }
     Ok(())
+}
+
+/// The channels and sample interval that every test of a set shares with its first.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Shape {
+    pub(crate) inputs: usize,
+    pub(crate) outputs: usize,
+    pub(crate) dt: f64,
+}
+
+impl Shape {
+    /// The shape of a record.
+    pub(crate) fn of(test: &TestRecord) -> Self {
+        Self {
+            inputs: test.inputs.ncols(),
+            outputs: test.outputs.ncols(),
+            dt: test.dt,
+        }
+    }
+
+    /// Test `name` (of shape `other`) has this shape, that of `first`.
+    pub(crate) fn check(&self, other: &Shape, side: Side, name: &str, first: &str) -> Result<()> {
+        if (other.inputs, other.outputs) != (self.inputs, self.outputs) {
+            return Err(PipelineError::ChannelsDiffer {
+                side,
+                name: name.to_string(),
+                inputs: other.inputs,
+                outputs: other.outputs,
+                first: first.to_string(),
+                first_inputs: self.inputs,
+                first_outputs: self.outputs,
+            });
+        }
+        if !crate::same_interval(other.dt, self.dt) {
+            return Err(PipelineError::IntervalsDiffer {
+                side,
+                name: name.to_string(),
+                dt: other.dt,
+                first: first.to_string(),
+                first_dt: self.dt,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// `markov` with the rows of `outputs` set to zero.

@@ -11,7 +11,7 @@ use fdi_expert::{Class, Diagnosis};
 use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{PipelineError, Result};
+use crate::error::{PipelineError, Result, SettingProblem};
 use crate::{PipelineConfig, Progress, SimulatedSource};
 
 /// The excitation of a condition; frequencies follow from the structure's band.
@@ -44,6 +44,26 @@ pub struct Condition {
 }
 
 impl Condition {
+    /// A sample rate above 2 (Nyquist) and finite, non-negative noise levels.
+    fn check(&self) -> Result<()> {
+        let setting = |key, problem| Err(PipelineError::Setting { key, problem });
+        if !(self.rate.is_finite() && self.rate > 2.0) {
+            return setting(
+                "rate",
+                SettingProblem::NotAbove {
+                    limit: 2.0,
+                    found: self.rate,
+                },
+            );
+        }
+        for (key, found) in [("noise", self.noise), ("input_noise", self.input_noise)] {
+            if !(found.is_finite() && found >= 0.0) {
+                return setting(key, SettingProblem::Negative { found });
+            }
+        }
+        Ok(())
+    }
+
     /// "white, 20x, 5 % noise", for reports.
     pub fn label(&self) -> String {
         let kind = match self.excitation {
@@ -76,7 +96,7 @@ pub struct StructureSettings {
     #[serde(default)]
     pub band_hz: Option<[f64; 2]>,
     /// Three stiffness losses at different places, in `fdi simulate` fault syntax.
-    pub losses: Vec<String>,
+    pub losses: Vec<Fault>,
     /// The conditions it is tested under.
     #[serde(rename = "condition")]
     pub conditions: Vec<Condition>,
@@ -124,28 +144,36 @@ impl RobustnessConfig {
         Ok(config)
     }
 
+    /// Counts, the record length and every condition in range (the losses were parsed with
+    /// the file).
     fn check(&self) -> Result<()> {
-        let bad = |m: String| Err(PipelineError::Config(m));
-        if self.healthy_tests < 3 || self.current_tests < 1 {
-            return bad("the matrix needs 3 healthy tests and 1 current test at least".into());
+        let setting = |key, problem| Err(PipelineError::Setting { key, problem });
+        for (key, min, found) in [
+            ("healthy_tests", 3, self.healthy_tests),
+            ("current_tests", 1, self.current_tests),
+        ] {
+            if found < min {
+                return setting(key, SettingProblem::AtLeast { min, found });
+            }
         }
-        if !(self.periods.is_finite() && self.periods > 0.0) || self.samples[0] > self.samples[1] {
-            return bad("periods must be positive and samples = [min, max]".into());
+        if !(self.periods.is_finite() && self.periods > 0.0) {
+            return setting(
+                "periods",
+                SettingProblem::NotPositive {
+                    found: self.periods,
+                },
+            );
+        }
+        if self.samples[0] > self.samples[1] {
+            let [low, high] = self.samples.map(|n| n as f64);
+            return setting("samples", SettingProblem::Reversed { low, high });
         }
         for s in &self.structures {
-            for f in &s.losses {
-                f.parse::<Fault>().map_err(|e| {
-                    PipelineError::Config(format!("structure {}: loss '{f}': {e}", s.name))
-                })?;
-            }
             for c in &s.conditions {
-                let ok = c.rate > 2.0 && c.noise >= 0.0 && c.input_noise >= 0.0;
-                if !(ok && c.rate.is_finite() && c.noise.is_finite() && c.input_noise.is_finite()) {
-                    return bad(format!(
-                        "structure {}: condition {c:?} out of range",
-                        s.name
-                    ));
-                }
+                c.check().map_err(|error| PipelineError::Within {
+                    context: format!("structure {}: condition {}", s.name, c.label()),
+                    error: Box::new(error),
+                })?;
             }
         }
         Ok(())
@@ -193,7 +221,7 @@ pub struct CaseSpec {
     /// "sensor 3 dead", "loss spring:2:scale=0.9", "healthy set 4", ...
     pub name: String,
     /// Faults of the current tests.
-    pub faults: Vec<String>,
+    pub faults: Vec<Fault>,
     /// The truth.
     pub truth: Truth,
     /// First random stream of its current tests.
@@ -209,7 +237,7 @@ pub fn cases(
 ) -> Vec<CaseSpec> {
     let faulty = config.healthy_tests as u64;
     let mut out = Vec::new();
-    let mut push = |name: String, faults: Vec<String>, truth: Truth, first_stream: u64| {
+    let mut push = |name: String, faults: Vec<Fault>, truth: Truth, first_stream: u64| {
         out.push(CaseSpec {
             name,
             faults,
@@ -220,13 +248,20 @@ pub fn cases(
     for i in 0..sensors {
         push(
             format!("sensor {} gain 0.5", i + 1),
-            vec![format!("sensor:{}:gain=0.5", i + 1)],
+            vec![Fault::SensorGain {
+                sensor: i,
+                gain: 0.5,
+                window: None,
+            }],
             Truth::Sensor(i),
             faulty,
         );
         push(
             format!("sensor {} dead", i + 1),
-            vec![format!("sensor:{}:dead", i + 1)],
+            vec![Fault::SensorDead {
+                sensor: i,
+                window: None,
+            }],
             Truth::Sensor(i),
             faulty,
         );
@@ -234,24 +269,26 @@ pub fn cases(
     for j in 0..actuators {
         push(
             format!("actuator {} dead", j + 1),
-            vec![format!("actuator:{}:dead", j + 1)],
+            vec![Fault::ActuatorDead {
+                actuator: j,
+                window: None,
+            }],
             Truth::Actuator(j),
             faulty,
         );
         push(
             format!("actuator {} gain 0.5", j + 1),
-            vec![format!("actuator:{}:gain=0.5", j + 1)],
+            vec![Fault::ActuatorGain {
+                actuator: j,
+                gain: 0.5,
+                window: None,
+            }],
             Truth::Actuator(j),
             faulty,
         );
     }
     for f in &s.losses {
-        push(
-            format!("loss {f}"),
-            vec![f.clone()],
-            Truth::Structural,
-            faulty,
-        );
+        push(format!("loss {f}"), vec![*f], Truth::Structural, faulty);
     }
     for k in 0..config.healthy_sets {
         let first = faulty + ((k + 1) * config.current_tests) as u64;
@@ -388,13 +425,7 @@ fn diagnose_case(
     tests: usize,
     progress: &dyn Progress,
 ) -> std::result::Result<(Diagnosis, String), String> {
-    let faults = case
-        .faults
-        .iter()
-        .map(|f| f.parse::<Fault>())
-        .collect::<std::result::Result<Vec<_>, _>>()
-        .map_err(|e| e.to_string())?;
-    let current = simulator(&faults).map_err(|e| e.to_string())?;
+    let current = simulator(&case.faults).map_err(|e| e.to_string())?;
     let source = SimulatedSource::new(&current, case.first_stream, tests);
     let report = pipeline
         .diagnose(baseline, &source, progress)

@@ -82,11 +82,9 @@ impl Pipeline {
             }
             ReferenceChoice::Test(k) => reduced
                 .get(k - 1)
-                .ok_or_else(|| {
-                    PipelineError::Config(format!(
-                        "reference test {k} does not exist ({} healthy tests)",
-                        reduced.len()
-                    ))
+                .ok_or(PipelineError::NoReferenceTest {
+                    test: k,
+                    tests: reduced.len(),
                 })?
                 .markov
                 .clone(),
@@ -108,11 +106,9 @@ impl Pipeline {
         let lags = spectrum_lags(sizes.hankel.span());
         let reduced = self.reduce(healthy, Side::Healthy, &sizes, None, lags, progress)?;
         if reduced.len() < 3 {
-            return Err(PipelineError::Mismatch(format!(
-                "{} healthy realizations; at least 3 are needed for statistics (more tests, \
-                 --segments or --augment)",
-                reduced.len()
-            )));
+            return Err(PipelineError::TooFewRealizations {
+                found: reduced.len(),
+            });
         }
         Ok((sizes, reduced))
     }
@@ -125,11 +121,9 @@ impl Pipeline {
         progress: &dyn Progress,
     ) -> Result<(fdi_outlier::Baseline, Vec<f64>)> {
         if observed.len() < 3 {
-            return Err(PipelineError::Mismatch(format!(
-                "only {} healthy realizations could be aligned to the reference; at least 3 are \
-                 needed for statistics",
-                observed.len()
-            )));
+            return Err(PipelineError::TooFewAligned {
+                found: observed.len(),
+            });
         }
         let (observations, conditions): (Vec<Observation>, Vec<f64>) = observed.into_iter().unzip();
         progress.start("healthy statistics", 1);
@@ -147,7 +141,9 @@ impl Pipeline {
     ) -> Result<Baseline> {
         let _seq = SequentialFaer::new();
         if healthy.is_empty() {
-            return Err(PipelineError::Mismatch("no healthy tests".into()));
+            return Err(PipelineError::NoTests {
+                side: Side::Healthy,
+            });
         }
         let (sizes, reduced) = self.reduce_healthy(healthy, progress)?;
         let first = &reduced[0].markov;
@@ -236,7 +232,9 @@ impl Pipeline {
         let _seq = SequentialFaer::new();
         baseline.check()?;
         if current.is_empty() {
-            return Err(PipelineError::Mismatch("no current tests".into()));
+            return Err(PipelineError::NoTests {
+                side: Side::Current,
+            });
         }
         let lags = baseline.input_autocorrelation.nrows() - 1;
         let expected = crate::reduce::Expected {
@@ -307,7 +305,7 @@ impl Pipeline {
             hankel_singular_values: baseline.reference.hankel_singular_values.clone(),
         };
         match report.first_non_finite() {
-            Some(field) => Err(PipelineError::NonFinite(field)),
+            Some(field) => Err(PipelineError::NonFinite { field }),
             None => Ok(report),
         }
     }

@@ -9,8 +9,8 @@ use fdi_era::{
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{PipelineError, Result};
-use crate::reduce::Side;
+use crate::error::{PipelineError, RecordProblem, Result};
+use crate::reduce::{Shape, Side};
 use crate::{MarkovMethod, Pipeline, RecordSource, prepare};
 
 /// The sizes are chosen on at most this many healthy tests, spread over the set: enough to
@@ -212,7 +212,7 @@ impl Pipeline {
                     PipelineError::Record {
                         side: Side::Healthy,
                         name: raw[0].0.clone(),
-                        message: e.to_string(),
+                        problem: e.into(),
                     }
                 })?;
                 (choice.size, Some(choice))
@@ -237,25 +237,19 @@ impl Pipeline {
             .iter()
             .map(|(name, t)| (name.clone(), crate::decimation::decimate(t, decimation)))
             .collect();
-        let fail = |k: usize, message: String| PipelineError::Record {
+        let fail = |k: usize, problem: RecordProblem| PipelineError::Record {
             side: Side::Healthy,
             name: tests[k].0.clone(),
-            message,
+            problem,
         };
         let records = tests
             .iter()
             .enumerate()
             .map(|(k, (_, t))| {
-                let rec = Record::new(t.dt, t.inputs.as_ref(), t.outputs.as_ref())
-                    .map_err(|e| fail(k, e.to_string()))?;
                 // A dead channel is named as such before any size is chosen on it.
-                let checked = if okid {
-                    fdi_era::check_channels(&rec)
-                } else {
-                    fdi_era::check_outputs(&rec)
-                };
-                checked.map_err(|e| fail(k, format!("{e}{}", crate::reduce::HEALTHY_CHANNELS)))?;
-                Ok(rec)
+                crate::reduce::check_healthy_channels(t, okid).map_err(|p| fail(k, p))?;
+                Record::new(t.dt, t.inputs.as_ref(), t.outputs.as_ref())
+                    .map_err(|e| fail(k, e.into()))
             })
             .collect::<Result<Vec<_>>>()?;
         let (observer_order, observer_scan) = match (okid, id.observer_order) {
@@ -263,8 +257,7 @@ impl Pipeline {
             (true, Some(p)) => (Some(p), None),
             (true, None) => {
                 let min = self.config.okid(None, 1)?.minimum_order(&records[0]);
-                let scan =
-                    scan_observer_order(&records, min).map_err(|e| fail(0, e.to_string()))?;
+                let scan = scan_observer_order(&records, min).map_err(|e| fail(0, e.into()))?;
                 (Some(scan.chosen), Some(scan))
             }
         };
@@ -280,11 +273,11 @@ impl Pipeline {
                     .okid(Some(p), count)?
                     .estimate(rec)
                     .map(|e| e.markov)
-                    .map_err(|e| fail(k, e.to_string())),
+                    .map_err(|e| fail(k, e.into())),
                 None => {
                     let available = impulse_span(rec).min(count);
                     MarkovParameters::from_impulse_records(std::slice::from_ref(rec), available)
-                        .map_err(|e| fail(k, e.to_string()))
+                        .map_err(|e| fail(k, e.into()))
                 }
             })
             .collect::<Vec<_>>();
@@ -322,10 +315,10 @@ impl Pipeline {
         indices
             .into_iter()
             .map(|k| {
-                let fail = |message: String| PipelineError::Record {
+                let fail = |problem: RecordProblem| PipelineError::Record {
                     side: Side::Healthy,
                     name: source.name(k),
-                    message,
+                    problem,
                 };
                 let test = source.load(k)?;
                 let pieces = prepare::expand(
@@ -337,10 +330,13 @@ impl Pipeline {
                     prep.seed,
                 )
                 .map_err(fail)?;
-                let first = pieces
-                    .into_iter()
-                    .next()
-                    .ok_or_else(|| fail("no samples".into()))?;
+                // `expand` gives a piece at least, or the error above.
+                let first = pieces.into_iter().next().ok_or_else(|| {
+                    fail(RecordProblem::TooShortToCut {
+                        samples: test.samples(),
+                        segments: prep.segments,
+                    })
+                })?;
                 Ok((source.name(k), first))
             })
             .collect()
@@ -383,22 +379,9 @@ fn check_alike(tests: &[(String, TestRecord)]) -> Result<()> {
     let Some((first_name, first)) = tests.first() else {
         return Ok(());
     };
+    let shape = Shape::of(first);
     for (name, t) in tests {
-        if (t.inputs.ncols(), t.outputs.ncols()) != (first.inputs.ncols(), first.outputs.ncols()) {
-            return Err(PipelineError::Mismatch(format!(
-                "healthy {name} has {} inputs and {} outputs, {first_name} has {} and {}",
-                t.inputs.ncols(),
-                t.outputs.ncols(),
-                first.inputs.ncols(),
-                first.outputs.ncols()
-            )));
-        }
-        if !crate::same_interval(t.dt, first.dt) {
-            return Err(PipelineError::Mismatch(format!(
-                "healthy {name} has sample interval {} s, {first_name} has {} s",
-                t.dt, first.dt
-            )));
-        }
+        shape.check(&Shape::of(t), Side::Healthy, name, first_name)?;
     }
     Ok(())
 }

@@ -13,7 +13,7 @@ use fdi_data::TestRecord;
 use fdi_structure::{Actuator, Excitation, Fault, Model, SimulationParams, Simulator, Window};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{PipelineError, Result};
+use crate::error::{PipelineError, Result, SettingProblem};
 use crate::{Baseline, PipelineConfig, Progress, RecordSource, Report, SimulatedSource};
 
 /// Simulation settings of a study.
@@ -24,8 +24,10 @@ pub struct SimulationSettings {
     pub dt: f64,
     /// Samples per test.
     pub samples: usize,
-    /// `white`, `impulse` or `impulse:J`.
-    pub excitation: String,
+    /// The commanded input, in its text form (`white`, `lowpass:F`, `sweep:F0-F1`, `impulse`
+    /// or `impulse:J`).
+    #[serde(with = "fdi_vocab::text_form")]
+    pub excitation: Excitation,
     /// Output noise level (fraction of the healthy RMS).
     pub noise: f64,
 }
@@ -51,7 +53,7 @@ pub struct SystemSettings {
     /// Only the samples in [start, end) seconds of every simulated test become the test record
     /// (the rest of the simulation sets up the initial state).
     #[serde(default)]
-    pub window: Option<[f64; 2]>,
+    pub window: Option<Window>,
 }
 
 /// One scenario: a system and the faults of its current tests.
@@ -64,7 +66,7 @@ pub struct CaseSettings {
     pub name: String,
     /// Faults of the current tests, in `fdi simulate` syntax.
     #[serde(default)]
-    pub faults: Vec<String>,
+    pub faults: Vec<Fault>,
 }
 
 /// A whole study.
@@ -98,12 +100,14 @@ impl StudyConfig {
         let text = crate::config::read_settings(path)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self::from_toml_str(&text, &dir).map_err(|e| match e {
-            PipelineError::Config(m) => PipelineError::Config(format!("{}: {m}", path.display())),
             PipelineError::Toml { error, .. } => PipelineError::Toml {
                 path: Some(path.to_path_buf()),
                 error,
             },
-            other => other,
+            other => PipelineError::Within {
+                context: path.display().to_string(),
+                error: Box::new(other),
+            },
         })
     }
 
@@ -144,19 +148,21 @@ impl StudyConfig {
     /// settings, windows, faults, pipeline settings and that every case names a system.
     pub fn check(&self) -> Result<()> {
         if self.realizations < 3 {
-            return Err(PipelineError::Config(format!(
-                "realizations is {}; the statistics need at least 3",
-                self.realizations
-            )));
+            return Err(PipelineError::Setting {
+                key: "realizations",
+                problem: SettingProblem::AtLeast {
+                    min: 3,
+                    found: self.realizations,
+                },
+            });
         }
         if self.cases.is_empty() {
-            return Err(PipelineError::Config("the study has no [[case]]".into()));
+            return Err(PipelineError::NoCases);
         }
         if let Some(sim) = &self.simulation {
-            check_simulation("[simulation]", sim)?;
+            check_simulation(sim).map_err(within("[simulation]"))?;
         }
-        crate::Pipeline::new(self.pipeline.clone())
-            .map_err(|e| PipelineError::Config(format!("[pipeline]: {e}")))?;
+        crate::Pipeline::new(self.pipeline.clone()).map_err(within("[pipeline]"))?;
         for (name, system) in &self.systems {
             self.check_system(name, system)?;
         }
@@ -166,81 +172,76 @@ impl StudyConfig {
         Ok(())
     }
 
-    /// Checks one system: its simulation settings (or the study's), a model, its actuators,
-    /// its window and its own pipeline settings.
+    /// Checks one system: its simulation settings (or the study's), a model, its actuators
+    /// and its own pipeline settings.
     fn check_system(&self, name: &str, system: &SystemSettings) -> Result<()> {
-        let bad = |m: String| Err(PipelineError::Config(m));
-        let what = format!("system '{name}'");
+        let context = format!("system '{name}'");
+        let missing = |what| PipelineError::MissingForSystem {
+            system: name.to_string(),
+            what,
+        };
         match (&system.simulation, &self.simulation) {
-            (Some(sim), _) => check_simulation(&what, sim)?,
+            (Some(sim), _) => check_simulation(sim).map_err(within(&context))?,
             (None, Some(_)) => {}
-            (None, None) => {
-                return bad(format!(
-                    "{what} has no simulation settings (and the study none)"
-                ));
-            }
+            (None, None) => return Err(missing("simulation settings")),
         }
         if system.model.is_none() && self.model.is_none() {
-            return bad(format!("{what} has no model (and the study none)"));
+            return Err(missing("model"));
         }
+        // Degrees of freedom are 1-based, and a list needs one at least.
         if let Some(dofs) = &system.actuators
             && (dofs.is_empty() || dofs.contains(&0))
         {
-            return bad(format!(
-                "{what}: actuators are 1-based degrees of freedom, at least one"
-            ));
-        }
-        if let Some([a, b]) = system.window
-            && !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a)
-        {
-            return bad(format!("{what}: window [{a}, {b}] is empty"));
+            return Err(within(&context)(PipelineError::Setting {
+                key: "actuators",
+                problem: SettingProblem::AtLeast { min: 1, found: 0 },
+            }));
         }
         if let Some(p) = &system.pipeline {
-            crate::Pipeline::new(p.clone())
-                .map_err(|e| PipelineError::Config(format!("{what}: pipeline: {e}")))?;
+            crate::Pipeline::new(p.clone()).map_err(within(&format!("{context}: pipeline")))?;
         }
         Ok(())
     }
 
-    /// Checks that a case names a known system and that its faults parse.
+    /// Checks that a case names a known system.
     fn check_case(&self, case: &CaseSettings) -> Result<()> {
         if !self.systems.contains_key(&case.system) {
-            return Err(PipelineError::Config(format!(
-                "case {} uses unknown system '{}'",
-                case.name, case.system
-            )));
-        }
-        for f in &case.faults {
-            f.parse::<Fault>().map_err(|e| {
-                PipelineError::Config(format!("case {}: fault '{f}': {e}", case.name))
-            })?;
+            return Err(PipelineError::UnknownSystem {
+                case: case.name.clone(),
+                system: case.system.clone(),
+            });
         }
         Ok(())
     }
 }
 
-/// Checks simulation settings, named `what` in the message: a positive interval, at least two
-/// samples, a usable noise level and an excitation that parses.
-fn check_simulation(what: &str, sim: &SimulationSettings) -> Result<()> {
-    let bad = |m: String| Err(PipelineError::Config(m));
+/// Wraps an error in the part of the settings it belongs to.
+fn within(context: &str) -> impl Fn(PipelineError) -> PipelineError + '_ {
+    move |error| PipelineError::Within {
+        context: context.to_string(),
+        error: Box::new(error),
+    }
+}
+
+/// Checks simulation settings: a positive interval, at least two samples and a usable noise
+/// level (the excitation was parsed with the file).
+fn check_simulation(sim: &SimulationSettings) -> Result<()> {
+    let setting = |key, problem| Err(PipelineError::Setting { key, problem });
     if !(sim.dt.is_finite() && sim.dt > 0.0) {
-        return bad(format!("{what}: dt must be positive, got {}", sim.dt));
+        return setting("dt", SettingProblem::NotPositive { found: sim.dt });
     }
     if sim.samples < 2 {
-        return bad(format!(
-            "{what}: samples must be at least 2, got {}",
-            sim.samples
-        ));
+        return setting(
+            "samples",
+            SettingProblem::AtLeast {
+                min: 2,
+                found: sim.samples,
+            },
+        );
     }
     if !(sim.noise.is_finite() && sim.noise >= 0.0) {
-        return bad(format!(
-            "{what}: noise must be finite and non-negative, got {}",
-            sim.noise
-        ));
+        return setting("noise", SettingProblem::Negative { found: sim.noise });
     }
-    sim.excitation
-        .parse::<Excitation>()
-        .map_err(|e| PipelineError::Config(format!("{what}: excitation: {e}")))?;
     Ok(())
 }
 
@@ -325,12 +326,14 @@ pub fn run(config: &StudyConfig, seed: u64, progress: &dyn Progress) -> Result<S
     let mut realizations = 0;
     let mut cases = Vec::with_capacity(config.cases.len());
     for case in &config.cases {
-        let spec = config.systems.get(&case.system).ok_or_else(|| {
-            PipelineError::Config(format!(
-                "case {} uses unknown system '{}'",
-                case.name, case.system
-            ))
-        })?;
+        let spec =
+            config
+                .systems
+                .get(&case.system)
+                .ok_or_else(|| PipelineError::UnknownSystem {
+                    case: case.name.clone(),
+                    system: case.system.clone(),
+                })?;
         if !systems.contains_key(case.system.as_str()) {
             let system = prepare(config, spec, &case.system, seed, progress)?;
             realizations += n;
@@ -339,12 +342,7 @@ pub fn run(config: &StudyConfig, seed: u64, progress: &dyn Progress) -> Result<S
         let Some(system) = systems.get(case.system.as_str()) else {
             continue;
         };
-        let faults = case
-            .faults
-            .iter()
-            .map(|s| s.parse::<Fault>())
-            .collect::<std::result::Result<Vec<_>, _>>()?;
-        let current = Simulator::new(&system.model, &faults, system.params.clone())?;
+        let current = Simulator::new(&system.model, &case.faults, system.params.clone())?;
         let source = Windowed {
             inner: SimulatedSource::new(&current, n as u64, n),
             window: system.window,
@@ -378,10 +376,9 @@ fn prepare(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<System> {
-    let missing = |what: &str| {
-        PipelineError::Config(format!(
-            "system '{name}' has no {what} (and the study none)"
-        ))
+    let missing = |what| PipelineError::MissingForSystem {
+        system: name.to_string(),
+        what,
     };
     let path = spec
         .model
@@ -401,7 +398,7 @@ fn prepare(
     let params = SimulationParams {
         dt: sim.dt,
         samples: sim.samples,
-        excitation: sim.excitation.parse::<Excitation>()?,
+        excitation: sim.excitation.clone(),
         noise_level: sim.noise,
         seed,
     };
@@ -410,15 +407,7 @@ fn prepare(
             .clone()
             .unwrap_or_else(|| config.pipeline.clone()),
     )?;
-    let window = match spec.window {
-        None => None,
-        Some([a, b]) if a >= 0.0 && b > a => Some(Window { start: a, end: b }.samples(sim.dt)),
-        Some([a, b]) => {
-            return Err(PipelineError::Config(format!(
-                "system '{name}': window [{a}, {b}] is empty"
-            )));
-        }
-    };
+    let window = spec.window.map(|w| w.samples(sim.dt));
     let healthy = Simulator::new(&model, &[], params.clone())?;
     let source = Windowed {
         inner: SimulatedSource::new(&healthy, 0, config.realizations),
@@ -443,9 +432,7 @@ fn with_point_actuators(model: &Model, dofs: &[usize]) -> Result<Model> {
         .iter()
         .map(|&d| {
             if d == 0 || d > n {
-                return Err(PipelineError::Config(format!(
-                    "actuator at dof {d}; the model has dofs 1..{n}"
-                )));
+                return Err(PipelineError::ActuatorOutside { dof: d, dofs: n });
             }
             let mut weights = vec![0.0; n];
             weights[d - 1] = 1.0;

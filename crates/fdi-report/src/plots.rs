@@ -26,10 +26,10 @@ const PALETTE: [RGBColor; 12] = [
 /// Series beyond this many get no legend entry.
 const LEGEND_LIMIT: usize = 12;
 
-fn plot_error<E: std::fmt::Debug>(figure: &str) -> impl Fn(E) -> ReportError + '_ {
+fn plot_error<E: std::fmt::Display>(figure: &str) -> impl Fn(E) -> ReportError + '_ {
     move |e| ReportError::Plot {
         figure: figure.to_string(),
-        message: format!("{e:?}"),
+        message: e.to_string(),
     }
 }
 
@@ -256,20 +256,40 @@ pub fn hankel_figure(singular_values: &[f64], order: usize) -> Result<String> {
         .filter(|v| *v > 0.0)
         .unwrap_or(1.0);
     let values: Vec<Option<f64>> = singular_values.iter().map(|v| Some(v / first)).collect();
+    single_panel(
+        (760, 420),
+        LogPanel {
+            title,
+            labels: &[format!("sigma_k / sigma_1 (order {order} marked)")],
+            series: &[values],
+            mark: order,
+            x_label: "index k",
+            y_label: "normalised singular value",
+        },
+    )
+}
+
+/// What one log panel shows.
+struct LogPanel<'a> {
+    title: &'a str,
+    labels: &'a [String],
+    series: &'a [Vec<Option<f64>>],
+    /// The trial (or index) after which a vertical line is drawn.
+    mark: usize,
+    x_label: &'a str,
+    y_label: &'a str,
+}
+
+/// A figure of one log panel, `size` pixels.
+fn single_panel(size: (u32, u32), p: LogPanel<'_>) -> Result<String> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (760, 420)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error(title))?;
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error(p.title))?;
         log_panel(
-            &root,
-            title,
-            &[format!("sigma_k / sigma_1 (order {order} marked)")],
-            &[values],
-            order,
-            "index k",
-            "normalised singular value",
+            &root, p.title, p.labels, p.series, p.mark, p.x_label, p.y_label,
         )?;
-        root.present().map_err(plot_error(title))?;
+        root.present().map_err(plot_error(p.title))?;
     }
     Ok(svg)
 }
@@ -287,20 +307,15 @@ pub fn frequency_figure(
         .map(|(h, c)| h.iter().chain(c).copied().collect())
         .collect();
     let labels: Vec<String> = (1..=series.len()).map(|i| format!("mode {i}")).collect();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (760, 480)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error(title))?;
-        log_panel(
-            &root,
+    single_panel(
+        (760, 480),
+        LogPanel {
             title,
-            &labels,
-            &series,
-            boundary,
-            "trial",
-            "frequency (Hz)",
-        )?;
-        root.present().map_err(plot_error(title))?;
-    }
-    Ok(svg)
+            labels: &labels,
+            series: &series,
+            mark: boundary,
+            x_label: "trial",
+            y_label: "frequency (Hz)",
+        },
+    )
 }

@@ -3,11 +3,11 @@
 use faer::Mat;
 
 use crate::elements::ElementsModel;
-use crate::error::{Result, StructureError};
+use crate::error::{Result, StructureError, Subject};
 use crate::frame::{Direction, FrameModel};
 use crate::model::{
-    Actuator, ActuatorSpec, Damping, DampingSpec, FrameSpec, Grounding, Model, ModelSpec, Sensor,
-    SensorSpec, Structure, StructureSpec,
+    Actuator, ActuatorSpec, Damping, DampingSpec, FrameSpec, Model, ModelSpec, Sensor, SensorSpec,
+    Structure, StructureSpec,
 };
 
 impl ModelSpec {
@@ -72,14 +72,11 @@ fn check_no_mode_lost(frequencies_hz: &[f64], stiffness: &Mat<f64>) -> Result<()
         .filter(|v| v.abs() <= 1e-10 * largest)
         .count();
     if at_zero > null {
-        return Err(StructureError::InvalidModel(format!(
-            "{} of its modes come out at 0 Hz although the stiffness matrix allows {null} \
-             rigid-body modes: masses or stiffnesses spread over so many orders of magnitude \
-             (highest mode {} Hz) that the low modes are lost to round-off; check for a unit \
-             error",
-            at_zero,
-            fdi_vocab::Number(highest)
-        )));
+        return Err(StructureError::ModesLost {
+            lost: at_zero,
+            rigid_body: null,
+            highest_hz: highest,
+        });
     }
     Ok(())
 }
@@ -96,22 +93,18 @@ fn check_frequency_range(frequencies_hz: &[f64]) -> Result<()> {
         .fold(f64::INFINITY, f64::min);
     let spread = highest / lowest;
     if !highest.is_finite() || highest > MAX_FREQUENCY_HZ {
-        return Err(StructureError::InvalidModel(format!(
-            "a natural frequency of {} Hz, above {} Hz: check the masses and stiffnesses \
-             for a unit error",
-            fdi_vocab::Number(highest),
-            fdi_vocab::Number(MAX_FREQUENCY_HZ)
-        )));
+        return Err(StructureError::FrequencyTooHigh {
+            frequency_hz: highest,
+            limit_hz: MAX_FREQUENCY_HZ,
+        });
     }
     if lowest.is_finite() && spread > MAX_FREQUENCY_SPREAD {
-        return Err(StructureError::InvalidModel(format!(
-            "natural frequencies from {} to {} Hz, a spread of {} (at most {}): no sample \
-             interval records both ends; check the masses and stiffnesses for a unit error",
-            fdi_vocab::Number(lowest),
-            fdi_vocab::Number(highest),
-            fdi_vocab::Number(spread),
-            fdi_vocab::Number(MAX_FREQUENCY_SPREAD)
-        )));
+        return Err(StructureError::FrequencySpread {
+            lowest_hz: lowest,
+            highest_hz: highest,
+            spread,
+            limit: MAX_FREQUENCY_SPREAD,
+        });
     }
     Ok(())
 }
@@ -124,18 +117,20 @@ fn build_structure(spec: StructureSpec) -> Result<Structure> {
             grounded,
         } => {
             if masses.is_empty() {
-                return Err(invalid("a chain needs at least one mass"));
+                return Err(StructureError::Needs {
+                    what: Subject::new("a chain"),
+                    needs: "at least one mass",
+                });
             }
             check_positive("mass", &masses)?;
             let expected = grounded.spring_count(masses.len());
             if springs.len() != expected {
-                return Err(invalid(format!(
-                    "a chain of {} masses grounded '{}' needs {} springs, found {}",
-                    masses.len(),
-                    grounding_name(grounded),
+                return Err(StructureError::ChainSprings {
+                    masses: masses.len(),
+                    grounded,
                     expected,
-                    springs.len()
-                )));
+                    found: springs.len(),
+                });
             }
             check_non_negative("spring", &springs)?;
             Structure::Chain {
@@ -145,14 +140,13 @@ fn build_structure(spec: StructureSpec) -> Result<Structure> {
             }
         }
         StructureSpec::Matrices { mass, stiffness } => {
-            let m = square_symmetric("mass", &mass)?;
-            let k = square_symmetric("stiffness", &stiffness)?;
+            let m = square_symmetric(Subject::new("mass"), &mass)?;
+            let k = square_symmetric(Subject::new("stiffness"), &stiffness)?;
             if m.nrows() != k.nrows() {
-                return Err(invalid(format!(
-                    "mass matrix is {0}x{0} but stiffness matrix is {1}x{1}",
-                    m.nrows(),
-                    k.nrows()
-                )));
+                return Err(StructureError::MatrixSizes {
+                    mass: m.nrows(),
+                    stiffness: k.nrows(),
+                });
             }
             Structure::Matrices {
                 mass: m,
@@ -169,34 +163,48 @@ fn build_damping(spec: DampingSpec, n_dof: usize) -> Result<Damping> {
     Ok(match spec {
         DampingSpec::Uniform(z) => {
             if !(z.is_finite() && (0.0..1.0).contains(&z)) {
-                return Err(invalid(format!(
-                    "the damping ratio is {z}; it must lie in [0, 1)"
-                )));
+                return Err(StructureError::OutOfRange {
+                    what: Subject::new("the damping ratio"),
+                    quantity: None,
+                    value: z,
+                    expected: DAMPING_RANGE,
+                });
             }
             Damping::Modal(vec![z; n_dof])
         }
         DampingSpec::Modal(ratios) => {
             if ratios.len() != n_dof {
-                return Err(invalid(format!(
-                    "modal damping needs one ratio per mode ({n_dof}), found {}",
-                    ratios.len()
-                )));
+                return Err(StructureError::DampingRatioCount {
+                    modes: n_dof,
+                    found: ratios.len(),
+                });
             }
             for (i, z) in ratios.iter().enumerate() {
                 if !(z.is_finite() && (0.0..1.0).contains(z)) {
-                    return Err(invalid(format!(
-                        "damping ratio of mode {} is {z}; it must lie in [0, 1)",
-                        i + 1
-                    )));
+                    return Err(StructureError::OutOfRange {
+                        what: Subject::numbered("mode", i + 1),
+                        quantity: Some("damping ratio"),
+                        value: *z,
+                        expected: DAMPING_RANGE,
+                    });
                 }
             }
             Damping::Modal(ratios)
         }
         DampingSpec::Rayleigh { mass, stiffness } => {
-            if !(mass.is_finite() && stiffness.is_finite() && mass >= 0.0 && stiffness >= 0.0) {
-                return Err(invalid(
-                    "Rayleigh coefficients must be finite and non-negative",
-                ));
+            let coefficients = [
+                ("mass coefficient", mass),
+                ("stiffness coefficient", stiffness),
+            ];
+            for (quantity, value) in coefficients {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(StructureError::OutOfRange {
+                        what: Subject::new("Rayleigh damping"),
+                        quantity: Some(quantity),
+                        value,
+                        expected: "finite and non-negative",
+                    });
+                }
             }
             Damping::Rayleigh { mass, stiffness }
         }
@@ -208,10 +216,7 @@ fn build_actuator(structure: &Structure, j: usize, a: ActuatorSpec) -> Result<Ac
     let name = a.name.unwrap_or_else(|| format!("u{}", j + 1));
     if let (Some(node), Some(v), None, None) = (a.node, a.vector, a.direction, a.dof) {
         if a.weights.is_some() || v.iter().any(|c| !c.is_finite()) || v.iter().all(|c| *c == 0.0) {
-            return Err(invalid(format!(
-                "actuator {}: a force vector must be finite and not zero, without weights",
-                j + 1
-            )));
+            return Err(StructureError::ForceVector { actuator: j + 1 });
         }
         let mut w = vec![0.0; n_dof];
         for (c, dir) in v.iter().zip([Direction::X, Direction::Y, Direction::Z]) {
@@ -229,10 +234,10 @@ fn build_actuator(structure: &Structure, j: usize, a: ActuatorSpec) -> Result<Ac
         (None, Some(node), Some(dir)) => Some(node_dof(structure, "actuator", j, node, dir)?),
         (None, None, None) => None,
         _ => {
-            return Err(invalid(format!(
-                "actuator {} needs `dof`, or `node` with `direction`, or `weights`",
-                j + 1
-            )));
+            return Err(StructureError::Needs {
+                what: Subject::numbered("actuator", j + 1),
+                needs: "`dof`, or `node` with `direction`, or `weights`",
+            });
         }
     };
     let weights = match (point, a.weights) {
@@ -242,15 +247,14 @@ fn build_actuator(structure: &Structure, j: usize, a: ActuatorSpec) -> Result<Ac
             w
         }
         (None, Some(w)) => {
-            check_weights("actuator", j, &w, n_dof)?;
+            check_weights(Subject::numbered("actuator", j + 1), &w, n_dof)?;
             w
         }
         _ => {
-            return Err(invalid(format!(
-                "actuator {} needs exactly one of `dof` (or `node` and `direction`) or \
-                 `weights`",
-                j + 1
-            )));
+            return Err(StructureError::Needs {
+                what: Subject::numbered("actuator", j + 1),
+                needs: "exactly one of `dof` (or `node` and `direction`) or `weights`",
+            });
         }
     };
     Ok(Actuator { name, weights })
@@ -266,7 +270,7 @@ fn build_sensor(structure: &Structure, i: usize, s: SensorSpec) -> Result<Sensor
         }
         (None, Some(node), Some(dir), None) => node_dof(structure, "sensor", i, node, dir)?,
         (None, None, None, Some(weights)) => {
-            check_weights("sensor", i, &weights, n_dof)?;
+            check_weights(Subject::numbered("sensor", i + 1), &weights, n_dof)?;
             return Ok(Sensor {
                 name,
                 weights,
@@ -274,10 +278,10 @@ fn build_sensor(structure: &Structure, i: usize, s: SensorSpec) -> Result<Sensor
             });
         }
         _ => {
-            return Err(invalid(format!(
-                "sensor {} needs exactly one of `dof`, `node` with `direction`, or `weights`",
-                i + 1
-            )));
+            return Err(StructureError::Needs {
+                what: Subject::numbered("sensor", i + 1),
+                needs: "exactly one of `dof`, `node` with `direction`, or `weights`",
+            });
         }
     };
     Ok(Sensor::point(name, dof, n_dof, s.quantity))
@@ -299,117 +303,111 @@ fn build_frame(dofs_per_node: usize, f: FrameSpec) -> Result<FrameModel> {
 /// The global DOF of `node` (1-based) in `direction` for a frame or truss.
 fn node_dof(
     structure: &Structure,
-    what: &str,
+    what: &'static str,
     index: usize,
     node: usize,
-    dir: Direction,
+    direction: Direction,
 ) -> Result<usize> {
+    let what = Subject::numbered(what, index + 1);
     let Structure::Frame(frame) = structure else {
-        return Err(invalid(format!(
-            "{what} {} is placed by node, which only frames and trusses have; use `dof`",
-            index + 1
-        )));
+        return Err(StructureError::NotAFrame { what });
     };
     if node == 0 || node > frame.nodes.len() {
-        return Err(invalid(format!(
-            "{what} {} is at node {node}; nodes are numbered 1..{}",
-            index + 1,
-            frame.nodes.len()
-        )));
+        return Err(StructureError::NodeOutOfRange {
+            what,
+            node,
+            count: frame.nodes.len(),
+        });
     }
-    frame.dof(node - 1, dir).ok_or_else(|| {
-        invalid(format!(
-            "{what} {} is at node {node} direction {dir:?}, which is supported or does not exist",
-            index + 1
-        ))
-    })
+    frame
+        .dof(node - 1, direction)
+        .ok_or(StructureError::NoSuchDof {
+            what,
+            node,
+            direction,
+        })
 }
 
-fn grounding_name(g: Grounding) -> &'static str {
-    match g {
-        Grounding::Both => "both",
-        Grounding::Left => "left",
-        Grounding::Right => "right",
-        Grounding::None => "none",
+/// The rule of every damping ratio.
+const DAMPING_RANGE: &str = "in [0, 1)";
+
+/// Every value finite and positive (`what` 1, 2, ... in order: masses).
+pub(crate) fn check_positive(what: &'static str, values: &[f64]) -> Result<()> {
+    check_each(what, values, "positive", |v| v > 0.0)
+}
+
+fn check_non_negative(what: &'static str, values: &[f64]) -> Result<()> {
+    check_each(what, values, "non-negative", |v| v >= 0.0)
+}
+
+fn check_each(
+    what: &'static str,
+    values: &[f64],
+    expected: &'static str,
+    holds: impl Fn(f64) -> bool,
+) -> Result<()> {
+    match values.iter().position(|&v| !(v.is_finite() && holds(v))) {
+        Some(i) => Err(StructureError::OutOfRange {
+            what: Subject::numbered(what, i + 1),
+            quantity: None,
+            value: values[i],
+            expected,
+        }),
+        None => Ok(()),
     }
 }
 
-pub(crate) fn invalid(msg: impl Into<String>) -> StructureError {
-    StructureError::InvalidModel(msg.into())
-}
-
-pub(crate) fn check_positive(what: &str, values: &[f64]) -> Result<()> {
-    for (i, v) in values.iter().enumerate() {
-        if !(v.is_finite() && *v > 0.0) {
-            return Err(invalid(format!(
-                "{what} {} is {v}; it must be positive",
-                i + 1
-            )));
-        }
-    }
-    Ok(())
-}
-
-fn check_non_negative(what: &str, values: &[f64]) -> Result<()> {
-    for (i, v) in values.iter().enumerate() {
-        if !(v.is_finite() && *v >= 0.0) {
-            return Err(invalid(format!(
-                "{what} {} is {v}; it must be non-negative",
-                i + 1
-            )));
-        }
-    }
-    Ok(())
-}
-
-fn check_dof(what: &str, index: usize, dof: usize, n_dof: usize) -> Result<()> {
+fn check_dof(what: &'static str, index: usize, dof: usize, n_dof: usize) -> Result<()> {
     if dof == 0 || dof > n_dof {
-        return Err(invalid(format!(
-            "{what} {} is at dof {dof}; dofs are numbered 1..{n_dof}",
-            index + 1
-        )));
+        return Err(StructureError::DofOutOfRange {
+            what: Subject::numbered(what, index + 1),
+            dof,
+            count: n_dof,
+        });
     }
     Ok(())
 }
 
 /// One finite weight per degree of freedom, not all zero (an actuator's force pattern, a
 /// sensor's combination, a rank-one element's vector).
-pub(crate) fn check_weights(what: &str, index: usize, w: &[f64], n_dof: usize) -> Result<()> {
+pub(crate) fn check_weights(what: Subject, w: &[f64], n_dof: usize) -> Result<()> {
     if w.len() != n_dof {
-        return Err(invalid(format!(
-            "{what} {} has {} weights; the model has {n_dof} degrees of freedom",
-            index + 1,
-            w.len()
-        )));
+        return Err(StructureError::WeightCount {
+            what,
+            found: w.len(),
+            dofs: n_dof,
+        });
     }
     if w.iter().any(|x| !x.is_finite()) || w.iter().all(|x| *x == 0.0) {
-        return Err(invalid(format!(
-            "{what} {} weights must be finite and not all zero",
-            index + 1
-        )));
+        return Err(StructureError::BadWeights {
+            what,
+            expected: "finite and not all zero",
+        });
     }
     Ok(())
 }
 
-pub(crate) fn square_symmetric(what: &str, rows: &[Vec<f64>]) -> Result<Mat<f64>> {
+/// The square, finite and symmetric matrix `matrix` (`mass`, `stiffness`, an element) of `rows`.
+pub(crate) fn square_symmetric(matrix: Subject, rows: &[Vec<f64>]) -> Result<Mat<f64>> {
     let n = rows.len();
     if n == 0 {
-        return Err(invalid(format!("the {what} matrix is empty")));
+        return Err(StructureError::EmptyMatrix { matrix });
     }
     for (i, r) in rows.iter().enumerate() {
         if r.len() != n {
-            return Err(invalid(format!(
-                "the {what} matrix has {n} rows but row {} has {} entries",
-                i + 1,
-                r.len()
-            )));
+            return Err(StructureError::RaggedMatrix {
+                matrix,
+                rows: n,
+                row: i + 1,
+                entries: r.len(),
+            });
         }
         if let Some(j) = r.iter().position(|x| !x.is_finite()) {
-            return Err(invalid(format!(
-                "the {what} matrix entry ({}, {}) is not finite",
-                i + 1,
-                j + 1
-            )));
+            return Err(StructureError::NonFiniteEntry {
+                matrix,
+                row: i + 1,
+                col: j + 1,
+            });
         }
     }
     let m = Mat::from_fn(n, n, |i, j| rows[i][j]);
@@ -417,15 +415,13 @@ pub(crate) fn square_symmetric(what: &str, rows: &[Vec<f64>]) -> Result<Mat<f64>
     for i in 0..n {
         for j in 0..i {
             if (m[(i, j)] - m[(j, i)]).abs() > 1e-12 * scale {
-                return Err(invalid(format!(
-                    "the {what} matrix is not symmetric: entry ({}, {}) = {} but ({}, {}) = {}",
-                    i + 1,
-                    j + 1,
-                    m[(i, j)],
-                    j + 1,
-                    i + 1,
-                    m[(j, i)]
-                )));
+                return Err(StructureError::Asymmetric {
+                    matrix,
+                    row: i + 1,
+                    col: j + 1,
+                    value: m[(i, j)],
+                    mirror: m[(j, i)],
+                });
             }
         }
     }

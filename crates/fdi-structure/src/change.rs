@@ -2,9 +2,8 @@
 
 use faer::Mat;
 
-use crate::build::invalid;
 use crate::elements::ElementsModel;
-use crate::error::{Result, StructureError};
+use crate::error::{Result, StructureError, Subject};
 use crate::frame::FrameModel;
 use crate::model::Structure;
 
@@ -79,9 +78,9 @@ impl StructuralChange {
                 range("spring", index, springs.len())?;
                 springs[index] *= scale;
             }
-            StructuralChange::Element { .. } => return Err(no_elements()),
+            StructuralChange::Element { .. } => return Err(lacks(CHAIN, "elements")),
             StructuralChange::MassEntry { .. } | StructuralChange::StiffnessEntry { .. } => {
-                return Err(no_entries());
+                return Err(lacks(CHAIN, "matrix entries"));
             }
         }
         Ok(())
@@ -95,9 +94,11 @@ impl StructuralChange {
                 mass[(index, index)] *= scale;
             }
             StructuralChange::Spring { .. } => {
-                return Err(invalid(
-                    "a matrix model has no springs: scale a stiffness entry instead",
-                ));
+                return Err(StructureError::InapplicableChange {
+                    structure: "the matrix model",
+                    lacks: "springs",
+                    instead: "a stiffness entry",
+                });
             }
             StructuralChange::MassEntry { row, col, scale } => {
                 check_scale(scale, true)?;
@@ -107,7 +108,13 @@ impl StructuralChange {
                 check_scale(scale, false)?;
                 scale_entry(stiffness, "stiffness", row, col, scale)?;
             }
-            StructuralChange::Element { .. } => return Err(no_elements()),
+            StructuralChange::Element { .. } => {
+                return Err(StructureError::InapplicableChange {
+                    structure: "the matrix model",
+                    lacks: "elements",
+                    instead: "a mass or stiffness entry",
+                });
+            }
         }
         Ok(())
     }
@@ -124,13 +131,10 @@ impl StructuralChange {
                 range("spring", index, f.springs.len())?;
                 f.springs[index].1 *= scale;
             }
-            StructuralChange::Mass { .. } | StructuralChange::Spring { .. } => {
-                return Err(invalid(
-                    "a frame or truss has elements, not masses and springs: scale an element",
-                ));
-            }
+            StructuralChange::Mass { .. } => return Err(lacks(FRAME, "masses")),
+            StructuralChange::Spring { .. } => return Err(lacks(FRAME, "support springs")),
             StructuralChange::MassEntry { .. } | StructuralChange::StiffnessEntry { .. } => {
-                return Err(no_entries());
+                return Err(lacks(FRAME, "matrix entries"));
             }
         }
         Ok(())
@@ -152,11 +156,9 @@ impl StructuralChange {
                 check_scale(scale, true)?;
                 scale_entry(&mut e.mass, "mass", row, col, scale)?;
             }
-            StructuralChange::Spring { .. } | StructuralChange::StiffnessEntry { .. } => {
-                return Err(invalid(
-                    "an elements model has stiffness elements, not springs or stiffness \
-                     entries: scale an element",
-                ));
+            StructuralChange::Spring { .. } => return Err(lacks(ELEMENTS, "springs")),
+            StructuralChange::StiffnessEntry { .. } => {
+                return Err(lacks(ELEMENTS, "stiffness entries"));
             }
         }
         Ok(())
@@ -165,10 +167,16 @@ impl StructuralChange {
 
 fn check_scale(scale: f64, positive: bool) -> Result<()> {
     if !scale.is_finite() || scale < 0.0 || (positive && scale == 0.0) {
-        Err(invalid(format!(
-            "scale factor {scale} must be finite and {}",
-            if positive { "positive" } else { "non-negative" }
-        )))
+        Err(StructureError::OutOfRange {
+            what: Subject::new("the scale factor"),
+            quantity: None,
+            value: scale,
+            expected: if positive {
+                "finite and positive"
+            } else {
+                "finite and non-negative"
+            },
+        })
     } else {
         Ok(())
     }
@@ -202,10 +210,19 @@ fn scale_entry(m: &mut Mat<f64>, what: &str, row: usize, col: usize, scale: f64)
     Ok(())
 }
 
-fn no_elements() -> StructureError {
-    invalid("only frames, trusses and elements models have elements")
-}
+const CHAIN: &str = "the chain";
+const FRAME: &str = "the frame or truss";
+const ELEMENTS: &str = "the elements model";
 
-fn no_entries() -> StructureError {
-    invalid("matrix entries can be scaled only in a matrix model; scale a mass or spring")
+/// The change scales something `structure` lacks; the error says what to scale instead.
+fn lacks(structure: &'static str, lacks: &'static str) -> StructureError {
+    let instead = match structure {
+        CHAIN => "a mass or spring",
+        _ => "an element",
+    };
+    StructureError::InapplicableChange {
+        structure,
+        lacks,
+        instead,
+    }
 }

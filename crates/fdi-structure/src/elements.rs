@@ -10,8 +10,8 @@
 use faer::{Mat, Side};
 use serde::{Deserialize, Serialize};
 
-use crate::build::{check_positive, check_weights, invalid, square_symmetric};
-use crate::error::Result;
+use crate::build::{check_positive, check_weights, square_symmetric};
+use crate::error::{Result, StructureError, Subject};
 
 /// The structure of an elements model, before validation.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -77,23 +77,23 @@ impl ElementsModel {
     /// symmetric positive semi-definite element matrices).
     pub fn new(spec: ElementsSpec) -> Result<Self> {
         let mass = match (spec.mass, spec.masses) {
-            (Some(rows), None) => square_symmetric("mass", &rows)?,
+            (Some(rows), None) => square_symmetric(Subject::new("mass"), &rows)?,
             (None, Some(m)) => {
                 if m.is_empty() {
-                    return Err(invalid("an elements model needs at least one mass"));
+                    return Err(needs(MODEL, "at least one mass"));
                 }
                 check_positive("mass", &m)?;
                 Mat::from_fn(m.len(), m.len(), |i, j| if i == j { m[i] } else { 0.0 })
             }
             _ => {
-                return Err(invalid(
-                    "an elements model needs exactly one of `mass` (a matrix) or `masses` (its \
-                     diagonal)",
+                return Err(needs(
+                    MODEL,
+                    "exactly one of `mass` (a matrix) or `masses` (its diagonal)",
                 ));
             }
         };
         if spec.elements.is_empty() {
-            return Err(invalid("an elements model needs at least one element"));
+            return Err(needs(MODEL, "at least one element"));
         }
         let n = mass.nrows();
         let elements = spec
@@ -122,19 +122,24 @@ impl ElementsModel {
 
 /// Element `k` (0-based) of a model with `n` degrees of freedom.
 fn element(k: usize, spec: StiffnessElementSpec, n: usize) -> Result<StiffnessElement> {
-    let label = match &spec.name {
-        Some(name) => format!("element {} ('{name}')", k + 1),
-        None => format!("element {}", k + 1),
-    };
+    let label = Subject::numbered("element", k + 1).named(spec.name.clone());
     let stiffness = match (spec.stiffness, &spec.matrix) {
         (Some(s), _) => s,
         (None, Some(_)) => 1.0,
-        (None, None) => return Err(invalid(format!("{label} needs a `stiffness`"))),
+        (None, None) => {
+            return Err(StructureError::Needs {
+                what: label,
+                needs: "a `stiffness`",
+            });
+        }
     };
     if !(stiffness.is_finite() && stiffness > 0.0) {
-        return Err(invalid(format!(
-            "{label} has stiffness {stiffness}; it must be positive"
-        )));
+        return Err(StructureError::OutOfRange {
+            what: label,
+            quantity: Some("stiffness"),
+            value: stiffness,
+            expected: "positive",
+        });
     }
     let (dofs, matrix) = match (spec.dofs, spec.weights, spec.matrix) {
         (Some(dofs), None, None) => {
@@ -142,29 +147,28 @@ fn element(k: usize, spec: StiffnessElementSpec, n: usize) -> Result<StiffnessEl
             let matrix = match dofs.len() {
                 1 => Mat::from_fn(1, 1, |_, _| 1.0),
                 2 => Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { -1.0 }),
-                count => {
-                    return Err(invalid(format!(
-                        "{label} lists {count} dofs without a `matrix`: a spring joins one dof \
-                         to ground or two dofs"
-                    )));
-                }
+                count => return Err(StructureError::SpringDofs { what: label, count }),
             };
             (dofs, matrix)
         }
         (None, Some(w), None) => {
-            check_weights("element", k, &w, n)?;
+            check_weights(label.clone(), &w, n)?;
             let dofs: Vec<usize> = (0..n).filter(|&i| w[i] != 0.0).collect();
             let matrix = Mat::from_fn(dofs.len(), dofs.len(), |a, b| w[dofs[a]] * w[dofs[b]]);
             (dofs, matrix)
         }
         (Some(dofs), None, Some(rows)) => {
             let dofs = element_dofs(&label, &dofs, n)?;
-            (dofs.clone(), element_matrix(&label, &rows, dofs.len())?)
+            (
+                dofs.clone(),
+                element_matrix(label.clone(), &rows, dofs.len())?,
+            )
         }
         _ => {
-            return Err(invalid(format!(
-                "{label} needs exactly one of `dofs`, `weights`, or `dofs` with `matrix`"
-            )));
+            return Err(StructureError::Needs {
+                what: label,
+                needs: "exactly one of `dofs`, `weights`, or `dofs` with `matrix`",
+            });
         }
     };
     Ok(StiffnessElement {
@@ -176,48 +180,68 @@ fn element(k: usize, spec: StiffnessElementSpec, n: usize) -> Result<StiffnessEl
 }
 
 /// 1-based dofs to 0-based, each in range and none repeated.
-fn element_dofs(label: &str, dofs: &[usize], n: usize) -> Result<Vec<usize>> {
+fn element_dofs(label: &Subject, dofs: &[usize], n: usize) -> Result<Vec<usize>> {
     if dofs.is_empty() {
-        return Err(invalid(format!("{label} lists no dofs")));
+        return Err(StructureError::Needs {
+            what: label.clone(),
+            needs: "at least one dof in `dofs`",
+        });
     }
-    for (i, &d) in dofs.iter().enumerate() {
-        if d == 0 || d > n {
-            return Err(invalid(format!(
-                "{label} is at dof {d}; dofs are numbered 1..{n}"
-            )));
+    for (i, &dof) in dofs.iter().enumerate() {
+        if dof == 0 || dof > n {
+            return Err(StructureError::DofOutOfRange {
+                what: label.clone(),
+                dof,
+                count: n,
+            });
         }
-        if dofs[..i].contains(&d) {
-            return Err(invalid(format!("{label} lists dof {d} twice")));
+        if dofs[..i].contains(&dof) {
+            return Err(StructureError::RepeatedDof {
+                what: label.clone(),
+                dof,
+            });
         }
     }
     Ok(dofs.iter().map(|d| d - 1).collect())
 }
 
 /// A symmetric positive semi-definite `size` x `size` element matrix, made exactly symmetric.
-fn element_matrix(label: &str, rows: &[Vec<f64>], size: usize) -> Result<Mat<f64>> {
+fn element_matrix(label: Subject, rows: &[Vec<f64>], size: usize) -> Result<Mat<f64>> {
     if rows.len() != size {
-        return Err(invalid(format!(
-            "{label} has {size} dofs but its matrix has {} rows",
-            rows.len()
-        )));
+        return Err(StructureError::ElementMatrixSize {
+            what: label,
+            dofs: size,
+            rows: rows.len(),
+        });
     }
-    let m = square_symmetric(label, rows)?;
+    let m = square_symmetric(label.clone(), rows)?;
     let m = Mat::from_fn(size, size, |i, j| 0.5 * (m[(i, j)] + m[(j, i)]));
-    let eig = m.self_adjoint_eigenvalues(Side::Lower).map_err(|_| {
-        invalid(format!(
-            "the eigenvalues of the {label} matrix did not converge"
-        ))
-    })?;
+    let eig =
+        m.self_adjoint_eigenvalues(Side::Lower)
+            .map_err(|_| StructureError::Decomposition {
+                operation: "the eigenvalues of an element matrix",
+            })?;
     let largest = eig.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     if largest == 0.0 {
-        return Err(invalid(format!("the {label} matrix is zero")));
+        return Err(StructureError::ZeroMatrix { matrix: label });
     }
     let most_negative = eig.iter().fold(f64::INFINITY, |a, &b| a.min(b));
     // Relative to the largest eigenvalue: rounding in the user's numbers is not indefiniteness.
     if most_negative < -1e-10 * largest {
-        return Err(invalid(format!(
-            "the {label} matrix is not positive semi-definite (eigenvalue {most_negative:e})"
-        )));
+        return Err(StructureError::NotSemiDefinite {
+            matrix: label,
+            eigenvalue: most_negative,
+        });
     }
     Ok(m)
+}
+
+/// The subject of the errors of the model as a whole.
+const MODEL: &str = "an elements model";
+
+fn needs(what: &'static str, needs: &'static str) -> StructureError {
+    StructureError::Needs {
+        what: Subject::new(what),
+        needs,
+    }
 }

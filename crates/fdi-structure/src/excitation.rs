@@ -16,6 +16,7 @@
 //! Each stage only appends draws, so adding one never changes the draws of the stages before.
 
 use std::f64::consts::PI;
+use std::fmt;
 use std::str::FromStr;
 
 use faer::Mat;
@@ -56,6 +57,30 @@ pub enum Excitation {
     Supplied(Mat<f64>),
 }
 
+impl fmt::Display for Excitation {
+    /// The text form that [`FromStr`] reads back: `white`, `lowpass:F:N`, `sweep:F0-F1`,
+    /// `impulse` or `impulse:J` (1-based; for actuator `usize::MAX` a J too large to read
+    /// back). A supplied command prints as `supplied`, which does not parse: the text cannot
+    /// hold the record.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Excitation::WhiteNoise => f.write_str("white"),
+            Excitation::LowPass { cutoff_hz, order } => write!(f, "lowpass:{cutoff_hz}:{order}"),
+            Excitation::Sweep { f0_hz, f1_hz } => write!(f, "sweep:{f0_hz}-{f1_hz}"),
+            Excitation::Impulse { actuator: None } => f.write_str("impulse"),
+            // Widened so that the last usize still prints its 1-based number.
+            Excitation::Impulse { actuator: Some(j) } => write!(f, "impulse:{}", *j as u128 + 1),
+            Excitation::Supplied(_) => f.write_str("supplied"),
+        }
+    }
+}
+
+/// The forms of a low-pass excitation, for the error of one that does not read.
+const LOW_PASS_FORMS: &str = "lowpass:CUTOFF_HZ or lowpass:CUTOFF_HZ:ORDER";
+
+/// The form of a sweep, for the error of one that does not read.
+const SWEEP_FORM: &str = "sweep:F0-F1 (frequencies in Hz, e.g. sweep:0.5-20)";
+
 impl FromStr for Excitation {
     type Err = StructureError;
 
@@ -63,12 +88,12 @@ impl FromStr for Excitation {
     /// 4), `sweep:F0-F1` (opposite linear sweeps between F0 and F1 Hz), `impulse` (all
     /// actuators) or `impulse:J` (actuator J, 1-based).
     fn from_str(s: &str) -> Result<Self> {
+        let malformed = |expected| StructureError::MalformedExcitation {
+            text: s.to_string(),
+            expected,
+        };
         if let Some(rest) = s.trim().strip_prefix("lowpass:") {
-            let bad = || {
-                StructureError::InvalidSimulation(format!(
-                    "'{s}' is not lowpass:CUTOFF_HZ or lowpass:CUTOFF_HZ:ORDER"
-                ))
-            };
+            let bad = || malformed(LOW_PASS_FORMS);
             let (cutoff, order) = match rest.split_once(':') {
                 Some((c, o)) => (c, o.trim().parse::<usize>().map_err(|_| bad())?),
                 None => (rest, 4),
@@ -77,11 +102,7 @@ impl FromStr for Excitation {
             return Ok(Excitation::LowPass { cutoff_hz, order });
         }
         if let Some(rest) = s.trim().strip_prefix("sweep:") {
-            return parse_sweep(rest).ok_or_else(|| {
-                StructureError::InvalidSimulation(format!(
-                    "'{s}' is not sweep:F0-F1 (frequencies in Hz, e.g. sweep:0.5-20)"
-                ))
-            });
+            return parse_sweep(rest).ok_or_else(|| malformed(SWEEP_FORM));
         }
         match s.trim() {
             "white" => Ok(Excitation::WhiteNoise),
@@ -93,10 +114,9 @@ impl FromStr for Excitation {
                 Some(Ok(j)) if j >= 1 => Ok(Excitation::Impulse {
                     actuator: Some(j - 1),
                 }),
-                _ => Err(StructureError::InvalidSimulation(format!(
-                    "unknown excitation '{other}' (white, lowpass:F, sweep:F0-F1, impulse or \
-                     impulse:J)"
-                ))),
+                _ => Err(StructureError::UnknownExcitation {
+                    text: other.to_string(),
+                }),
             },
         }
     }
@@ -115,10 +135,9 @@ impl Excitation {
     /// Checks the excitation against the sample interval, the record length and the number of
     /// actuators `r`.
     pub(crate) fn check(&self, dt: f64, samples: usize, r: usize) -> Result<()> {
-        let bad = |msg: String| Err(StructureError::InvalidSimulation(msg));
-        let nyquist = 0.5 / dt;
-        match self {
-            Excitation::Impulse { actuator: Some(j) } if *j >= r => {
+        let nyquist_hz = 0.5 / dt;
+        match *self {
+            Excitation::Impulse { actuator: Some(j) } if j >= r => {
                 Err(StructureError::IndexOutOfRange {
                     what: "actuator",
                     index: j + 1,
@@ -126,41 +145,42 @@ impl Excitation {
                 })
             }
             Excitation::LowPass { cutoff_hz, order } => {
-                if !(cutoff_hz.is_finite() && *cutoff_hz > 0.0 && *cutoff_hz < nyquist) {
-                    return bad(format!(
-                        "the low-pass cutoff must lie between 0 and the Nyquist frequency {nyquist} Hz, got {cutoff_hz}"
-                    ));
+                if !(cutoff_hz.is_finite() && cutoff_hz > 0.0 && cutoff_hz < nyquist_hz) {
+                    return Err(StructureError::LowPassCutoff {
+                        cutoff_hz,
+                        nyquist_hz,
+                    });
                 }
-                if *order < 2 || *order > 16 || order % 2 == 1 {
-                    return bad(format!(
-                        "the low-pass order must be even, 2 to 16, got {order}"
-                    ));
+                if !(2..=16).contains(&order) || order % 2 == 1 {
+                    return Err(StructureError::LowPassOrder { order });
                 }
                 Ok(())
             }
             Excitation::Sweep { f0_hz, f1_hz } => {
                 if !(f0_hz.is_finite() && f1_hz.is_finite())
-                    || *f0_hz <= 0.0
+                    || f0_hz <= 0.0
                     || f1_hz <= f0_hz
-                    || *f1_hz >= nyquist
+                    || f1_hz >= nyquist_hz
                 {
-                    return bad(format!(
-                        "a sweep needs 0 < F0 < F1 < the Nyquist frequency {nyquist} Hz, got \
-                         {f0_hz} to {f1_hz} Hz"
-                    ));
+                    return Err(StructureError::SweepBand {
+                        f0_hz,
+                        f1_hz,
+                        nyquist_hz,
+                    });
                 }
                 Ok(())
             }
-            Excitation::Supplied(u) => {
+            Excitation::Supplied(ref u) => {
                 if u.nrows() != samples || u.ncols() != r {
-                    return bad(format!(
-                        "the supplied command is {}x{}, expected {samples} samples x {r} actuators",
-                        u.nrows(),
-                        u.ncols(),
-                    ));
+                    return Err(StructureError::SuppliedShape {
+                        rows: u.nrows(),
+                        cols: u.ncols(),
+                        samples,
+                        actuators: r,
+                    });
                 }
                 if !u.is_all_finite() {
-                    return bad("the supplied command holds non-finite values".into());
+                    return Err(StructureError::SuppliedNonFinite);
                 }
                 Ok(())
             }

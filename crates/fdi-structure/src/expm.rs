@@ -75,11 +75,10 @@ fn norm_1(a: MatRef<'_, f64>) -> f64 {
 pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>> {
     let n = a.nrows();
     if a.ncols() != n {
-        return Err(StructureError::InvalidSimulation(format!(
-            "expm needs a square matrix, got {}x{}",
-            n,
-            a.ncols()
-        )));
+        return Err(StructureError::NotSquare {
+            rows: n,
+            cols: a.ncols(),
+        });
     }
     if !a.is_all_finite() {
         return Err(StructureError::NonFinite(

@@ -3,11 +3,18 @@
 use std::fmt;
 use std::str::FromStr;
 
+use serde::{Deserialize, Serialize};
+
 use crate::change::StructuralChange;
 use crate::error::StructureError;
 
 /// A time interval [start, end) in seconds during which a sensor or actuator fault acts.
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// Serialised as `[start, end]`. Reading one, like `Window::try_from([start, end])`, refuses
+/// non-finite ends, a negative start and an end not after the start
+/// ([`StructureError::EmptyWindow`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "[f64; 2]", into = "[f64; 2]")]
 pub struct Window {
     /// Start (s), inclusive.
     pub start: f64,
@@ -30,11 +37,33 @@ impl Window {
     }
 }
 
+impl TryFrom<[f64; 2]> for Window {
+    type Error = StructureError;
+
+    /// The window `[start, end)`: both finite, `0 <= start < end`.
+    fn try_from([start, end]: [f64; 2]) -> Result<Self, StructureError> {
+        if start.is_finite() && end.is_finite() && start >= 0.0 && end > start {
+            Ok(Window { start, end })
+        } else {
+            Err(StructureError::EmptyWindow { start, end })
+        }
+    }
+}
+
+impl From<Window> for [f64; 2] {
+    fn from(w: Window) -> Self {
+        [w.start, w.end]
+    }
+}
+
 /// One injected failure. Indices are 0-based; the text form is 1-based.
 ///
 /// Faults compose: a simulation can carry any number of them. Sensor and actuator faults act
 /// for the whole test unless given a [`Window`] (text form `...@START-END`, seconds).
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// Serialised as its text form ([`Display`](fmt::Display), read back by [`FromStr`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
 pub enum Fault {
     /// The sensor reads `gain` times the true value (0.2 is an 80 % loss).
     SensorGain {
@@ -135,6 +164,20 @@ impl fmt::Display for Fault {
     }
 }
 
+impl From<Fault> for String {
+    fn from(fault: Fault) -> Self {
+        fault.to_string()
+    }
+}
+
+impl TryFrom<String> for Fault {
+    type Error = StructureError;
+
+    fn try_from(spec: String) -> Result<Self, StructureError> {
+        spec.parse()
+    }
+}
+
 impl FromStr for Fault {
     type Err = StructureError;
 
@@ -197,10 +240,8 @@ fn split_window<'a>(
     let (start, end) = w.split_once('-').ok_or_else(bad)?;
     let start: f64 = start.trim().parse().map_err(|_| bad())?;
     let end: f64 = end.trim().parse().map_err(|_| bad())?;
-    if !(start.is_finite() && end.is_finite() && start >= 0.0 && end > start) {
-        return Err(bad());
-    }
-    Ok((a, Some(Window { start, end })))
+    let window = Window::try_from([start, end]).map_err(|_| bad())?;
+    Ok((a, Some(window)))
 }
 
 /// The whole spec (for error messages) and its action with any window removed.

@@ -7,6 +7,8 @@
 //! freedom may rest on a spring to ground (`[[structure.springs]]`, [`SpringSpec`]), added
 //! before the rotations of a lumped-mass frame are condensed.
 
+use std::fmt;
+
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
@@ -36,6 +38,20 @@ pub enum Direction {
     Ry,
     /// Rotation about global z.
     Rz,
+}
+
+impl fmt::Display for Direction {
+    /// The name a model file uses: `x`, `y`, `z`, `rx`, `ry` or `rz`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Direction::X => "x",
+            Direction::Y => "y",
+            Direction::Z => "z",
+            Direction::Rx => "rx",
+            Direction::Ry => "ry",
+            Direction::Rz => "rz",
+        })
+    }
 }
 
 impl Direction {
@@ -161,10 +177,6 @@ pub struct FrameModel {
     pub n_dof: usize,
 }
 
-fn invalid(msg: impl Into<String>) -> StructureError {
-    StructureError::InvalidModel(msg.into())
-}
-
 impl FrameModel {
     /// Validates and numbers a frame or truss.
     pub fn new(
@@ -183,7 +195,7 @@ impl FrameModel {
         let masses = checked_point_masses(nodes.len(), point_masses)?;
         let (dof_map, n_free, kept) = number_dofs(&fixed, dofs_per_node, mass_model);
         if kept.is_empty() {
-            return Err(invalid("every degree of freedom is supported"));
+            return Err(StructureError::AllSupported);
         }
         let model = Self {
             dofs_per_node,
@@ -201,10 +213,7 @@ impl FrameModel {
             && model.dofs_per_node == 6
             && model.condense(&model.assemble(true)).is_none()
         {
-            return Err(invalid(
-                "with lumped mass the rotations are condensed out, but some rotation has no \
-                 stiffness (a node joined by bars only): support it or use consistent mass",
-            ));
+            return Err(StructureError::FreeRotation);
         }
         Ok(model)
     }

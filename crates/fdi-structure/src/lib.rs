@@ -74,7 +74,7 @@ mod state_space;
 
 pub use change::StructuralChange;
 pub use elements::{ElementsModel, ElementsSpec, StiffnessElement, StiffnessElementSpec};
-pub use error::{Result, StructureError};
+pub use error::{Result, StructureError, Subject};
 pub use excitation::{Butterworth, Excitation, sweep};
 pub use expm::expm;
 pub use fault::{Fault, Window};

@@ -90,11 +90,10 @@ impl Model {
                 .collect(),
         };
         if let Some(i) = damping_ratios.iter().position(|z| z.is_nan() || *z >= 1.0) {
-            return Err(StructureError::InvalidModel(format!(
-                "Rayleigh damping makes mode {} critically damped or overdamped (ratio {})",
-                i + 1,
-                damping_ratios[i]
-            )));
+            return Err(StructureError::Overdamped {
+                mode: i + 1,
+                ratio: damping_ratios[i],
+            });
         }
         let two_pi = 2.0 * std::f64::consts::PI;
         Ok(ModalAnalysis {

@@ -66,7 +66,7 @@ use serde::{Deserialize, Serialize};
 use crate::build::check_weights;
 use crate::change::StructuralChange;
 use crate::elements::{ElementsModel, ElementsSpec};
-use crate::error::{Result, StructureError};
+use crate::error::{Result, StructureError, Subject};
 use crate::frame::{
     Direction, ElementSpec, FrameModel, MassModel, PointMass, Section, SpringSpec, SupportSpec,
 };
@@ -83,6 +83,18 @@ pub enum Grounding {
     Right,
     /// A free-free chain: `masses - 1` springs (rigid-body mode at 0 Hz).
     None,
+}
+
+impl std::fmt::Display for Grounding {
+    /// The name a model file uses: `both`, `left`, `right` or `none`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Grounding::Both => "both",
+            Grounding::Left => "left",
+            Grounding::Right => "right",
+            Grounding::None => "none",
+        })
+    }
 }
 
 impl Grounding {
@@ -500,11 +512,19 @@ impl Model {
     pub fn with_actuators(&self, actuators: Vec<Actuator>) -> Result<Self> {
         for (j, a) in actuators.iter().enumerate() {
             if a.weights.len() != self.n_dof() || a.weights.iter().any(|w| !w.is_finite()) {
-                return Err(StructureError::InvalidModel(format!(
-                    "actuator {} must have {} finite weights",
-                    j + 1,
-                    self.n_dof()
-                )));
+                let what = Subject::numbered("actuator", j + 1);
+                return Err(if a.weights.len() == self.n_dof() {
+                    StructureError::BadWeights {
+                        what,
+                        expected: "finite",
+                    }
+                } else {
+                    StructureError::WeightCount {
+                        what,
+                        found: a.weights.len(),
+                        dofs: self.n_dof(),
+                    }
+                });
             }
         }
         Ok(Self {
@@ -516,7 +536,7 @@ impl Model {
     /// The same structure with another set of sensors.
     pub fn with_sensors(&self, sensors: Vec<Sensor>) -> Result<Self> {
         for (i, s) in sensors.iter().enumerate() {
-            check_weights("sensor", i, &s.weights, self.n_dof())?;
+            check_weights(Subject::numbered("sensor", i + 1), &s.weights, self.n_dof())?;
         }
         Ok(Self {
             sensors,

@@ -94,27 +94,30 @@ impl Simulator {
     pub fn new(model: &Model, faults: &[Fault], params: SimulationParams) -> Result<Self> {
         let r = model.actuators().len();
         let m = model.sensors().len();
-        let bad = |msg: String| Err(StructureError::InvalidSimulation(msg));
         if r == 0 {
-            return bad("the model has no actuators".into());
+            return Err(StructureError::NoActuators);
         }
         if m == 0 {
-            return bad("the model has no sensors".into());
+            return Err(StructureError::NoSensors);
         }
         if !(params.dt.is_finite() && params.dt > 0.0) {
-            return bad(format!("dt must be positive, got {}", params.dt));
+            return Err(StructureError::SettingOutOfRange {
+                what: "dt",
+                value: params.dt,
+                expected: "positive",
+            });
         }
         if params.samples < 2 {
-            return bad(format!(
-                "a test needs at least 2 samples, got {}",
-                params.samples
-            ));
+            return Err(StructureError::TooFewSamples {
+                samples: params.samples,
+            });
         }
         if !(params.noise_level.is_finite() && params.noise_level >= 0.0) {
-            return bad(format!(
-                "the noise level must be non-negative, got {}",
-                params.noise_level
-            ));
+            return Err(StructureError::SettingOutOfRange {
+                what: "the noise level",
+                value: params.noise_level,
+                expected: "non-negative",
+            });
         }
         params.excitation.check(params.dt, params.samples, r)?;
         let (sensors, actuators, changes) = schedules(faults, m, r, params.dt)?;
@@ -153,9 +156,11 @@ impl Simulator {
     /// stream, so the outputs are those without input noise, bit for bit.
     pub fn with_input_noise(self, level: f64) -> Result<Self> {
         if !(level.is_finite() && level >= 0.0) {
-            return Err(StructureError::InvalidSimulation(format!(
-                "the input noise level must be finite and non-negative, got {level}"
-            )));
+            return Err(StructureError::SettingOutOfRange {
+                what: "the input noise level",
+                value: level,
+                expected: "finite and non-negative",
+            });
         }
         Ok(Self {
             input_noise: level,
@@ -285,6 +290,11 @@ fn schedules(
                     count: r,
                 });
             }
+            Fault::SensorGain { gain, .. } | Fault::ActuatorGain { gain, .. }
+                if !gain.is_finite() =>
+            {
+                return Err(StructureError::NonFiniteGain { fault: *fault });
+            }
             Fault::SensorGain {
                 sensor,
                 gain,
@@ -301,16 +311,6 @@ fn schedules(
             }
             Fault::Structural(change) => changes.push(change),
         }
-    }
-    if sensors
-        .iter()
-        .chain(&actuators)
-        .flatten()
-        .any(|(_, g)| !g.is_finite())
-    {
-        return Err(StructureError::InvalidSimulation(
-            "fault gains must be finite".into(),
-        ));
     }
     Ok((sensors, actuators, changes))
 }

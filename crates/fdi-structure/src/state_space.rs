@@ -106,9 +106,11 @@ impl StateSpace {
     /// for free-free structures).
     pub fn discretize(&self, dt: f64) -> Result<DiscreteStateSpace> {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(StructureError::InvalidSimulation(format!(
-                "the sample interval must be positive, got {dt}"
-            )));
+            return Err(StructureError::SettingOutOfRange {
+                what: "the sample interval",
+                value: dt,
+                expected: "positive",
+            });
         }
         let n = self.a.nrows();
         let r = self.b.ncols();

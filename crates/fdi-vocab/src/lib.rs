@@ -26,6 +26,7 @@ mod coefficients;
 mod error;
 mod number;
 pub mod one_based;
+pub mod text_form;
 mod toml_error;
 
 pub use coefficients::{Coefficient, Coefficients, Evidence};

@@ -1,6 +1,6 @@
 use faer::Mat;
 use faer::linalg::solvers::DenseSolveCore;
-use fdi_align::{AlignParams, Aligner, AlignmentMethod};
+use fdi_align::{AlignError, AlignParams, Aligner, AlignmentMethod};
 use fdi_era::Realization;
 use fdi_era::internals::random_stable_system;
 use proptest::prelude::*;
@@ -151,35 +151,76 @@ fn mismatched_realizations_are_errors() {
     let reference = random_stable_system(6, 2, 3, &[0.3, 0.6, 0.9, 0.1, 0.4]).unwrap();
     let other = random_stable_system(4, 2, 3, &[0.3, 0.6, 0.9, 0.1, 0.4]).unwrap();
     let aligner = Aligner::new(&reference, AlignParams::default()).unwrap();
+    let err = aligner.align(&other).unwrap_err();
     assert!(
-        aligner
-            .align(&other)
-            .unwrap_err()
-            .to_string()
-            .contains("4 states")
+        matches!(
+            err,
+            AlignError::ShapeMismatch {
+                expected: (6, 2, 3),
+                found: (4, 2, 3)
+            }
+        ),
+        "{err}"
     );
     // A realization without input (B = 0) cannot be aligned by controllability.
     let mut dead = reference.clone();
     dead.b = Mat::zeros(6, 2);
     assert!(aligner.align(&dead).is_err());
-    assert!(
+    let with_blocks = |blocks| {
         Aligner::new(
             &reference,
             AlignParams {
-                blocks: Some(0),
+                blocks: Some(blocks),
                 ..AlignParams::default()
-            }
+            },
         )
-        .is_err()
-    );
+    };
+    assert!(matches!(
+        with_blocks(0),
+        Err(AlignError::Setting {
+            name: "blocks",
+            value: 0,
+            ..
+        })
+    ));
+    assert!(matches!(
+        with_blocks(2),
+        Err(AlignError::TooFewBlocks {
+            blocks: 2,
+            channels: 2,
+            what: "inputs",
+            states: 6
+        })
+    ));
+}
+
+#[test]
+fn modes_that_cannot_be_paired_are_named() {
+    // One lightly damped pair against two real modes of the same order.
+    let a = Mat::from_fn(2, 2, |i, j| [[0.9, 0.2], [-0.2, 0.9]][i][j]);
+    let b = Mat::from_fn(2, 1, |i, _| [1.0, 0.5][i]);
+    let c = Mat::from_fn(1, 2, |_, j| [1.0, 0.5][j]);
+    let reference = Realization::new(a, b.clone(), c.clone(), Mat::zeros(1, 1), 0.01).unwrap();
+    let real = Mat::from_fn(2, 2, |i, j| [[0.5, 0.0], [0.0, 0.3]][i][j]);
+    let other = Realization::new(real, b, c, Mat::zeros(1, 1), 0.01).unwrap();
+    let params = AlignParams {
+        method: AlignmentMethod::Modal,
+        ..AlignParams::default()
+    };
+    let err = Aligner::new(&reference, params)
+        .unwrap()
+        .align(&other)
+        .unwrap_err();
     assert!(
-        Aligner::new(
-            &reference,
-            AlignParams {
-                blocks: Some(2),
-                ..AlignParams::default()
+        matches!(
+            err,
+            AlignError::ModeCounts {
+                reference_oscillatory: 1,
+                reference_real: 0,
+                oscillatory: 0,
+                real: 2
             }
-        )
-        .is_err()
+        ),
+        "{err}"
     );
 }

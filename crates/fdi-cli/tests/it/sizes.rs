@@ -95,7 +95,7 @@ fn counts_beyond_what_helps_are_refused_or_clamped() {
     assert_one_line_error(&baseline_with("100000", "0.05"), "at most 1000");
     assert_one_line_error(
         &baseline_with("3", "1e300"),
-        "copy noise level 1e300 is above 1",
+        "augment_noise is 1e300, above 1",
     );
     assert!(!out.exists());
     // A thread count far beyond the cores is clamped with a warning, and the run completes.

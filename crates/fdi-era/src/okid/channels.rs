@@ -152,13 +152,12 @@ pub(super) fn explain_failure(err: EraError, record: &Record<'_>) -> EraError {
             });
             let energy: f64 = col.iter().map(|x| (x / peak).powi(2)).sum();
             if peak > 0.0 && energy < 1.0 / 0.999 {
-                return EraError::Degenerate(format!(
-                    "{what} {} is one spike: sample {} ({:e}) holds over 99.9 % of its energy \
-                     (a glitch or an overflow marker in the recording?)",
-                    j + 1,
-                    at + 1,
-                    col[at]
-                ));
+                return EraError::SpikeChannel {
+                    what,
+                    column: j + 1,
+                    sample: at + 1,
+                    value: col[at],
+                };
             }
         }
     }

@@ -85,20 +85,25 @@ impl OkidParams {
     /// Validates the settings.
     pub fn check(self) -> Result<Okid> {
         if self.observer_order == Some(0) {
-            return Err(EraError::InvalidSetting(
-                "the observer order must be at least 1".into(),
-            ));
+            return Err(EraError::CountSetting {
+                name: "the observer order",
+                value: 0,
+                rule: "be at least 1",
+            });
         }
         if self.markov_count == 0 {
-            return Err(EraError::InvalidSetting(
-                "at least one Markov parameter must be requested".into(),
-            ));
+            return Err(EraError::CountSetting {
+                name: "the number of Markov parameters",
+                value: self.markov_count,
+                rule: "be at least 1",
+            });
         }
         if !(self.regularization.is_finite() && self.regularization >= 0.0) {
-            return Err(EraError::InvalidSetting(format!(
-                "the regularisation must be finite and non-negative, got {}",
-                self.regularization
-            )));
+            return Err(EraError::Setting {
+                name: "the regularisation",
+                value: self.regularization,
+                rule: "be finite and non-negative",
+            });
         }
         Ok(Okid { params: self })
     }
@@ -407,14 +412,10 @@ fn constant_channels(stats: &ChannelStats) -> DroppedChannels {
 /// Dropping every input or every output leaves nothing to identify: an error.
 fn check_something_left(record: &Record<'_>, dropped: &DroppedChannels) -> Result<()> {
     if dropped.inputs.len() == record.n_inputs() {
-        return Err(EraError::Shape(
-            "every input is constant over the record: nothing excites the structure".into(),
-        ));
+        return Err(EraError::NoExcitation);
     }
     if dropped.outputs.len() == record.n_outputs() {
-        return Err(EraError::Shape(
-            "every output is constant over the record: nothing was measured".into(),
-        ));
+        return Err(EraError::NothingMeasured);
     }
     Ok(())
 }
@@ -467,12 +468,11 @@ fn check_underflow(stats: &ChannelStats) -> Result<()> {
     for (what, list) in [("input", &stats.inputs), ("output", &stats.outputs)] {
         for (j, st) in list.iter().enumerate() {
             if st.peak > 0.0 && st.peak < 1e-290 {
-                return Err(EraError::Degenerate(format!(
-                    "{what} {} peaks at {:.1e}: values this small lose their precision; \
-                     record it in other units",
-                    j + 1,
-                    st.peak
-                )));
+                return Err(EraError::UnderflowChannel {
+                    what,
+                    column: j + 1,
+                    peak: st.peak,
+                });
             }
         }
     }
@@ -484,11 +484,12 @@ fn check_length(record: &Record<'_>, p: usize) -> Result<()> {
     let n = record.samples();
     let q = record.n_inputs() + p * (record.n_inputs() + record.n_outputs());
     if n < p + q {
-        return Err(EraError::TooShort(format!(
-            "{n} samples cannot determine an observer of order {p}: the regression has {q} \
-             unknowns per output and needs at least {} samples",
-            p + q
-        )));
+        return Err(EraError::ObserverTooShort {
+            samples: n,
+            observer_order: p,
+            unknowns: q,
+            needed: p + q,
+        });
     }
     Ok(())
 }

@@ -109,18 +109,20 @@ pub fn max_observer_order(inputs: usize, outputs: usize, samples: usize) -> usiz
 /// the information criterion, searching p = `min`.. up to what every record supports.
 pub fn scan_observer_order(records: &[Record<'_>], min: usize) -> Result<ObserverOrderScan> {
     let Some(first) = records.first() else {
-        return Err(EraError::Shape(
-            "no records to choose an observer order on".into(),
-        ));
+        return Err(EraError::Empty {
+            what: "records to choose an observer order on",
+        });
     };
     let (r, m) = (first.n_inputs(), first.n_outputs());
-    if records
+    if let Some(k) = records
         .iter()
-        .any(|rec| rec.n_inputs() != r || rec.n_outputs() != m)
+        .position(|rec| rec.n_inputs() != r || rec.n_outputs() != m)
     {
-        return Err(EraError::Shape(
-            "the records given for the observer order have different channels".into(),
-        ));
+        return Err(EraError::RecordsDiffer {
+            record: k + 1,
+            channels: (records[k].n_inputs(), records[k].n_outputs()),
+            first: (r, m),
+        });
     }
     let supported = records
         .iter()
@@ -268,14 +270,8 @@ impl Equations {
         let q = keep.len();
         let square: Vec<f64> = targets.iter().map(|&i| self.square[i]).collect();
         let d: Vec<f64> = keep.iter().map(|&c| self.g[(c, c)].sqrt()).collect();
-        if square
-            .iter()
-            .chain(&d)
-            .any(|s| !(*s > 0.0 && s.is_finite()))
-        {
-            return Err(EraError::Shape(
-                "a channel is zero over the record; no observer order can be chosen".into(),
-            ));
+        if let Some((what, column)) = zero_channel(&targets, &square, &keep, &d, r, w) {
+            return Err(EraError::ScanSilentChannel { what, column });
         }
         let mut scaled = Mat::from_fn(q, q, |a, b| self.g[(keep[a], keep[b])] / (d[a] * d[b]));
         for i in 0..q {
@@ -307,6 +303,31 @@ impl Equations {
             variance,
         })
     }
+}
+
+/// The first channel ("input" or "output", 1-based) that is zero or overflows over the rows of
+/// the regression: a target output whose sum of squares `square`, or a regressor (index into
+/// the lag-ordered columns, `keep`) whose norm `d` is not positive and finite.
+fn zero_channel(
+    targets: &[usize],
+    square: &[f64],
+    keep: &[usize],
+    d: &[f64],
+    r: usize,
+    w: usize,
+) -> Option<(&'static str, usize)> {
+    let bad = |s: &f64| !(*s > 0.0 && s.is_finite());
+    if let Some(t) = square.iter().position(bad) {
+        return Some(("output", targets[t] + 1));
+    }
+    let c = keep[d.iter().position(bad)?];
+    // u(k) first, then each lag's inputs and outputs.
+    let within = if c < r { c } else { (c - r) % w };
+    Some(if within < r {
+        ("input", within + 1)
+    } else {
+        ("output", within - r + 1)
+    })
 }
 
 /// The orders a scan over `curves` covers, and the bounds of the choice.

@@ -9,19 +9,50 @@ fn records_with_bad_values_or_shapes_are_rejected() {
     let u = Mat::<f64>::ones(50, 1);
     y[(7, 1)] = f64::NAN;
     let err = Record::new(0.01, u.as_ref(), y.as_ref()).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "outputs holds a non-finite value at sample 7 (column 2)"
+    assert!(
+        matches!(
+            err,
+            EraError::NonFinite {
+                what: "outputs",
+                sample: 7,
+                column: 2
+            }
+        ),
+        "{err}"
     );
     y[(7, 1)] = f64::INFINITY;
     assert!(Record::new(0.01, u.as_ref(), y.as_ref()).is_err());
     let short = Mat::<f64>::zeros(49, 2);
     assert!(matches!(
         Record::new(0.01, u.as_ref(), short.as_ref()),
-        Err(EraError::Shape(_))
+        Err(EraError::LengthMismatch {
+            inputs: 50,
+            outputs: 49
+        })
     ));
-    assert!(Record::new(0.0, u.as_ref(), short.as_ref()).is_err());
-    assert!(Record::new(0.01, Mat::<f64>::zeros(50, 0).as_ref(), y.as_ref()).is_err());
+    assert!(matches!(
+        Record::new(0.0, u.as_ref(), short.as_ref()),
+        Err(EraError::Setting {
+            name: "the sample interval",
+            value: 0.0,
+            ..
+        })
+    ));
+    assert!(matches!(
+        Record::new(0.01, Mat::<f64>::zeros(50, 0).as_ref(), y.as_ref()),
+        Err(EraError::NoChannels {
+            what: "a record",
+            inputs: 0,
+            outputs: 2
+        })
+    ));
+    let none = Mat::<f64>::zeros(0, 1);
+    assert!(matches!(
+        Record::new(0.01, none.as_ref(), Mat::<f64>::zeros(0, 2).as_ref()),
+        Err(EraError::Empty {
+            what: "samples in the record"
+        })
+    ));
 }
 
 #[test]
@@ -30,16 +61,34 @@ fn okid_needs_enough_samples_and_excitation() {
     let okid = observer_order_10();
     let test = simulate(&model, 80, 0.05, 1, 0);
     let err = okid.estimate(&record(&test)).unwrap_err();
-    assert!(matches!(err, EraError::TooShort(_)), "{err}");
+    // 3 inputs + 10 lags of (3 inputs + 5 outputs): 83 unknowns, 93 samples needed.
+    assert!(
+        matches!(
+            err,
+            EraError::ObserverTooShort {
+                samples: 80,
+                observer_order: 10,
+                unknowns: 83,
+                needed: 93
+            }
+        ),
+        "{err}"
+    );
     // An input that is never driven.
     let mut silent = simulate(&model, 2000, 0.05, 1, 0);
     for k in 0..2000 {
         silent.inputs[(k, 1)] = 0.0;
     }
     let err = okid.estimate(&record(&silent)).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "input 2 is identically zero; its response cannot be estimated"
+    assert!(
+        matches!(
+            err,
+            EraError::SilentChannel {
+                what: "input",
+                column: 2
+            }
+        ),
+        "{err}"
     );
     // Two identical input channels make the regression singular.
     let mut twins = simulate(&model, 2000, 0.05, 1, 0);
@@ -47,10 +96,13 @@ fn okid_needs_enough_samples_and_excitation() {
         twins.inputs[(k, 2)] = twins.inputs[(k, 0)];
     }
     let err = okid.estimate(&record(&twins)).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "input 1 and input 3 are proportional (the same signal up to a factor), so their \
-         effects cannot be told apart; remove one or drive the inputs independently"
+    assert!(
+        matches!(
+            &err,
+            EraError::ProportionalChannels { first, second }
+                if first == "input 1" && second == "input 3"
+        ),
+        "{err}"
     );
     // So do an output that copies an input with a gain, and a constant input.
     let mut echo = simulate(&model, 2000, 0.05, 1, 0);
@@ -59,8 +111,11 @@ fn okid_needs_enough_samples_and_excitation() {
     }
     let err = okid.estimate(&record(&echo)).unwrap_err();
     assert!(
-        err.to_string()
-            .starts_with("input 2 and output 4 are proportional"),
+        matches!(
+            &err,
+            EraError::ProportionalChannels { first, second }
+                if first == "input 2" && second == "output 4"
+        ),
         "{err}"
     );
     let mut stuck = simulate(&model, 2000, 0.05, 1, 0);
@@ -72,14 +127,27 @@ fn okid_needs_enough_samples_and_excitation() {
         matches!(err, EraError::ConstantChannel { what: "input", column: 1, value } if value == 1.5),
         "{err}"
     );
+}
+
+#[test]
+fn okid_names_a_spike_or_an_underflow() {
+    let model = five_dof();
+    let okid = observer_order_10();
     // A glitch that dwarfs the rest of its channel, and a channel lost to underflow.
     let mut glitch = simulate(&model, 2000, 0.05, 1, 0);
     glitch.outputs[(700, 1)] = 1e308;
     let err = okid.estimate(&record(&glitch)).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "output 2 is one spike: sample 701 (1e308) holds over 99.9 % of its energy (a glitch \
-         or an overflow marker in the recording?)"
+    assert!(
+        matches!(
+            err,
+            EraError::SpikeChannel {
+                what: "output",
+                column: 2,
+                sample: 701,
+                value
+            } if value == 1e308
+        ),
+        "{err}"
     );
     let mut faint = simulate(&model, 2000, 0.05, 1, 0);
     for k in 0..2000 {
@@ -87,9 +155,22 @@ fn okid_needs_enough_samples_and_excitation() {
     }
     let err = okid.estimate(&record(&faint)).unwrap_err();
     assert!(
-        err.to_string().starts_with("output 5 peaks at") && err.to_string().contains("e-3"),
+        matches!(
+            err,
+            EraError::UnderflowChannel {
+                what: "output",
+                column: 5,
+                peak
+            } if peak > 0.0 && peak < 1e-290
+        ),
         "{err}"
     );
+}
+
+#[test]
+fn okid_is_unit_free_and_exact_on_noise_free_data() {
+    let model = five_dof();
+    let okid = observer_order_10();
     // Units do not matter: channels scaled by 1e-120 and 1e120 give the same estimate, scaled.
     let plain = okid.estimate(&record(&twins_free(&model))).unwrap();
     let mut units = twins_free(&model);
@@ -135,60 +216,104 @@ fn okid_needs_enough_samples_and_excitation() {
 }
 
 #[test]
-fn invalid_settings_are_rejected_on_construction() {
+fn invalid_okid_settings_are_rejected_on_construction() {
+    let okid = |params: OkidParams| params.check().unwrap_err();
+    let err = okid(OkidParams {
+        observer_order: Some(0),
+        ..OkidParams::default()
+    });
     assert!(
-        OkidParams {
-            observer_order: Some(0),
-            ..OkidParams::default()
-        }
-        .check()
-        .is_err()
+        matches!(
+            err,
+            EraError::CountSetting {
+                name: "the observer order",
+                value: 0,
+                ..
+            }
+        ),
+        "{err}"
     );
+    let err = okid(OkidParams {
+        markov_count: 0,
+        ..OkidParams::default()
+    });
     assert!(
-        OkidParams {
-            markov_count: 0,
-            ..OkidParams::default()
-        }
-        .check()
-        .is_err()
+        matches!(
+            err,
+            EraError::CountSetting {
+                name: "the number of Markov parameters",
+                value: 0,
+                ..
+            }
+        ),
+        "{err}"
     );
-    assert!(
-        OkidParams {
-            regularization: -1.0,
+    for regularization in [-1.0, f64::NAN] {
+        let err = okid(OkidParams {
+            regularization,
             ..OkidParams::default()
-        }
-        .check()
-        .is_err()
-    );
-    assert!(
-        OkidParams {
-            regularization: f64::NAN,
-            ..OkidParams::default()
-        }
-        .check()
-        .is_err()
-    );
-    let e = EraParams {
+        });
+        assert!(
+            matches!(
+                err,
+                EraError::Setting {
+                    name: "the regularisation",
+                    value,
+                    ..
+                } if value.to_bits() == regularization.to_bits()
+            ),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn invalid_era_settings_are_rejected_on_construction() {
+    let era = |params: EraParams| params.check().unwrap_err();
+    let err = era(EraParams {
         order: OrderSelection::Fixed(0),
         ..EraParams::default()
-    }
-    .check();
-    assert!(e.unwrap_err().to_string().contains("at least 1"));
+    });
     assert!(
-        EraParams {
-            alpha: Some(0),
-            ..EraParams::default()
-        }
-        .check()
-        .is_err()
+        matches!(
+            err,
+            EraError::CountSetting {
+                name: "the model order",
+                value: 0,
+                rule: "be at least 1"
+            }
+        ),
+        "{err}"
     );
+    let err = era(EraParams {
+        alpha: Some(0),
+        ..EraParams::default()
+    });
     assert!(
-        EraParams {
-            order: OrderSelection::Energy { fraction: 1.5 },
-            ..EraParams::default()
-        }
-        .check()
-        .is_err()
+        matches!(
+            err,
+            EraError::CountSetting {
+                name: "the Hankel block rows (alpha)",
+                value: 0,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    let err = era(EraParams {
+        order: OrderSelection::Energy { fraction: 1.5 },
+        ..EraParams::default()
+    });
+    assert!(
+        matches!(
+            err,
+            EraError::Setting {
+                name: "the energy fraction",
+                value: 1.5,
+                ..
+            }
+        ),
+        "{err}"
     );
 }
 
@@ -202,7 +327,19 @@ fn hankel_size_and_order_are_checked_against_the_data() {
         order: OrderSelection::Fixed(10),
     };
     let err = too_big.check().unwrap().realize(&markov).unwrap_err();
-    assert!(err.to_string().contains("Y0..Y50"), "{err}");
+    assert!(
+        matches!(
+            err,
+            EraError::HankelTooLarge {
+                alpha: 30,
+                beta: 20,
+                stride: 1,
+                needed: 51,
+                available: 41
+            }
+        ),
+        "{err}"
+    );
     let too_high = EraParams {
         stride: 1,
         alpha: Some(20),
@@ -227,24 +364,26 @@ fn hankel_size_and_order_are_checked_against_the_data() {
         order: OrderSelection::Fixed(4),
     };
     let err = small.check().unwrap().realize(&markov).unwrap_err();
-    assert!(err.to_string().contains("alpha * outputs"), "{err}");
+    // One block row of 5 outputs and one block column of 3 inputs.
+    assert!(
+        matches!(
+            err,
+            EraError::OrderExceedsHankel {
+                order: 4,
+                rows: 5,
+                columns: 3
+            }
+        ),
+        "{err}"
+    );
     let two = MarkovParameters::new(0.02, vec![Mat::zeros(2, 1), Mat::ones(2, 1)]).unwrap();
     assert!(matches!(
         EraParams::default().check().unwrap().realize(&two),
-        Err(EraError::TooShort(_))
+        Err(EraError::TooFewMarkov {
+            count: 2,
+            needed: 3
+        })
     ));
-}
-
-#[test]
-fn markov_parameters_reject_inconsistent_blocks() {
-    assert!(MarkovParameters::new(0.02, vec![]).is_err());
-    assert!(MarkovParameters::new(0.02, vec![Mat::zeros(2, 1), Mat::zeros(1, 2)]).is_err());
-    let mut nan = Mat::<f64>::zeros(2, 1);
-    nan[(0, 0)] = f64::NAN;
-    assert!(MarkovParameters::new(0.02, vec![nan]).is_err());
-    let a = MarkovParameters::new(0.02, vec![Mat::zeros(2, 1); 3]).unwrap();
-    let b = MarkovParameters::new(0.02, vec![Mat::zeros(2, 1); 4]).unwrap();
-    assert!(MarkovParameters::average(&[a, b]).is_err());
 }
 
 /// A record with independent inputs (another seed than the tests above edit).
@@ -327,10 +466,7 @@ fn constant_channels_can_be_dropped_with_zero_response() {
     let err = okid
         .estimate_dropping_constant(&record(&silent))
         .unwrap_err();
-    assert!(
-        err.to_string().starts_with("every output is constant"),
-        "{err}"
-    );
+    assert!(matches!(err, EraError::NothingMeasured), "{err}");
 }
 
 #[test]
@@ -339,27 +475,27 @@ fn a_bad_matching_setting_is_named_with_its_value_and_range() {
         (
             "max_cost",
             f64::NAN,
-            "max_cost is NaN; it must be finite and positive",
+            "max_cost must be finite and positive, got NaN",
         ),
         (
             "frequency_scale",
             0.0,
-            "frequency_scale is 0; it must be finite and positive",
+            "frequency_scale must be finite and positive, got 0",
         ),
         (
             "mac_weight",
             -1.0,
-            "mac_weight is -1; it must be finite and non-negative",
+            "mac_weight must be finite and non-negative, got -1",
         ),
         (
             "min_consistency",
             1.5,
-            "min_consistency is 1.5; it must be between 0 and 1",
+            "min_consistency must lie between 0 and 1, got 1.5",
         ),
         (
             "min_reference_consistency",
             -0.1,
-            "min_reference_consistency is -0.1; it must be between 0 and 1",
+            "min_reference_consistency must lie between 0 and 1, got -0.1",
         ),
     ];
     for (field, value, message) in cases {
@@ -371,12 +507,22 @@ fn a_bad_matching_setting_is_named_with_its_value_and_range() {
             "min_consistency" => m.min_consistency = value,
             _ => m.min_reference_consistency = value,
         }
-        match m.check() {
-            Err(EraError::InvalidSetting(text)) => {
-                assert_eq!(text, format!("mode matching: {message}"), "{field}");
-            }
-            other => panic!("{field}: {other:?}"),
-        }
+        // The test is about the wording: the message names the setting, its value and range.
+        let err = m.check().unwrap_err();
+        assert!(
+            matches!(
+                err,
+                EraError::Setting { name, value: v, .. }
+                    if name.strip_prefix("mode matching: ") == Some(field)
+                        && v.to_bits() == value.to_bits()
+            ),
+            "{field}: {err}"
+        );
+        assert_eq!(
+            err.to_string(),
+            format!("invalid setting: mode matching: {message}"),
+            "{field}"
+        );
     }
     assert!(fdi_era::ModeMatching::default().check().is_ok());
 }

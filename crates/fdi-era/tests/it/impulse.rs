@@ -48,22 +48,59 @@ fn staggered_pulses_in_one_record_are_separated() {
 fn simultaneous_pulses_cannot_be_separated() {
     let test = impulse_test(None, 100);
     let err = MarkovParameters::from_impulse_records(&[record(&test)], 40).unwrap_err();
-    assert!(matches!(err, EraError::Impulse(_)), "{err}");
-    assert!(err.to_string().contains("same sample"), "{err}");
+    assert!(
+        matches!(
+            err,
+            EraError::SimultaneousPulses {
+                record: 1,
+                inputs: (1, 2),
+                sample: 0
+            }
+        ),
+        "{err}"
+    );
 }
 
 #[test]
 fn non_impulse_inputs_and_missing_inputs_are_errors() {
     let white = simulate(&five_dof(), 100, 0.0, 1, 0);
     let err = MarkovParameters::from_impulse_records(&[record(&white)], 40).unwrap_err();
-    assert!(err.to_string().contains("use OKID"), "{err}");
+    assert!(
+        matches!(err, EraError::NotImpulse { record: 1, input: 1, nonzero } if nonzero > 1),
+        "{err}"
+    );
     let only_first = impulse_test(Some(0), 100);
     let err = MarkovParameters::from_impulse_records(&[record(&only_first)], 40).unwrap_err();
-    assert!(err.to_string().contains("input 2 is never pulsed"), "{err}");
+    assert!(matches!(err, EraError::NeverPulsed { input: 2 }), "{err}");
     let tests: Vec<_> = (0..3).map(|j| impulse_test(Some(j), 30)).collect();
     let records: Vec<Record<'_>> = tests.iter().map(record).collect();
     let err = MarkovParameters::from_impulse_records(&records, 40).unwrap_err();
-    assert!(matches!(err, EraError::TooShort(_)), "{err}");
+    assert!(
+        matches!(
+            err,
+            EraError::ImpulseTooShort {
+                record: Some(1),
+                input: 1,
+                samples: 30,
+                needed: 40
+            }
+        ),
+        "{err}"
+    );
+    let responses: Vec<_> = tests.iter().map(|t| t.outputs.as_ref()).collect();
+    let err = MarkovParameters::from_impulse_responses(0.02, &responses, 40).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EraError::ImpulseTooShort {
+                record: None,
+                input: 1,
+                samples: 30,
+                needed: 40
+            }
+        ),
+        "{err}"
+    );
 }
 
 #[test]
@@ -73,4 +110,49 @@ fn measured_impulse_responses_map_to_columns() {
     let markov = MarkovParameters::from_impulse_responses(0.02, &responses, 80).unwrap();
     let (_, truth) = true_markov(&five_dof(), 80);
     assert!(markov.relative_difference(&truth) < 1e-12);
+}
+
+#[test]
+fn inconsistent_impulse_inputs_are_named() {
+    let (a, b) = (Mat::<f64>::zeros(50, 5), Mat::<f64>::zeros(50, 4));
+    let err =
+        MarkovParameters::from_impulse_responses(0.02, &[a.as_ref(), b.as_ref()], 10).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EraError::ResponsesDiffer {
+                response: 2,
+                outputs: 4,
+                first: 5
+            }
+        ),
+        "{err}"
+    );
+    assert!(matches!(
+        MarkovParameters::from_impulse_responses(0.02, &[], 10),
+        Err(EraError::Empty { .. })
+    ));
+    let test = impulse_test(Some(0), 100);
+    assert!(matches!(
+        MarkovParameters::from_impulse_records(&[record(&test)], 0),
+        Err(EraError::CountSetting { value: 0, .. })
+    ));
+    let fewer = Record::new(
+        test.dt,
+        test.inputs.as_ref(),
+        test.outputs.as_ref().subcols(0, 2),
+    )
+    .unwrap();
+    let err = MarkovParameters::from_impulse_records(&[record(&test), fewer], 10).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EraError::RecordsDiffer {
+                record: 2,
+                channels: (3, 2),
+                first: (3, 5)
+            }
+        ),
+        "{err}"
+    );
 }

@@ -7,3 +7,4 @@ mod exact;
 mod impulse;
 mod okid;
 mod order;
+mod shapes;

@@ -88,3 +88,62 @@ fn the_criterion_is_that_of_explicit_least_squares() {
         scan.chosen
     );
 }
+
+#[test]
+fn a_zero_channel_or_mismatched_records_stop_the_scan_by_name() {
+    use fdi_era::EraError;
+    let model = five_dof();
+    let mut test = simulate(&model, 1000, 0.01, 3, 0);
+    for k in 0..1000 {
+        test.outputs[(k, 2)] = 0.0;
+    }
+    let err = scan_observer_order(&[record(&test)], 1).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EraError::ScanSilentChannel {
+                what: "output",
+                column: 3
+            }
+        ),
+        "{err}"
+    );
+    let mut test = simulate(&model, 1000, 0.01, 3, 0);
+    for k in 0..1000 {
+        test.inputs[(k, 1)] = 0.0;
+    }
+    let err = scan_observer_order(&[record(&test)], 1).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EraError::ScanSilentChannel {
+                what: "input",
+                column: 2
+            }
+        ),
+        "{err}"
+    );
+    let full = simulate(&model, 1000, 0.01, 3, 0);
+    let fewer = Record::new(
+        full.dt,
+        full.inputs.as_ref(),
+        full.outputs.as_ref().subcols(0, 4),
+    )
+    .unwrap();
+    let err = scan_observer_order(&[record(&full), fewer], 1).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EraError::RecordsDiffer {
+                record: 2,
+                channels: (3, 4),
+                first: (3, 5)
+            }
+        ),
+        "{err}"
+    );
+    assert!(matches!(
+        scan_observer_order(&[], 1),
+        Err(EraError::Empty { .. })
+    ));
+}

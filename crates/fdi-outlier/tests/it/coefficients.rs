@@ -1,5 +1,5 @@
 use faer::Mat;
-use fdi_outlier::{Baseline, ModeStatus, Observation, StatsParams};
+use fdi_outlier::{Baseline, ModeStatus, Observation, OutlierError, StatsParams};
 
 /// A tiny deterministic "noise" in [-0.5, 0.5).
 fn noise(k: usize, salt: usize) -> f64 {
@@ -178,10 +178,23 @@ fn excitation_evidence_decides_between_unexcited_scattered_and_shifted() {
     // Settings out of order are rejected.
     let mut p = StatsParams::robust();
     p.unexcited_fraction = 0.95;
-    assert!(p.check().is_err());
+    assert!(matches!(
+        p.check(),
+        Err(OutlierError::FractionOrder {
+            unexcited: 0.95,
+            excited: 0.9
+        })
+    ));
     p = StatsParams::robust();
     p.shift_scatter = 0.0;
-    assert!(p.check().is_err());
+    assert!(matches!(
+        p.check(),
+        Err(OutlierError::Setting {
+            name: "shift_scatter",
+            value: 0.0,
+            ..
+        })
+    ));
 }
 
 #[test]
@@ -196,17 +209,44 @@ fn mismatched_observations_are_rejected() {
     );
     let err = base.compare(&[bad]).unwrap_err();
     assert!(
-        err.to_string().contains("realization 1 has 3 states"),
+        matches!(
+            err,
+            OutlierError::ShapeMismatch {
+                realization: 1,
+                found: (3, 1, 3, 2),
+                ..
+            }
+        ),
         "{err}"
     );
-    assert!(base.compare(&[]).is_err());
-    assert!(Baseline::fit(&[], &StatsParams::robust()).is_err());
+    assert!(matches!(
+        base.compare(&[]),
+        Err(OutlierError::Empty {
+            what: "current realizations"
+        })
+    ));
+    assert!(matches!(
+        Baseline::fit(&[], &StatsParams::robust()),
+        Err(OutlierError::Empty {
+            what: "healthy realizations"
+        })
+    ));
     let mut nan = healthy();
     nan[3].a[(0, 0)] = f64::NAN;
-    assert!(Baseline::fit(&nan, &StatsParams::robust()).is_err());
+    assert!(matches!(
+        Baseline::fit(&nan, &StatsParams::robust()),
+        Err(OutlierError::NonFinite(_))
+    ));
     let mut bad_params = StatsParams::robust();
     bad_params.excitation_variance_ratio = 0.5;
-    assert!(Baseline::fit(&healthy(), &bad_params).is_err());
+    assert!(matches!(
+        Baseline::fit(&healthy(), &bad_params),
+        Err(OutlierError::Setting {
+            name: "excitation_variance_ratio",
+            value: 0.5,
+            ..
+        })
+    ));
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 use faer::Mat;
 use fdi_outlier::{
-    Baseline, Comparison, Discordances, Group, ModeStatus, Observation, StatsParams,
+    Baseline, Comparison, Discordances, Group, ModeStatus, Observation, OutlierError, StatsParams,
 };
 
 /// A small deterministic scatter in [-0.5, 0.5).
@@ -189,16 +189,17 @@ fn statuses_have_their_report_labels() {
 fn the_excitation_fractions_must_be_ordered_within_zero_and_one() {
     let mut p = StatsParams::paper();
     assert!(p.check().is_ok());
+    let unordered = |p: &StatsParams| matches!(p.check(), Err(OutlierError::FractionOrder { .. }));
     p.unexcited_fraction = 0.0;
-    assert!(p.check().is_err());
+    assert!(unordered(&p));
     let mut p = StatsParams::paper();
     p.unexcited_fraction = p.excited_fraction;
-    assert!(p.check().is_err());
+    assert!(unordered(&p));
     let mut p = StatsParams::paper();
     p.excited_fraction = 1.0;
     assert!(p.check().is_ok());
     p.excited_fraction = 1.0 + 1e-9;
-    assert!(p.check().is_err());
+    assert!(unordered(&p));
 }
 
 #[test]
@@ -269,17 +270,44 @@ fn the_presets_are_the_named_settings() {
         assert_eq!(preset.to_string().parse::<StatsPreset>().unwrap(), preset);
     }
     assert_eq!(StatsPreset::Robust.to_string(), "robust");
-    assert!("fancy".parse::<StatsPreset>().is_err());
+    assert!(matches!(
+        "fancy".parse::<StatsPreset>(),
+        Err(OutlierError::UnknownPreset { name }) if name == "fancy"
+    ));
 }
 
 #[test]
 fn errors_name_the_group_and_slot() {
     // 3 healthy realizations for slots of 2 variables: the sample covariance needs p + 2 <= N.
     let healthy: Vec<Observation> = (0..3).map(|k| obs(k, Some(HEALTHY[k]), 1.0)).collect();
-    let e = Baseline::fit(&healthy, &StatsParams::paper())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("A row 1"), "{e}");
+    let e = Baseline::fit(&healthy, &StatsParams::paper()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            OutlierError::SingularCovariance {
+                group: "A row",
+                slot: 1,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // The message names them too.
+    assert!(e.to_string().contains("A row 1"), "{e}");
+    let two: Vec<Observation> = (0..2).map(|k| obs(k, Some(HEALTHY[k]), 1.0)).collect();
+    let e = Baseline::fit(&two, &StatsParams::paper()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            OutlierError::TooFewRealizations {
+                group: "A row",
+                slot: 1,
+                count: 2,
+                needed: 3
+            }
+        ),
+        "{e}"
+    );
     assert_eq!(Group::B.slot_name(), "B column");
     assert_eq!(Group::C.slot_name(), "C row");
     assert_eq!(Group::ALL.map(Group::index), [0, 1, 2]);

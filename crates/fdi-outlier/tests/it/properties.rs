@@ -1,5 +1,7 @@
 use faer::Mat;
-use fdi_outlier::{Baseline, CovarianceEstimator, HealthyScoring, Observation, StatsParams};
+use fdi_outlier::{
+    Baseline, CovarianceEstimator, HealthyScoring, Observation, OutlierError, StatsParams,
+};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use rand::SeedableRng;
@@ -166,7 +168,18 @@ fn shrinkage_handles_more_variables_than_realizations() {
     // 12 variables per A row from 8 realizations: the sample covariance is singular.
     let healthy = gaussian_observations(8, 12, 1, 2, 3, 0, 0.0);
     let err = Baseline::fit(&healthy, &StatsParams::paper()).unwrap_err();
-    assert!(err.to_string().contains("singular"), "{err}");
+    assert!(
+        matches!(
+            err,
+            OutlierError::SingularCovariance {
+                group: "A row",
+                variables: 12,
+                realizations: 8,
+                ..
+            }
+        ),
+        "{err}"
+    );
     let base = Baseline::fit(&healthy, &StatsParams::robust()).unwrap();
     let same = base
         .compare(&gaussian_observations(8, 12, 1, 2, 3, 1, 0.0))

@@ -94,13 +94,13 @@ fn mismatched_current_data_are_rejected() {
     assert!(err.to_string().contains("format version 0"), "{err}");
     let mut edited = baseline.clone();
     edited.statistics.slots[0].pop();
-    assert!(
-        edited
-            .check()
-            .unwrap_err()
-            .to_string()
-            .contains("inconsistent baseline")
-    );
+    assert!(matches!(
+        edited.check().unwrap_err(),
+        fdi_pipeline::PipelineError::InconsistentBaseline {
+            part: fdi_pipeline::BaselinePart::SlotModels,
+            ..
+        }
+    ));
     let mut edited = baseline.clone();
     edited.reference.a[(0, 0)] = f64::NAN;
     assert!(edited.check().is_err());
@@ -109,8 +109,10 @@ fn mismatched_current_data_are_rejected() {
         .baseline(&SimulatedSource::new(&healthy, 0, 2), &Silent)
         .unwrap_err();
     assert!(
-        err.to_string()
-            .contains("2 healthy realizations; at least 3"),
+        matches!(
+            err,
+            fdi_pipeline::PipelineError::TooFewRealizations { found: 2 }
+        ),
         "{err}"
     );
     let short = simulator(&[], 10, 0.02);

@@ -5,8 +5,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use fdi_pipeline::{
-    Columns, CsvDirectory, Pipeline, PipelineConfig, PipelineError, RecordSource, Silent,
-    study::StudyConfig,
+    Columns, CsvDirectory, Pipeline, PipelineConfig, PipelineError, RecordSource, SettingProblem,
+    Side, Silent, study::StudyConfig,
 };
 
 /// Writes `record` as a CSV file, claiming sample interval `dt`.
@@ -59,9 +59,14 @@ fn a_directory_must_agree_on_sample_interval_and_channels() {
         ..test
     };
     write_record(&dir.path().join("t2.csv"), 0.02, &fewer);
-    let err = pipeline.baseline(&source, &Silent).unwrap_err().to_string();
+    let err = pipeline.baseline(&source, &Silent).unwrap_err();
     assert!(
-        err.contains("t2.csv has 3 inputs and 4 outputs, ") && err.contains("t0.csv has 3 and 5"),
+        matches!(
+            &err,
+            PipelineError::ChannelsDiffer { side: Side::Healthy, name, inputs: 3, outputs: 4,
+                first, first_inputs: 3, first_outputs: 5 }
+                if name.ends_with("t2.csv") && first.ends_with("t0.csv")
+        ),
         "{err}"
     );
     // No CSV files at all.
@@ -78,8 +83,11 @@ fn study_files_are_validated_on_load() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
     let text = fs::read_to_string(dir.join("table2.toml")).unwrap();
     assert!(StudyConfig::from_toml_str(&text, &dir).is_ok());
-    // Each edit (the first text becomes the second) and what the error says.
-    let cases = [
+    let load = |from: &str, to: &str| {
+        StudyConfig::from_toml_str(&text.replacen(from, to, 1), &dir).unwrap_err()
+    };
+    // Typos and text forms are refused by the TOML reader, which locates them.
+    for (from, to, needle) in [
         ("seed", "sede", "unknown field `sede`"),
         (
             "[simulation]",
@@ -87,38 +95,47 @@ fn study_files_are_validated_on_load() {
             "unknown field `rate`",
         ),
         (
-            "dt = 0.02",
-            "dt = 0.0",
-            "[simulation]: dt must be positive, got 0",
-        ),
-        (
-            "realizations = 100",
-            "realizations = 2",
-            "realizations is 2; the statistics need at least 3",
-        ),
-        (
-            "system = \"multi\"",
-            "system = \"four\"",
-            "uses unknown system 'four'",
-        ),
-        (
             "\"sensor:1:gain=0.2\"",
             "\"sensr:1:gain=0.2\"",
-            "case sensor_damaged: fault 'sensr:1:gain=0.2'",
+            "sensr:1:gain=0.2",
         ),
-        (
-            "noise = ",
-            "noise = -",
-            "noise must be finite and non-negative",
-        ),
-    ];
-    for (from, to, needle) in cases {
-        let edited = text.replacen(from, to, 1);
-        let err = StudyConfig::from_toml_str(&edited, &dir)
-            .unwrap_err()
-            .to_string();
-        assert!(err.contains(needle), "expected '{needle}' in: {err}");
+        ("excitation = \"white\"", "excitation = \"whyte\"", "whyte"),
+    ] {
+        let err = load(from, to);
+        assert!(
+            matches!(&err, PipelineError::Toml { error, .. } if error.line.is_some()
+                && error.message.contains(needle)),
+            "expected '{needle}' in: {err}"
+        );
     }
+    // Values out of range: the key, the rule and where.
+    let err = load("dt = 0.02", "dt = 0.0");
+    let PipelineError::Within { context, error } = &err else {
+        panic!("{err}");
+    };
+    assert_eq!(context, "[simulation]");
+    assert!(matches!(
+        **error,
+        PipelineError::Setting { key: "dt", problem: SettingProblem::NotPositive { found } }
+            if found == 0.0
+    ));
+    assert!(matches!(
+        load("realizations = 100", "realizations = 2"),
+        PipelineError::Setting {
+            key: "realizations",
+            problem: SettingProblem::AtLeast { min: 3, found: 2 }
+        }
+    ));
+    assert!(matches!(
+        load("system = \"multi\"", "system = \"four\""),
+        PipelineError::UnknownSystem { system, .. } if system == "four"
+    ));
+    let err = load("noise = ", "noise = -");
+    assert!(
+        matches!(&err, PipelineError::Within { error, .. } if matches!(**error,
+            PipelineError::Setting { key: "noise", problem: SettingProblem::Negative { .. } })),
+        "{err}"
+    );
     let path = dir.join("table2.toml");
     assert!(StudyConfig::from_file(&path).is_ok());
 }
@@ -140,9 +157,21 @@ fn pipeline_settings_reject_unknown_keys_and_bad_values() {
     );
     let err =
         Pipeline::new(PipelineConfig::from_toml_str("[preparation]\nsegments = 0\n").unwrap())
-            .unwrap_err()
-            .to_string();
-    assert!(err.contains("segments must be at least 1"), "{err}");
+            .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            PipelineError::Setting {
+                key: "segments",
+                problem: SettingProblem::AtLeast { min: 1, found: 0 }
+            }
+        ),
+        "{err}"
+    );
+    assert_eq!(
+        err.to_string(),
+        "invalid settings: segments must be at least 1, got 0"
+    );
     let err = fdi_expert::Thresholds::from_toml_str("a_dis_chg = 10.0\nb_dis = 3.0\n")
         .unwrap_err()
         .to_string();

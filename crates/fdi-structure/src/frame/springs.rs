@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Direction, FrameModel, invalid};
-use crate::error::Result;
+use super::{Direction, FrameModel};
+use crate::error::{Result, StructureError, Subject};
 
 /// A spring to ground at a node, before validation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,34 +27,34 @@ impl FrameModel {
     /// a rotational spring is condensed with the rest.
     pub fn with_springs(mut self, springs: &[SpringSpec]) -> Result<Self> {
         for (i, s) in springs.iter().enumerate() {
-            let label = match &s.name {
-                Some(name) => format!("spring {} ('{name}')", i + 1),
-                None => format!("spring {}", i + 1),
-            };
+            let what = || Subject::numbered("spring", i + 1).named(s.name.clone());
             if s.node == 0 || s.node > self.nodes.len() {
-                return Err(invalid(format!(
-                    "{label} is at node {}; nodes are numbered 1..{}",
-                    s.node,
-                    self.nodes.len()
-                )));
+                return Err(StructureError::NodeOutOfRange {
+                    what: what(),
+                    node: s.node,
+                    count: self.nodes.len(),
+                });
             }
             if s.direction.offset() >= self.dofs_per_node {
-                return Err(invalid(format!(
-                    "{label}: a truss has no rotation {:?}",
-                    s.direction
-                )));
+                return Err(StructureError::TrussRotation {
+                    what: what(),
+                    direction: s.direction,
+                });
             }
             if !(s.stiffness.is_finite() && s.stiffness > 0.0) {
-                return Err(invalid(format!(
-                    "{label} has stiffness {}; it must be positive",
-                    s.stiffness
-                )));
+                return Err(StructureError::OutOfRange {
+                    what: what(),
+                    quantity: Some("stiffness"),
+                    value: s.stiffness,
+                    expected: "positive",
+                });
             }
             let Some(free) = self.dof_map[s.node - 1][s.direction.offset()] else {
-                return Err(invalid(format!(
-                    "{label} is at node {} direction {:?}, which is supported",
-                    s.node, s.direction
-                )));
+                return Err(StructureError::NoSuchDof {
+                    what: what(),
+                    node: s.node,
+                    direction: s.direction,
+                });
             };
             self.springs.push((free, s.stiffness));
         }

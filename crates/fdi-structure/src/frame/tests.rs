@@ -1,6 +1,7 @@
 //! Unit tests of the frame and truss elements against beam theory.
 
 use super::*;
+use crate::error::Subject;
 use std::collections::BTreeMap;
 
 fn steel() -> Section {
@@ -206,6 +207,9 @@ fn bars_carry_axial_load_only() {
     assert!((axial - s.e * s.area / 3.0).abs() < 1e-9 * axial);
 }
 
+/// Whether an error is the one expected.
+type Check = fn(&StructureError) -> bool;
+
 #[test]
 fn invalid_frames_are_rejected() {
     let mut sections = BTreeMap::new();
@@ -221,12 +225,26 @@ fn invalid_frames_are_rejected() {
         node: 1,
         fixed: vec![],
     }];
-    let cases = [
-        (vec![el(1, 3, "s")], "nodes are numbered 1..2"),
-        (vec![el(1, 1, "s")], "must differ"),
-        (vec![el(1, 2, "t")], "unknown section 't'"),
+    let cases: [(_, Check); 3] = [
+        (vec![el(1, 3, "s")], |e| {
+            matches!(
+                e,
+                StructureError::ElementNodes {
+                    nodes: [1, 3],
+                    count: 2,
+                    ..
+                }
+            )
+        }),
+        (vec![el(1, 1, "s")], |e| {
+            matches!(e, StructureError::ElementNodes { nodes: [1, 1], .. })
+        }),
+        (
+            vec![el(1, 2, "t")],
+            |e| matches!(e, StructureError::UnknownSection { section, .. } if section == "t"),
+        ),
     ];
-    for (els, needle) in cases {
+    for (els, check) in cases {
         let e = FrameModel::new(
             6,
             MassModel::Consistent,
@@ -237,7 +255,7 @@ fn invalid_frames_are_rejected() {
             &[],
         )
         .unwrap_err();
-        assert!(e.to_string().contains(needle), "{e}");
+        assert!(check(&e), "{e}");
     }
     let e = FrameModel::new(
         3,
@@ -249,7 +267,10 @@ fn invalid_frames_are_rejected() {
         &[],
     )
     .unwrap_err();
-    assert!(e.to_string().contains("a truss has no rotations"), "{e}");
+    assert!(
+        matches!(&e, StructureError::TrussBeam { what } if *what == Subject::numbered("element", 1)),
+        "{e}"
+    );
     let same = vec![[0.0; 3], [0.0; 3]];
     let e = FrameModel::new(
         6,
@@ -261,5 +282,8 @@ fn invalid_frames_are_rejected() {
         &[],
     )
     .unwrap_err();
-    assert!(e.to_string().contains("zero length"), "{e}");
+    assert!(
+        matches!(&e, StructureError::ZeroLength { what } if *what == Subject::numbered("element", 1)),
+        "{e}"
+    );
 }

@@ -3,10 +3,8 @@
 
 use std::collections::BTreeMap;
 
-use super::{
-    ElementKind, ElementSpec, MassModel, PointMass, Section, SupportSpec, distance, invalid,
-};
-use crate::error::Result;
+use super::{ElementKind, ElementSpec, MassModel, PointMass, Section, SupportSpec, distance};
+use crate::error::{Result, StructureError, Subject};
 
 /// An element as [`FrameModel::elements`](super::FrameModel::elements) holds it.
 type Element = (ElementKind, [usize; 2], Section, f64);
@@ -14,14 +12,14 @@ type Element = (ElementKind, [usize; 2], Section, f64);
 /// A frame needs two nodes at least, all at finite coordinates.
 pub(super) fn check_nodes(nodes: &[[f64; 3]]) -> Result<()> {
     if nodes.len() < 2 {
-        return Err(invalid("a frame needs at least two nodes"));
+        return Err(StructureError::Needs {
+            what: Subject::new("a frame"),
+            needs: "at least two nodes",
+        });
     }
     for (i, n) in nodes.iter().enumerate() {
         if n.iter().any(|c| !c.is_finite()) {
-            return Err(invalid(format!(
-                "node {} has a non-finite coordinate",
-                i + 1
-            )));
+            return Err(StructureError::NonFiniteCoordinate { node: i + 1 });
         }
     }
     Ok(())
@@ -31,11 +29,14 @@ pub(super) fn check_nodes(nodes: &[[f64; 3]]) -> Result<()> {
 pub(super) fn check_sections(sections: &BTreeMap<String, Section>) -> Result<()> {
     for (name, s) in sections {
         let basic = [("e", s.e), ("density", s.density), ("area", s.area)];
-        for (what, v) in basic {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(invalid(format!(
-                    "section '{name}': {what} is {v}; it must be positive"
-                )));
+        for (quantity, value) in basic {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(StructureError::OutOfRange {
+                    what: Subject::new("section").named(Some(name.clone())),
+                    quantity: Some(quantity),
+                    value,
+                    expected: "positive",
+                });
             }
         }
     }
@@ -52,23 +53,27 @@ pub(super) fn checked_elements(
 ) -> Result<Vec<Element>> {
     let mut out = Vec::with_capacity(elements.len());
     for (k, el) in elements.iter().enumerate() {
-        let label = format!("element {}", k + 1);
+        let what = || Subject::numbered("element", k + 1).named(el.name.clone());
         let section = *sections
             .get(&el.section)
-            .ok_or_else(|| invalid(format!("{label} uses unknown section '{}'", el.section)))?;
+            .ok_or_else(|| StructureError::UnknownSection {
+                what: what(),
+                section: el.section.clone(),
+            })?;
         let [a, b] = el.nodes;
         if a == 0 || b == 0 || a > nodes.len() || b > nodes.len() || a == b {
-            return Err(invalid(format!(
-                "{label} joins nodes {a} and {b}; nodes are numbered 1..{} and must differ",
-                nodes.len()
-            )));
+            return Err(StructureError::ElementNodes {
+                what: what(),
+                nodes: el.nodes,
+                count: nodes.len(),
+            });
         }
         let length = distance(nodes[a - 1], nodes[b - 1]);
         if length <= 1e-9 {
-            return Err(invalid(format!("{label} has zero length")));
+            return Err(StructureError::ZeroLength { what: what() });
         }
         if el.kind == ElementKind::Beam {
-            check_beam_section(dofs_per_node, &label, el, &section)?;
+            check_beam_section(dofs_per_node, what, el, &section)?;
         }
         out.push((el.kind, [a - 1, b - 1], section, 1.0));
     }
@@ -78,14 +83,12 @@ pub(super) fn checked_elements(
 /// A beam needs rotations to act on and the torsion and bending properties a bar does without.
 fn check_beam_section(
     dofs_per_node: usize,
-    label: &str,
+    what: impl Fn() -> Subject,
     el: &ElementSpec,
     section: &Section,
 ) -> Result<()> {
     if dofs_per_node != 6 {
-        return Err(invalid(format!(
-            "{label} is a beam, but a truss has no rotations"
-        )));
+        return Err(StructureError::TrussBeam { what: what() });
     }
     let props = [
         ("g", section.g),
@@ -93,12 +96,14 @@ fn check_beam_section(
         ("iz", section.iz),
         ("j", section.j),
     ];
-    for (what, v) in props {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(invalid(format!(
-                "section '{}' of beam {label}: {what} is {v}; it must be positive",
-                el.section
-            )));
+    for (property, value) in props {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(StructureError::BeamSection {
+                what: what(),
+                section: el.section.clone(),
+                property,
+                value,
+            });
         }
     }
     Ok(())
@@ -111,22 +116,23 @@ pub(super) fn fixed_dofs(
     supports: &[SupportSpec],
 ) -> Result<Vec<[bool; 6]>> {
     let mut fixed = vec![[false; 6]; n_nodes];
-    for s in supports {
+    for (k, s) in supports.iter().enumerate() {
         if s.node == 0 || s.node > n_nodes {
-            return Err(invalid(format!(
-                "support at node {}; nodes are 1..{}",
-                s.node, n_nodes
-            )));
+            return Err(StructureError::NodeOutOfRange {
+                what: Subject::numbered("support", k + 1),
+                node: s.node,
+                count: n_nodes,
+            });
         }
         if s.fixed.is_empty() {
             fixed[s.node - 1] = [true; 6];
         }
         for d in &s.fixed {
             if d.offset() >= dofs_per_node {
-                return Err(invalid(format!(
-                    "node {}: a truss has no rotation {d:?}",
-                    s.node
-                )));
+                return Err(StructureError::TrussRotation {
+                    what: Subject::numbered("node", s.node),
+                    direction: *d,
+                });
             }
             fixed[s.node - 1][d.offset()] = true;
         }
@@ -140,12 +146,22 @@ pub(super) fn checked_point_masses(
     point_masses: &[PointMass],
 ) -> Result<Vec<(usize, f64)>> {
     let mut masses = Vec::new();
-    for p in point_masses {
-        if p.node == 0 || p.node > n_nodes || !(p.mass.is_finite() && p.mass > 0.0) {
-            return Err(invalid(format!(
-                "point mass {} kg at node {} is invalid",
-                p.mass, p.node
-            )));
+    for (k, p) in point_masses.iter().enumerate() {
+        let what = Subject::numbered("point mass", k + 1);
+        if p.node == 0 || p.node > n_nodes {
+            return Err(StructureError::NodeOutOfRange {
+                what,
+                node: p.node,
+                count: n_nodes,
+            });
+        }
+        if !(p.mass.is_finite() && p.mass > 0.0) {
+            return Err(StructureError::OutOfRange {
+                what,
+                quantity: None,
+                value: p.mass,
+                expected: "positive",
+            });
         }
         masses.push((p.node - 1, p.mass));
     }

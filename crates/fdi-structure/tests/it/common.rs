@@ -1,7 +1,9 @@
 use std::path::PathBuf;
 
 use faer::MatRef;
-use fdi_structure::{Excitation, Fault, Model, SimulationParams, StructuralChange, rms};
+use fdi_structure::{
+    Excitation, Fault, Model, SimulationParams, StructuralChange, StructureError, rms,
+};
 
 pub const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
@@ -34,9 +36,14 @@ pub fn model_file(structure: &str, damping: &str, sensors: &str) -> String {
     format!("[structure]\n{structure}\n[damping]\n{damping}\n[[actuators]]\ndof = 1\n{sensors}\n")
 }
 
-/// The error of reading the model file `text`.
+/// The message of the error of reading the model file `text`.
 pub fn model_err(text: &str) -> String {
-    Model::from_toml_str(text).unwrap_err().to_string()
+    model_error(text).to_string()
+}
+
+/// The error of reading the model file `text`.
+pub fn model_error(text: &str) -> StructureError {
+    Model::from_toml_str(text).unwrap_err()
 }
 
 /// The structural change of a fault spec such as `element:2:scale=0.5` (1-based).

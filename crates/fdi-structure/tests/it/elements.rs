@@ -1,6 +1,6 @@
 //! The `kind = "elements"` structure: springs, rank-one elements and element matrices.
 
-use fdi_structure::{Model, StructuralChange};
+use fdi_structure::{Model, StructuralChange, StructureError, Subject};
 
 use crate::common::*;
 
@@ -128,79 +128,135 @@ uniform = 0.02
     // A mass change of an elements model scales the diagonal of M: 400 N/m on 2 kg.
     let f = frequencies_after(&model, "mass:1:scale=2")[0];
     assert!((f - 200f64.sqrt() / TWO_PI).abs() < 1e-12);
-    for (change, needle) in [
-        (
-            StructuralChange::Element {
-                index: 2,
-                scale: 0.5,
-            },
-            "element 3 is out of range: the model has 2",
+    let change = |change| model.with_changes(&[change]).unwrap_err();
+    let e = change(StructuralChange::Element {
+        index: 2,
+        scale: 0.5,
+    });
+    assert!(
+        matches!(
+            e,
+            StructureError::IndexOutOfRange {
+                what: "element",
+                index: 3,
+                count: 2,
+            }
         ),
-        (
-            StructuralChange::Spring {
-                index: 0,
-                scale: 0.5,
-            },
-            "scale an element",
+        "{e}"
+    );
+    let e = change(StructuralChange::Spring {
+        index: 0,
+        scale: 0.5,
+    });
+    assert!(
+        matches!(
+            e,
+            StructureError::InapplicableChange {
+                structure: "the elements model",
+                lacks: "springs",
+                instead: "an element",
+            }
         ),
-    ] {
-        let e = model.with_changes(&[change]).unwrap_err().to_string();
-        assert!(e.contains(needle), "{e}");
-    }
+        "{e}"
+    );
+}
+
+/// Whether an error is the one expected.
+type Check = fn(&StructureError) -> bool;
+
+/// Element `number` (1-based) of the file, unnamed.
+fn element(number: usize) -> Subject {
+    Subject::numbered("element", number)
 }
 
 #[test]
 fn invalid_elements_are_rejected_by_number() {
-    let cases = [
+    let cases: [(&str, Check); 10] = [
         (
             "[[structure.elements]]\nstiffness = 1.0\ndofs = [1, 3]",
-            "element 1 is at dof 3; dofs are numbered 1..2",
+            |e| {
+                matches!(e, StructureError::DofOutOfRange { what, dof: 3, count: 2 }
+                if *what == element(1))
+            },
         ),
         (
             "[[structure.elements]]\nname = \"brace\"\nstiffness = 1.0\ndofs = [2, 2]",
-            "element 1 ('brace') lists dof 2 twice",
+            |e| {
+                matches!(e, StructureError::RepeatedDof { what, dof: 2 }
+                    if *what == element(1).named(Some("brace".into())))
+            },
         ),
         (
             "[[structure.elements]]\nstiffness = 1.0\nweights = [1.0]",
-            "element 1 has 1 weights; the model has 2 degrees of freedom",
+            |e| {
+                matches!(e, StructureError::WeightCount { what, found: 1, dofs: 2 }
+                if *what == element(1))
+            },
         ),
-        (
-            "[[structure.elements]]\nstiffness = 0.0\ndofs = [1]",
-            "element 1 has stiffness 0; it must be positive",
-        ),
-        (
-            "[[structure.elements]]\ndofs = [1]",
-            "element 1 needs a `stiffness`",
-        ),
+        ("[[structure.elements]]\nstiffness = 0.0\ndofs = [1]", |e| {
+            matches!(e, StructureError::OutOfRange {
+                what,
+                quantity: Some("stiffness"),
+                value,
+                expected: "positive",
+            } if *what == element(1) && *value == 0.0)
+        }),
+        ("[[structure.elements]]\ndofs = [1]", |e| {
+            matches!(e, StructureError::Needs { what, needs: "a `stiffness`" }
+                if *what == element(1))
+        }),
         (
             "[[structure.elements]]\nstiffness = 1.0\ndofs = [1]\nweights = [1.0, 0.0]",
-            "element 1 needs exactly one of",
+            |e| {
+                matches!(e, StructureError::Needs { what, needs }
+                    if *what == element(1) && needs.starts_with("exactly one of `dofs`"))
+            },
         ),
         (
             "[[structure.elements]]\nstiffness = 1.0\ndofs = [1]\n[[structure.elements]]\ndofs = \
              [1, 2]\nmatrix = [[1.0, 2.0], [0.0, 1.0]]",
-            "element 2 matrix is not symmetric",
+            |e| {
+                matches!(e, StructureError::Asymmetric { matrix, row: 2, col: 1, value, mirror }
+                    if *matrix == element(2) && *value == 0.0 && *mirror == 2.0)
+            },
         ),
         (
             "[[structure.elements]]\ndofs = [1, 2]\nmatrix = [[1.0, 2.0], [2.0, 1.0]]",
-            "element 1 matrix is not positive semi-definite",
+            |e| {
+                matches!(e, StructureError::NotSemiDefinite { matrix, eigenvalue }
+                    if *matrix == element(1) && (eigenvalue + 1.0).abs() < 1e-12)
+            },
         ),
         (
             "[[structure.elements]]\ndofs = [1, 2]\nmatrix = [[1.0]]",
-            "element 1 has 2 dofs but its matrix has 1 rows",
+            |e| {
+                matches!(e, StructureError::ElementMatrixSize { what, dofs: 2, rows: 1 }
+                if *what == element(1))
+            },
         ),
+        // A schema error is the TOML reader's, named by its text.
         (
             "[[structure.elements]]\nstiffness = 1.0\ndofs = [1, 2]\ncolour = 3",
-            "colour",
+            |e| matches!(e, StructureError::Parse { .. }) && e.to_string().contains("colour"),
         ),
     ];
-    for (body, needle) in cases {
-        let e = model_err(&with_elements(body));
-        assert!(e.contains(needle), "expected '{needle}' in: {e}");
+    for (body, check) in cases {
+        let e = model_error(&with_elements(body));
+        assert!(check(&e), "{body}: {e}");
     }
+}
+
+#[test]
+fn an_elements_model_has_one_mass_form_and_may_be_free() {
     let both = with_elements("[[structure.elements]]\nstiffness = 1.0\ndofs = [1]")
         .replace("masses = [2.0, 1.0]", "masses = [2.0, 1.0]\nmass = [[2.0]]");
-    assert!(model_err(&both).contains("exactly one of `mass`"));
+    let e = model_error(&both);
+    assert!(
+        matches!(&e, StructureError::Needs { what, needs }
+            if *what == Subject::new("an elements model")
+                && needs.starts_with("exactly one of `mass`")),
+        "{e}"
+    );
     // A spring network may still leave a mechanism; only a negative K is rejected.
     let free = Model::from_toml_str(&with_elements(
         "[[structure.elements]]\nstiffness = 6.0\ndofs = [1, 2]",

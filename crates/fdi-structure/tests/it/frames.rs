@@ -1,6 +1,7 @@
 use faer::Mat;
 use fdi_structure::{
-    Butterworth, Direction, Excitation, Fault, Model, Simulator, StructuralChange,
+    Butterworth, Direction, Excitation, Fault, Model, Simulator, StructuralChange, StructureError,
+    Subject,
 };
 
 use crate::common::*;
@@ -109,30 +110,61 @@ fn truss_fixture_and_a_windowed_actuator_fault() {
 #[test]
 fn frame_toml_errors_are_named() {
     let text = std::fs::read_to_string(fixture("models/truss-4m.toml")).unwrap();
-    // (what the file says, what it says instead, what the error says)
-    let cases = [
-        (
-            "nodes = [1, 2]",
-            "nodes = [1, 99]",
-            "nodes are numbered 1..27",
+    // What the file says and what it says instead.
+    let error = |from: &str, to: &str| {
+        let changed = text.replacen(from, to, 1);
+        assert_ne!(changed, text, "{from}");
+        model_error(&changed)
+    };
+    let e = error("nodes = [1, 2]", "nodes = [1, 99]");
+    assert!(
+        matches!(
+            e,
+            StructureError::ElementNodes {
+                nodes: [1, 99],
+                count: 27,
+                ..
+            }
         ),
-        (
-            "section = \"tube\"",
-            "section = \"pipe\"",
-            "unknown section 'pipe'",
+        "{e}"
+    );
+    let e = error("section = \"tube\"", "section = \"pipe\"");
+    assert!(
+        matches!(&e, StructureError::UnknownSection { section, .. } if section == "pipe"),
+        "{e}"
+    );
+    let e = error("direction = \"z\"", "direction = \"rz\"");
+    assert!(
+        matches!(
+            e,
+            StructureError::NoSuchDof {
+                direction: Direction::Rz,
+                ..
+            }
         ),
-        (
-            "direction = \"z\"",
-            "direction = \"rz\"",
-            "supported or does not exist",
-        ),
-        ("area = 8.72e-5", "area = -1.0", "area is -1"),
-        ("uniform = 0.01", "uniform = 1.5", "[0, 1)"),
-    ];
-    for (from, to, needle) in cases {
-        let e = model_err(&text.replacen(from, to, 1));
-        assert!(e.contains(needle), "expected '{needle}' in: {e}");
-    }
+        "{e}"
+    );
+    let e = error("area = 8.72e-5", "area = -1.0");
+    assert!(
+        matches!(&e, StructureError::OutOfRange {
+            what,
+            quantity: Some("area"),
+            value,
+            expected: "positive",
+        } if what.kind == "section" && *value == -1.0),
+        "{e}"
+    );
+    let e = error("uniform = 0.01", "uniform = 1.5");
+    assert!(
+        matches!(&e, StructureError::OutOfRange { what, quantity: None, value, .. }
+            if *what == Subject::new("the damping ratio") && *value == 1.5),
+        "{e}"
+    );
+}
+
+#[test]
+fn frame_changes_are_checked_against_the_frame() {
+    let text = std::fs::read_to_string(fixture("models/truss-4m.toml")).unwrap();
     let model = Model::from_toml_str(&text).unwrap();
     let err = model
         .with_changes(&[StructuralChange::Element {
@@ -141,7 +173,14 @@ fn frame_toml_errors_are_named() {
         }])
         .unwrap_err();
     assert!(
-        err.to_string().contains("element 201 is out of range"),
+        matches!(
+            err,
+            StructureError::IndexOutOfRange {
+                what: "element",
+                index: 201,
+                ..
+            }
+        ),
         "{err}"
     );
     let err = model
@@ -150,5 +189,15 @@ fn frame_toml_errors_are_named() {
             scale: 0.5,
         }])
         .unwrap_err();
-    assert!(err.to_string().contains("scale an element"), "{err}");
+    assert!(
+        matches!(
+            err,
+            StructureError::InapplicableChange {
+                lacks: "masses",
+                instead: "an element",
+                ..
+            }
+        ),
+        "{err}"
+    );
 }

@@ -13,3 +13,4 @@ mod robustness;
 mod sensors;
 mod springs;
 mod sweep;
+mod text;

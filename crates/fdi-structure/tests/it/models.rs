@@ -1,6 +1,6 @@
 use std::sync::LazyLock;
 
-use fdi_structure::{Model, StructureError};
+use fdi_structure::{Grounding, Model, StructureError, Subject};
 
 use crate::common::*;
 
@@ -60,30 +60,68 @@ fn unknown_keys_are_named() {
     assert!(e.contains("colour"), "{e}");
 }
 
+/// The error of the two-mass chain with `from` replaced by `to`.
+fn changed(from: &str, to: &str) -> StructureError {
+    let text = BASE.replace(from, to);
+    assert_ne!(text, *BASE, "{from}");
+    model_error(&text)
+}
+
 #[test]
 fn out_of_range_values_are_rejected() {
-    let cases = [
-        (BASE.replace("[2.0, 1.0]", "[-2.0, 1.0]"), "mass 1"),
-        (
-            BASE.replace("[10.0, 20.0, 30.0]", "[10.0, 20.0]"),
-            "needs 3 springs",
+    let e = changed("[2.0, 1.0]", "[-2.0, 1.0]");
+    assert!(
+        matches!(&e, StructureError::OutOfRange {
+            what,
+            quantity: None,
+            value,
+            expected: "positive",
+        } if *what == Subject::numbered("mass", 1) && *value == -2.0),
+        "{e}"
+    );
+    let e = changed("[10.0, 20.0, 30.0]", "[10.0, 20.0]");
+    assert!(
+        matches!(
+            e,
+            StructureError::ChainSprings {
+                masses: 2,
+                grounded: Grounding::Both,
+                expected: 3,
+                found: 2,
+            }
         ),
-        (BASE.replace("[0.01, 0.02]", "[0.01, 1.0]"), "mode 2"),
-        (BASE.replace("[0.01, 0.02]", "[0.01]"), "one ratio per mode"),
-        (BASE.replace("dof = 2", "dof = 3"), "sensor 1"),
-        (
-            BASE.replace("[[actuators]]\ndof = 1", "[[actuators]]"),
-            "exactly one of",
-        ),
-        (
-            BASE.replace("quantity = \"velocity\"", "quantity = \"strain\""),
-            "strain",
-        ),
-    ];
-    for (text, needle) in cases {
-        let e = model_err(&text);
-        assert!(e.contains(needle), "expected '{needle}' in: {e}");
-    }
+        "{e}"
+    );
+    let e = changed("[0.01, 0.02]", "[0.01, 1.0]");
+    assert!(
+        matches!(&e, StructureError::OutOfRange {
+            what,
+            quantity: Some("damping ratio"),
+            value,
+            ..
+        } if *what == Subject::numbered("mode", 2) && *value == 1.0),
+        "{e}"
+    );
+    let e = changed("[0.01, 0.02]", "[0.01]");
+    assert!(
+        matches!(e, StructureError::DampingRatioCount { modes: 2, found: 1 }),
+        "{e}"
+    );
+    let e = changed("dof = 2", "dof = 3");
+    assert!(
+        matches!(&e, StructureError::DofOutOfRange { what, dof: 3, count: 2 }
+            if *what == Subject::numbered("sensor", 1)),
+        "{e}"
+    );
+    let e = changed("[[actuators]]\ndof = 1", "[[actuators]]");
+    assert!(
+        matches!(&e, StructureError::Needs { what, needs }
+            if *what == Subject::numbered("actuator", 1) && needs.starts_with("exactly one of")),
+        "{e}"
+    );
+    // A schema error is the TOML reader's, named by its text.
+    let e = changed("quantity = \"velocity\"", "quantity = \"strain\"").to_string();
+    assert!(e.contains("strain"), "{e}");
 }
 
 #[test]
@@ -94,13 +132,21 @@ fn matrices_must_be_square_symmetric_and_definite() {
             &format!("kind = \"matrices\"\nmass = {m}\nstiffness = {k}"),
         )
     };
-    let e = model_err(&with(
+    let e = model_error(&with(
         "[[1.0, 0.0], [0.0, 1.0]]",
         "[[2.0, -1.0], [-1.5, 2.0]]",
     ));
-    assert!(e.contains("not symmetric"), "{e}");
-    let e = model_err(&with("[[1.0, 0.0], [0.0]]", "[[2.0, -1.0], [-1.0, 2.0]]"));
-    assert!(e.contains("row 2"), "{e}");
+    assert!(
+        matches!(&e, StructureError::Asymmetric { matrix, row: 2, col: 1, value, mirror }
+            if *matrix == Subject::new("stiffness") && *value == -1.5 && *mirror == -1.0),
+        "{e}"
+    );
+    let e = model_error(&with("[[1.0, 0.0], [0.0]]", "[[2.0, -1.0], [-1.0, 2.0]]"));
+    assert!(
+        matches!(&e, StructureError::RaggedMatrix { matrix, rows: 2, row: 2, entries: 1 }
+            if *matrix == Subject::new("mass")),
+        "{e}"
+    );
     let e = Model::from_toml_str(&with(
         "[[1.0, 2.0], [2.0, 1.0]]",
         "[[2.0, -1.0], [-1.0, 2.0]]",
@@ -148,20 +194,20 @@ fn fixture_is_the_papers_configuration() {
 #[test]
 fn dynamics_no_test_can_record_are_refused() {
     // The two-mass chain's masses are 2 and 1 kg (modes near 0.6 and 1.0 Hz).
-    let cases = [
-        // 1e-300 kg: a mode near 1e150 Hz.
-        ("masses = [2.0, 1.0e-300]", "above 1e9 Hz"),
-        // 1e-17 kg: a mode near 3.6e8 Hz, and the 0.73 Hz one lost to round-off.
-        ("masses = [2.0, 1.0e-17]", "lost to round-off"),
-    ];
-    for (masses, needle) in cases {
-        let text = BASE.replace("masses = [2.0, 1.0]", masses);
-        assert_ne!(text, *BASE, "{masses}");
-        match Model::from_toml_str(&text) {
-            Err(StructureError::InvalidModel(m)) => assert!(m.contains(needle), "{masses}: {m}"),
-            other => panic!("{masses}: {other:?}"),
-        }
-    }
+    // 1e-300 kg: a mode near 1e150 Hz.
+    let e = changed("masses = [2.0, 1.0]", "masses = [2.0, 1.0e-300]");
+    assert!(
+        matches!(e, StructureError::FrequencyTooHigh { frequency_hz, limit_hz }
+            if frequency_hz > 1e149 && limit_hz == 1e9),
+        "{e}"
+    );
+    // 1e-17 kg: a mode near 3.6e8 Hz, and the 0.73 Hz one lost to round-off.
+    let e = changed("masses = [2.0, 1.0]", "masses = [2.0, 1.0e-17]");
+    assert!(
+        matches!(e, StructureError::ModesLost { lost: 1, rigid_body: 0, highest_hz }
+            if highest_hz > 1e8),
+        "{e}"
+    );
     // A spread of 1e4 (a stiff and a soft part) is a structure, not a unit error.
     let text = BASE.replace("masses = [2.0, 1.0]", "masses = [2.0, 1.0e-7]");
     let model = Model::from_toml_str(&text).unwrap();

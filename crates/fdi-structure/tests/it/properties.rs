@@ -89,3 +89,37 @@ fn records_depend_only_on_seed_and_index() {
     assert_eq!(sim.simulate_batch(10, 2)[1].outputs, batch[11].outputs);
     assert_ne!(batch[0].outputs, batch[1].outputs);
 }
+
+/// Any frequency a text can hold: every finite value, the infinities, not NaN.
+fn any_hz() -> impl Strategy<Value = f64> {
+    use proptest::num::f64::{INFINITE, NEGATIVE, NORMAL, POSITIVE, SUBNORMAL, ZERO};
+    POSITIVE | NEGATIVE | ZERO | SUBNORMAL | NORMAL | INFINITE
+}
+
+/// Every excitation with a text form (all but a supplied command), valid or not.
+fn parseable_excitation() -> impl Strategy<Value = Excitation> {
+    prop_oneof![
+        Just(Excitation::WhiteNoise),
+        (any_hz(), any::<usize>())
+            .prop_map(|(cutoff_hz, order)| Excitation::LowPass { cutoff_hz, order }),
+        (any_hz(), any_hz()).prop_map(|(f0_hz, f1_hz)| Excitation::Sweep { f0_hz, f1_hz }),
+        // The last usize has no 1-based number that fits one.
+        proptest::option::of(0..usize::MAX).prop_map(|actuator| Excitation::Impulse { actuator }),
+    ]
+}
+
+#[test]
+fn excitation_text_reads_back_exactly() {
+    runner(1024)
+        .run(&parseable_excitation(), |excitation| {
+            let text = excitation.to_string();
+            let read: Excitation = text
+                .parse()
+                .map_err(|e| TestCaseError::fail(format!("'{text}': {e}")))?;
+            prop_assert_eq!(&read, &excitation, "'{}'", text);
+            // Bit for bit: -0 stays -0.
+            prop_assert_eq!(read.to_string(), text);
+            Ok(())
+        })
+        .unwrap();
+}

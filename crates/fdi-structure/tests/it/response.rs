@@ -1,5 +1,5 @@
 use faer::Mat;
-use fdi_structure::{Excitation, Model, SimulationParams, Simulator};
+use fdi_structure::{Excitation, Model, SimulationParams, Simulator, StructureError, Subject};
 
 use crate::common::*;
 
@@ -123,16 +123,28 @@ fn invalid_settings_are_errors() {
     for p in cases {
         assert!(Simulator::new(&model, &[], p.clone()).is_err(), "{p:?}");
     }
-    for spec in [
-        "sensor:6:dead",
-        "actuator:4:gain=2",
-        "mass:6:scale=0.5",
-        "spring:7:scale=0.5",
+    for (spec, kind, number) in [
+        ("sensor:6:dead", "sensor", 6),
+        ("actuator:4:gain=2", "actuator", 4),
+        ("mass:6:scale=0.5", "mass", 6),
+        ("spring:7:scale=0.5", "spring", 7),
     ] {
         let fault = spec.parse().unwrap();
         let e = Simulator::new(&model, &[fault], good.clone()).unwrap_err();
-        assert!(e.to_string().contains("out of range"), "{spec}: {e}");
+        assert!(
+            matches!(e, StructureError::IndexOutOfRange { what, index, .. }
+                if what == kind && index == number),
+            "{spec}: {e}"
+        );
     }
     let e = Simulator::new(&model, &["mass:1:scale=0".parse().unwrap()], good).unwrap_err();
-    assert!(e.to_string().contains("positive"), "{e}");
+    assert!(
+        matches!(&e, StructureError::OutOfRange {
+            what,
+            value,
+            expected: "finite and positive",
+            ..
+        } if *what == Subject::new("the scale factor") && *value == 0.0),
+        "{e}"
+    );
 }

@@ -1,7 +1,7 @@
 //! Sensors that read a weighted combination of the degrees of freedom.
 
 use faer::Mat;
-use fdi_structure::{Excitation, Model, Quantity, Sensor, Simulator};
+use fdi_structure::{Excitation, Model, Quantity, Sensor, Simulator, StructureError, Subject};
 
 use crate::common::*;
 
@@ -91,27 +91,37 @@ fn weighted_sensors_come_from_the_model_file() {
     let ss = model.state_space().unwrap();
     let row: Vec<f64> = (0..4).map(|j| ss.c[(1, j)]).collect();
     assert_eq!(row, vec![-1.0, 1.0, 0.0, 0.0]);
-    for (bad, needle) in [
-        ("weights = [-1.0, 1.0, 0.0]", "sensor 2 has 3 weights"),
-        (
-            "weights = [0.0, 0.0]",
-            "sensor 2 weights must be finite and not all zero",
-        ),
-        (
-            "weights = [-1.0, 1.0]\ndof = 1",
-            "sensor 2 needs exactly one of",
-        ),
-    ] {
-        let e = model_err(&text.replace("weights = [-1.0, 1.0]", bad));
-        assert!(e.contains(needle), "expected '{needle}' in: {e}");
-    }
+    let error = |bad: &str| model_error(&text.replace("weights = [-1.0, 1.0]", bad));
+    let second = Subject::numbered("sensor", 2);
+    let e = error("weights = [-1.0, 1.0, 0.0]");
+    assert!(
+        matches!(&e, StructureError::WeightCount { what, found: 3, dofs: 2 } if *what == second),
+        "{e}"
+    );
+    let e = error("weights = [0.0, 0.0]");
+    assert!(
+        matches!(&e, StructureError::BadWeights {
+            what,
+            expected: "finite and not all zero",
+        } if *what == second),
+        "{e}"
+    );
+    let e = error("weights = [-1.0, 1.0]\ndof = 1");
+    assert!(
+        matches!(&e, StructureError::Needs { what, needs }
+            if *what == second && needs.starts_with("exactly one of")),
+        "{e}"
+    );
     let e = model
         .with_sensors(vec![Sensor {
             name: "short".into(),
             weights: vec![1.0],
             quantity: Quantity::Velocity,
         }])
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("sensor 1 has 1 weights"), "{e}");
+        .unwrap_err();
+    assert!(
+        matches!(&e, StructureError::WeightCount { what, found: 1, dofs: 2 }
+            if *what == Subject::numbered("sensor", 1)),
+        "{e}"
+    );
 }

@@ -1,7 +1,7 @@
 //! Spring supports of frames and trusses.
 
 use faer::Mat;
-use fdi_structure::{Direction, Model, StructuralChange, Structure};
+use fdi_structure::{Direction, Model, StructuralChange, Structure, StructureError, Subject};
 
 use crate::common::*;
 
@@ -135,25 +135,35 @@ uniform = 0.01
 
 #[test]
 fn invalid_springs_are_rejected() {
-    let cases = [
-        (
-            spring(2, "y", 1.0),
-            "spring 1 is at node 2 direction Y, which is supported",
-        ),
-        (
-            spring(3, "x", 1.0),
-            "spring 1 is at node 3; nodes are numbered 1..2",
-        ),
-        (spring(2, "rx", 1.0), "spring 1: a truss has no rotation Rx"),
-        (
-            format!("{}{}", spring(2, "x", 1.0), spring(2, "x", -2.0)),
-            "spring 2 has stiffness -2; it must be positive",
-        ),
-    ];
-    for (springs, needle) in cases {
-        let e = model_err(&bar("\"y\", \"z\"", &springs));
-        assert!(e.contains(needle), "expected '{needle}' in: {e}");
-    }
+    let error = |springs: &str| model_error(&bar("\"y\", \"z\"", springs));
+    let first = Subject::numbered("spring", 1);
+    let e = error(&spring(2, "y", 1.0));
+    assert!(
+        matches!(&e, StructureError::NoSuchDof { what, node: 2, direction: Direction::Y }
+            if *what == first),
+        "{e}"
+    );
+    let e = error(&spring(3, "x", 1.0));
+    assert!(
+        matches!(&e, StructureError::NodeOutOfRange { what, node: 3, count: 2 } if *what == first),
+        "{e}"
+    );
+    let e = error(&spring(2, "rx", 1.0));
+    assert!(
+        matches!(&e, StructureError::TrussRotation { what, direction: Direction::Rx }
+            if *what == first),
+        "{e}"
+    );
+    let e = error(&format!("{}{}", spring(2, "x", 1.0), spring(2, "x", -2.0)));
+    assert!(
+        matches!(&e, StructureError::OutOfRange {
+            what,
+            quantity: Some("stiffness"),
+            value,
+            expected: "positive",
+        } if *what == Subject::numbered("spring", 2) && *value == -2.0),
+        "{e}"
+    );
     // A frame without springs still says how to damage it.
     let model = Model::from_toml_str(&bar("\"y\", \"z\"", "")).unwrap();
     let e = model
@@ -161,7 +171,16 @@ fn invalid_springs_are_rejected() {
             index: 0,
             scale: 0.5,
         }])
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("scale an element"), "{e}");
+        .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            StructureError::InapplicableChange {
+                structure: "the frame or truss",
+                lacks: "support springs",
+                instead: "an element",
+            }
+        ),
+        "{e}"
+    );
 }

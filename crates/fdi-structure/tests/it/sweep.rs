@@ -1,7 +1,7 @@
 //! Swept-sine excitation, the documented random streams, and input measurement noise.
 
 use faer::Mat;
-use fdi_structure::{Excitation, Fault, SimulationParams, Simulator, TestRecord};
+use fdi_structure::{Excitation, Fault, SimulationParams, Simulator, StructureError, TestRecord};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
@@ -140,8 +140,12 @@ fn sweep_text_and_limits() {
         );
     }
     for bad in ["sweep:5", "sweep:a-b", "sweep:"] {
-        let e = bad.parse::<Excitation>().unwrap_err().to_string();
-        assert!(e.contains("sweep:F0-F1"), "{bad}: {e}");
+        let e = bad.parse::<Excitation>().unwrap_err();
+        assert!(
+            matches!(&e, StructureError::MalformedExcitation { text, expected }
+                if text == bad && expected.starts_with("sweep:F0-F1")),
+            "{bad}: {e}"
+        );
     }
     // dt = 0.02 s: Nyquist 25 Hz.
     for (f0, f1) in [
@@ -160,8 +164,12 @@ fn sweep_text_and_limits() {
             100,
             0.0,
         );
-        let e = Simulator::new(&five_dof(), &[], p).unwrap_err().to_string();
-        assert!(e.contains("Nyquist frequency 25 Hz"), "{f0}-{f1}: {e}");
+        let e = Simulator::new(&five_dof(), &[], p).unwrap_err();
+        assert!(
+            matches!(e, StructureError::SweepBand { f0_hz, f1_hz, nyquist_hz }
+                if f0_hz.total_cmp(&f0).is_eq() && f1_hz == f1 && nyquist_hz == 25.0),
+            "{f0}-{f1}: {e}"
+        );
     }
 }
 
@@ -204,8 +212,14 @@ fn input_noise_has_the_stated_level_and_leaves_the_outputs_alone() {
         let e = Simulator::new(&five_dof(), &[], p.clone())
             .unwrap()
             .with_input_noise(level)
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("input noise level"), "{level}: {e}");
+            .unwrap_err();
+        assert!(
+            matches!(e, StructureError::SettingOutOfRange {
+                what: "the input noise level",
+                value,
+                expected: "finite and non-negative",
+            } if value.total_cmp(&level).is_eq()),
+            "{level}: {e}"
+        );
     }
 }
