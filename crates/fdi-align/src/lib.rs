@@ -145,14 +145,7 @@ impl Aligner {
                 rule: "be at least 1",
             });
         }
-        if blocks * reference.n_inputs() < n {
-            return Err(AlignError::TooFewBlocks {
-                blocks,
-                channels: reference.n_inputs(),
-                what: "inputs",
-                states: n,
-            });
-        }
+        enough_blocks(blocks, reference.n_inputs(), "inputs", n)?;
         params.matching.check()?;
         let (target, reference_modes) = match params.method {
             AlignmentMethod::Modal => {
@@ -167,25 +160,12 @@ impl Aligner {
         };
         let stride = params.stride.unwrap_or(1).max(1);
         let q_ref = target.controllability_strided(blocks, stride);
-        let (q_ref_pinv, q_cond) = pinv(q_ref.as_ref())?;
-        if too_ill(q_cond) {
-            return Err(AlignError::Singular { condition: q_cond });
-        }
+        let q_ref_pinv = conditioned_pinv(q_ref.as_ref())?;
         let p_ref_pinv = match params.method {
             AlignmentMethod::Observability => {
-                if blocks * target.n_outputs() < n {
-                    return Err(AlignError::TooFewBlocks {
-                        blocks,
-                        channels: target.n_outputs(),
-                        what: "outputs",
-                        states: n,
-                    });
-                }
-                let (p, cond) = pinv(target.observability_strided(blocks, stride).as_ref())?;
-                if too_ill(cond) {
-                    return Err(AlignError::Singular { condition: cond });
-                }
-                Some(p)
+                enough_blocks(blocks, target.n_outputs(), "outputs", n)?;
+                let p = target.observability_strided(blocks, stride);
+                Some(conditioned_pinv(p.as_ref())?)
             }
             _ => None,
         };
@@ -326,6 +306,30 @@ pub fn default_blocks(n: usize, channels: usize) -> usize {
 
 fn too_ill(condition: f64) -> bool {
     condition.is_nan() || condition >= MAX_CONDITION
+}
+
+/// Fails unless `blocks` blocks of `channels` `what` ("inputs" of Q, "outputs" of P) have the
+/// `states` columns (rows) a factor of full rank needs.
+fn enough_blocks(blocks: usize, channels: usize, what: &'static str, states: usize) -> Result<()> {
+    if blocks * channels < states {
+        return Err(AlignError::TooFewBlocks {
+            blocks,
+            channels,
+            what,
+            states,
+        });
+    }
+    Ok(())
+}
+
+/// The pseudo-inverse of a reference factor (Q or P), refused when it is too ill-conditioned
+/// for the alignments to be meaningful.
+fn conditioned_pinv(m: MatRef<'_, f64>) -> Result<Mat<f64>> {
+    let (p, condition) = pinv(m)?;
+    if too_ill(condition) {
+        return Err(AlignError::Singular { condition });
+    }
+    Ok(p)
 }
 
 /// X = Y Q^+ for a wide Q of full row rank: the least-squares solution of X Q = Y, from the

@@ -39,6 +39,30 @@ pub enum DataError {
         /// What is wrong.
         problem: CsvProblem,
     },
+    /// A directory holds no `.uff` or `.unv` file.
+    #[error("{}: no .uff or .unv files in the directory", path.display())]
+    NoUffFiles {
+        /// The directory.
+        path: PathBuf,
+    },
+    /// A Universal File (dataset 58 or 58b) is malformed or holds no test.
+    #[error(
+        "{}{}{}: {problem}",
+        path.display(),
+        line.map_or(String::new(), |l| format!(":{l}")),
+        dataset.map_or(String::new(), |d| format!(": dataset {d}"))
+    )]
+    Uff {
+        /// The file.
+        path: PathBuf,
+        /// The line (1-based), when the problem has one.
+        line: Option<u64>,
+        /// The dataset (1-based position among the file's datasets), when the problem is in
+        /// one.
+        dataset: Option<usize>,
+        /// What is wrong.
+        problem: crate::uff::UffProblem,
+    },
     /// A test asked for beyond the end of a source.
     #[error("no test {} (the source holds {count})", index + 1)]
     NoTest {

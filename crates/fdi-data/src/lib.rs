@@ -6,7 +6,10 @@
 //! memory: a directory of CSV files ([`CsvDirectory`]), records in memory, or (in
 //! `fdi-pipeline`) a simulator. [`read_test`] reads one CSV file, streaming it, and
 //! [`to_csv`] writes one in the same layout. Every error is a [`DataError`] that names the
-//! file, the line when there is one, and what is wrong ([`CsvProblem`]).
+//! file, the line when there is one, and what is wrong ([`CsvProblem`]). [`read_uff`] reads a
+//! test from a Universal File (dataset 58, ASCII or binary 58b: one time response per channel,
+//! excitation forces the inputs by default, [`UffChannels`] to name them by node and direction)
+//! with its channels' units ([`UffInfo`]), and [`UffDirectory`] is a directory of them.
 //!
 //! The simulator (`fdi-structure`), the pipeline, the command line and xtask use this crate;
 //! the analysis crates (`fdi-era` to `fdi-expert`) work on borrowed matrices and do not.
@@ -34,9 +37,11 @@
 mod error;
 mod glitch;
 mod limit;
+mod listing;
 mod read;
 mod record;
 mod source;
+mod uff;
 mod write;
 
 pub use error::{CsvProblem, DataError, Result, Role};
@@ -44,4 +49,8 @@ pub use glitch::{GLITCH_Z, Glitch};
 pub use read::{Columns, CsvDirectory, TIME_TOLERANCE, read_test};
 pub use record::TestRecord;
 pub use source::RecordSource;
+pub use uff::{
+    NodeDof, ParseNodeDofError, UffAbscissaPart, UffAxis, UffChannel, UffChannels, UffDirectory,
+    UffInfo, UffPlace, UffPrecision, UffProblem, read_uff,
+};
 pub use write::to_csv;

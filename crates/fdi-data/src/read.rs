@@ -465,7 +465,7 @@ fn interval(path: &Path, data: &Columnar) -> Result<f64> {
 
 /// Columns into a samples x columns matrix, each vector freed once copied: the peak stays one
 /// column above the record's size.
-fn to_matrix(n: usize, columns: Vec<Vec<f64>>) -> Mat<f64> {
+pub(crate) fn to_matrix(n: usize, columns: Vec<Vec<f64>>) -> Mat<f64> {
     // Reserved, not zeroed: a column's pages are touched only when it is filled.
     let mut mat = Mat::<f64>::with_capacity(n, columns.len());
     mat.resize_with(n, 0, |_, _| 0.0);
@@ -525,28 +525,7 @@ impl CsvDirectory {
     /// Lists the `.csv` files of `dir`. Hidden files (a name starting with `.`, such as the
     /// `._test-001.csv` resource forks macOS leaves on shared drives) are skipped and counted.
     pub fn open(dir: &Path, columns: Columns) -> Result<Self> {
-        let unreadable = |error| DataError::UnreadableDirectory {
-            path: dir.to_path_buf(),
-            error,
-        };
-        let mut files = Vec::new();
-        let mut hidden = 0;
-        for entry in std::fs::read_dir(dir).map_err(unreadable)? {
-            let path = entry.map_err(unreadable)?.path();
-            let is_csv = path
-                .extension()
-                .and_then(|e| e.to_str())
-                .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
-            let is_hidden = path
-                .file_name()
-                .is_some_and(|n| n.to_string_lossy().starts_with('.'));
-            if is_csv && is_hidden {
-                hidden += 1;
-            } else if is_csv && path.is_file() {
-                files.push(path);
-            }
-        }
-        files.sort();
+        let (files, hidden) = crate::listing::list_files(dir, &["csv"])?;
         if files.is_empty() {
             return Err(DataError::NoCsvFiles {
                 path: dir.to_path_buf(),

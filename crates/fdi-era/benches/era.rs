@@ -6,10 +6,11 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fdi_era::{EraParams, OkidParams, OkidSolver, OrderSelection, Record};
-use fdi_structure::{Excitation, Model, SimulationParams, Simulator};
+use fdi_era::{EraParams, MarkovParameters, OkidParams, OkidSolver, OrderSelection, Record};
+use fdi_structure::{Excitation, Model, SimulationParams, Simulator, TestRecord};
 
-fn test_record(model: &str, samples: usize) -> fdi_structure::TestRecord {
+/// Test `index` (its random stream) of `model`, a fixture, under white noise.
+fn test_record(model: &str, samples: usize, index: u64) -> TestRecord {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures/models")
         .join(model);
@@ -21,7 +22,32 @@ fn test_record(model: &str, samples: usize) -> fdi_structure::TestRecord {
         noise_level: 0.05,
         seed: 1,
     };
-    Simulator::new(&model, &[], params).unwrap().simulate(0)
+    Simulator::new(&model, &[], params).unwrap().simulate(index)
+}
+
+/// The record of all of `test`'s channels.
+fn record(test: &TestRecord) -> Record<'_> {
+    Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap()
+}
+
+/// ERA on the 20 x 20 block Hankel matrix of `markov` at a fixed `order`, then the modes of
+/// the realization; `shape` (outputs x inputs) names the benchmarks.
+fn bench_realization(c: &mut Criterion, markov: &MarkovParameters, shape: &str, order: usize) {
+    let era = EraParams {
+        stride: 1,
+        alpha: Some(20),
+        beta: Some(20),
+        order: OrderSelection::Fixed(order),
+    }
+    .check()
+    .unwrap();
+    c.bench_function(&format!("era/hankel-20x20/{shape}/order{order}"), |b| {
+        b.iter(|| era.realize(black_box(markov)).unwrap())
+    });
+    let realization = era.realize(markov).unwrap();
+    c.bench_function(&format!("modes/order{order}"), |b| {
+        b.iter(|| black_box(&realization).modes().unwrap())
+    });
 }
 
 fn bench(c: &mut Criterion) {
@@ -33,8 +59,8 @@ fn bench(c: &mut Criterion) {
 
 /// The sizes of the paper's study: 3 inputs, 5 outputs, 2000 samples.
 fn bench_five_dof(c: &mut Criterion) {
-    let test = test_record("five-dof.toml", 2000);
-    let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap();
+    let test = test_record("five-dof.toml", 2000, 0);
+    let record = record(&test);
     for (name, solver) in [
         ("normal-equations", OkidSolver::NormalEquations),
         ("qr", OkidSolver::Qr),
@@ -59,27 +85,13 @@ fn bench_five_dof(c: &mut Criterion) {
     .check()
     .unwrap();
     let markov = okid.estimate(&record).unwrap().markov;
-    let era = EraParams {
-        stride: 1,
-        alpha: Some(20),
-        beta: Some(20),
-        order: OrderSelection::Fixed(10),
-    }
-    .check()
-    .unwrap();
-    c.bench_function("era/hankel-20x20/5x3/order10", |b| {
-        b.iter(|| era.realize(black_box(&markov)).unwrap())
-    });
-    let realization = era.realize(&markov).unwrap();
-    c.bench_function("modes/order10", |b| {
-        b.iter(|| black_box(&realization).modes().unwrap())
-    });
+    bench_realization(c, &markov, "5x3", 10);
 }
 
 /// The size of the `fdi diagnose` performance target: 3 inputs, 12 accelerometers.
 fn bench_twelve_outputs(c: &mut Criterion) {
-    let big = test_record("foundation-chain-12.toml", 4000);
-    let record = Record::new(big.dt, big.inputs.as_ref(), big.outputs.as_ref()).unwrap();
+    let big = test_record("foundation-chain-12.toml", 4000, 0);
+    let record = record(&big);
     let okid = OkidParams {
         observer_order: Some(5),
         ..OkidParams::default()
@@ -90,21 +102,7 @@ fn bench_twelve_outputs(c: &mut Criterion) {
         b.iter(|| okid.estimate(black_box(&record)).unwrap())
     });
     let markov = okid.estimate(&record).unwrap().markov;
-    let era = EraParams {
-        stride: 1,
-        alpha: Some(20),
-        beta: Some(20),
-        order: OrderSelection::Fixed(24),
-    }
-    .check()
-    .unwrap();
-    c.bench_function("era/hankel-20x20/12x3/order24", |b| {
-        b.iter(|| era.realize(black_box(&markov)).unwrap())
-    });
-    let realization = era.realize(&markov).unwrap();
-    c.bench_function("modes/order24", |b| {
-        b.iter(|| black_box(&realization).modes().unwrap())
-    });
+    bench_realization(c, &markov, "12x3", 24);
 }
 
 /// Choosing the sizes on four records of the `fdi diagnose` target: the observer order
@@ -112,26 +110,9 @@ fn bench_twelve_outputs(c: &mut Criterion) {
 /// Markov parameters.
 fn bench_sizing(c: &mut Criterion) {
     let tests: Vec<_> = (0..4)
-        .map(|k| {
-            let model = Model::from_file(
-                PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-                    .join("../../fixtures/models/foundation-chain-12.toml"),
-            )
-            .unwrap();
-            let params = SimulationParams {
-                dt: 0.02,
-                samples: 4000,
-                excitation: Excitation::WhiteNoise,
-                noise_level: 0.05,
-                seed: 1,
-            };
-            Simulator::new(&model, &[], params).unwrap().simulate(k)
-        })
+        .map(|k| test_record("foundation-chain-12.toml", 4000, k))
         .collect();
-    let records: Vec<Record<'_>> = tests
-        .iter()
-        .map(|t| Record::new(t.dt, t.inputs.as_ref(), t.outputs.as_ref()).unwrap())
-        .collect();
+    let records: Vec<Record<'_>> = tests.iter().map(record).collect();
     c.bench_function("observer-order-scan/4x4000x3x12", |b| {
         b.iter(|| fdi_era::scan_observer_order(black_box(&records), 1).unwrap())
     });

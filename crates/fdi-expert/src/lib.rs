@@ -97,11 +97,8 @@ impl std::str::FromStr for Rules {
     type Err = ExpertError;
 
     fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "paper" => Ok(Rules::Paper),
-            "improved" => Ok(Rules::Improved),
-            other => Err(ExpertError::UnknownRules { name: other.into() }),
-        }
+        fdi_vocab::text_form::named(&[Rules::Paper, Rules::Improved], s)
+            .ok_or_else(|| ExpertError::UnknownRules { name: s.into() })
     }
 }
 

@@ -83,14 +83,7 @@ impl Thresholds {
 
     /// The limit of one of the six coefficients (n_cc: the absolute one).
     pub fn limit(&self, which: Coefficient) -> f64 {
-        match which {
-            Coefficient::ADisChg => self.a_dis_chg,
-            Coefficient::BDisChg => self.b_dis_chg,
-            Coefficient::CDisChg => self.c_dis_chg,
-            Coefficient::NCc => self.n_cc,
-            Coefficient::CDisrowPeak => self.c_disrow_peak,
-            Coefficient::FChg => self.f_chg,
-        }
+        fdi_vocab::coefficient_field!(self, which)
     }
 
     /// Checks that every limit is finite and positive.

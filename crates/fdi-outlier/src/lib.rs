@@ -123,13 +123,10 @@ impl std::str::FromStr for StatsPreset {
     type Err = OutlierError;
 
     fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "paper" => Ok(StatsPreset::Paper),
-            "robust" => Ok(StatsPreset::Robust),
-            other => Err(OutlierError::UnknownPreset {
-                name: other.to_string(),
-            }),
-        }
+        let presets = [StatsPreset::Paper, StatsPreset::Robust];
+        fdi_vocab::text_form::named(&presets, s).ok_or_else(|| OutlierError::UnknownPreset {
+            name: s.to_string(),
+        })
     }
 }
 

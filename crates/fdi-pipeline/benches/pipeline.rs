@@ -6,13 +6,41 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use fdi_pipeline::study::{self, StudyConfig};
-use fdi_pipeline::{Pipeline, Silent, SimulatedSource};
+use fdi_pipeline::{Pipeline, RecordSource, Silent, SimulatedSource};
 use fdi_structure::{Excitation, Model, SimulationParams, Simulator};
 
 fn fixtures() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
+}
+
+/// White-noise tests of `samples` samples at 50 Hz with 5 % measurement noise, seed 1.
+fn white_noise(samples: usize) -> SimulationParams {
+    SimulationParams {
+        dt: 0.02,
+        samples,
+        excitation: Excitation::WhiteNoise,
+        noise_level: 0.05,
+        seed: 1,
+    }
+}
+
+/// A baseline of `healthy` and the diagnosis of `current` against it, timed together as
+/// `fdi diagnose` runs them.
+fn bench_diagnose(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    pipeline: &Pipeline,
+    [healthy, current]: [&dyn RecordSource; 2],
+) {
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            let baseline = pipeline.baseline(healthy, &Silent).unwrap();
+            pipeline.diagnose(&baseline, current, &Silent).unwrap()
+        })
+    });
 }
 
 fn bench(c: &mut Criterion) {
@@ -25,14 +53,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| study::run(&config, 1, &Silent).unwrap())
     });
     let model = Model::from_file(fixtures().join("models/five-dof.toml")).unwrap();
-    let params = SimulationParams {
-        dt: 0.02,
-        samples: 2000,
-        excitation: Excitation::WhiteNoise,
-        noise_level: 0.05,
-        seed: 1,
-    };
-    let healthy = Simulator::new(&model, &[], params).unwrap();
+    let healthy = Simulator::new(&model, &[], white_noise(2000)).unwrap();
     let pipeline = Pipeline::new(config.pipeline.clone()).unwrap();
     group.bench_function("baseline/100-tests/2000x3x5", |b| {
         b.iter(|| {
@@ -44,13 +65,7 @@ fn bench(c: &mut Criterion) {
     // The performance target of `fdi diagnose`: 20 healthy and 20 current tests of 4000
     // samples, 3 inputs, 12 accelerometers, order 24 (records in memory).
     let plate = Model::from_file(fixtures().join("models/foundation-chain-12.toml")).unwrap();
-    let params = SimulationParams {
-        dt: 0.02,
-        samples: 4000,
-        excitation: Excitation::WhiteNoise,
-        noise_level: 0.05,
-        seed: 1,
-    };
+    let params = white_noise(4000);
     let healthy: Vec<_> = Simulator::new(&plate, &[], params.clone())
         .unwrap()
         .simulate_batch(0, 20);
@@ -61,15 +76,8 @@ fn bench(c: &mut Criterion) {
     let mut config = fdi_pipeline::PipelineConfig::default();
     config.identification.order = Some(24);
     let pipeline = Pipeline::new(config).unwrap();
-    group.bench_function(
-        "diagnose/foundation-chain-12/20+20/4000x3x12/order24",
-        |b| {
-            b.iter(|| {
-                let baseline = pipeline.baseline(&healthy, &Silent).unwrap();
-                pipeline.diagnose(&baseline, &current, &Silent).unwrap()
-            })
-        },
-    );
+    let name = "diagnose/foundation-chain-12/20+20/4000x3x12/order24";
+    bench_diagnose(&mut group, name, &pipeline, [&healthy, &current]);
     // What choosing the observer order, the decimation and the Hankel size costs: the sizing
     // alone, and the whole run with the sizes it chooses given instead.
     group.bench_function("sizes/foundation-chain-12/4000x3x12", |b| {
@@ -84,15 +92,8 @@ fn bench(c: &mut Criterion) {
     fixed.identification.stride = Some(sizes.hankel.stride);
     fixed.preparation.decimation = Some(sizes.decimation);
     let fixed = Pipeline::new(fixed).unwrap();
-    group.bench_function(
-        "diagnose/foundation-chain-12/20+20/4000x3x12/order24/sizes-given",
-        |b| {
-            b.iter(|| {
-                let baseline = fixed.baseline(&healthy, &Silent).unwrap();
-                fixed.diagnose(&baseline, &current, &Silent).unwrap()
-            })
-        },
-    );
+    let name = "diagnose/foundation-chain-12/20+20/4000x3x12/order24/sizes-given";
+    bench_diagnose(&mut group, name, &fixed, [&healthy, &current]);
     group.finish();
 }
 

@@ -17,6 +17,12 @@ pub enum PipelineError {
         /// What went wrong.
         problem: RecordProblem,
     },
+    /// The one record of an identification (`fdi identify`) could not be processed.
+    #[error("{problem}")]
+    Single {
+        /// What went wrong.
+        problem: RecordProblem,
+    },
     /// A data file is unreadable or malformed (the error names the file and line).
     #[error(transparent)]
     Data(#[from] fdi_data::DataError),

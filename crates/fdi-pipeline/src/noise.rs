@@ -12,6 +12,7 @@
 //! not cap the order of the directions it leaves alone, as one global noise level would.
 
 use faer::Mat;
+use faer::linalg::solvers::Svd;
 use fdi_era::{HankelSize, MarkovParameters, hankel_strided};
 use serde::{Deserialize, Serialize};
 
@@ -70,9 +71,7 @@ impl TryFrom<String> for OrderRule {
     type Error = String;
 
     fn try_from(text: String) -> std::result::Result<Self, String> {
-        Self::ALL
-            .into_iter()
-            .find(|r| r.to_string() == text)
+        fdi_vocab::text_form::named(&Self::ALL, &text)
             .ok_or_else(|| format!("unknown order rule '{text}'"))
     }
 }
@@ -89,24 +88,25 @@ pub(crate) fn noise_order(
     limit: usize,
     scale: f64,
 ) -> Result<usize> {
-    let identified = identified_order(tests, markov, size, limit, scale).ok_or(
-        fdi_era::EraError::Decomposition("the SVD of the reference's Hankel matrix"),
-    )?;
+    let h = hankel_strided(markov, size.alpha, size.beta, size.stride, 0);
+    let svd = h.thin_svd().map_err(|_| {
+        fdi_era::EraError::Decomposition("the SVD of the reference's Hankel matrix")
+    })?;
+    let identified = identified_order(tests, markov, &svd, size, limit, scale);
     Ok((identified - identified % 2).max(2))
 }
 
 /// The last of the reference's leading `limit` Hankel singular directions whose singular value
 /// exceeds [`NOISE_MARGIN`] times the RMS of the tests' noise along it, times `scale` (0 if
-/// none), with the Hankel matrix of `size`; `None` if the reference's Hankel matrix has no SVD.
+/// none), with `svd` the decomposition of the reference's Hankel matrix of `size`.
 fn identified_order(
     tests: &[&MarkovParameters],
     reference: &MarkovParameters,
+    svd: &Svd<f64>,
     size: HankelSize,
     limit: usize,
     scale: f64,
-) -> Option<usize> {
-    let h = hankel_strided(reference, size.alpha, size.beta, size.stride, 0);
-    let svd = h.thin_svd().ok()?;
+) -> usize {
     let sigma: Vec<f64> = svd.S().column_vector().iter().copied().collect();
     let k = limit.min(sigma.len());
     let v = svd.V().subcols(0, k);
@@ -132,15 +132,13 @@ fn identified_order(
         used += 1;
     }
     if used == 0 {
-        return Some(k);
+        return k;
     }
-    Some(
-        (0..k)
-            .filter(|&j| sigma[j] > NOISE_MARGIN * scale * (power[j] / used as f64).sqrt())
-            .map(|j| j + 1)
-            .max()
-            .unwrap_or(0),
-    )
+    (0..k)
+        .filter(|&j| sigma[j] > NOISE_MARGIN * scale * (power[j] / used as f64).sqrt())
+        .map(|j| j + 1)
+        .max()
+        .unwrap_or(0)
 }
 
 fn difference(a: &MarkovParameters, b: &MarkovParameters) -> Option<MarkovParameters> {
@@ -156,7 +154,7 @@ fn difference(a: &MarkovParameters, b: &MarkovParameters) -> Option<MarkovParame
 #[cfg(test)]
 mod tests {
     use faer::Mat;
-    use fdi_era::{HankelSize, MarkovParameters};
+    use fdi_era::{HankelSize, MarkovParameters, hankel_strided};
 
     /// The Markov parameters Y0 = 0, Yk = C A^(k-1) B of a 3-state system: a damped rotation
     /// (one mode, two states) and a real pole (one state), plus `noise` times a fixed pattern.
@@ -187,10 +185,11 @@ mod tests {
             beta: 8,
             stride: 1,
         };
+        let svd = hankel_strided(&reference, 8, 8, 1, 0).thin_svd().unwrap();
         // Three directions stand far above noise of 1e-9: the mode's two and the pole's one.
         assert_eq!(
-            super::identified_order(&tests, &reference, size, 8, 1.0),
-            Some(3)
+            super::identified_order(&tests, &reference, &svd, size, 8, 1.0),
+            3
         );
         assert_eq!(
             super::noise_order(&tests, &reference, size, 8, 1.0).unwrap(),
@@ -200,8 +199,8 @@ mod tests {
         let loud: Vec<MarkovParameters> = (2..6).map(|s| markov(50.0, s)).collect();
         let loud: Vec<&MarkovParameters> = loud.iter().collect();
         assert_eq!(
-            super::identified_order(&loud, &reference, size, 8, 1.0),
-            Some(0)
+            super::identified_order(&loud, &reference, &svd, size, 8, 1.0),
+            0
         );
         assert_eq!(
             super::noise_order(&loud, &reference, size, 8, 1.0).unwrap(),

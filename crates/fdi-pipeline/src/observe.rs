@@ -129,12 +129,14 @@ fn without_unaligned(
     reduced: &[Reduced],
     which: Side,
 ) -> Result<Observed> {
-    let unaligned: Vec<&str> = out
-        .iter()
-        .zip(reduced)
-        .filter(|(o, _)| o.is_none())
-        .map(|(_, r)| r.label.as_str())
-        .collect();
+    // The labels of the aligned tests and of those no similarity reached, each in order.
+    let (mut labels, mut unaligned) = (Vec::new(), Vec::new());
+    for (o, r) in out.iter().zip(reduced) {
+        match o {
+            Some(_) => labels.push(r.label.as_str()),
+            None => unaligned.push(r.label.as_str()),
+        }
+    }
     if unaligned.len() == out.len() {
         return Err(PipelineError::NoneAligned { side: which });
     }
@@ -150,12 +152,6 @@ fn without_unaligned(
             )
         })
         .into_iter()
-        .collect();
-    let labels: Vec<&str> = out
-        .iter()
-        .zip(reduced)
-        .filter(|(o, _)| o.is_some())
-        .map(|(_, r)| r.label.as_str())
         .collect();
     let aligned: Vec<(Observation, f64)> = out.into_iter().flatten().collect();
     let (kept, outlying) = set_aside_outlying(aligned, &labels, which);

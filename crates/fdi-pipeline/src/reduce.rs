@@ -46,46 +46,10 @@ pub(crate) struct Reduced {
     pub(crate) glitches: Vec<fdi_data::Glitch>,
 }
 
-/// The channels and sample interval current tests must have: the baseline's.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Expected {
-    pub(crate) inputs: usize,
-    pub(crate) outputs: usize,
-    pub(crate) dt: f64,
-}
-
-impl Expected {
-    /// Fails, naming the test, unless `test` has these channels and this interval: checked
-    /// before any identification, whose own complaint would hide the mismatch.
-    fn check(&self, test: &TestRecord, name: String) -> Result<()> {
-        for (what, expected, found) in [
-            ("inputs", self.inputs, test.inputs.ncols()),
-            ("outputs", self.outputs, test.outputs.ncols()),
-        ] {
-            if expected != found {
-                return Err(PipelineError::ChannelMismatch {
-                    what,
-                    expected,
-                    found,
-                    name,
-                });
-            }
-        }
-        if !crate::same_interval(test.dt, self.dt) {
-            return Err(PipelineError::IntervalMismatch {
-                expected: self.dt,
-                found: test.dt,
-                name,
-            });
-        }
-        Ok(())
-    }
-}
-
 /// How each piece is identified.
 struct Method<'a> {
     okid: Option<&'a Okid>,
-    expected: Option<Expected>,
+    expected: Option<Shape>,
     sizes: &'a Sizes,
     count: usize,
     lags: usize,
@@ -100,7 +64,7 @@ impl Pipeline {
         source: &dyn RecordSource,
         which: Side,
         sizes: &Sizes,
-        expected: Option<Expected>,
+        expected: Option<Shape>,
         lags: usize,
         progress: &dyn Progress,
     ) -> Result<Vec<Reduced>> {
@@ -147,7 +111,7 @@ impl Pipeline {
         };
         let test = source.load(k)?;
         if let Some(expected) = &method.expected {
-            expected.check(&test, source.name(k))?;
+            expected.check_expected(&test, source.name(k))?;
         }
         let glitches = glitches(&test, method).map_err(|m| fail(source.name(k), m))?;
         let prep = &self.config.preparation;
@@ -307,7 +271,8 @@ fn check_consistent(out: &[Reduced], source: &dyn RecordSource, which: Side) -> 
     Ok(())
 }
 
-/// The channels and sample interval that every test of a set shares with its first.
+/// The channels and sample interval of a record: those every test of a set shares with its
+/// first, and the baseline's that current tests must have.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Shape {
     pub(crate) inputs: usize,
@@ -323,6 +288,33 @@ impl Shape {
             outputs: test.outputs.ncols(),
             dt: test.dt,
         }
+    }
+
+    /// Fails, naming the test, unless `test` has these channels and this interval, the
+    /// baseline's that current tests must have: checked before any identification, whose own
+    /// complaint would hide the mismatch.
+    fn check_expected(&self, test: &TestRecord, name: String) -> Result<()> {
+        for (what, expected, found) in [
+            ("inputs", self.inputs, test.inputs.ncols()),
+            ("outputs", self.outputs, test.outputs.ncols()),
+        ] {
+            if expected != found {
+                return Err(PipelineError::ChannelMismatch {
+                    what,
+                    expected,
+                    found,
+                    name,
+                });
+            }
+        }
+        if !crate::same_interval(test.dt, self.dt) {
+            return Err(PipelineError::IntervalMismatch {
+                expected: self.dt,
+                found: test.dt,
+                name,
+            });
+        }
+        Ok(())
     }
 
     /// Test `name` (of shape `other`) has this shape, that of `first`.

@@ -245,47 +245,19 @@ pub fn cases(
             first_stream,
         })
     };
-    for i in 0..sensors {
-        push(
-            format!("sensor {} gain 0.5", i + 1),
-            vec![Fault::SensorGain {
-                sensor: i,
-                gain: 0.5,
-                window: None,
-            }],
-            Truth::Sensor(i),
-            faulty,
-        );
-        push(
-            format!("sensor {} dead", i + 1),
-            vec![Fault::SensorDead {
-                sensor: i,
-                window: None,
-            }],
-            Truth::Sensor(i),
-            faulty,
-        );
-    }
-    for j in 0..actuators {
-        push(
-            format!("actuator {} dead", j + 1),
-            vec![Fault::ActuatorDead {
-                actuator: j,
-                window: None,
-            }],
-            Truth::Actuator(j),
-            faulty,
-        );
-        push(
-            format!("actuator {} gain 0.5", j + 1),
-            vec![Fault::ActuatorGain {
-                actuator: j,
-                gain: 0.5,
-                window: None,
-            }],
-            Truth::Actuator(j),
-            faulty,
-        );
+    // Each sensor at half gain and dead, then each actuator dead and at half gain, alone.
+    let sensor_cases = (0..sensors).flat_map(|i| [(true, i, Some(0.5)), (true, i, None)]);
+    let actuator_cases = (0..actuators).flat_map(|j| [(false, j, None), (false, j, Some(0.5))]);
+    for (sensor, index, gain) in sensor_cases.chain(actuator_cases) {
+        let (kind, truth) = if sensor {
+            ("sensor", Truth::Sensor(index))
+        } else {
+            ("actuator", Truth::Actuator(index))
+        };
+        let action = gain.map_or("dead".to_string(), |g| format!("gain {g}"));
+        let name = format!("{kind} {} {action}", index + 1);
+        let fault = Fault::channel(sensor, index, gain, None);
+        push(name, vec![fault], truth, faulty);
     }
     for f in &s.losses {
         push(format!("loss {f}"), vec![*f], Truth::Structural, faulty);

@@ -237,7 +237,7 @@ impl Pipeline {
             });
         }
         let lags = baseline.input_autocorrelation.nrows() - 1;
-        let expected = crate::reduce::Expected {
+        let expected = crate::reduce::Shape {
             inputs: baseline.inputs,
             outputs: baseline.outputs,
             dt: baseline.dt,

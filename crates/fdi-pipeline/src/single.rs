@@ -10,7 +10,7 @@
 use fdi_data::TestRecord;
 use fdi_era::{MarkovParameters, Mode, OrderSelection, Realization, Record};
 
-use crate::error::Result;
+use crate::error::{PipelineError, RecordProblem, Result};
 use crate::noise::{OrderRule, noise_order};
 use crate::sizes::Sizes;
 use crate::{MarkovMethod, Pipeline};
@@ -53,7 +53,36 @@ impl Pipeline {
     /// Identifies one test record on its own.
     pub fn identify(&self, record: &TestRecord) -> Result<Identification> {
         let _seq = crate::SequentialFaer::new();
-        let sizes = self.choose_sizes(&vec![record.clone()])?;
+        // The sizing names its tests "healthy test N"; here there is one record, not a set.
+        let sizes = self
+            .choose_sizes(&vec![record.clone()])
+            .map_err(|e| match e {
+                PipelineError::Record { problem, .. } => PipelineError::Single {
+                    problem: match problem {
+                        // One record is not a baseline: the channel error on its own.
+                        RecordProblem::HealthyChannel { error } => RecordProblem::Era(error),
+                        other => other,
+                    },
+                },
+                PipelineError::HankelTooLong {
+                    alpha,
+                    beta,
+                    stride,
+                    needed,
+                    samples,
+                    hint,
+                    ..
+                } => PipelineError::HankelTooLong {
+                    alpha,
+                    beta,
+                    stride,
+                    needed,
+                    samples,
+                    name: "the record".into(),
+                    hint,
+                },
+                other => other,
+            })?;
         let prepared = sizes.decimated(record);
         sizes.check_record(
             prepared.samples(),

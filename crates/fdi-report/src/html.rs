@@ -131,6 +131,12 @@ fn trace(h: &mut String, r: &Report) {
     let _ = writeln!(h, "</ol>");
 }
 
+/// Entry `i` of `values` in scientific notation, or "-" where the evidence has none (no gains
+/// were measured).
+fn sci_or_dash(values: &[f64], i: usize) -> String {
+    values.get(i).map_or("-".into(), |z| sci(*z))
+}
+
 /// Each sensor's discordance, response gain and gain deviation.
 fn sensors(h: &mut String, r: &Report) {
     let k = &r.comparison.coefficients;
@@ -144,11 +150,7 @@ fn sensors(h: &mut String, r: &Report) {
             .output_gains
             .get(i)
             .map_or("-".into(), |g| format!("{g:.3}"));
-        let deviation = r
-            .evidence
-            .output_deviations
-            .get(i)
-            .map_or("-".into(), |z| sci(*z));
+        let deviation = sci_or_dash(&r.evidence.output_deviations, i);
         let mark = if k.c_disrow_peak_row == Some(i) {
             " class=\"hit\""
         } else {
@@ -172,11 +174,7 @@ fn inputs(h: &mut String, r: &Report) {
             "<table><tr><th>input</th><th>response gain</th><th>gain deviation</th></tr>"
         );
         for (j, g) in r.evidence.input_gains.iter().enumerate() {
-            let deviation = r
-                .evidence
-                .input_deviations
-                .get(j)
-                .map_or("-".into(), |z| sci(*z));
+            let deviation = sci_or_dash(&r.evidence.input_deviations, j);
             let _ = writeln!(
                 h,
                 "<tr><td>{}</td><td>{g:.3}</td><td>{deviation}</td></tr>",

@@ -69,14 +69,10 @@ impl StructuralChange {
     fn apply_chain(&self, masses: &mut [f64], springs: &mut [f64]) -> Result<()> {
         match *self {
             StructuralChange::Mass { index, scale } => {
-                check_scale(scale, true)?;
-                range("mass", index, masses.len())?;
-                masses[index] *= scale;
+                *item(masses, "mass", index, scale, true)? *= scale;
             }
             StructuralChange::Spring { index, scale } => {
-                check_scale(scale, false)?;
-                range("spring", index, springs.len())?;
-                springs[index] *= scale;
+                *item(springs, "spring", index, scale, false)? *= scale;
             }
             StructuralChange::Element { .. } => return Err(lacks(CHAIN, "elements")),
             StructuralChange::MassEntry { .. } | StructuralChange::StiffnessEntry { .. } => {
@@ -88,11 +84,7 @@ impl StructuralChange {
 
     fn apply_matrices(&self, mass: &mut Mat<f64>, stiffness: &mut Mat<f64>) -> Result<()> {
         match *self {
-            StructuralChange::Mass { index, scale } => {
-                check_scale(scale, true)?;
-                range("mass", index, mass.nrows())?;
-                mass[(index, index)] *= scale;
-            }
+            StructuralChange::Mass { index, scale } => scale_diagonal_mass(mass, index, scale)?,
             StructuralChange::Spring { .. } => {
                 return Err(StructureError::InapplicableChange {
                     structure: "the matrix model",
@@ -122,14 +114,10 @@ impl StructuralChange {
     fn apply_frame(&self, f: &mut FrameModel) -> Result<()> {
         match *self {
             StructuralChange::Element { index, scale } => {
-                check_scale(scale, false)?;
-                range("element", index, f.elements.len())?;
-                f.elements[index].3 *= scale;
+                item(&mut f.elements, "element", index, scale, false)?.3 *= scale;
             }
             StructuralChange::Spring { index, scale } if !f.springs.is_empty() => {
-                check_scale(scale, false)?;
-                range("spring", index, f.springs.len())?;
-                f.springs[index].1 *= scale;
+                item(&mut f.springs, "spring", index, scale, false)?.1 *= scale;
             }
             StructuralChange::Mass { .. } => return Err(lacks(FRAME, "masses")),
             StructuralChange::Spring { .. } => return Err(lacks(FRAME, "support springs")),
@@ -143,14 +131,10 @@ impl StructuralChange {
     fn apply_elements(&self, e: &mut ElementsModel) -> Result<()> {
         match *self {
             StructuralChange::Element { index, scale } => {
-                check_scale(scale, false)?;
-                range("element", index, e.elements.len())?;
-                e.elements[index].stiffness *= scale;
+                item(&mut e.elements, "element", index, scale, false)?.stiffness *= scale;
             }
             StructuralChange::Mass { index, scale } => {
-                check_scale(scale, true)?;
-                range("mass", index, e.mass.nrows())?;
-                e.mass[(index, index)] *= scale;
+                scale_diagonal_mass(&mut e.mass, index, scale)?;
             }
             StructuralChange::MassEntry { row, col, scale } => {
                 check_scale(scale, true)?;
@@ -192,6 +176,28 @@ fn range(what: &'static str, index: usize, count: usize) -> Result<()> {
     } else {
         Ok(())
     }
+}
+
+/// Item `index` of the `what`s in `items`, once `scale` passes [`check_scale`] (zero allowed
+/// unless `positive`) and the index is in range: what a change is about to scale.
+fn item<'a, T>(
+    items: &'a mut [T],
+    what: &'static str,
+    index: usize,
+    scale: f64,
+    positive: bool,
+) -> Result<&'a mut T> {
+    check_scale(scale, positive)?;
+    range(what, index, items.len())?;
+    Ok(&mut items[index])
+}
+
+/// Scales diagonal entry `index` of a full mass matrix: the lumped mass of that dof, in effect.
+fn scale_diagonal_mass(m: &mut Mat<f64>, index: usize, scale: f64) -> Result<()> {
+    check_scale(scale, true)?;
+    range("mass", index, m.nrows())?;
+    m[(index, index)] *= scale;
+    Ok(())
 }
 
 /// Scales entry (row, col) of a symmetric matrix and its mirror.

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::build::{check_positive, check_weights, square_symmetric};
 use crate::error::{Result, StructureError, Subject};
+use crate::symmetric::symmetric_part;
 
 /// The structure of an elements model, before validation.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -215,7 +216,7 @@ fn element_matrix(label: Subject, rows: &[Vec<f64>], size: usize) -> Result<Mat<
         });
     }
     let m = square_symmetric(label.clone(), rows)?;
-    let m = Mat::from_fn(size, size, |i, j| 0.5 * (m[(i, j)] + m[(j, i)]));
+    let m = symmetric_part(m.as_ref());
     let eig =
         m.self_adjoint_eigenvalues(Side::Lower)
             .map_err(|_| StructureError::Decomposition {

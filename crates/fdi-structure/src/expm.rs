@@ -113,21 +113,12 @@ pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>> {
     // Degree 13 on a / 2^s.
     let s = (norm / THETA[4].1).log2().ceil().max(0.0) as i32;
     let scaled = 0.5f64.powi(s) * a;
-    let b = &PADE_13;
     let a2 = &scaled * &scaled;
     let a4 = &a2 * &a2;
     let a6 = &a4 * &a2;
-    let inner_u = &a6 * (b[13] * &a6 + b[11] * &a4 + b[9] * &a2)
-        + b[7] * &a6
-        + b[5] * &a4
-        + b[3] * &a2
-        + b[1] * &identity;
-    let u = &scaled * &inner_u;
-    let v = &a6 * (b[12] * &a6 + b[10] * &a4 + b[8] * &a2)
-        + b[6] * &a6
-        + b[4] * &a4
-        + b[2] * &a2
-        + b[0] * &identity;
+    let powers = [&identity, &a2, &a4, &a6];
+    let u = &scaled * &pade_13_half(1, powers);
+    let v = pade_13_half(0, powers);
     let mut r = pade_quotient(&u, &v)?;
     for _ in 0..s {
         r = &r * &r;
@@ -136,6 +127,14 @@ pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>> {
         return Err(StructureError::NonFinite("the matrix exponential"));
     }
     Ok(r)
+}
+
+/// Half of the degree-13 Padé approximant, from `[I, A2, A4, A6]`: with c_k = PADE_13[2 k +
+/// parity], A6 (c6 A6 + c5 A4 + c4 A2) + c3 A6 + c2 A4 + c1 A2 + c0 I. The odd coefficients
+/// (parity 1) give U before its factor A, the even ones (parity 0) V.
+fn pade_13_half(parity: usize, [identity, a2, a4, a6]: [&Mat<f64>; 4]) -> Mat<f64> {
+    let c = |k: usize| PADE_13[2 * k + parity];
+    a6 * (c(6) * a6 + c(5) * a4 + c(4) * a2) + c(3) * a6 + c(2) * a4 + c(1) * a2 + c(0) * identity
 }
 
 /// r = (V - U)^-1 (V + U).

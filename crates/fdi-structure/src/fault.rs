@@ -106,6 +106,32 @@ fn window_text(w: &Option<Window>) -> String {
 }
 
 impl Fault {
+    /// The fault of sensor `index` (`sensor` true) or actuator `index` (0-based): it reads or
+    /// applies `gain` times the true value, or is dead for `None`, during `window` (throughout
+    /// for `None`).
+    pub fn channel(sensor: bool, index: usize, gain: Option<f64>, window: Option<Window>) -> Self {
+        match (sensor, gain) {
+            (true, Some(gain)) => Fault::SensorGain {
+                sensor: index,
+                gain,
+                window,
+            },
+            (false, Some(gain)) => Fault::ActuatorGain {
+                actuator: index,
+                gain,
+                window,
+            },
+            (true, None) => Fault::SensorDead {
+                sensor: index,
+                window,
+            },
+            (false, None) => Fault::ActuatorDead {
+                actuator: index,
+                window,
+            },
+        }
+    }
+
     /// True for faults that change the structure (and so its modes).
     pub fn is_structural(&self) -> bool {
         matches!(self, Fault::Structural(_))
@@ -114,52 +140,45 @@ impl Fault {
 
 impl fmt::Display for Fault {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
+        let (kind, index, gain, window) = match *self {
             Fault::SensorGain {
                 sensor,
                 gain,
                 window,
-            } => {
-                write!(
-                    f,
-                    "sensor:{}:gain={gain}{}",
-                    sensor + 1,
-                    window_text(&window)
-                )
-            }
-            Fault::SensorDead { sensor, window } => {
-                write!(f, "sensor:{}:dead{}", sensor + 1, window_text(&window))
-            }
+            } => ("sensor", sensor, Some(gain), window),
             Fault::ActuatorGain {
                 actuator,
                 gain,
                 window,
-            } => {
-                write!(
-                    f,
-                    "actuator:{}:gain={gain}{}",
-                    actuator + 1,
-                    window_text(&window)
-                )
-            }
-            Fault::ActuatorDead { actuator, window } => {
-                write!(f, "actuator:{}:dead{}", actuator + 1, window_text(&window))
-            }
-            Fault::Structural(StructuralChange::Element { index, scale }) => {
-                write!(f, "element:{}:scale={scale}", index + 1)
-            }
-            Fault::Structural(StructuralChange::Mass { index, scale }) => {
-                write!(f, "mass:{}:scale={scale}", index + 1)
-            }
-            Fault::Structural(StructuralChange::Spring { index, scale }) => {
-                write!(f, "spring:{}:scale={scale}", index + 1)
-            }
-            Fault::Structural(StructuralChange::MassEntry { row, col, scale }) => {
-                write!(f, "mass:{},{}:scale={scale}", row + 1, col + 1)
-            }
-            Fault::Structural(StructuralChange::StiffnessEntry { row, col, scale }) => {
-                write!(f, "stiffness:{},{}:scale={scale}", row + 1, col + 1)
-            }
+            } => ("actuator", actuator, Some(gain), window),
+            Fault::SensorDead { sensor, window } => ("sensor", sensor, None, window),
+            Fault::ActuatorDead { actuator, window } => ("actuator", actuator, None, window),
+            Fault::Structural(change) => return write_structural(f, change),
+        };
+        // Sensors and actuators share one form: KIND:N:gain=G or KIND:N:dead, then any window.
+        let window = window_text(&window);
+        match gain {
+            Some(gain) => write!(f, "{kind}:{}:gain={gain}{window}", index + 1),
+            None => write!(f, "{kind}:{}:dead{window}", index + 1),
+        }
+    }
+}
+
+/// The text form of a structural change: `element:N:scale=F`, `mass:I,J:scale=F`, ...
+fn write_structural(f: &mut fmt::Formatter<'_>, change: StructuralChange) -> fmt::Result {
+    match change {
+        StructuralChange::Element { index, scale } => {
+            write!(f, "element:{}:scale={scale}", index + 1)
+        }
+        StructuralChange::Mass { index, scale } => write!(f, "mass:{}:scale={scale}", index + 1),
+        StructuralChange::Spring { index, scale } => {
+            write!(f, "spring:{}:scale={scale}", index + 1)
+        }
+        StructuralChange::MassEntry { row, col, scale } => {
+            write!(f, "mass:{},{}:scale={scale}", row + 1, col + 1)
+        }
+        StructuralChange::StiffnessEntry { row, col, scale } => {
+            write!(f, "stiffness:{},{}:scale={scale}", row + 1, col + 1)
         }
     }
 }
@@ -293,29 +312,11 @@ impl FaultParts<'_> {
         window: Option<Window>,
     ) -> Result<Fault, StructureError> {
         let i = self.one_based(index)?;
-        match self.action.trim() {
-            "dead" if sensor => Ok(Fault::SensorDead { sensor: i, window }),
-            "dead" => Ok(Fault::ActuatorDead {
-                actuator: i,
-                window,
-            }),
-            _ => {
-                let gain = self.value("gain")?;
-                Ok(if sensor {
-                    Fault::SensorGain {
-                        sensor: i,
-                        gain,
-                        window,
-                    }
-                } else {
-                    Fault::ActuatorGain {
-                        actuator: i,
-                        gain,
-                        window,
-                    }
-                })
-            }
-        }
+        let gain = match self.action.trim() {
+            "dead" => None,
+            _ => Some(self.value("gain")?),
+        };
+        Ok(Fault::channel(sensor, i, gain, window))
     }
 
     /// A lumped mass `I` or a mass-matrix entry `I,J`.

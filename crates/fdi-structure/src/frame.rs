@@ -13,6 +13,7 @@ use faer::Mat;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, StructureError};
+use crate::symmetric::symmetric_part;
 
 mod springs;
 mod validate;
@@ -320,8 +321,7 @@ impl FrameModel {
             }
         }
         // Exact symmetry, whatever the rounding of T' k T.
-        let n = self.n_free;
-        Mat::from_fn(n, n, |i, j| 0.5 * (global[(i, j)] + global[(j, i)]))
+        symmetric_part(global.as_ref())
     }
 }
 
@@ -391,15 +391,19 @@ fn bar_mass(s: &Section, l: f64) -> Mat<f64> {
     Mat::from_fn(6, 6, |i, j| if i == j { half } else { 0.0 })
 }
 
+/// Adds `v` to entry (i, j) of a symmetric matrix and to its mirror (j, i), so that an element
+/// matrix is written by its upper triangle alone.
+fn add_symmetric(m: &mut Mat<f64>, i: usize, j: usize, v: f64) {
+    m[(i, j)] += v;
+    if i != j {
+        m[(j, i)] += v;
+    }
+}
+
 /// Local stiffness of a 3-D Euler-Bernoulli beam; DOFs (u, v, w, rx, ry, rz) at each end.
 fn beam_stiffness(s: &Section, l: f64) -> Mat<f64> {
     let mut k = Mat::<f64>::zeros(12, 12);
-    let mut set = |i: usize, j: usize, v: f64| {
-        k[(i, j)] += v;
-        if i != j {
-            k[(j, i)] += v;
-        }
-    };
+    let mut set = |i, j, v| add_symmetric(&mut k, i, j, v);
     let ea = s.e * s.area / l;
     set(0, 0, ea);
     set(6, 6, ea);
@@ -430,12 +434,7 @@ fn beam_stiffness(s: &Section, l: f64) -> Mat<f64> {
 /// Consistent mass of a 3-D beam (Przemieniecki), with the torsional inertia of the section.
 fn beam_mass(s: &Section, l: f64) -> Mat<f64> {
     let mut m = Mat::<f64>::zeros(12, 12);
-    let mut set = |i: usize, j: usize, v: f64| {
-        m[(i, j)] += v;
-        if i != j {
-            m[(j, i)] += v;
-        }
-    };
+    let mut set = |i, j, v| add_symmetric(&mut m, i, j, v);
     let mass = s.density * s.area * l;
     set(0, 0, mass / 3.0);
     set(6, 6, mass / 3.0);

@@ -71,6 +71,7 @@ mod modal_ss;
 mod model;
 mod simulate;
 mod state_space;
+mod symmetric;
 
 pub use change::StructuralChange;
 pub use elements::{ElementsModel, ElementsSpec, StiffnessElement, StiffnessElementSpec};

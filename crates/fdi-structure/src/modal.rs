@@ -1,9 +1,10 @@
 //! Modal analysis: the generalised symmetric eigenproblem K phi = omega^2 M phi.
 
-use faer::{Mat, Side};
+use faer::{Mat, MatRef, Side};
 
 use crate::error::{Result, StructureError};
 use crate::model::{Damping, Model};
+use crate::symmetric::symmetric_part;
 
 /// Natural frequencies, damping and mass-normalised mode shapes of a model.
 #[derive(Debug, Clone)]
@@ -29,6 +30,17 @@ impl ModalAnalysis {
     }
 }
 
+/// L^-1 K L^-T for the Cholesky factor L of the mass matrix: a symmetric matrix whose
+/// eigenvalues are those of K phi = omega^2 M phi. Formed by two triangular solves (K is
+/// symmetric), then made exactly symmetric.
+pub(crate) fn reduced_stiffness(l: MatRef<'_, f64>, k: &Mat<f64>) -> Mat<f64> {
+    let mut x = k.clone();
+    l.solve_lower_triangular_in_place(&mut x);
+    let mut kt = x.transpose().to_owned();
+    l.solve_lower_triangular_in_place(&mut kt);
+    symmetric_part(kt.as_ref())
+}
+
 impl Model {
     /// Solves K phi = omega^2 M phi through the Cholesky factor of M.
     pub fn modal(&self) -> Result<ModalAnalysis> {
@@ -39,12 +51,7 @@ impl Model {
             .llt(Side::Lower)
             .map_err(|_| StructureError::MassNotPositiveDefinite)?;
         let l = llt.L();
-        // L^-1 K L^-T, formed by two triangular solves (K is symmetric).
-        let mut x = k.clone();
-        l.solve_lower_triangular_in_place(&mut x);
-        let mut kt = x.transpose().to_owned();
-        l.solve_lower_triangular_in_place(&mut kt);
-        let kt = Mat::from_fn(n, n, |i, j| 0.5 * (kt[(i, j)] + kt[(j, i)]));
+        let kt = reduced_stiffness(l, &k);
         let evd =
             kt.self_adjoint_eigen(Side::Lower)
                 .map_err(|_| StructureError::Decomposition {

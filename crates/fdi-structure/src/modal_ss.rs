@@ -11,6 +11,7 @@ use faer::{Mat, MatRef};
 use crate::error::Result;
 use crate::expm::expm;
 use crate::model::{Model, Quantity};
+use crate::state_space::simulate_outputs;
 
 /// One mode's discrete dynamics: `z[k+1] = a z[k] + gamma (b . u[k])`.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,43 +97,14 @@ impl Model {
 impl ModalStateSpace {
     /// The response to `inputs` (samples x inputs) from rest, as samples x outputs.
     pub fn simulate(&self, inputs: MatRef<'_, f64>) -> Mat<f64> {
-        let (m, r) = (self.c.nrows(), self.d.ncols());
-        let modes = self.blocks.len();
-        let samples = inputs.nrows();
-        let c: Vec<f64> = (0..m)
-            .flat_map(|i| (0..2 * modes).map(move |j| (i, j)))
-            .map(|(i, j)| self.c[(i, j)])
-            .collect();
-        let d: Vec<f64> = (0..m)
-            .flat_map(|i| (0..r).map(move |j| (i, j)))
-            .map(|(i, j)| self.d[(i, j)])
-            .collect();
-        let mut z = vec![0.0; 2 * modes];
-        let mut u = vec![0.0; r];
-        let mut y = Mat::<f64>::zeros(samples, m);
-        for k in 0..samples {
-            for (j, uj) in u.iter_mut().enumerate() {
-                *uj = inputs[(k, j)];
-            }
-            for i in 0..m {
-                let ci = &c[i * 2 * modes..(i + 1) * 2 * modes];
-                let di = &d[i * r..(i + 1) * r];
-                let mut acc = 0.0;
-                for (cij, zj) in ci.iter().zip(&z) {
-                    acc += cij * zj;
-                }
-                for (dij, uj) in di.iter().zip(&u) {
-                    acc += dij * uj;
-                }
-                y[(k, i)] = acc;
-            }
+        let states = 2 * self.blocks.len();
+        simulate_outputs(inputs, self.c.as_ref(), self.d.as_ref(), states, |z, u| {
             for (i, block) in self.blocks.iter().enumerate() {
-                let force: f64 = block.b.iter().zip(&u).map(|(b, u)| b * u).sum();
+                let force: f64 = block.b.iter().zip(u).map(|(b, u)| b * u).sum();
                 let (z0, z1) = (z[2 * i], z[2 * i + 1]);
                 z[2 * i] = block.a[0] * z0 + block.a[1] * z1 + block.gamma[0] * force;
                 z[2 * i + 1] = block.a[2] * z0 + block.a[3] * z1 + block.gamma[1] * force;
             }
-        }
-        y
+        })
     }
 }

@@ -164,55 +164,66 @@ impl DiscreteStateSpace {
     }
 
     /// The response to `inputs` (samples x inputs) from `x[0] = 0`, as samples x outputs.
-    ///
-    /// The recurrence runs on plain row-major slices: with tens of states, a library
-    /// matrix-vector call per sample costs more in dispatch than in arithmetic.
     pub fn simulate(&self, inputs: MatRef<'_, f64>) -> Mat<f64> {
-        let (n, r, m) = (self.order(), self.n_inputs(), self.n_outputs());
-        let samples = inputs.nrows();
-        let row_major = |a: MatRef<'_, f64>| -> Vec<f64> {
-            let mut v = Vec::with_capacity(a.nrows() * a.ncols());
-            for i in 0..a.nrows() {
-                v.extend(a.row(i).iter().copied());
-            }
-            v
-        };
+        let n = self.order();
         let (a, b) = (row_major(self.a.as_ref()), row_major(self.b.as_ref()));
-        let (c, d) = (row_major(self.c.as_ref()), row_major(self.d.as_ref()));
-        let mut x = vec![0.0; n];
         let mut next = vec![0.0; n];
-        let mut u = vec![0.0; r];
-        let mut y = Mat::<f64>::zeros(samples, m);
-        for k in 0..samples {
-            for (j, uj) in u.iter_mut().enumerate() {
-                *uj = inputs[(k, j)];
-            }
-            for i in 0..m {
-                let ci = &c[i * n..(i + 1) * n];
-                let di = &d[i * r..(i + 1) * r];
-                let mut acc = 0.0;
-                for (cij, xj) in ci.iter().zip(&x) {
-                    acc += cij * xj;
-                }
-                for (dij, uj) in di.iter().zip(&u) {
-                    acc += dij * uj;
-                }
-                y[(k, i)] = acc;
-            }
+        simulate_outputs(inputs, self.c.as_ref(), self.d.as_ref(), n, |x, u| {
             for (i, ni) in next.iter_mut().enumerate() {
-                let ai = &a[i * n..(i + 1) * n];
-                let bi = &b[i * r..(i + 1) * r];
-                let mut acc = 0.0;
-                for (aij, xj) in ai.iter().zip(&x) {
-                    acc += aij * xj;
-                }
-                for (bij, uj) in bi.iter().zip(&u) {
-                    acc += bij * uj;
-                }
-                *ni = acc;
+                *ni = affine_row(i, &a, x, &b, u);
             }
-            std::mem::swap(&mut x, &mut next);
-        }
-        y
+            std::mem::swap(x, &mut next);
+        })
     }
+}
+
+/// The entries of `a` row by row.
+fn row_major(a: MatRef<'_, f64>) -> Vec<f64> {
+    let mut v = Vec::with_capacity(a.nrows() * a.ncols());
+    for i in 0..a.nrows() {
+        v.extend(a.row(i).iter().copied());
+    }
+    v
+}
+
+/// The response y[k] = C s[k] + D u[k] to `inputs` (samples x inputs) from s[0] = 0, as
+/// samples x outputs, where `step(s, u)` moves the state s (`states` long) on by one sample:
+/// the loop shared by the full and the modal recurrences, on plain slices (with tens of states,
+/// a library matrix-vector call per sample costs more in dispatch than in arithmetic).
+pub(crate) fn simulate_outputs(
+    inputs: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    d: MatRef<'_, f64>,
+    states: usize,
+    mut step: impl FnMut(&mut Vec<f64>, &[f64]),
+) -> Mat<f64> {
+    let (m, r) = (c.nrows(), d.ncols());
+    let (c, d) = (row_major(c), row_major(d));
+    let mut s = vec![0.0; states];
+    let mut u = vec![0.0; r];
+    let mut y = Mat::<f64>::zeros(inputs.nrows(), m);
+    for k in 0..inputs.nrows() {
+        for (j, uj) in u.iter_mut().enumerate() {
+            *uj = inputs[(k, j)];
+        }
+        for i in 0..m {
+            y[(k, i)] = affine_row(i, &c, &s, &d, &u);
+        }
+        step(&mut s, &u);
+    }
+    y
+}
+
+/// Row `i` of P x + Q u, for P and Q stored row-major with `x.len()` and `u.len()` columns: the
+/// output or state equation of one sample on plain slices, the x terms summed first.
+fn affine_row(i: usize, p: &[f64], x: &[f64], q: &[f64], u: &[f64]) -> f64 {
+    let (nx, nu) = (x.len(), u.len());
+    let mut acc = 0.0;
+    for (pij, xj) in p[i * nx..(i + 1) * nx].iter().zip(x) {
+        acc += pij * xj;
+    }
+    for (qij, uj) in q[i * nu..(i + 1) * nu].iter().zip(u) {
+        acc += qij * uj;
+    }
+    acc
 }

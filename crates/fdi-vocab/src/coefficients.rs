@@ -58,6 +58,23 @@ impl Coefficient {
     }
 }
 
+/// The field of `$values` that holds coefficient `$which`, named by its key: for the structs
+/// that keep one number per coefficient under its key (the coefficients themselves, their
+/// decision limits), so that the six are matched to their fields once.
+#[macro_export]
+macro_rules! coefficient_field {
+    ($values:expr, $which:expr) => {
+        match $which {
+            $crate::Coefficient::ADisChg => $values.a_dis_chg,
+            $crate::Coefficient::BDisChg => $values.b_dis_chg,
+            $crate::Coefficient::CDisChg => $values.c_dis_chg,
+            $crate::Coefficient::NCc => $values.n_cc,
+            $crate::Coefficient::CDisrowPeak => $values.c_disrow_peak,
+            $crate::Coefficient::FChg => $values.f_chg,
+        }
+    };
+}
+
 impl std::fmt::Display for Coefficient {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.symbol())
@@ -104,14 +121,7 @@ impl Coefficients {
 
     /// The value of one coefficient.
     pub fn get(&self, which: Coefficient) -> f64 {
-        match which {
-            Coefficient::ADisChg => self.a_dis_chg,
-            Coefficient::BDisChg => self.b_dis_chg,
-            Coefficient::CDisChg => self.c_dis_chg,
-            Coefficient::NCc => self.n_cc,
-            Coefficient::CDisrowPeak => self.c_disrow_peak,
-            Coefficient::FChg => self.f_chg,
-        }
+        crate::coefficient_field!(self, which)
     }
 
     /// The six with their values, in table order: what every table, JSON and report lists.

@@ -18,6 +18,19 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Deserializer, Serializer};
 
+/// The one of `all` whose `Display` form is `text`: the parser of a set of named choices, so
+/// that each name is written once, where it is displayed.
+///
+/// ```
+/// assert_eq!(fdi_vocab::text_form::named(&[false, true], "true"), Some(true));
+/// assert_eq!(fdi_vocab::text_form::named(&[false, true], "yes"), None);
+/// ```
+pub fn named<T: Copy + Display>(all: &[T], text: &str) -> Option<T> {
+    all.iter()
+        .copied()
+        .find(|choice| choice.to_string() == text)
+}
+
 /// Writes the value's `Display` form.
 pub fn serialize<T: Display, S: Serializer>(value: &T, serializer: S) -> Result<S::Ok, S::Error> {
     serializer.collect_str(value)

@@ -7,13 +7,9 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 fn runner(cases: u32) -> TestRunner {
-    TestRunner::new_with_rng(
-        Config {
-            cases,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]),
-    )
+    // A fixed seed keeps the suite deterministic.
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]);
+    TestRunner::new_with_rng(Config::with_cases(cases), rng)
 }
 
 /// A random T = Q diag(s) with Q orthogonal (from a QR factor) and s in [0.5, 2]: condition

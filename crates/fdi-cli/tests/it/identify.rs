@@ -236,6 +236,31 @@ fn malformed_records_give_one_clear_error() {
     }
 }
 
+#[test]
+fn a_short_record_is_named_as_the_record_not_as_a_healthy_test() {
+    // `identify` reads one record: the set vocabulary of a baseline ("healthy test 1") would
+    // send the user looking for a set that does not exist.
+    let dir = tempfile::tempdir().unwrap();
+    // Too short for the Hankel matrix, or long enough but with a dead input.
+    for (rows, input) in [(12, 1.0), (20, 1.0), (31, 1.0), (400, 0.0)] {
+        let mut body = String::from("time,u1,y1\n");
+        for k in 0..rows {
+            let t = k as f64 * 0.01;
+            let u = input * (k as f64).sin();
+            body.push_str(&format!("{t},{u},{}\n", (k as f64 * 0.3).cos()));
+        }
+        let path = write_file(dir.path(), &format!("rows{rows}.csv"), &body);
+        let out = identify(&path, &[]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{rows} rows: {err}");
+        assert!(err.contains(&format!("rows{rows}.csv")), "{err}");
+        // Nor the baseline's advice: one record is not a baseline.
+        for set_word in ["healthy", "test 1", "baseline"] {
+            assert!(!err.contains(set_word), "{rows} rows: {err}");
+        }
+    }
+}
+
 /// Four equal storeys (m = 1000 kg, k = 1.6e6 N/m, fixed at the base), shakers on floors 2 and
 /// 4, accelerometers on every floor, 2 % damping on every mode.
 const FOUR_STOREYS: &str = r#"

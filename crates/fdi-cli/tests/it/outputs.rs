@@ -131,6 +131,20 @@ fn an_output_that_is_an_input_is_refused_and_the_input_kept() {
         "would overwrite the input",
         &b,
     );
+    // A new file (nothing to canonicalize yet) under a link to the current directory: it
+    // resolves through its parent, into the input directory.
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink(&c, s.path("alias")).unwrap();
+        let new = s.path("alias").join("new.json");
+        refused(
+            "new json under a link to the current directory",
+            &diagnose_with(&b, &c, &["--json", arg(&new)]),
+            "is inside the input directory",
+            &test,
+        );
+        assert!(!c.join("new.json").exists());
+    }
 }
 
 #[test]
@@ -170,6 +184,17 @@ fn links_are_followed_and_devices_written_in_place() {
             None,
         ))
     };
+    // A regular file is replaced by a new one renamed over it (so a reader never sees it half
+    // written): the name points to a new inode, and a hard link keeps the old contents.
+    use std::os::unix::fs::MetadataExt;
+    let regular = s.path("regular.json");
+    fs::write(&regular, "old").unwrap();
+    fs::hard_link(&regular, s.path("regular-link.json")).unwrap();
+    let inode = fs::metadata(&regular).unwrap().ino();
+    diagnose_to(&regular);
+    assert_ne!(fs::metadata(&regular).unwrap().ino(), inode);
+    assert!(read_json(&regular)["diagnosis"]["class"].is_string());
+    assert_eq!(fs::read(s.path("regular-link.json")).unwrap(), b"old");
     diagnose_to(&link);
     assert!(
         fs::symlink_metadata(&link)
@@ -178,14 +203,20 @@ fn links_are_followed_and_devices_written_in_place() {
             .is_symlink()
     );
     assert!(read_json(&target)["diagnosis"]["class"].is_string());
-    // /dev/null stays a character device (replacing it would break the machine).
-    diagnose_to(Path::new("/dev/null"));
-    assert!(
-        fs::metadata("/dev/null")
-            .unwrap()
-            .file_type()
-            .is_char_device()
-    );
+    // A FIFO (like /dev/null, a file that is not regular) is written in place and stays a
+    // FIFO. It stands in for /dev/null, which a broken build under test would destroy.
+    let fifo = s.path("pipe.json");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|st| st.success()), "mkfifo");
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || fs::read(fifo).unwrap())
+    };
+    diagnose_to(&fifo);
+    // Checked before the join: a FIFO renamed over would leave the reader waiting forever.
+    assert!(fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    let sent: serde_json::Value = serde_json::from_slice(&reader.join().unwrap()).unwrap();
+    assert!(sent["diagnosis"]["class"].is_string());
     // A link to nothing is refused rather than replaced by a file.
     let dangling = s.path("dangling.json");
     std::os::unix::fs::symlink(s.path("absent/x.json"), &dangling).unwrap();

@@ -5,3 +5,12 @@ mod limits;
 mod read;
 mod record;
 mod roundtrip;
+mod uff;
+
+/// The file names of a directory source's files, in its order.
+fn file_names(files: &[std::path::PathBuf]) -> Vec<String> {
+    files
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect()
+}

@@ -410,11 +410,7 @@ fn a_directory_lists_its_csv_files_in_name_order() {
     write(dir.path(), ".hidden.csv", good_csv().as_bytes());
     fs::create_dir(dir.path().join("d.csv")).unwrap();
     let source = CsvDirectory::open(dir.path(), Columns::default()).unwrap();
-    let names: Vec<String> = source
-        .files()
-        .iter()
-        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
-        .collect();
+    let names = crate::file_names(source.files());
     assert_eq!(names, ["a.CSV", "b.csv"]);
     assert_eq!(source.len(), 2);
     assert_eq!(source.hidden_skipped(), 2);

@@ -102,3 +102,30 @@ fn a_glitch_stands_out_and_ordinary_signals_do_not() {
     pulse.inputs = Mat::from_fn(n, 1, |i, _| if i == 0 { 1.0 } else { 0.0 });
     assert!(pulse.gross_outliers().is_empty());
 }
+
+/// A one-output record of the given samples.
+fn one_output(values: &[f64]) -> TestRecord {
+    TestRecord {
+        index: 0,
+        dt: 0.01,
+        inputs: Mat::from_fn(values.len(), 1, |k, _| (k as f64).sin()),
+        outputs: Mat::from_fn(values.len(), 1, |k, _| values[k]),
+    }
+}
+
+#[test]
+fn the_robust_z_score_is_measured_from_the_median_and_judged_strictly() {
+    // A strain gauge with an offset of 256 (exact in binary beside these values): median 256, deviations 0 or 1 (MAD 1), so a sample
+    // 1482.6 away stands exactly GLITCH_Z = 1000 robust standard deviations (1.4826 x MAD)
+    // out, and is not "more than" it; a hair further is.
+    let offset = 256.0;
+    let at_limit = [-1.0, -1.0, -1.0, 0.0, 1.0, 1.0, 1482.6].map(|v| offset + v);
+    assert!(one_output(&at_limit).gross_outliers().is_empty());
+    let beyond = [-1.0, -1.0, -1.0, 0.0, 1.0, 1.0, 1483.0].map(|v| offset + v);
+    let found = one_output(&beyond).gross_outliers();
+    assert_eq!(found.len(), 1, "{found:?}");
+    // z from its closed form: (1483 - 0) / (1.4826 x 1).
+    let z = 1483.0 / 1.4826;
+    assert!((found[0].z - z).abs() < 1e-9 * z, "{} vs {z}", found[0].z);
+    assert_eq!((found[0].sample, found[0].value), (6, offset + 1483.0));
+}

@@ -1,7 +1,7 @@
 use std::path::PathBuf;
 
 use faer::Mat;
-use fdi_era::{MarkovParameters, Record};
+use fdi_era::{EraError, MarkovParameters, Record};
 use fdi_structure::{
     DiscreteStateSpace, Excitation, Model, SimulationParams, Simulator, TestRecord,
 };
@@ -39,6 +39,41 @@ pub fn simulate(model: &Model, samples: usize, noise: f64, seed: u64, index: u64
 
 pub fn record(test: &TestRecord) -> Record<'_> {
     Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap()
+}
+
+/// A change to sample k of a record, for [`edit_samples`] to make at every sample.
+pub type Edit = fn(&mut TestRecord, usize);
+
+/// `test` with `edit(test, k)` applied at every sample k: a channel silenced, copied, scaled
+/// or stuck, to see what the estimators make of it.
+pub fn edit_samples(
+    mut test: TestRecord,
+    mut edit: impl FnMut(&mut TestRecord, usize),
+) -> TestRecord {
+    for k in 0..test.samples() {
+        edit(&mut test, k);
+    }
+    test
+}
+
+/// A record of `test` with only its first `outputs` outputs: one that differs in its channels
+/// from a record of the whole test.
+pub fn first_outputs(test: &TestRecord, outputs: usize) -> Record<'_> {
+    Record::new(
+        test.dt,
+        test.inputs.as_ref(),
+        test.outputs.as_ref().subcols(0, outputs),
+    )
+    .unwrap()
+}
+
+/// Asserts that `err` finds the second record with `outputs` outputs where the first has 5 (3
+/// inputs each): records that must share their channels do not.
+pub fn assert_second_record_differs(err: EraError, outputs: usize) {
+    assert!(
+        matches!(err, EraError::RecordsDiffer { record: 2, channels: (3, o), first: (3, 5) } if o == outputs),
+        "{err}"
+    );
 }
 
 pub fn true_markov(model: &Model, count: usize) -> (DiscreteStateSpace, MarkovParameters) {

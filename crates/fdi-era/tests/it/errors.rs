@@ -1,5 +1,6 @@
 use faer::Mat;
 use fdi_era::{EraError, EraParams, MarkovParameters, OkidParams, OrderSelection, Record};
+use fdi_structure::TestRecord;
 
 use crate::common::*;
 
@@ -57,10 +58,7 @@ fn records_with_bad_values_or_shapes_are_rejected() {
 
 #[test]
 fn okid_needs_enough_samples_and_excitation() {
-    let model = five_dof();
-    let okid = observer_order_10();
-    let test = simulate(&model, 80, 0.05, 1, 0);
-    let err = okid.estimate(&record(&test)).unwrap_err();
+    let err = okid_error(&simulate(&five_dof(), 80, 0.05, 1, 0));
     // 3 inputs + 10 lags of (3 inputs + 5 outputs): 83 unknowns, 93 samples needed.
     assert!(
         matches!(
@@ -74,12 +72,10 @@ fn okid_needs_enough_samples_and_excitation() {
         ),
         "{err}"
     );
+    // The error of the standard record after `edit` at every sample.
+    let spoilt = |edit: Edit| okid_error(&edit_samples(standard(), edit));
     // An input that is never driven.
-    let mut silent = simulate(&model, 2000, 0.05, 1, 0);
-    for k in 0..2000 {
-        silent.inputs[(k, 1)] = 0.0;
-    }
-    let err = okid.estimate(&record(&silent)).unwrap_err();
+    let err = spoilt(|t, k| t.inputs[(k, 1)] = 0.0);
     assert!(
         matches!(
             err,
@@ -90,39 +86,27 @@ fn okid_needs_enough_samples_and_excitation() {
         ),
         "{err}"
     );
-    // Two identical input channels make the regression singular.
-    let mut twins = simulate(&model, 2000, 0.05, 1, 0);
-    for k in 0..2000 {
-        twins.inputs[(k, 2)] = twins.inputs[(k, 0)];
-    }
-    let err = okid.estimate(&record(&twins)).unwrap_err();
-    assert!(
-        matches!(
-            &err,
-            EraError::ProportionalChannels { first, second }
-                if first == "input 1" && second == "input 3"
+    // Two identical input channels make the regression singular, and so does an output that
+    // copies an input with a gain.
+    let copies: [(Edit, _); 2] = [
+        (
+            |t, k| t.inputs[(k, 2)] = t.inputs[(k, 0)],
+            ["input 1", "input 3"],
         ),
-        "{err}"
-    );
-    // So do an output that copies an input with a gain, and a constant input.
-    let mut echo = simulate(&model, 2000, 0.05, 1, 0);
-    for k in 0..2000 {
-        echo.outputs[(k, 3)] = -2.0 * echo.inputs[(k, 1)];
-    }
-    let err = okid.estimate(&record(&echo)).unwrap_err();
-    assert!(
-        matches!(
-            &err,
-            EraError::ProportionalChannels { first, second }
-                if first == "input 2" && second == "output 4"
+        (
+            |t, k| t.outputs[(k, 3)] = -2.0 * t.inputs[(k, 1)],
+            ["input 2", "output 4"],
         ),
-        "{err}"
-    );
-    let mut stuck = simulate(&model, 2000, 0.05, 1, 0);
-    for k in 0..2000 {
-        stuck.inputs[(k, 0)] = 1.5;
+    ];
+    for (edit, pair) in copies {
+        let err = spoilt(edit);
+        assert!(
+            matches!(&err, EraError::ProportionalChannels { first, second } if [first, second] == pair),
+            "{err}"
+        );
     }
-    let err = okid.estimate(&record(&stuck)).unwrap_err();
+    // So does a constant input.
+    let err = spoilt(|t, k| t.inputs[(k, 0)] = 1.5);
     assert!(
         matches!(err, EraError::ConstantChannel { what: "input", column: 1, value } if value == 1.5),
         "{err}"
@@ -131,40 +115,28 @@ fn okid_needs_enough_samples_and_excitation() {
 
 #[test]
 fn okid_names_a_spike_or_an_underflow() {
-    let model = five_dof();
-    let okid = observer_order_10();
     // A glitch that dwarfs the rest of its channel, and a channel lost to underflow.
-    let mut glitch = simulate(&model, 2000, 0.05, 1, 0);
+    let mut glitch = standard();
     glitch.outputs[(700, 1)] = 1e308;
-    let err = okid.estimate(&record(&glitch)).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            EraError::SpikeChannel {
-                what: "output",
-                column: 2,
-                sample: 701,
-                value
-            } if value == 1e308
-        ),
-        "{err}"
-    );
-    let mut faint = simulate(&model, 2000, 0.05, 1, 0);
-    for k in 0..2000 {
-        faint.outputs[(k, 4)] *= 1e-312;
-    }
-    let err = okid.estimate(&record(&faint)).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            EraError::UnderflowChannel {
-                what: "output",
-                column: 5,
-                peak
-            } if peak > 0.0 && peak < 1e-290
-        ),
-        "{err}"
-    );
+    let err = okid_error(&glitch);
+    let EraError::SpikeChannel {
+        what,
+        column,
+        sample,
+        value,
+    } = err
+    else {
+        panic!("{err}");
+    };
+    assert_eq!((what, column, sample, value), ("output", 2, 701, 1e308));
+    let err = okid_error(&edit_samples(standard(), |t, k| {
+        t.outputs[(k, 4)] *= 1e-312
+    }));
+    let EraError::UnderflowChannel { what, column, peak } = err else {
+        panic!("{err}");
+    };
+    assert_eq!((what, column), ("output", 5));
+    assert!(peak > 0.0 && peak < 1e-290, "{peak:e}");
 }
 
 #[test]
@@ -173,11 +145,10 @@ fn okid_is_unit_free_and_exact_on_noise_free_data() {
     let okid = observer_order_10();
     // Units do not matter: channels scaled by 1e-120 and 1e120 give the same estimate, scaled.
     let plain = okid.estimate(&record(&twins_free(&model))).unwrap();
-    let mut units = twins_free(&model);
-    for k in 0..2000 {
-        units.inputs[(k, 0)] *= 1e-120;
-        units.outputs[(k, 2)] *= 1e120;
-    }
+    let units = edit_samples(twins_free(&model), |t, k| {
+        t.inputs[(k, 0)] *= 1e-120;
+        t.outputs[(k, 2)] *= 1e120;
+    });
     let scaled = okid.estimate(&record(&units)).unwrap();
     for (a, b) in plain.markov.blocks().iter().zip(scaled.markov.blocks()) {
         for i in 0..5 {
@@ -217,42 +188,17 @@ fn okid_is_unit_free_and_exact_on_noise_free_data() {
 
 #[test]
 fn invalid_okid_settings_are_rejected_on_construction() {
-    let okid = |params: OkidParams| params.check().unwrap_err();
-    let err = okid(OkidParams {
-        observer_order: Some(0),
-        ..OkidParams::default()
-    });
-    assert!(
-        matches!(
-            err,
-            EraError::CountSetting {
-                name: "the observer order",
-                value: 0,
-                ..
-            }
-        ),
-        "{err}"
-    );
-    let err = okid(OkidParams {
-        markov_count: 0,
-        ..OkidParams::default()
-    });
-    assert!(
-        matches!(
-            err,
-            EraError::CountSetting {
-                name: "the number of Markov parameters",
-                value: 0,
-                ..
-            }
-        ),
-        "{err}"
-    );
+    let zero_order = refused(OkidParams::check, |p| p.observer_order = Some(0));
+    assert_zero_count(zero_order, "the observer order");
+    let no_markov = refused(OkidParams::check, |p| p.markov_count = 0);
+    assert_zero_count(no_markov, "the number of Markov parameters");
     for regularization in [-1.0, f64::NAN] {
-        let err = okid(OkidParams {
+        let err = OkidParams {
             regularization,
             ..OkidParams::default()
-        });
+        }
+        .check()
+        .unwrap_err();
         assert!(
             matches!(
                 err,
@@ -269,41 +215,12 @@ fn invalid_okid_settings_are_rejected_on_construction() {
 
 #[test]
 fn invalid_era_settings_are_rejected_on_construction() {
-    let era = |params: EraParams| params.check().unwrap_err();
-    let err = era(EraParams {
-        order: OrderSelection::Fixed(0),
-        ..EraParams::default()
-    });
-    assert!(
-        matches!(
-            err,
-            EraError::CountSetting {
-                name: "the model order",
-                value: 0,
-                rule: "be at least 1"
-            }
-        ),
-        "{err}"
-    );
-    let err = era(EraParams {
-        alpha: Some(0),
-        ..EraParams::default()
-    });
-    assert!(
-        matches!(
-            err,
-            EraError::CountSetting {
-                name: "the Hankel block rows (alpha)",
-                value: 0,
-                ..
-            }
-        ),
-        "{err}"
-    );
-    let err = era(EraParams {
-        order: OrderSelection::Energy { fraction: 1.5 },
-        ..EraParams::default()
-    });
+    let zero_order = refused(EraParams::check, |p| p.order = OrderSelection::Fixed(0));
+    assert_zero_count(zero_order, "the model order");
+    let zero_alpha = refused(EraParams::check, |p| p.alpha = Some(0));
+    assert_zero_count(zero_alpha, "the Hankel block rows (alpha)");
+    let energy = |p: &mut EraParams| p.order = OrderSelection::Energy { fraction: 1.5 };
+    let err = refused(EraParams::check, energy);
     assert!(
         matches!(
             err,
@@ -317,65 +234,69 @@ fn invalid_era_settings_are_rejected_on_construction() {
     );
 }
 
+/// The error of checking the default settings after `change`, with `check` (the OKID or the
+/// ERA settings' own).
+fn refused<P: Default, T: std::fmt::Debug>(
+    check: fn(P) -> fdi_era::Result<T>,
+    change: fn(&mut P),
+) -> EraError {
+    let mut params = P::default();
+    change(&mut params);
+    check(params).unwrap_err()
+}
+
+/// Asserts that `err` refuses a count `setting` of 0 for not being at least 1.
+fn assert_zero_count(err: EraError, setting: &str) {
+    assert!(
+        matches!(err, EraError::CountSetting { name, value: 0, rule: "be at least 1" } if name == setting),
+        "{err}"
+    );
+}
+
 #[test]
 fn hankel_size_and_order_are_checked_against_the_data() {
     let (_, markov) = true_markov(&five_dof(), 41);
-    let too_big = EraParams {
-        stride: 1,
-        alpha: Some(30),
-        beta: Some(20),
-        order: OrderSelection::Fixed(10),
+    // The error of realizing a fixed order from alpha x beta blocks at stride 1.
+    let realize = |alpha, beta, order| {
+        let params = EraParams {
+            stride: 1,
+            alpha: Some(alpha),
+            beta: Some(beta),
+            order: OrderSelection::Fixed(order),
+        };
+        params.check().unwrap().realize(&markov).unwrap_err()
     };
-    let err = too_big.check().unwrap().realize(&markov).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            EraError::HankelTooLarge {
-                alpha: 30,
-                beta: 20,
-                stride: 1,
-                needed: 51,
-                available: 41
-            }
-        ),
-        "{err}"
+    let err = realize(30, 20, 10);
+    let EraError::HankelTooLarge {
+        alpha,
+        beta,
+        stride,
+        needed,
+        available,
+    } = err
+    else {
+        panic!("{err}");
+    };
+    assert_eq!(
+        (alpha, beta, stride, needed, available),
+        (30, 20, 1, 51, 41)
     );
-    let too_high = EraParams {
-        stride: 1,
-        alpha: Some(20),
-        beta: Some(20),
-        order: OrderSelection::Fixed(14),
+    let err = realize(20, 20, 14);
+    let EraError::OrderTooHigh { requested, rank } = err else {
+        panic!("{err}");
     };
-    let err = too_high.check().unwrap().realize(&markov).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            EraError::OrderTooHigh {
-                requested: 14,
-                rank: 10
-            }
-        ),
-        "{err}"
-    );
-    let small = EraParams {
-        stride: 1,
-        alpha: Some(1),
-        beta: Some(1),
-        order: OrderSelection::Fixed(4),
-    };
-    let err = small.check().unwrap().realize(&markov).unwrap_err();
+    assert_eq!((requested, rank), (14, 10));
     // One block row of 5 outputs and one block column of 3 inputs.
-    assert!(
-        matches!(
-            err,
-            EraError::OrderExceedsHankel {
-                order: 4,
-                rows: 5,
-                columns: 3
-            }
-        ),
-        "{err}"
-    );
+    let err = realize(1, 1, 4);
+    let EraError::OrderExceedsHankel {
+        order,
+        rows,
+        columns,
+    } = err
+    else {
+        panic!("{err}");
+    };
+    assert_eq!((order, rows, columns), (4, 5, 3));
     let two = MarkovParameters::new(0.02, vec![Mat::zeros(2, 1), Mat::ones(2, 1)]).unwrap();
     assert!(matches!(
         EraParams::default().check().unwrap().realize(&two),
@@ -389,6 +310,16 @@ fn hankel_size_and_order_are_checked_against_the_data() {
 /// A record with independent inputs (another seed than the tests above edit).
 fn twins_free(model: &fdi_structure::Model) -> fdi_structure::TestRecord {
     simulate(model, 2000, 0.05, 4, 0)
+}
+
+/// The 2000-sample record of the 5-DOF chain that the OKID error tests spoil.
+fn standard() -> TestRecord {
+    simulate(&five_dof(), 2000, 0.05, 1, 0)
+}
+
+/// The error OKID at observer order 10 finds in `test`.
+fn okid_error(test: &TestRecord) -> EraError {
+    observer_order_10().estimate(&record(test)).unwrap_err()
 }
 
 fn observer_order_10() -> fdi_era::Okid {
@@ -412,11 +343,10 @@ fn constant_channels_can_be_dropped_with_zero_response() {
     // A sensor stuck at 2.5 and another reading exactly zero: both rows come out zero and the
     // others keep the accuracy of the full estimate (the remaining three sensors still observe
     // all five modes at observer order 10).
-    let mut broken = clean.clone();
-    for k in 0..4000 {
-        broken.outputs[(k, 1)] = 2.5;
-        broken.outputs[(k, 4)] = 0.0;
-    }
+    let broken = edit_samples(clean.clone(), |t, k| {
+        t.outputs[(k, 1)] = 2.5;
+        t.outputs[(k, 4)] = 0.0;
+    });
     assert!(okid.estimate(&record(&broken)).is_err());
     let (est, dropped) = okid.estimate_dropping_constant(&record(&broken)).unwrap();
     assert_eq!(dropped.outputs, vec![1, 4]);
@@ -444,10 +374,7 @@ fn constant_channels_can_be_dropped_with_zero_response() {
     );
     assert_eq!(est.residual_rms[1], 0.0);
     // A dead actuator whose measured force is zero: its column is zero.
-    let mut dead = clean.clone();
-    for k in 0..4000 {
-        dead.inputs[(k, 2)] = 0.0;
-    }
+    let dead = edit_samples(clean.clone(), |t, k| t.inputs[(k, 2)] = 0.0);
     let (est, dropped) = okid.estimate_dropping_constant(&record(&dead)).unwrap();
     assert_eq!(dropped.inputs, vec![2]);
     assert!(
@@ -457,12 +384,11 @@ fn constant_channels_can_be_dropped_with_zero_response() {
             .all(|y| (0..5).all(|i| y[(i, 2)] == 0.0))
     );
     // Nothing left to regress on is still an error.
-    let mut silent = clean.clone();
-    for k in 0..4000 {
+    let silent = edit_samples(clean.clone(), |t, k| {
         for i in 0..5 {
-            silent.outputs[(k, i)] = 0.0;
+            t.outputs[(k, i)] = 0.0;
         }
-    }
+    });
     let err = okid
         .estimate_dropping_constant(&record(&silent))
         .unwrap_err();

@@ -5,13 +5,9 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 fn runner(cases: u32) -> TestRunner {
-    TestRunner::new_with_rng(
-        Config {
-            cases,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[3; 32]),
-    )
+    // A fixed seed keeps the suite deterministic.
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[3; 32]);
+    TestRunner::new_with_rng(Config::with_cases(cases), rng)
 }
 
 fn sorted_eigenvalues(a: &Mat<f64>) -> Vec<c64> {

@@ -137,22 +137,7 @@ fn inconsistent_impulse_inputs_are_named() {
         MarkovParameters::from_impulse_records(&[record(&test)], 0),
         Err(EraError::CountSetting { value: 0, .. })
     ));
-    let fewer = Record::new(
-        test.dt,
-        test.inputs.as_ref(),
-        test.outputs.as_ref().subcols(0, 2),
-    )
-    .unwrap();
+    let fewer = first_outputs(&test, 2);
     let err = MarkovParameters::from_impulse_records(&[record(&test), fewer], 10).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            EraError::RecordsDiffer {
-                record: 2,
-                channels: (3, 2),
-                first: (3, 5)
-            }
-        ),
-        "{err}"
-    );
+    assert_second_record_differs(err, 2);
 }

@@ -5,6 +5,7 @@
 use faer::Mat;
 use faer::linalg::solvers::SolveLstsq;
 use fdi_era::{Record, scan_observer_order};
+use fdi_structure::TestRecord;
 
 use crate::common::*;
 
@@ -12,17 +13,13 @@ use crate::common::*;
 fn noise_free_data_take_one_lag_past_the_observability_index() {
     // The 5-DOF chain has 10 states. Five outputs observe them in 2 steps, one output in 10:
     // the regression fits exactly from there on, and the scan takes one lag more.
-    let model = five_dof();
-    let tests: Vec<_> = (0..2).map(|k| simulate(&model, 3000, 0.0, 3, k)).collect();
+    let tests = two_tests(3000, 0.0, 3);
     let all: Vec<Record<'_>> = tests.iter().map(record).collect();
     let scan = scan_observer_order(&all, 1).unwrap();
     assert!(scan.exact);
     assert_eq!(scan.chosen, 3);
     assert!(scan.loss_orders.is_empty() && scan.sensor_loss.is_none());
-    let one: Vec<Record<'_>> = tests
-        .iter()
-        .map(|t| Record::new(t.dt, t.inputs.as_ref(), t.outputs.as_ref().subcols(0, 1)).unwrap())
-        .collect();
+    let one: Vec<Record<'_>> = tests.iter().map(|t| first_outputs(t, 1)).collect();
     let scan = scan_observer_order(&one, 1).unwrap();
     assert!(scan.exact);
     // One output of ten lightly damped states is an ill-conditioned regression: explicit QR
@@ -34,6 +31,14 @@ fn noise_free_data_take_one_lag_past_the_observability_index() {
     assert!(scan.relative_residual[9] > 1e-5 && scan.relative_residual[9] < 1e-3);
     // A minimum above that is respected.
     assert_eq!(scan_observer_order(&all, 6).unwrap().chosen, 6);
+}
+
+/// Two tests of the 5-DOF chain (streams 0 and 1 of `seed`), for a scan over several records.
+fn two_tests(samples: usize, noise: f64, seed: u64) -> Vec<TestRecord> {
+    let model = five_dof();
+    (0..2)
+        .map(|k| simulate(&model, samples, noise, seed, k))
+        .collect()
 }
 
 /// BIC of order p on rows `cap..N` from an explicit QR least-squares fit of each output.
@@ -57,8 +62,7 @@ fn bic_by_qr(rec: &Record<'_>, p: usize, cap: usize) -> f64 {
 
 #[test]
 fn the_criterion_is_that_of_explicit_least_squares() {
-    let model = five_dof();
-    let tests: Vec<_> = (0..2).map(|k| simulate(&model, 2000, 0.05, 4, k)).collect();
+    let tests = two_tests(2000, 0.05, 4);
     let all: Vec<Record<'_>> = tests.iter().map(record).collect();
     let scan = scan_observer_order(&all, 1).unwrap();
     let cap = scan.orders.len();
@@ -92,56 +96,22 @@ fn the_criterion_is_that_of_explicit_least_squares() {
 #[test]
 fn a_zero_channel_or_mismatched_records_stop_the_scan_by_name() {
     use fdi_era::EraError;
-    let model = five_dof();
-    let mut test = simulate(&model, 1000, 0.01, 3, 0);
-    for k in 0..1000 {
-        test.outputs[(k, 2)] = 0.0;
+    let test = simulate(&five_dof(), 1000, 0.01, 3, 0);
+    // An output, then an input, read as zero throughout: the scan names the channel, 1-based.
+    let silenced: [(Edit, _); 2] = [
+        (|t, k| t.outputs[(k, 2)] = 0.0, ("output", 3)),
+        (|t, k| t.inputs[(k, 1)] = 0.0, ("input", 2)),
+    ];
+    for (edit, channel) in silenced {
+        let silent = edit_samples(test.clone(), edit);
+        let err = scan_observer_order(&[record(&silent)], 1).unwrap_err();
+        assert!(
+            matches!(err, EraError::ScanSilentChannel { what, column } if (what, column) == channel),
+            "{err}"
+        );
     }
-    let err = scan_observer_order(&[record(&test)], 1).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            EraError::ScanSilentChannel {
-                what: "output",
-                column: 3
-            }
-        ),
-        "{err}"
-    );
-    let mut test = simulate(&model, 1000, 0.01, 3, 0);
-    for k in 0..1000 {
-        test.inputs[(k, 1)] = 0.0;
-    }
-    let err = scan_observer_order(&[record(&test)], 1).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            EraError::ScanSilentChannel {
-                what: "input",
-                column: 2
-            }
-        ),
-        "{err}"
-    );
-    let full = simulate(&model, 1000, 0.01, 3, 0);
-    let fewer = Record::new(
-        full.dt,
-        full.inputs.as_ref(),
-        full.outputs.as_ref().subcols(0, 4),
-    )
-    .unwrap();
-    let err = scan_observer_order(&[record(&full), fewer], 1).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            EraError::RecordsDiffer {
-                record: 2,
-                channels: (3, 4),
-                first: (3, 5)
-            }
-        ),
-        "{err}"
-    );
+    let err = scan_observer_order(&[record(&test), first_outputs(&test, 4)], 1).unwrap_err();
+    assert_second_record_differs(err, 4);
     assert!(matches!(
         scan_observer_order(&[], 1),
         Err(EraError::Empty { .. })

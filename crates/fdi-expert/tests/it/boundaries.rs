@@ -52,18 +52,21 @@ fn sensor_rule_boundaries() {
     );
     // A peaking row with moved frequencies is not a sensor failure.
     c.c_disrow_peak = 50.0;
-    c.f_chg = BELOW;
-    assert_eq!(class_of(&c, 3), Class::Sensor);
-    c.f_chg = ABOVE;
-    assert_eq!(class_of(&c, 3), Class::Structural);
+    assert_split_on_f_chg(c, Class::Sensor);
 }
 
 #[test]
 fn actuator_and_structural_split_on_f_chg() {
     let mut c = healthy();
     c.b_dis_chg = 1e3;
+    assert_split_on_f_chg(c, Class::Actuator);
+}
+
+/// With f_chg at its limit `c` is a failure of class `unmoved`, and just above it structural
+/// damage.
+fn assert_split_on_f_chg(mut c: Coefficients, unmoved: Class) {
     c.f_chg = BELOW;
-    assert_eq!(class_of(&c, 3), Class::Actuator);
+    assert_eq!(class_of(&c, 3), unmoved);
     c.f_chg = ABOVE;
     assert_eq!(class_of(&c, 3), Class::Structural);
 }

@@ -17,6 +17,16 @@ pub fn healthy() -> Coefficients {
     }
 }
 
+/// Healthy but for the frequencies: f_chg from the means at `mean`, from the medians at
+/// `median`.
+pub fn frequencies_moved(mean: f64, median: f64) -> Coefficients {
+    Coefficients {
+        f_chg: mean,
+        f_chg_median: Some(median),
+        ..healthy()
+    }
+}
+
 /// Four outputs and `inputs` inputs, every gain 1 and on its healthy mean, misfit as healthy.
 pub fn evidence(inputs: usize) -> Evidence {
     Evidence {

@@ -3,7 +3,7 @@
 
 use fdi_expert::{Class, Coefficients, Diagnosis, Evidence, ExpertError, Rules, Thresholds};
 
-use crate::common::{evidence, healthy};
+use crate::common::{evidence, frequencies_moved, healthy};
 
 fn run(rules: Rules, c: &Coefficients, e: &Evidence) -> Diagnosis {
     rules.diagnose(c, e, &Thresholds::default()).unwrap()
@@ -11,10 +11,18 @@ fn run(rules: Rules, c: &Coefficients, e: &Evidence) -> Diagnosis {
 
 /// The dynamics moved: frequencies and misfit beyond their limits.
 fn moved() -> Coefficients {
+    frequencies_moved(100.0, 100.0)
+}
+
+/// The detail the paper's actuator branch gives inputs of these gains, B alone changed.
+fn actuator_detail(gains: &[f64]) -> Option<String> {
     let mut c = healthy();
-    c.f_chg = 100.0;
-    c.f_chg_median = Some(100.0);
-    c
+    c.b_dis_chg = 1e3;
+    let e = Evidence {
+        input_gains: gains.to_vec(),
+        ..Evidence::inputs(gains.len())
+    };
+    run(Rules::Paper, &c, &e).detail
 }
 
 #[test]
@@ -101,34 +109,18 @@ fn an_actuator_is_named_from_its_gain_beyond_a_quarter_octave() {
         assert_eq!(d.detail.is_some(), named, "gain {gain}: {:?}", d.detail);
     }
     // One input is "the actuator", several are numbered.
-    let mut e = Evidence::inputs(1);
-    e.input_gains = vec![1.5];
-    let mut c = healthy();
-    c.b_dis_chg = 1e3;
-    let d = run(Rules::Paper, &c, &e);
-    assert_eq!(
-        d.detail.as_deref(),
-        Some("the actuator damaged (gain 1.50)")
-    );
+    let detail = actuator_detail(&[1.5]);
+    assert_eq!(detail.as_deref(), Some("the actuator damaged (gain 1.50)"));
 }
 
 #[test]
 fn huge_gains_switch_to_scientific_notation_at_ten_thousand() {
-    let mut c = healthy();
-    c.b_dis_chg = 1e3;
-    let mut e = Evidence::inputs(2);
-    e.input_gains = vec![1.0, 9999.0];
-    let d = run(Rules::Paper, &c, &e);
-    assert_eq!(
-        d.detail.as_deref(),
-        Some("actuator 2 damaged (gain 9999.00)")
-    );
-    e.input_gains = vec![1.0, 1e4];
-    let d = run(Rules::Paper, &c, &e);
-    assert_eq!(
-        d.detail.as_deref(),
-        Some("actuator 2 damaged (gain 1.00e4)")
-    );
+    for (gain, detail) in [
+        (9999.0, "actuator 2 damaged (gain 9999.00)"),
+        (1e4, "actuator 2 damaged (gain 1.00e4)"),
+    ] {
+        assert_eq!(actuator_detail(&[1.0, gain]).as_deref(), Some(detail));
+    }
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 use fdi_expert::{Class, Coefficients, Diagnosis, Evidence, Rules, Thresholds};
 
-use crate::common::{evidence, healthy};
+use crate::common::{evidence, frequencies_moved, healthy};
 
 const BELOW: f64 = 10.0;
 const ABOVE: f64 = 10.0 * (1.0 + 1e-12);
@@ -40,9 +40,7 @@ fn the_aligned_matrices_alone_are_the_alignments_when_the_markov_parameters_agre
 #[test]
 fn a_frequency_shift_alone_is_a_failure_and_structural() {
     // The aligned matrices within their limits, the frequencies moved: the paper says healthy.
-    let mut c = healthy();
-    c.f_chg = 98.0;
-    c.f_chg_median = Some(ABOVE);
+    let mut c = frequencies_moved(98.0, ABOVE);
     let e = evidence(3);
     assert_eq!(paper(&c, &e).class, Class::Healthy);
     assert_eq!(improved(&c, &e).class, Class::Structural);
@@ -64,9 +62,7 @@ fn misfit_beyond_its_limit_is_a_change_of_the_dynamics() {
 #[test]
 fn one_collapsed_output_is_a_dead_sensor_whatever_else_moved() {
     // The dead sensor took a mode with it: frequencies and misfit moved, C spoiled everywhere.
-    let mut c = healthy();
-    c.f_chg = 200.0;
-    c.f_chg_median = Some(50.0);
+    let mut c = frequencies_moved(200.0, 50.0);
     c.c_dis_chg = 1e3;
     c.c_disrow_peak = 1.02;
     let mut e = evidence(3);
@@ -93,9 +89,7 @@ fn one_collapsed_output_is_a_dead_sensor_whatever_else_moved() {
 
 #[test]
 fn one_collapsed_input_is_a_dead_actuator_whatever_else_moved() {
-    let mut c = healthy();
-    c.f_chg = 30.0;
-    c.f_chg_median = Some(16.9);
+    let c = frequencies_moved(30.0, 16.9);
     let mut e = evidence(3);
     e.input_gains[2] = 0.01;
     e.input_deviations[2] = -60.0;

@@ -1,5 +1,5 @@
 use faer::Mat;
-use fdi_outlier::{Baseline, ModeStatus, Observation, OutlierError, StatsParams};
+use fdi_outlier::{Baseline, Comparison, ModeStatus, Observation, OutlierError, StatsParams};
 
 /// A tiny deterministic "noise" in [-0.5, 0.5).
 fn noise(k: usize, salt: usize) -> f64 {
@@ -30,6 +30,18 @@ fn obs(
     Observation::new(a, b, c, frequencies, c_gain.iter().sum())
 }
 
+/// Sixty current observations, `obs_of(k)` for k from 60 on (past the healthy ones' noise).
+fn current(obs_of: impl Fn(usize) -> Observation) -> Vec<Observation> {
+    (60..120).map(obs_of).collect()
+}
+
+/// Whether one of the notes of `cmp` says all of `words`.
+fn noted(cmp: &Comparison, words: &[&str]) -> bool {
+    cmp.notes
+        .iter()
+        .any(|n| words.iter().all(|w| n.contains(w)))
+}
+
 fn healthy() -> Vec<Observation> {
     (0..60)
         .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true; 2]))
@@ -39,9 +51,7 @@ fn healthy() -> Vec<Observation> {
 #[test]
 fn a_changed_output_row_peaks_in_c_disrow() {
     let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
-    let current: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0, 0.2, 1.0], [0.0; 2], [1.0; 2], [true; 2]))
-        .collect();
+    let current = current(|k| obs(k, [1.0, 0.2, 1.0], [0.0; 2], [1.0; 2], [true; 2]));
     let cmp = base.compare(&current).unwrap();
     let c = &cmp.coefficients;
     assert_eq!(c.c_disrow_peak_row, Some(1));
@@ -60,48 +70,38 @@ fn a_changed_output_row_peaks_in_c_disrow() {
 #[test]
 fn shifted_frequencies_raise_f_chg_but_scattered_ones_are_set_aside() {
     let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
-    let shifted: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.01, 0.0], [1.0; 2], [true; 2]))
-        .collect();
+    let shifted = current(|k| obs(k, [1.0; 3], [0.01, 0.0], [1.0; 2], [true; 2]));
     let cmp = base.compare(&shifted).unwrap();
     assert!(cmp.coefficients.f_chg > 100.0, "{}", cmp.coefficients.f_chg);
     assert!(cmp.modes.iter().all(|m| m.status == ModeStatus::Included));
     // Mode 2 ten times noisier but centred: poorly excited, left out; f_chg stays near 1.
-    let noisy: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0, 10.0], [true; 2]))
-        .collect();
+    let noisy = current(|k| obs(k, [1.0; 3], [0.0; 2], [1.0, 10.0], [true; 2]));
     let cmp = base.compare(&noisy).unwrap();
     assert_eq!(cmp.modes[1].status, ModeStatus::PoorlyExcited);
     assert!(cmp.coefficients.f_chg < 2.0, "{}", cmp.coefficients.f_chg);
     assert!(
+        noted(&cmp, &["mode 2", "poorly excited"]),
+        "{:?}",
         cmp.notes
-            .iter()
-            .any(|n| n.contains("mode 2") && n.contains("poorly excited"))
     );
     // Mode 2 absent from most current realizations: missing, not a shift.
-    let missing: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true, k % 4 == 0]))
-        .collect();
+    let missing = current(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true, k % 4 == 0]));
     let cmp = base.compare(&missing).unwrap();
     assert_eq!(cmp.modes[1].status, ModeStatus::Missing);
     assert!((cmp.modes[1].present_fraction - 0.25).abs() < 1e-12);
     assert!(cmp.coefficients.f_chg < 2.0);
     // Nothing comparable at all: f_chg is the neutral 1, with a note.
-    let none: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [false; 2]))
-        .collect();
+    let none = current(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [false; 2]));
     let cmp = base.compare(&none).unwrap();
     assert_eq!(cmp.coefficients.f_chg, 1.0);
     assert!(
+        noted(&cmp, &["no mode could be compared"]),
+        "{:?}",
         cmp.notes
-            .iter()
-            .any(|n| n.contains("no mode could be compared"))
     );
     // Every mode scattered thirty times around a mean moved by a fifth of that scatter: poorly
     // excited, still no evidence of a shift.
-    let scattered: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.002, -0.002], [30.0, 30.0], [true; 2]))
-        .collect();
+    let scattered = current(|k| obs(k, [1.0; 3], [0.002, -0.002], [30.0, 30.0], [true; 2]));
     let cmp = base.compare(&scattered).unwrap();
     assert!(
         cmp.modes
@@ -111,9 +111,7 @@ fn shifted_frequencies_raise_f_chg_but_scattered_ones_are_set_aside() {
     assert_eq!(cmp.coefficients.f_chg, 1.0);
     // The same scatter around a mean moved by six of its standard deviations (0.05 Hz against
     // 0.03 x 0.29 = 0.0087 Hz) is a shift: a real change cannot hide behind its scatter.
-    let moved: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.05, -0.05], [30.0, 30.0], [true; 2]))
-        .collect();
+    let moved = current(|k| obs(k, [1.0; 3], [0.05, -0.05], [30.0, 30.0], [true; 2]));
     let cmp = base.compare(&moved).unwrap();
     for m in &cmp.modes {
         assert_eq!(m.status, ModeStatus::Included);
@@ -128,9 +126,7 @@ fn excitation_evidence_decides_between_unexcited_scattered_and_shifted() {
     let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
     // Mode 1 shifted by 0.01 Hz (35 healthy standard deviations) but with 5 % of its healthy
     // excitation left: its estimates say nothing about the structure, so it is set aside.
-    let shifted: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.01, 0.0], [1.0; 2], [true; 2]))
-        .collect();
+    let shifted = current(|k| obs(k, [1.0; 3], [0.01, 0.0], [1.0; 2], [true; 2]));
     let cmp = base
         .compare_with_excitation(&shifted, &[Some(0.05), Some(1.0)])
         .unwrap();
@@ -138,11 +134,8 @@ fn excitation_evidence_decides_between_unexcited_scattered_and_shifted() {
     assert_eq!(cmp.modes[0].excitation, Some(0.05));
     assert_eq!(cmp.modes[1].status, ModeStatus::Included);
     assert!(cmp.coefficients.f_chg < 2.0, "{}", cmp.coefficients.f_chg);
-    assert!(
-        cmp.notes
-            .iter()
-            .any(|n| n.contains("mode 1") && n.contains("5.0 % of its healthy excitation"))
-    );
+    let note = ["mode 1", "5.0 % of its healthy excitation"];
+    assert!(noted(&cmp, &note), "{:?}", cmp.notes);
     // At exactly the unexcited limit (0.1) the mode is compared again.
     let cmp = base
         .compare_with_excitation(&shifted, &[Some(0.1), Some(1.0)])
@@ -151,30 +144,20 @@ fn excitation_evidence_decides_between_unexcited_scattered_and_shifted() {
     assert!(cmp.coefficients.f_chg > 100.0);
     // Mode 2 ten times noisier around its healthy mean: poorly excited while its excitation is
     // reduced (or unknown), compared when the evidence says it is as excited as ever.
-    let noisy: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.0; 2], [1.0, 10.0], [true; 2]))
-        .collect();
-    for (x, want) in [
-        (Some(0.5), ModeStatus::PoorlyExcited),
-        (None, ModeStatus::PoorlyExcited),
-        (Some(0.95), ModeStatus::Included),
-    ] {
-        let cmp = base.compare_with_excitation(&noisy, &[None, x]).unwrap();
-        assert_eq!(cmp.modes[1].status, want, "excitation {x:?}");
-    }
+    let noisy = current(|k| obs(k, [1.0; 3], [0.0; 2], [1.0, 10.0], [true; 2]));
+    // The status of mode 2 at half, unknown and nearly full excitation.
+    let statuses = |current: &[Observation]| {
+        [Some(0.5), None, Some(0.95)].map(|x| {
+            let cmp = base.compare_with_excitation(current, &[None, x]).unwrap();
+            cmp.modes[1].status
+        })
+    };
+    let (poorly, included) = (ModeStatus::PoorlyExcited, ModeStatus::Included);
+    assert_eq!(statuses(&noisy), [poorly, poorly, included]);
     // Scattered thirty times and moved by six current standard deviations: with the evidence
     // that the mode is driven half as hard, the scatter, not the shift, is what the data say.
-    let moved: Vec<_> = (60..120)
-        .map(|k| obs(k, [1.0; 3], [0.0, 0.05], [1.0, 30.0], [true; 2]))
-        .collect();
-    for (x, want) in [
-        (Some(0.5), ModeStatus::PoorlyExcited),
-        (None, ModeStatus::Included),
-        (Some(0.95), ModeStatus::Included),
-    ] {
-        let cmp = base.compare_with_excitation(&moved, &[None, x]).unwrap();
-        assert_eq!(cmp.modes[1].status, want, "excitation {x:?}");
-    }
+    let moved = current(|k| obs(k, [1.0; 3], [0.0, 0.05], [1.0, 30.0], [true; 2]));
+    assert_eq!(statuses(&moved), [poorly, included, included]);
     // Settings out of order are rejected.
     let mut p = StatsParams::robust();
     p.unexcited_fraction = 0.95;
@@ -257,12 +240,10 @@ fn the_shift_of_a_scattered_mode_is_read_at_its_median() {
     let mut params = StatsParams::robust();
     params.shift_scatter = 0.5;
     let base = Baseline::fit(&healthy(), &params).unwrap();
-    let paired: Vec<_> = (60..120)
-        .map(|k| {
-            let off = if k % 5 < 2 { 0.1 } else { 0.0 };
-            obs(k, [1.0; 3], [0.0, off], [1.0; 2], [true; 2])
-        })
-        .collect();
+    let paired = current(|k| {
+        let off = if k % 5 < 2 { 0.1 } else { 0.0 };
+        obs(k, [1.0; 3], [0.0, off], [1.0; 2], [true; 2])
+    });
     let cmp = base.compare(&paired).unwrap();
     let m = &cmp.modes[1];
     let mean_shift = m.current_mean_hz.unwrap() - m.healthy_mean_hz;

@@ -25,11 +25,13 @@ fn obs(k: usize, f1: Option<f64>, b_gain: f64) -> Observation {
 
 const HEALTHY: [f64; 8] = [2.0, 2.01, 1.99, 2.004, 1.997, 2.002, 1.993, 2.006];
 
+/// The first `count` healthy observations, mode 1 at [`HEALTHY`].
+fn healthy(count: usize) -> Vec<Observation> {
+    (0..count).map(|k| obs(k, Some(HEALTHY[k]), 1.0)).collect()
+}
+
 fn baseline() -> Baseline {
-    let healthy: Vec<Observation> = (0..HEALTHY.len())
-        .map(|k| obs(k, Some(HEALTHY[k]), 1.0))
-        .collect();
-    Baseline::fit(&healthy, &StatsParams::paper()).unwrap()
+    Baseline::fit(&healthy(HEALTHY.len()), &StatsParams::paper()).unwrap()
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -279,23 +281,15 @@ fn the_presets_are_the_named_settings() {
 #[test]
 fn errors_name_the_group_and_slot() {
     // 3 healthy realizations for slots of 2 variables: the sample covariance needs p + 2 <= N.
-    let healthy: Vec<Observation> = (0..3).map(|k| obs(k, Some(HEALTHY[k]), 1.0)).collect();
-    let e = Baseline::fit(&healthy, &StatsParams::paper()).unwrap_err();
-    assert!(
-        matches!(
-            e,
-            OutlierError::SingularCovariance {
-                group: "A row",
-                slot: 1,
-                ..
-            }
-        ),
-        "{e}"
-    );
+    let fit = |count| Baseline::fit(&healthy(count), &StatsParams::paper()).unwrap_err();
+    let e = fit(3);
+    let OutlierError::SingularCovariance { group, slot, .. } = &e else {
+        panic!("not a singular covariance: {e}");
+    };
+    assert_eq!((*group, *slot), ("A row", 1));
     // The message names them too.
     assert!(e.to_string().contains("A row 1"), "{e}");
-    let two: Vec<Observation> = (0..2).map(|k| obs(k, Some(HEALTHY[k]), 1.0)).collect();
-    let e = Baseline::fit(&two, &StatsParams::paper()).unwrap_err();
+    let e = fit(2);
     assert!(
         matches!(
             e,

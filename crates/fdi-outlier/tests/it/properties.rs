@@ -9,13 +9,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 fn runner(cases: u32) -> TestRunner {
-    TestRunner::new_with_rng(
-        Config {
-            cases,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[5; 32]),
-    )
+    // A fixed seed keeps the suite deterministic.
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[5; 32]);
+    TestRunner::new_with_rng(Config::with_cases(cases), rng)
 }
 
 /// Observations whose A (n x n), B (n x r) and C (m x n) entries are correlated Gaussians

@@ -74,10 +74,12 @@ fn mismatched_current_data_are_rejected() {
     let baseline = pipeline
         .baseline(&SimulatedSource::new(&healthy, 0, 20), &Silent)
         .unwrap();
-    let other_dt = simulator(&[], 2000, 0.01);
-    let err = pipeline
-        .diagnose(&baseline, &SimulatedSource::new(&other_dt, 0, 5), &Silent)
-        .unwrap_err();
+    // The error of diagnosing five tests of `current`, from stream `first` on.
+    let refused = |baseline: &Baseline, current: &Simulator, first| {
+        let current = SimulatedSource::new(current, first, 5);
+        pipeline.diagnose(baseline, &current, &Silent).unwrap_err()
+    };
+    let err = refused(&baseline, &simulator(&[], 2000, 0.01), 0);
     assert!(
         matches!(
             &err,
@@ -88,10 +90,17 @@ fn mismatched_current_data_are_rejected() {
     );
     let mut old = baseline.clone();
     old.format_version = 0;
-    let err = pipeline
-        .diagnose(&old, &SimulatedSource::new(&healthy, 50, 5), &Silent)
-        .unwrap_err();
-    assert!(err.to_string().contains("format version 0"), "{err}");
+    let err = refused(&old, &healthy, 50);
+    assert!(
+        matches!(
+            &err,
+            fdi_pipeline::PipelineError::InconsistentBaseline {
+                part: fdi_pipeline::BaselinePart::Format,
+                detail
+            } if detail.contains("format version 0")
+        ),
+        "{err}"
+    );
     let mut edited = baseline.clone();
     edited.statistics.slots[0].pop();
     assert!(matches!(

@@ -47,9 +47,14 @@ fn a_directory_must_agree_on_sample_interval_and_channels() {
     let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
     let source = CsvDirectory::open(dir.path(), Columns::default()).unwrap();
     assert_eq!(source.len(), 4);
-    let err = pipeline.baseline(&source, &Silent).unwrap_err().to_string();
+    let err = pipeline.baseline(&source, &Silent).unwrap_err();
     assert!(
-        err.contains("t2.csv has sample interval 0.025 s") && err.contains("t0.csv has 0.02 s"),
+        matches!(
+            &err,
+            PipelineError::IntervalsDiffer { side: Side::Healthy, name, dt, first, first_dt }
+                if name.ends_with("t2.csv") && *dt == 0.025
+                    && first.ends_with("t0.csv") && *first_dt == 0.02
+        ),
         "{err}"
     );
     // A file with one output fewer.
@@ -230,11 +235,18 @@ fn stuck_sensors_in_impulse_tests_are_diagnosed_in_current_data_and_refused_in_h
     }
     let err = pipeline
         .baseline(&stuck(tests(0), 0.0), &Silent)
-        .unwrap_err()
-        .to_string();
+        .unwrap_err();
     assert!(
-        err.contains("output 3 is identically zero")
-            && err.contains("a baseline needs every channel working"),
+        matches!(
+            &err,
+            PipelineError::Record {
+                side: Side::Healthy,
+                problem: fdi_pipeline::RecordProblem::HealthyChannel { .. },
+                ..
+            }
+        ),
         "{err}"
     );
+    let text = err.to_string();
+    assert!(text.contains("output 3 is identically zero"), "{text}");
 }

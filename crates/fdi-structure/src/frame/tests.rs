@@ -16,26 +16,51 @@ fn steel() -> Section {
     }
 }
 
+/// A member of `kind` from node `a` to node `b` (1-based), of the section named `section`.
+fn member(kind: ElementKind, a: usize, b: usize, section: &str) -> ElementSpec {
+    ElementSpec {
+        kind,
+        nodes: [a, b],
+        section: section.into(),
+        name: None,
+    }
+}
+
+/// `segments` members of `kind` in a line from node 1 to node `segments + 1`.
+fn line(kind: ElementKind, segments: usize) -> Vec<ElementSpec> {
+    (0..segments)
+        .map(|i| member(kind, i + 1, i + 2, "s"))
+        .collect()
+}
+
+/// Node 1 held in every direction.
+fn clamped_root() -> SupportSpec {
+    SupportSpec {
+        node: 1,
+        fixed: vec![],
+    }
+}
+
+/// A frame with `dofs` per node whose one section, "s", is [`steel`], without point masses.
+fn steel_frame(
+    dofs: usize,
+    mass: MassModel,
+    nodes: Vec<[f64; 3]>,
+    elements: &[ElementSpec],
+    supports: &[SupportSpec],
+) -> Result<FrameModel> {
+    let mut sections = BTreeMap::new();
+    sections.insert("s".to_string(), steel());
+    FrameModel::new(dofs, mass, nodes, &sections, elements, supports, &[])
+}
+
 fn cantilever(segments: usize, kind: ElementKind) -> FrameModel {
     let l = 2.0;
     let nodes: Vec<[f64; 3]> = (0..=segments)
         .map(|i| [l * i as f64 / segments as f64, 0.0, 0.0])
         .collect();
-    let mut sections = BTreeMap::new();
-    sections.insert("s".to_string(), steel());
-    let elements: Vec<ElementSpec> = (0..segments)
-        .map(|i| ElementSpec {
-            kind,
-            nodes: [i + 1, i + 2],
-            section: "s".into(),
-            name: None,
-        })
-        .collect();
     // A bar line has no lateral stiffness: hold its nodes laterally.
-    let mut supports = vec![SupportSpec {
-        node: 1,
-        fixed: vec![],
-    }];
+    let mut supports = vec![clamped_root()];
     if kind == ElementKind::Bar {
         for n in 2..=segments + 1 {
             supports.push(SupportSpec {
@@ -45,14 +70,12 @@ fn cantilever(segments: usize, kind: ElementKind) -> FrameModel {
         }
     }
     let dofs = if kind == ElementKind::Beam { 6 } else { 3 };
-    FrameModel::new(
+    steel_frame(
         dofs,
         MassModel::Consistent,
         nodes,
-        &sections,
-        &elements,
+        &line(kind, segments),
         &supports,
-        &[],
     )
     .unwrap()
 }
@@ -67,6 +90,13 @@ fn tip(model: &FrameModel, direction: Direction) -> f64 {
     u[(g, 0)]
 }
 
+/// The tip of a 2 m steel cantilever moves L / EA under a unit axial load.
+fn assert_axial_tip(model: &FrameModel) {
+    let s = steel();
+    let axial = 2.0 / (s.e * s.area);
+    assert!((tip(model, Direction::X) - axial).abs() < 1e-12 * axial);
+}
+
 #[test]
 fn beam_tip_deflections_match_beam_theory() {
     let s = steel();
@@ -74,9 +104,7 @@ fn beam_tip_deflections_match_beam_theory() {
     // Axial L / EA; bending L^3 / 3EI about each axis (exact for cubic elements). The local
     // y axis of a horizontal member is vertical, so a global-Z deflection bends about Iz and
     // a global-Y one about Iy.
-    assert!(
-        (tip(&model, Direction::X) - 2.0 / (s.e * s.area)).abs() < 1e-12 * 2.0 / (s.e * s.area)
-    );
+    assert_axial_tip(&model);
     let wz = 8.0 / (3.0 * s.e * s.iz);
     assert!((tip(&model, Direction::Z) - wz).abs() < 1e-9 * wz);
     let wy = 8.0 / (3.0 * s.e * s.iy);
@@ -111,12 +139,7 @@ fn beam_mass_sums_to_the_member_mass_and_frequencies_converge() {
     // First bending frequency of a cantilever: (1.8751^2 / 2 pi) sqrt(EI / (rho A L^4)).
     let k = model.stiffness();
     let llt = m.llt(faer::Side::Lower).unwrap();
-    let mut x = k.clone();
-    llt.L().solve_lower_triangular_in_place(&mut x);
-    let mut kt = x.transpose().to_owned();
-    llt.L().solve_lower_triangular_in_place(&mut kt);
-    let n = kt.nrows();
-    let sym = Mat::from_fn(n, n, |i, j| 0.5 * (kt[(i, j)] + kt[(j, i)]));
+    let sym = crate::modal::reduced_stiffness(llt.L(), &k);
     let eig = sym.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
     let f1 = eig[0].sqrt() / (2.0 * std::f64::consts::PI);
     let exact = 1.875_104_f64.powi(2) / (2.0 * std::f64::consts::PI)
@@ -129,31 +152,9 @@ fn lumped_mass_condenses_rotations_exactly() {
     // Static condensation keeps the static response of the translations: the tip deflection
     // of a lumped-mass cantilever is still L^3 / 3EI.
     let s = steel();
-    let mut sections = BTreeMap::new();
-    sections.insert("s".to_string(), s);
     let nodes: Vec<[f64; 3]> = (0..=4).map(|i| [0.5 * i as f64, 0.0, 0.0]).collect();
-    let elements: Vec<ElementSpec> = (0..4)
-        .map(|i| ElementSpec {
-            kind: ElementKind::Beam,
-            nodes: [i + 1, i + 2],
-            section: "s".into(),
-            name: None,
-        })
-        .collect();
-    let supports = [SupportSpec {
-        node: 1,
-        fixed: vec![],
-    }];
-    let model = FrameModel::new(
-        6,
-        MassModel::Lumped,
-        nodes,
-        &sections,
-        &elements,
-        &supports,
-        &[],
-    )
-    .unwrap();
+    let elements = line(ElementKind::Beam, 4);
+    let model = steel_frame(6, MassModel::Lumped, nodes, &elements, &[clamped_root()]).unwrap();
     assert_eq!(model.n_dof, 12);
     assert!(model.dof(4, Direction::Rz).is_none());
     let wz = 8.0 / (3.0 * s.e * s.iz);
@@ -170,35 +171,11 @@ fn lumped_mass_condenses_rotations_exactly() {
 #[test]
 fn bars_carry_axial_load_only() {
     let s = steel();
-    let model = cantilever(3, ElementKind::Bar);
-    assert!(
-        (tip(&model, Direction::X) - 2.0 / (s.e * s.area)).abs() < 1e-12 * 2.0 / (s.e * s.area)
-    );
+    assert_axial_tip(&cantilever(3, ElementKind::Bar));
     // A bar rotated in space has the same axial stiffness along its own axis.
-    let mut sections = BTreeMap::new();
-    sections.insert("s".to_string(), s);
-    let dir = [1.0, 2.0, 2.0];
-    let nodes = vec![[0.0; 3], dir];
-    let el = [ElementSpec {
-        kind: ElementKind::Bar,
-        nodes: [1, 2],
-        section: "s".into(),
-        name: None,
-    }];
-    let supports = [SupportSpec {
-        node: 1,
-        fixed: vec![],
-    }];
-    let m = FrameModel::new(
-        3,
-        MassModel::Consistent,
-        nodes,
-        &sections,
-        &el,
-        &supports,
-        &[],
-    )
-    .unwrap();
+    let nodes = vec![[0.0; 3], [1.0, 2.0, 2.0]];
+    let bar = line(ElementKind::Bar, 1);
+    let m = steel_frame(3, MassModel::Consistent, nodes, &bar, &[clamped_root()]).unwrap();
     let k = m.stiffness();
     let e = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
     let axial: f64 = (0..3)
@@ -212,19 +189,9 @@ type Check = fn(&StructureError) -> bool;
 
 #[test]
 fn invalid_frames_are_rejected() {
-    let mut sections = BTreeMap::new();
-    sections.insert("s".to_string(), steel());
     let nodes = vec![[0.0; 3], [1.0, 0.0, 0.0]];
-    let el = |a, b, section: &str| ElementSpec {
-        kind: ElementKind::Beam,
-        nodes: [a, b],
-        section: section.into(),
-        name: None,
-    };
-    let fixed = [SupportSpec {
-        node: 1,
-        fixed: vec![],
-    }];
+    let el = |a, b, section| member(ElementKind::Beam, a, b, section);
+    let fixed = [clamped_root()];
     let cases: [(_, Check); 3] = [
         (vec![el(1, 3, "s")], |e| {
             matches!(
@@ -245,43 +212,16 @@ fn invalid_frames_are_rejected() {
         ),
     ];
     for (els, check) in cases {
-        let e = FrameModel::new(
-            6,
-            MassModel::Consistent,
-            nodes.clone(),
-            &sections,
-            &els,
-            &fixed,
-            &[],
-        )
-        .unwrap_err();
+        let e = steel_frame(6, MassModel::Consistent, nodes.clone(), &els, &fixed).unwrap_err();
         assert!(check(&e), "{e}");
     }
-    let e = FrameModel::new(
-        3,
-        MassModel::Consistent,
-        nodes.clone(),
-        &sections,
-        &[el(1, 2, "s")],
-        &fixed,
-        &[],
-    )
-    .unwrap_err();
+    let e = steel_frame(3, MassModel::Consistent, nodes, &[el(1, 2, "s")], &fixed).unwrap_err();
     assert!(
         matches!(&e, StructureError::TrussBeam { what } if *what == Subject::numbered("element", 1)),
         "{e}"
     );
     let same = vec![[0.0; 3], [0.0; 3]];
-    let e = FrameModel::new(
-        6,
-        MassModel::Consistent,
-        same,
-        &sections,
-        &[el(1, 2, "s")],
-        &fixed,
-        &[],
-    )
-    .unwrap_err();
+    let e = steel_frame(6, MassModel::Consistent, same, &[el(1, 2, "s")], &fixed).unwrap_err();
     assert!(
         matches!(&e, StructureError::ZeroLength { what } if *what == Subject::numbered("element", 1)),
         "{e}"

@@ -2,7 +2,7 @@ use std::path::PathBuf;
 
 use faer::MatRef;
 use fdi_structure::{
-    Excitation, Fault, Model, SimulationParams, StructuralChange, StructureError, rms,
+    Excitation, Fault, Model, SimulationParams, StructuralChange, StructureError, Subject, rms,
 };
 
 pub const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -46,6 +46,20 @@ pub fn model_error(text: &str) -> StructureError {
     Model::from_toml_str(text).unwrap_err()
 }
 
+/// The part, quantity, value and rule of an out-of-range error, to compare as one.
+pub fn out_of_range(e: &StructureError) -> (&Subject, Option<&str>, f64, &str) {
+    let StructureError::OutOfRange {
+        what,
+        quantity,
+        value,
+        expected,
+    } = e
+    else {
+        panic!("not an out-of-range value: {e}")
+    };
+    (what, *quantity, *value, expected)
+}
+
 /// The structural change of a fault spec such as `element:2:scale=0.5` (1-based).
 pub fn structural(spec: &str) -> StructuralChange {
     let Fault::Structural(change) = spec.parse::<Fault>().unwrap() else {
@@ -62,6 +76,22 @@ pub fn frequencies_after(model: &Model, spec: &str) -> Vec<f64> {
         .modal()
         .unwrap()
         .natural_frequencies_hz
+}
+
+/// The error of applying the structural fault `spec` (1-based, as in a file) to `model`.
+pub fn change_error(model: &Model, spec: &str) -> StructureError {
+    model.with_changes(&[structural(spec)]).unwrap_err()
+}
+
+/// Asserts that the structural fault `spec` finds nothing to change in `model`, `structure`
+/// having no `lacks`, and that the error says to scale an element instead.
+pub fn assert_inapplicable(model: &Model, spec: &str, structure: &str, lacks: &str) {
+    let e = change_error(model, spec);
+    assert!(
+        matches!(&e, StructureError::InapplicableChange { structure: s, lacks: l, instead: "an element" }
+            if *s == structure && *l == lacks),
+        "{spec}: {e}"
+    );
 }
 
 /// Simulation settings.
@@ -112,4 +142,40 @@ pub fn assert_noise_level(
             j + 1
         );
     }
+}
+
+/// Young's modulus (Pa) and bending inertia about z (m^4) of [`cantilever`]'s beams.
+pub const CANTILEVER_EI: (f64, f64) = (2.0e11, 3.0e-7);
+
+/// A 2 m cantilever frame along x: four steel beam elements (nodes 1 to 5, 0.5 m apart), lumped
+/// mass, node 1 clamped; `rest` (springs, damping, actuators, sensors) follows.
+pub fn cantilever(rest: &str) -> String {
+    let (e, iz) = CANTILEVER_EI;
+    let elements: String = (1..5)
+        .map(|i| {
+            format!(
+                "[[structure.elements]]\nkind = \"beam\"\nnodes = [{i}, {}]\nsection = \"s\"\n",
+                i + 1
+            )
+        })
+        .collect();
+    format!(
+        r#"
+[structure]
+kind = "frame"
+mass = "lumped"
+nodes = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [1.0, 0.0, 0.0], [1.5, 0.0, 0.0], [2.0, 0.0, 0.0]]
+[structure.sections.s]
+e = {e:e}
+g = 8.0e10
+density = 7850.0
+area = 1.0e-3
+iy = 2.0e-7
+iz = {iz:e}
+j = 4.0e-7
+{elements}
+[[structure.supports]]
+node = 1
+{rest}"#
+    )
 }

@@ -1,6 +1,6 @@
 //! The `kind = "elements"` structure: springs, rank-one elements and element matrices.
 
-use fdi_structure::{Model, StructuralChange, StructureError, Subject};
+use fdi_structure::{Model, StructureError, Subject};
 
 use crate::common::*;
 
@@ -128,11 +128,7 @@ uniform = 0.02
     // A mass change of an elements model scales the diagonal of M: 400 N/m on 2 kg.
     let f = frequencies_after(&model, "mass:1:scale=2")[0];
     assert!((f - 200f64.sqrt() / TWO_PI).abs() < 1e-12);
-    let change = |change| model.with_changes(&[change]).unwrap_err();
-    let e = change(StructuralChange::Element {
-        index: 2,
-        scale: 0.5,
-    });
+    let e = change_error(&model, "element:3:scale=0.5");
     assert!(
         matches!(
             e,
@@ -144,20 +140,11 @@ uniform = 0.02
         ),
         "{e}"
     );
-    let e = change(StructuralChange::Spring {
-        index: 0,
-        scale: 0.5,
-    });
-    assert!(
-        matches!(
-            e,
-            StructureError::InapplicableChange {
-                structure: "the elements model",
-                lacks: "springs",
-                instead: "an element",
-            }
-        ),
-        "{e}"
+    assert_inapplicable(
+        &model,
+        "spring:1:scale=0.5",
+        "the elements model",
+        "springs",
     );
 }
 

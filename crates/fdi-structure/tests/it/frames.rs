@@ -1,7 +1,6 @@
 use faer::Mat;
 use fdi_structure::{
-    Butterworth, Direction, Excitation, Fault, Model, Simulator, StructuralChange, StructureError,
-    Subject,
+    Butterworth, Direction, Excitation, Fault, Model, Simulator, StructureError, Subject,
 };
 
 use crate::common::*;
@@ -144,34 +143,19 @@ fn frame_toml_errors_are_named() {
         ),
         "{e}"
     );
+    let tube = Subject::new("section").named(Some("tube".into()));
     let e = error("area = 8.72e-5", "area = -1.0");
-    assert!(
-        matches!(&e, StructureError::OutOfRange {
-            what,
-            quantity: Some("area"),
-            value,
-            expected: "positive",
-        } if what.kind == "section" && *value == -1.0),
-        "{e}"
-    );
+    assert_eq!(out_of_range(&e), (&tube, Some("area"), -1.0, "positive"));
+    let ratio = Subject::new("the damping ratio");
     let e = error("uniform = 0.01", "uniform = 1.5");
-    assert!(
-        matches!(&e, StructureError::OutOfRange { what, quantity: None, value, .. }
-            if *what == Subject::new("the damping ratio") && *value == 1.5),
-        "{e}"
-    );
+    assert_eq!(out_of_range(&e), (&ratio, None, 1.5, "in [0, 1)"));
 }
 
 #[test]
 fn frame_changes_are_checked_against_the_frame() {
     let text = std::fs::read_to_string(fixture("models/truss-4m.toml")).unwrap();
     let model = Model::from_toml_str(&text).unwrap();
-    let err = model
-        .with_changes(&[StructuralChange::Element {
-            index: 200,
-            scale: 0.5,
-        }])
-        .unwrap_err();
+    let err = change_error(&model, "element:201:scale=0.5");
     assert!(
         matches!(
             err,
@@ -183,21 +167,5 @@ fn frame_changes_are_checked_against_the_frame() {
         ),
         "{err}"
     );
-    let err = model
-        .with_changes(&[StructuralChange::Mass {
-            index: 0,
-            scale: 0.5,
-        }])
-        .unwrap_err();
-    assert!(
-        matches!(
-            err,
-            StructureError::InapplicableChange {
-                lacks: "masses",
-                instead: "an element",
-                ..
-            }
-        ),
-        "{err}"
-    );
+    assert_inapplicable(&model, "mass:1:scale=0.5", "the frame or truss", "masses");
 }

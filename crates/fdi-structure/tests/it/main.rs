@@ -1,6 +1,7 @@
 //! Integration tests of `fdi-structure`, one binary with a module per topic.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
+mod actuators;
 mod common;
 mod elements;
 mod faults;

@@ -70,15 +70,8 @@ fn changed(from: &str, to: &str) -> StructureError {
 #[test]
 fn out_of_range_values_are_rejected() {
     let e = changed("[2.0, 1.0]", "[-2.0, 1.0]");
-    assert!(
-        matches!(&e, StructureError::OutOfRange {
-            what,
-            quantity: None,
-            value,
-            expected: "positive",
-        } if *what == Subject::numbered("mass", 1) && *value == -2.0),
-        "{e}"
-    );
+    let mass = Subject::numbered("mass", 1);
+    assert_eq!(out_of_range(&e), (&mass, None, -2.0, "positive"));
     let e = changed("[10.0, 20.0, 30.0]", "[10.0, 20.0]");
     assert!(
         matches!(
@@ -93,14 +86,10 @@ fn out_of_range_values_are_rejected() {
         "{e}"
     );
     let e = changed("[0.01, 0.02]", "[0.01, 1.0]");
-    assert!(
-        matches!(&e, StructureError::OutOfRange {
-            what,
-            quantity: Some("damping ratio"),
-            value,
-            ..
-        } if *what == Subject::numbered("mode", 2) && *value == 1.0),
-        "{e}"
+    let mode = Subject::numbered("mode", 2);
+    assert_eq!(
+        out_of_range(&e),
+        (&mode, Some("damping ratio"), 1.0, "in [0, 1)")
     );
     let e = changed("[0.01, 0.02]", "[0.01]");
     assert!(

@@ -1,7 +1,7 @@
 //! Spring supports of frames and trusses.
 
 use faer::Mat;
-use fdi_structure::{Direction, Model, StructuralChange, Structure, StructureError, Subject};
+use fdi_structure::{Direction, Model, Structure, StructureError, Subject};
 
 use crate::common::*;
 
@@ -78,24 +78,9 @@ fn a_frame_spring_is_added_before_the_rotations_are_condensed() {
     // its tip: beam theory gives the tip flexibility [[L^3/3EI, L^2/2EI], [L^2/2EI, L/EI]] for
     // (force, moment); adding k_r to the inverse's rotational entry and inverting again gives
     // the tip deflection under a unit vertical load, exact for cubic beam elements.
-    let (e, iz, l, kr) = (2.0e11f64, 3.0e-7f64, 2.0f64, 4.0e4f64);
-    let text = format!(
+    let ((e, iz), l, kr) = (CANTILEVER_EI, 2.0f64, 4.0e4f64);
+    let text = cantilever(&format!(
         r#"
-[structure]
-kind = "frame"
-mass = "lumped"
-nodes = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [1.0, 0.0, 0.0], [1.5, 0.0, 0.0], [2.0, 0.0, 0.0]]
-[structure.sections.s]
-e = {e:e}
-g = 8.0e10
-density = 7850.0
-area = 1.0e-3
-iy = 2.0e-7
-iz = {iz:e}
-j = 4.0e-7
-{elements}
-[[structure.supports]]
-node = 1
 [[structure.springs]]
 name = "tip rotation"
 node = 5
@@ -103,14 +88,8 @@ direction = "ry"
 stiffness = {kr:e}
 [damping]
 uniform = 0.01
-"#,
-        elements = (1..5)
-            .map(|i| format!(
-                "[[structure.elements]]\nkind = \"beam\"\nnodes = [{i}, {}]\nsection = \"s\"\n",
-                i + 1
-            ))
-            .collect::<String>()
-    );
+"#
+    ));
     let model = Model::from_toml_str(&text).unwrap();
     let Structure::Frame(frame) = model.structure() else {
         panic!("not a frame")
@@ -155,32 +134,17 @@ fn invalid_springs_are_rejected() {
         "{e}"
     );
     let e = error(&format!("{}{}", spring(2, "x", 1.0), spring(2, "x", -2.0)));
-    assert!(
-        matches!(&e, StructureError::OutOfRange {
-            what,
-            quantity: Some("stiffness"),
-            value,
-            expected: "positive",
-        } if *what == Subject::numbered("spring", 2) && *value == -2.0),
-        "{e}"
+    let second = Subject::numbered("spring", 2);
+    assert_eq!(
+        out_of_range(&e),
+        (&second, Some("stiffness"), -2.0, "positive")
     );
     // A frame without springs still says how to damage it.
     let model = Model::from_toml_str(&bar("\"y\", \"z\"", "")).unwrap();
-    let e = model
-        .with_changes(&[StructuralChange::Spring {
-            index: 0,
-            scale: 0.5,
-        }])
-        .unwrap_err();
-    assert!(
-        matches!(
-            e,
-            StructureError::InapplicableChange {
-                structure: "the frame or truss",
-                lacks: "support springs",
-                instead: "an element",
-            }
-        ),
-        "{e}"
+    assert_inapplicable(
+        &model,
+        "spring:1:scale=0.5",
+        "the frame or truss",
+        "support springs",
     );
 }
