@@ -236,21 +236,7 @@ impl Pipeline {
                 side: Side::Current,
             });
         }
-        let lags = baseline.input_autocorrelation.nrows() - 1;
-        let expected = crate::reduce::Shape {
-            inputs: baseline.inputs,
-            outputs: baseline.outputs,
-            dt: baseline.dt,
-        };
-        let sizes = &baseline.sizes;
-        let reduced = self.reduce(
-            current,
-            Side::Current,
-            sizes,
-            Some(expected),
-            lags,
-            progress,
-        )?;
+        let reduced = self.reduce_current(baseline, current, progress)?;
         let aligner = Aligner::new(
             &baseline.reference,
             self.alignment(baseline.sizes.hankel.stride),
@@ -276,10 +262,7 @@ impl Pipeline {
         let comparison = comparison?;
         let mut warnings = baseline.warnings.clone();
         warnings.extend(unaligned);
-        warnings.extend(glitch_warnings(&reduced, current));
-        warnings.extend(dropped_channel_warnings(&reduced));
-        warnings.extend(deficient_warning(&reduced, Side::Current));
-        warnings.extend(ill_conditioned_warning(&conditions));
+        warnings.extend(current_warnings(&reduced, current, &conditions));
         let evidence = capped_evidence(baseline.inputs, &gains, comparison.notes.clone());
         let diagnosis = self.config.rules.diagnose(
             &comparison.coefficients,
@@ -308,6 +291,30 @@ impl Pipeline {
             Some(field) => Err(PipelineError::NonFinite { field }),
             None => Ok(report),
         }
+    }
+
+    /// The current tests reduced with the baseline's sizes, each checked against the
+    /// baseline's channels and sample interval.
+    fn reduce_current(
+        &self,
+        baseline: &Baseline,
+        current: &dyn RecordSource,
+        progress: &dyn Progress,
+    ) -> Result<Vec<Reduced>> {
+        let lags = baseline.input_autocorrelation.nrows() - 1;
+        let expected = crate::reduce::Shape {
+            inputs: baseline.inputs,
+            outputs: baseline.outputs,
+            dt: baseline.dt,
+        };
+        self.reduce(
+            current,
+            Side::Current,
+            &baseline.sizes,
+            Some(expected),
+            lags,
+            progress,
+        )
     }
 
     /// The fraction of each compared reference mode's healthy excitation that the current
@@ -406,4 +413,18 @@ fn mean_autocorrelation(reduced: &[Reduced]) -> Mat<f64> {
             .sum::<f64>()
             / n
     })
+}
+
+/// What the current tests themselves warn of: glitches, dropped channels, rank-deficient
+/// regressions and ill-conditioned alignments.
+fn current_warnings(
+    reduced: &[Reduced],
+    current: &dyn RecordSource,
+    conditions: &[f64],
+) -> Vec<String> {
+    let mut warnings = glitch_warnings(reduced, current);
+    warnings.extend(dropped_channel_warnings(reduced));
+    warnings.extend(deficient_warning(reduced, Side::Current));
+    warnings.extend(ill_conditioned_warning(conditions));
+    warnings
 }

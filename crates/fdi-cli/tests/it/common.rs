@@ -176,3 +176,17 @@ pub fn diagnose_args(healthy: &Path, current: &Path, out: &Path) -> Vec<String> 
     }
     args
 }
+
+/// A temporary directory with `healthy` five-DOF tests in `h/` (seed 1) and `current` ones in
+/// `c/` (seed 2), each `seconds` long.
+pub fn five_dof_sets(
+    healthy: usize,
+    current: usize,
+    seconds: &str,
+) -> (tempfile::TempDir, std::path::PathBuf, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let (h, c) = (dir.path().join("h"), dir.path().join("c"));
+    simulate_records(FIVE_DOF, &h, healthy, 1, seconds, &[]);
+    simulate_records(FIVE_DOF, &c, current, 2, seconds, &[]);
+    (dir, h, c)
+}

@@ -169,10 +169,7 @@ fn rewrite_column(from: &Path, to: &Path, column: &str, value: &str) {
 
 #[test]
 fn degenerate_channels_are_diagnosed_or_rejected() {
-    let dir = tempfile::tempdir().unwrap();
-    let (healthy, current) = (dir.path().join("h"), dir.path().join("c"));
-    simulate_records(FIVE_DOF, &healthy, 12, 1, "40", &[]);
-    simulate_records(FIVE_DOF, &current, 12, 2, "40", &[]);
+    let (dir, healthy, current) = five_dof_sets(12, 12, "40");
     let base = dir.path().join("b.json");
     baseline(&healthy, &base, &[]);
     // In current data a stuck or silent sensor, or an actuator whose measured force is zero,
@@ -279,10 +276,7 @@ fn glitch(path: &std::path::Path, line: usize, field: usize, value: &str) {
 
 #[test]
 fn a_glitch_is_refused_in_healthy_data_and_flagged_in_current_data() {
-    let dir = tempfile::tempdir().unwrap();
-    let (h, c) = (dir.path().join("healthy"), dir.path().join("current"));
-    simulate_records(FIVE_DOF, &h, 6, 1, "20", &[]);
-    simulate_records(FIVE_DOF, &c, 2, 2, "20", &[]);
+    let (dir, h, c) = five_dof_sets(6, 2, "20");
     // Line 201 is sample 200; field 6 is y3 (time, u1..u3, y1..y5).
     glitch(&h.join("test-003.csv"), 201, 6, "1e300");
     let base = dir.path().join("b.json");
