@@ -130,3 +130,115 @@ fn mismatched_current_data_are_rejected() {
         .unwrap_err();
     assert!(err.to_string().starts_with("healthy test 1:"), "{err}");
 }
+
+/// The first stored value of `rows` (a healthy frequency, a slot model), to edit.
+fn first_some<T>(rows: &mut [Vec<Option<T>>]) -> &mut T {
+    rows.iter_mut().flatten().flatten().next().unwrap()
+}
+
+#[test]
+fn impossible_values_in_a_stored_baseline_are_refused_and_the_edges_kept() {
+    use fdi_pipeline::{BaselinePart, PipelineError};
+    let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
+    let healthy = simulator(&[], 1000, 0.02);
+    // Three tests, the fewest the statistics accept, make a valid baseline.
+    let three = pipeline
+        .baseline(&SimulatedSource::new(&healthy, 0, 3), &Silent)
+        .unwrap();
+    assert_eq!((three.tests, three.statistics.healthy.len()), (3, 3));
+    three.check().unwrap();
+    let base = pipeline
+        .baseline(&SimulatedSource::new(&healthy, 0, 8), &Silent)
+        .unwrap();
+    let cap = fdi_outlier::DISCORDANCE_CAP;
+    type Edit = Box<dyn Fn(&mut Baseline)>;
+    let refused: Vec<(&str, Edit)> = vec![
+        (
+            "fewer realizations than discordances",
+            Box::new(|b| b.tests -= 1),
+        ),
+        (
+            "a reference frequency of 0 Hz",
+            Box::new(|b| b.reference_frequencies_hz[0] = 0.0),
+        ),
+        (
+            "a negative healthy frequency",
+            Box::new(|b| *first_some(&mut b.statistics.healthy_frequencies) = -1.0),
+        ),
+        (
+            "shrinkage above 1",
+            Box::new(|b| first_some(&mut b.statistics.slots).shrinkage = 1.5),
+        ),
+        (
+            "negative shrinkage",
+            Box::new(|b| first_some(&mut b.statistics.slots).shrinkage = -0.1),
+        ),
+        (
+            "a negative discordance",
+            Box::new(|b| b.statistics.healthy.a[0][0] = -1.0),
+        ),
+        (
+            "a discordance above the cap",
+            Box::new(move |b| b.statistics.healthy.c[0][0] = 2.0 * cap),
+        ),
+        (
+            "a mode discordance above the cap",
+            Box::new(move |b| *first_some(&mut b.statistics.healthy.f) = 2.0 * cap),
+        ),
+        (
+            "a condition number below 1",
+            Box::new(|b| b.conditions[0] = 0.5),
+        ),
+        (
+            "a negative norm",
+            Box::new(|b| b.statistics.healthy_c_norms[0] = -1.0),
+        ),
+    ];
+    for (case, edit) in refused {
+        let mut edited = base.clone();
+        edit(&mut edited);
+        let err = edited.check().unwrap_err();
+        assert!(
+            matches!(
+                err,
+                PipelineError::InconsistentBaseline {
+                    part: BaselinePart::Ranges,
+                    ..
+                }
+            ),
+            "{case}: {err}"
+        );
+    }
+    // The edges of each range are values a baseline may hold.
+    let kept: Vec<(&str, Edit)> = vec![
+        (
+            "shrinkage 0",
+            Box::new(|b| first_some(&mut b.statistics.slots).shrinkage = 0.0),
+        ),
+        (
+            "shrinkage 1",
+            Box::new(|b| first_some(&mut b.statistics.slots).shrinkage = 1.0),
+        ),
+        (
+            "a discordance of 0",
+            Box::new(|b| b.statistics.healthy.a[0][0] = 0.0),
+        ),
+        (
+            "a discordance at the cap",
+            Box::new(move |b| b.statistics.healthy.b[0][0] = cap),
+        ),
+        (
+            "a condition number of 1",
+            Box::new(|b| b.conditions[0] = 1.0),
+        ),
+        (
+            "a norm of 0",
+            Box::new(|b| b.statistics.healthy_c_norms[0] = 0.0),
+        ),
+    ];
+    for (case, edit) in kept {
+        let mut edited = base.clone();
+        edit(&mut edited);
+        assert!(edited.check().is_ok(), "{case}: {:?}", edited.check().err());
+    }
+}
