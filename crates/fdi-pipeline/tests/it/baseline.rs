@@ -21,6 +21,19 @@ fn simulator(faults: &[&str], samples: usize, dt: f64) -> Simulator {
     Simulator::new(&model(), &faults, params).unwrap()
 }
 
+/// The default pipeline and a healthy simulator of `samples` samples at 50 Hz.
+fn default_pipeline(samples: usize) -> (Pipeline, Simulator) {
+    let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
+    (pipeline, simulator(&[], samples, 0.02))
+}
+
+/// The baseline of the first `tests` healthy tests.
+fn baseline_of(pipeline: &Pipeline, healthy: &Simulator, tests: usize) -> Baseline {
+    pipeline
+        .baseline(&SimulatedSource::new(healthy, 0, tests), &Silent)
+        .unwrap()
+}
+
 #[derive(Default)]
 struct Counter {
     stages: AtomicUsize,
@@ -69,11 +82,8 @@ fn a_stored_baseline_gives_the_same_diagnosis() {
 
 #[test]
 fn mismatched_current_data_are_rejected() {
-    let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
-    let healthy = simulator(&[], 2000, 0.02);
-    let baseline = pipeline
-        .baseline(&SimulatedSource::new(&healthy, 0, 20), &Silent)
-        .unwrap();
+    let (pipeline, healthy) = default_pipeline(2000);
+    let baseline = baseline_of(&pipeline, &healthy, 20);
     // The error of diagnosing five tests of `current`, from stream `first` on.
     let refused = |baseline: &Baseline, current: &Simulator, first| {
         let current = SimulatedSource::new(current, first, 5);
@@ -139,17 +149,12 @@ fn first_some<T>(rows: &mut [Vec<Option<T>>]) -> &mut T {
 #[test]
 fn impossible_values_in_a_stored_baseline_are_refused_and_the_edges_kept() {
     use fdi_pipeline::{BaselinePart, PipelineError};
-    let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
-    let healthy = simulator(&[], 1000, 0.02);
+    let (pipeline, healthy) = default_pipeline(1000);
     // Three tests, the fewest the statistics accept, make a valid baseline.
-    let three = pipeline
-        .baseline(&SimulatedSource::new(&healthy, 0, 3), &Silent)
-        .unwrap();
+    let three = baseline_of(&pipeline, &healthy, 3);
     assert_eq!((three.tests, three.statistics.healthy.len()), (3, 3));
     three.check().unwrap();
-    let base = pipeline
-        .baseline(&SimulatedSource::new(&healthy, 0, 8), &Silent)
-        .unwrap();
+    let base = baseline_of(&pipeline, &healthy, 8);
     let cap = fdi_outlier::DISCORDANCE_CAP;
     type Edit = Box<dyn Fn(&mut Baseline)>;
     let refused: Vec<(&str, Edit)> = vec![
