@@ -8,7 +8,7 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{Context, Result, ensure};
-use fdi_data::{Columns, CsvDirectory, RecordSource};
+use fdi_data::{DataDirectory, ReadOptions, RecordSource};
 use fdi_pipeline::{Pipeline, PipelineConfig, Silent};
 
 use crate::workspace_root;
@@ -49,7 +49,7 @@ pub fn run() -> Result<()> {
         crate::examples::simulate(&model, &dir.join(name), 80, 20, seed, extra)?;
     }
     let load = |name: &str| -> Result<Vec<fdi_data::TestRecord>> {
-        let source = CsvDirectory::open(&dir.join(name), Columns::default())?;
+        let source = DataDirectory::open(&dir.join(name), ReadOptions::default())?;
         (0..source.len())
             .map(|k| source.load(k).map_err(anyhow::Error::msg))
             .collect()

@@ -13,7 +13,7 @@ use std::process::Command;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use fdi_data::{Columns, read_test};
+use fdi_data::{ReadOptions, read_file};
 
 use crate::scaling::peak_memory_mb;
 use crate::workspace_root;
@@ -79,7 +79,7 @@ pub fn child(args: &[String]) -> Result<()> {
     let mut shape = (0, 0);
     for _ in 0..reads {
         let start = Instant::now();
-        let record = read_test(Path::new(file), &Columns::default(), 0)?;
+        let record = read_file(Path::new(file), &ReadOptions::default(), 0)?;
         times.push(start.elapsed().as_secs_f64());
         shape = (
             record.inputs.nrows(),

@@ -5,38 +5,17 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_data::{Columns, CsvDirectory, RecordSource};
+use fdi_data::{ReadOptions, RecordSource};
 use fdi_expert::{Class, Rules, Thresholds};
 use fdi_outlier::StatsPreset;
 use fdi_pipeline::{Baseline, PipelineConfig, Report};
-use serde::{Deserialize, Serialize};
 
+use crate::data::{BaselineFile, ReadArgs, check_same_reading, file_names, load_baseline, open};
 use crate::output::{Inputs, check_parent, ensure_dir, write_all_atomic, write_atomic};
 use crate::progress::Bar;
 
 /// Exit code of `fdi diagnose --fail-on-fault` when a failure is diagnosed.
 pub const EXIT_FAULT: u8 = 3;
-
-/// Column selection shared by both commands.
-#[derive(Debug, Args)]
-pub struct ColumnArgs {
-    /// Input columns, comma-separated, in input order (default: u1, u2, ... by number).
-    #[arg(long, value_delimiter = ',')]
-    inputs: Option<Vec<String>>,
-    /// Output columns, comma-separated, in output order (default: y1, y2, ... by number).
-    /// Sensor numbers in every result are positions in this list.
-    #[arg(long, value_delimiter = ',')]
-    outputs: Option<Vec<String>>,
-}
-
-impl ColumnArgs {
-    fn columns(&self) -> Columns {
-        Columns {
-            inputs: self.inputs.clone(),
-            outputs: self.outputs.clone(),
-        }
-    }
-}
 
 /// Analysis settings shared by both commands.
 #[derive(Debug, Args)]
@@ -113,11 +92,11 @@ impl AnalysisArgs {
 /// Arguments of `fdi baseline`.
 #[derive(Debug, Args)]
 pub struct BaselineArgs {
-    /// Directory of healthy tests, one CSV file each.
+    /// Directory of healthy tests, one file each (text, UFF, .npy/.npz or .mat).
     #[arg(long)]
     healthy: PathBuf,
     #[command(flatten)]
-    columns: ColumnArgs,
+    reading: ReadArgs,
     #[command(flatten)]
     analysis: AnalysisArgs,
     /// Replace every healthy test by N copies with added output noise (for a baseline from few
@@ -151,11 +130,11 @@ pub struct DiagnoseArgs {
     /// A baseline written by `fdi baseline`.
     #[arg(long)]
     baseline: Option<PathBuf>,
-    /// Directory of current tests, one CSV file each.
+    /// Directory of current tests, one file each (text, UFF, .npy/.npz or .mat).
     #[arg(long)]
     current: PathBuf,
     #[command(flatten)]
-    columns: ColumnArgs,
+    reading: ReadArgs,
     #[command(flatten)]
     analysis: AnalysisArgs,
     /// Decision thresholds (TOML; missing keys keep the paper's Table 3 values).
@@ -182,44 +161,6 @@ pub struct DiagnoseArgs {
     quiet: bool,
 }
 
-/// A baseline as stored on disk: the pipeline's baseline and where its data came from.
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BaselineFile {
-    /// Program that wrote it.
-    pub created_by: String,
-    /// Healthy data directory.
-    pub healthy_directory: String,
-    /// Healthy files, in test order.
-    pub healthy_files: Vec<String>,
-    /// Columns read.
-    pub columns: Columns,
-    /// The baseline itself.
-    pub baseline: Baseline,
-}
-
-/// The CSV files of `dir`, saying how many hidden ones were skipped.
-fn open(dir: &Path, columns: &Columns) -> Result<CsvDirectory> {
-    let source = CsvDirectory::open(dir, columns.clone())?;
-    let hidden = source.hidden_skipped();
-    if hidden > 0 {
-        eprintln!(
-            "note: {hidden} hidden .csv file{} skipped in {} (names starting with '.', such as \
-             macOS ._ files)",
-            if hidden == 1 { " was" } else { "s were" },
-            dir.display()
-        );
-    }
-    Ok(source)
-}
-
-fn file_names(dir: &CsvDirectory) -> Vec<String> {
-    dir.files()
-        .iter()
-        .map(|p| p.display().to_string())
-        .collect()
-}
-
 pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
     let mut config = args.analysis.apply(PipelineConfig::default())?;
     match (args.augment, args.noise) {
@@ -236,15 +177,15 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
     args.analysis
         .inputs(Inputs::default().dir(&args.healthy))
         .check(&[("--out", &args.out)])?;
-    let columns = args.columns.columns();
-    let healthy = open(&args.healthy, &columns)?;
+    let reading = args.reading.options()?;
+    let healthy = open(&args.healthy, &reading)?;
     let bar = Bar::new(args.quiet);
     let baseline = pipeline.baseline(&healthy, &bar)?;
     let file = BaselineFile {
         created_by: format!("fdi {}", env!("CARGO_PKG_VERSION")),
         healthy_directory: args.healthy.display().to_string(),
         healthy_files: file_names(&healthy),
-        columns,
+        reading,
         baseline,
     };
     write_atomic(&args.out, serde_json::to_string(&file)?.as_bytes())?;
@@ -305,20 +246,8 @@ fn check_diagnose_outputs(args: &DiagnoseArgs) -> Result<()> {
     inputs.check(&outputs)
 }
 
-/// Reads and checks a baseline file.
-pub fn load_baseline(path: &Path) -> Result<BaselineFile> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let file: BaselineFile = serde_json::from_str(&text)
-        .with_context(|| format!("{}: not a valid baseline file", path.display()))?;
-    file.baseline
-        .check()
-        .with_context(|| format!("{}", path.display()))?;
-    Ok(file)
-}
-
 pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
-    let columns = args.columns.columns();
+    let reading = args.reading.options()?;
     let thresholds = match &args.thresholds {
         Some(p) => Some(Thresholds::from_file(p)?),
         None => None,
@@ -329,7 +258,7 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     }
     check_diagnose_outputs(&args)?;
     let bar = Bar::new(args.quiet);
-    let healthy = healthy_side(&args, &columns, &bar)?;
+    let healthy = healthy_side(&args, &reading, &bar)?;
     let baseline = &healthy.baseline;
     let mut config = baseline.config.clone();
     if let Some(t) = thresholds {
@@ -339,7 +268,7 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         config.rules = rules;
     }
     let pipeline = fdi_pipeline::Pipeline::new(config.clone())?;
-    let current = open(&args.current, &columns)?;
+    let current = open(&args.current, &reading)?;
     let report = pipeline.diagnose(baseline, &current, &bar)?;
     let data = fdi_report::DataSet {
         healthy: healthy.label.clone(),
@@ -372,7 +301,7 @@ struct HealthySide {
 
 /// Loads the stored baseline (`--baseline`, checked against the columns and fixed settings)
 /// or computes one from the healthy directory (`--healthy`).
-fn healthy_side(args: &DiagnoseArgs, columns: &Columns, bar: &Bar) -> Result<HealthySide> {
+fn healthy_side(args: &DiagnoseArgs, reading: &ReadOptions, bar: &Bar) -> Result<HealthySide> {
     match (&args.baseline, &args.healthy) {
         (Some(path), _) => {
             if args.analysis.given() {
@@ -383,15 +312,7 @@ fn healthy_side(args: &DiagnoseArgs, columns: &Columns, bar: &Bar) -> Result<Hea
                 );
             }
             let file = load_baseline(path)?;
-            if file.columns != *columns {
-                bail!(
-                    "the baseline {} was built from {}, not {}; give the same --inputs and \
-                     --outputs, or build a new baseline",
-                    path.display(),
-                    file.columns,
-                    columns
-                );
-            }
+            check_same_reading(path, &file, reading)?;
             let files = file.healthy_files.len();
             Ok(HealthySide {
                 baseline: file.baseline,
@@ -402,7 +323,7 @@ fn healthy_side(args: &DiagnoseArgs, columns: &Columns, bar: &Bar) -> Result<Hea
         (None, Some(dir)) => {
             let pipeline =
                 fdi_pipeline::Pipeline::new(args.analysis.apply(PipelineConfig::default())?)?;
-            let healthy = open(dir, columns)?;
+            let healthy = open(dir, reading)?;
             let files = healthy.len();
             Ok(HealthySide {
                 baseline: pipeline.baseline(&healthy, bar)?,

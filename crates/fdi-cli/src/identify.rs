@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_data::{Columns, read_test};
+use fdi_data::read_file;
 use fdi_pipeline::{MarkovMethod, Pipeline, PipelineConfig};
 
 use crate::output::{Inputs, check_parent, write_atomic};
@@ -13,9 +13,12 @@ use crate::output::{Inputs, check_parent, write_atomic};
 /// Arguments of `fdi identify`.
 #[derive(Debug, Args)]
 pub struct IdentifyArgs {
-    /// Test record (CSV with `time`, `u1..ur`, `y1..ym` columns).
+    /// Test record: text with `time`, `u1..ur`, `y1..ym` columns, a Universal File, .npy/.npz
+    /// or .mat (see --inputs).
     #[arg(long)]
     data: PathBuf,
+    #[command(flatten)]
+    reading: crate::data::ReadArgs,
     /// Model order (number of states). Default: as `fdi baseline` chooses it, the Hankel
     /// singular directions that stand 3 times above the record's noise (measured on 4 blocks of
     /// it); for an impulse record, the even order at the largest drop of the singular values.
@@ -41,7 +44,7 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
             .file(&args.data)
             .check(&[("--json", out)])?;
     }
-    let data = read_test(&args.data, &Columns::default(), 0)?;
+    let data = read_file(&args.data, &args.reading.options()?, 0)?;
     let path = args.data.clone();
     let mut config = PipelineConfig::default();
     config.identification.order = args.order;

@@ -21,6 +21,8 @@ macro_rules! outln {
 }
 
 mod classify;
+mod convert;
+mod data;
 mod diagnose;
 mod identify;
 mod lock;
@@ -51,6 +53,8 @@ enum Command {
     Diagnose(diagnose::DiagnoseArgs),
     /// Classify a failure from the six coefficients alone (the expert system of Fig. 6).
     Classify(classify::ClassifyArgs),
+    /// Write one test file of any supported format as CSV or .npz.
+    Convert(convert::ConvertArgs),
 }
 
 /// More worker threads than this many per core only add start-up time and memory: the work
@@ -87,6 +91,7 @@ fn main() -> ExitCode {
         Command::Identify(args) => identify::run(args),
         Command::Modal(args) => modal::run(args),
         Command::Classify(args) => classify::run(args),
+        Command::Convert(args) => convert::run(args),
         Command::Baseline(args) => diagnose::run_baseline(args),
         Command::Diagnose(args) => diagnose::run_diagnose(args),
     };

@@ -23,12 +23,6 @@ pub enum DataError {
         /// Why (part of the message, so not repeated as a source).
         error: std::io::Error,
     },
-    /// A directory holds no `.csv` file.
-    #[error("{}: no .csv files in the directory", path.display())]
-    NoCsvFiles {
-        /// The directory.
-        path: PathBuf,
-    },
     /// A CSV file is malformed.
     #[error("{}{}: {problem}", path.display(), line.map_or(String::new(), |l| format!(":{l}")))]
     Csv {
@@ -38,12 +32,6 @@ pub enum DataError {
         line: Option<u64>,
         /// What is wrong.
         problem: CsvProblem,
-    },
-    /// A directory holds no `.uff` or `.unv` file.
-    #[error("{}: no .uff or .unv files in the directory", path.display())]
-    NoUffFiles {
-        /// The directory.
-        path: PathBuf,
     },
     /// A Universal File (dataset 58 or 58b) is malformed or holds no test.
     #[error(
@@ -62,6 +50,36 @@ pub enum DataError {
         dataset: Option<usize>,
         /// What is wrong.
         problem: crate::uff::UffProblem,
+    },
+    /// A NumPy or MATLAB file is malformed or its arrays make no test.
+    #[error("{} ({format}): {problem}", path.display())]
+    Array {
+        /// The file.
+        path: PathBuf,
+        /// Its format.
+        format: crate::Format,
+        /// What is wrong.
+        problem: ArrayProblem,
+    },
+    /// A file of a format `fdi` does not read.
+    #[error("{}: {what}", path.display())]
+    Unsupported {
+        /// The file.
+        path: PathBuf,
+        /// What it is.
+        what: crate::format::Unsupported,
+    },
+    /// A directory holds no test file of a supported format.
+    #[error("{}: no test files in the directory (looked for {})", path.display(), crate::listing::known_extensions())]
+    NoTestFiles {
+        /// The directory.
+        path: PathBuf,
+    },
+    /// The read options are inconsistent.
+    #[error("{problem}")]
+    Options {
+        /// What is wrong.
+        problem: crate::options::OptionsProblem,
     },
     /// A test asked for beyond the end of a source.
     #[error("no test {} (the source holds {count})", index + 1)]
@@ -145,7 +163,9 @@ pub enum CsvProblem {
     #[error("the header has two time columns")]
     TwoTimeColumns,
     /// No column is named `time` (or `t`).
-    #[error("no `time` column in the header")]
+    #[error(
+        "no `time` column in the header (without one, give the sample interval: --sample-rate HZ or --dt S)"
+    )]
     NoTimeColumn,
     /// An empty list of column names was given.
     #[error("no {role} columns were named")]
@@ -269,6 +289,20 @@ pub enum CsvProblem {
         /// The previous row's (s).
         previous: f64,
     },
+    /// The lines to skip before the header are all the file has.
+    #[error("the file ends within the {skipped} lines skipped before the header")]
+    SkippedEverything {
+        /// The lines skipped.
+        skipped: u64,
+    },
+    /// The time column's step differs from the sample interval given.
+    #[error("the time column steps {file} s but a sample interval of {given} s was given")]
+    IntervalDisagrees {
+        /// The time column's step (s).
+        file: f64,
+        /// The one given (s).
+        given: f64,
+    },
     /// Fewer than two data rows.
     #[error("{rows} data rows; a test needs at least 2 samples")]
     TooFewRows {
@@ -295,4 +329,173 @@ pub(crate) fn shown(text: &str) -> String {
         out.push_str("...");
     }
     out
+}
+
+/// What is wrong with the arrays of a NumPy (`.npy`, `.npz`) or MATLAB (`.mat`) test file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ArrayProblem {
+    /// The file could not be parsed; the reading crate's words.
+    #[error("cannot read the file: {reason}")]
+    Malformed {
+        /// Why.
+        reason: String,
+    },
+    /// An array holds values that are not real numbers (strings, objects, complex).
+    #[error("array `{}` holds {kind}, not real numbers", shown(name))]
+    NotNumeric {
+        /// The array.
+        name: String,
+        /// What it holds, in the format's words (a NumPy dtype, a MATLAB class).
+        kind: String,
+    },
+    /// A named array is not in the file.
+    #[error(
+        "no array `{}` (named as the {role}s); the file holds {}",
+        shown(name),
+        if available.is_empty() { "no numeric arrays".to_string() } else { available.join(", ") }
+    )]
+    Absent {
+        /// The name looked for.
+        name: String,
+        /// Inputs or outputs.
+        role: Role,
+        /// The arrays the file holds.
+        available: Vec<String>,
+    },
+    /// An empty list of arrays or columns was given.
+    #[error("no {role} arrays or columns were named")]
+    NoneNamed {
+        /// Inputs or outputs.
+        role: Role,
+    },
+    /// An array of more than two dimensions (not of length 1).
+    #[error(
+        "array `{}` has shape {shape:?}; a test needs a vector or a samples x channels matrix",
+        shown(name)
+    )]
+    NotAMatrix {
+        /// The array.
+        name: String,
+        /// Its shape.
+        shape: Vec<usize>,
+    },
+    /// Two arrays of a test hold different numbers of samples.
+    #[error(
+        "array `{}` holds {samples} samples where the others hold {expected}",
+        shown(name)
+    )]
+    SamplesDiffer {
+        /// The array.
+        name: String,
+        /// Its samples.
+        samples: usize,
+        /// The others'.
+        expected: usize,
+    },
+    /// A value is NaN or infinite.
+    #[error(
+        "array `{}` holds {value} at sample {sample}, channel {channel}",
+        shown(name)
+    )]
+    NonFinite {
+        /// The array.
+        name: String,
+        /// The sample (1-based).
+        sample: usize,
+        /// The channel (1-based).
+        channel: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A single matrix (`.npy`) has no input columns named.
+    #[error(
+        "a single array of {columns} columns needs --inputs (column numbers from 1); the other \
+         columns are the outputs unless --outputs numbers them"
+    )]
+    InputsNotNumbered {
+        /// The matrix's columns.
+        columns: usize,
+    },
+    /// A column number that is not one of the matrix's.
+    #[error(
+        "'{}' is not a column number from 1 to {columns} (named as an {role})",
+        shown(text)
+    )]
+    BadColumn {
+        /// The text given.
+        text: String,
+        /// Inputs or outputs.
+        role: Role,
+        /// The matrix's columns.
+        columns: usize,
+    },
+    /// A column numbered twice in one list.
+    #[error("column {column} is listed twice as an {role}")]
+    ColumnTwice {
+        /// The column (1-based).
+        column: usize,
+        /// Inputs or outputs.
+        role: Role,
+    },
+    /// A column numbered as an input and as an output.
+    #[error("column {column} is both an input and an output")]
+    InputAndOutput {
+        /// The column (1-based).
+        column: usize,
+    },
+    /// `dt` is not a single number.
+    #[error("array `dt` has shape {shape:?}; it must be one number (s)")]
+    IntervalNotScalar {
+        /// Its shape.
+        shape: Vec<usize>,
+    },
+    /// `dt` is not positive and finite.
+    #[error("array `dt` holds {value}; the sample interval must be a positive number of seconds")]
+    BadInterval {
+        /// Its value.
+        value: f64,
+    },
+    /// `t` is not a vector.
+    #[error("array `t` has shape {shape:?}; a time vector has one value per sample")]
+    TimeNotVector {
+        /// Its shape.
+        shape: Vec<usize>,
+    },
+    /// `t` does not step uniformly.
+    #[error("array `t` at sample {sample}: {problem}")]
+    Time {
+        /// The sample (1-based).
+        sample: usize,
+        /// What is wrong, as for a CSV time column.
+        problem: CsvProblem,
+    },
+    /// No sample interval: no `dt` or `t` in the file and none given.
+    #[error("no sample interval: the file has no `dt` or `t`; give --sample-rate HZ or --dt S")]
+    NoInterval,
+    /// The file's interval and the one given differ.
+    #[error("the file's sample interval is {file} s but {given} s was given")]
+    IntervalsDisagree {
+        /// From the file (s).
+        file: f64,
+        /// Given (s).
+        given: f64,
+    },
+    /// Fewer than two samples.
+    #[error("{samples} samples; a test needs at least 2")]
+    TooFewSamples {
+        /// The samples.
+        samples: usize,
+    },
+    /// An array larger than the file could hold (a corrupt header), refused before memory is
+    /// set aside.
+    #[error(
+        "array `{}` declares {values} values, more than the file could hold",
+        shown(name)
+    )]
+    TooLarge {
+        /// The array.
+        name: String,
+        /// The values declared.
+        values: u128,
+    },
 }

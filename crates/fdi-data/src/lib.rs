@@ -34,23 +34,33 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod arrays;
+mod directory;
 mod error;
+mod format;
 mod glitch;
 mod limit;
 mod listing;
+mod mat;
+mod npy;
+mod options;
 mod read;
 mod record;
 mod source;
 mod uff;
 mod write;
 
-pub use error::{CsvProblem, DataError, Result, Role};
+pub use directory::{DataDirectory, read_file};
+pub use error::{ArrayProblem, CsvProblem, DataError, Result, Role};
+pub use format::{Format, Unsupported};
 pub use glitch::{GLITCH_Z, Glitch};
-pub use read::{Columns, CsvDirectory, TIME_TOLERANCE, read_test};
+pub use npy::to_npz;
+pub use options::{Delimiter, OptionsProblem, ParseDelimiterError, ReadOptions};
+pub use read::{Columns, TIME_TOLERANCE};
 pub use record::TestRecord;
 pub use source::RecordSource;
 pub use uff::{
-    NodeDof, ParseNodeDofError, UffAbscissaPart, UffAxis, UffChannel, UffChannels, UffDirectory,
-    UffInfo, UffPlace, UffPrecision, UffProblem, read_uff,
+    NodeDof, ParseNodeDofError, UffAbscissaPart, UffAxis, UffChannel, UffChannels, UffInfo,
+    UffPlace, UffPrecision, UffProblem, read_uff,
 };
 pub use write::to_csv;

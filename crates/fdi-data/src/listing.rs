@@ -33,3 +33,13 @@ pub(crate) fn list_files(dir: &Path, extensions: &[&str]) -> Result<(Vec<PathBuf
     files.sort();
     Ok((files, hidden))
 }
+
+/// Every extension of a supported format, for messages: `.csv, .txt, ...`.
+pub(crate) fn known_extensions() -> String {
+    let list: Vec<String> = crate::Format::ALL
+        .iter()
+        .flat_map(|f| f.extensions())
+        .map(|x| format!(".{x}"))
+        .collect();
+    list.join(", ")
+}

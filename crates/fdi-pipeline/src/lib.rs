@@ -64,7 +64,7 @@ pub use config::{
 };
 pub use decimation::decimation;
 pub use error::{BaselinePart, PipelineError, RecordProblem, Result, SettingProblem};
-pub use fdi_data::{Columns, CsvDirectory, RecordSource, TestRecord, read_test};
+pub use fdi_data::{Columns, DataDirectory, ReadOptions, RecordSource, TestRecord, read_file};
 pub use noise::{NOISE_MARGIN, OrderRule};
 pub use reduce::Side;
 pub use report::Report;

@@ -286,7 +286,7 @@ fn hidden_files_are_skipped_and_columns_named_in_words() {
     let text = stderr(&out);
     assert!(out.status.success(), "{text}");
     assert!(
-        text.contains("note: 1 hidden .csv file was skipped"),
+        text.contains("note: 1 hidden test file was skipped"),
         "{text}"
     );
     let out = fdi(

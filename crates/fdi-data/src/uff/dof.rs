@@ -167,6 +167,24 @@ impl fmt::Display for UffChannels {
 }
 
 impl UffChannels {
+    /// The channels that `columns` names by node and direction (`101+X`), or the text that
+    /// is none.
+    pub fn from_columns(columns: &crate::Columns) -> Result<Self, ParseNodeDofError> {
+        let parse = |list: &Option<Vec<String>>| {
+            list.as_ref()
+                .map(|l| {
+                    l.iter()
+                        .map(|t| t.parse())
+                        .collect::<Result<Vec<NodeDof>, _>>()
+                })
+                .transpose()
+        };
+        Ok(Self {
+            inputs: parse(&columns.inputs)?,
+            outputs: parse(&columns.outputs)?,
+        })
+    }
+
     /// Refuses empty lists, a channel listed twice and one listed as input and output.
     pub(super) fn check(&self) -> Result<(), UffProblem> {
         for (role, list) in [(Role::Input, &self.inputs), (Role::Output, &self.outputs)] {

@@ -15,7 +15,6 @@
 //! functions (spectra, FRFs) and other datasets (151, 164, 2411, ...) are passed over. All
 //! channels must share the abscissa, whose increment is the sample interval.
 
-mod directory;
 mod dof;
 mod header;
 mod info;
@@ -25,7 +24,6 @@ mod values;
 
 use std::path::Path;
 
-pub use directory::UffDirectory;
 pub use dof::{NodeDof, ParseNodeDofError, UffChannels};
 pub use info::{UffAxis, UffChannel, UffInfo, UffPrecision};
 pub use problem::{UffAbscissaPart, UffPlace, UffProblem};

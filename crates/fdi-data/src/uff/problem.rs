@@ -281,6 +281,23 @@ pub enum UffProblem {
         /// Inputs or outputs.
         role: Role,
     },
+    /// A channel named by text that is no node and direction.
+    #[error(
+        "'{}' names no channel of a Universal File: give a node and direction such as 101+X",
+        shown(text)
+    )]
+    NotNodeDof {
+        /// The text given.
+        text: String,
+    },
+    /// The abscissa increment differs from the sample interval given.
+    #[error("the abscissa increment is {file} s but a sample interval of {given} s was given")]
+    IntervalDisagrees {
+        /// The file's (s).
+        file: f64,
+        /// The one given (s).
+        given: f64,
+    },
     /// A named channel is not among the file's time responses.
     #[error("no time response at {channel} (named as an {role})")]
     ChannelAbsent {

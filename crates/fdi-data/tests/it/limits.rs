@@ -1,7 +1,7 @@
 //! The reader's limits: lines no valid file has, time stamps rounded to their printed places,
 //! columns listed twice or numbered in other digits.
 
-use fdi_data::{Columns, CsvProblem, DataError, Role, read_test};
+use fdi_data::{Columns, CsvProblem, DataError, ReadOptions, Role, read_file};
 
 use crate::read::{good_csv, read, write};
 
@@ -141,7 +141,7 @@ fn a_column_listed_twice_or_numbered_in_other_digits_is_named() {
         inputs: None,
         outputs: Some(vec!["y1".into(), "y2".into(), "y1".into()]),
     };
-    match read_test(&path, &columns, 0) {
+    match read_file(&path, &ReadOptions::with_columns(columns.clone()), 0) {
         Err(DataError::Csv {
             line: Some(1),
             problem:

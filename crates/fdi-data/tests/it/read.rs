@@ -5,7 +5,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use fdi_data::{
-    Columns, CsvDirectory, CsvProblem, DataError, RecordSource, Role, TestRecord, read_test,
+    Columns, CsvProblem, DataDirectory, DataError, ReadOptions, RecordSource, Role, TestRecord,
+    read_file,
 };
 
 /// A valid record: 200 rows at 0.01 s, one input, two outputs.
@@ -38,7 +39,7 @@ fn replace_line(text: &str, prefix: &str, line: &str) -> String {
 }
 
 pub(crate) fn read(path: &Path) -> Result<TestRecord, DataError> {
-    read_test(path, &Columns::default(), 0)
+    read_file(path, &ReadOptions::default(), 0)
 }
 
 #[test]
@@ -66,7 +67,7 @@ fn byte_order_marks_crlf_blank_lines_and_quotes_are_accepted() {
         inputs: Some(vec!["force".into()]),
         outputs: Some(vec!["acc_b".into(), "acc_a".into()]),
     };
-    let swapped = read_test(&path, &columns, 0).unwrap();
+    let swapped = read_file(&path, &ReadOptions::with_columns(columns.clone()), 0).unwrap();
     assert_eq!(swapped.outputs.col(0), plain.outputs.col(1));
 }
 
@@ -338,7 +339,9 @@ fn names_of_forty_characters_are_shown_whole() {
         inputs: Some(vec![forty.clone()]),
         outputs: None,
     };
-    let e = read_test(&path, &columns, 0).unwrap_err().to_string();
+    let e = read_file(&path, &ReadOptions::with_columns(columns.clone()), 0)
+        .unwrap_err()
+        .to_string();
     assert!(
         e.ends_with(&format!("no column `{forty}` (named as an input)")),
         "{e}"
@@ -357,7 +360,9 @@ fn named_columns_must_exist_once_and_not_be_the_time() {
         inputs: Some(inputs.iter().map(|s| s.to_string()).collect()),
         outputs: Some(outputs.iter().map(|s| s.to_string()).collect()),
     };
-    let problem = |columns: Columns| csv_problem(read_test(&path, &columns, 0).unwrap_err()).1;
+    let problem = |columns: Columns| {
+        csv_problem(read_file(&path, &ReadOptions::with_columns(columns.clone()), 0).unwrap_err()).1
+    };
     assert_eq!(
         problem(named(&[], &["y1"])),
         CsvProblem::NoneNamed { role: Role::Input }
@@ -383,16 +388,25 @@ fn named_columns_must_exist_once_and_not_be_the_time() {
         }
     );
     let path = write(dir.path(), "ok.csv", good_csv().as_bytes());
-    let err = read_test(&path, &named(&["u1"], &["y1", "u1"]), 0).unwrap_err();
+    let err = read_file(
+        &path,
+        &ReadOptions::with_columns(named(&["u1"], &["y1", "u1"])),
+        0,
+    )
+    .unwrap_err();
     assert_eq!(
         csv_problem(err).1,
         CsvProblem::InputAndOutput { name: "u1".into() }
     );
     // Messages show a long or multi-line name on one line, cut at 40 characters.
     let long = format!("a\n{}", "b".repeat(60));
-    let err = read_test(&path, &named(&[&long], &["y1"]), 0)
-        .unwrap_err()
-        .to_string();
+    let err = read_file(
+        &path,
+        &ReadOptions::with_columns(named(&[&long], &["y1"])),
+        0,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(
         !err.contains('\n') && err.contains(&format!("a\\n{}...", "b".repeat(38))),
         "{err}"
@@ -402,14 +416,14 @@ fn named_columns_must_exist_once_and_not_be_the_time() {
 #[test]
 fn a_directory_lists_its_csv_files_in_name_order() {
     let dir = tempfile::tempdir().unwrap();
-    for name in ["b.csv", "a.CSV", "c.txt"] {
+    for name in ["b.csv", "a.CSV", "c.md"] {
         write(dir.path(), name, good_csv().as_bytes());
     }
     // macOS resource forks: not CSV at all, and hidden.
     write(dir.path(), "._b.csv", b"\x00\x05\x16\x07");
     write(dir.path(), ".hidden.csv", good_csv().as_bytes());
     fs::create_dir(dir.path().join("d.csv")).unwrap();
-    let source = CsvDirectory::open(dir.path(), Columns::default()).unwrap();
+    let source = DataDirectory::open(dir.path(), ReadOptions::default()).unwrap();
     let names = crate::file_names(source.files());
     assert_eq!(names, ["a.CSV", "b.csv"]);
     assert_eq!(source.len(), 2);
@@ -425,11 +439,11 @@ fn a_directory_lists_its_csv_files_in_name_order() {
     ));
     let empty = tempfile::tempdir().unwrap();
     assert!(matches!(
-        CsvDirectory::open(empty.path(), Columns::default()),
-        Err(DataError::NoCsvFiles { .. })
+        DataDirectory::open(empty.path(), ReadOptions::default()),
+        Err(DataError::NoTestFiles { .. })
     ));
     assert!(matches!(
-        CsvDirectory::open(&empty.path().join("absent"), Columns::default()),
+        DataDirectory::open(&empty.path().join("absent"), ReadOptions::default()),
         Err(DataError::UnreadableDirectory { .. })
     ));
 }

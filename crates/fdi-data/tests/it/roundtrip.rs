@@ -1,7 +1,7 @@
-//! What `to_csv` writes, `read_test` reads back bit for bit.
+//! What `to_csv` writes, `read_file` reads back bit for bit.
 
 use faer::Mat;
-use fdi_data::{Columns, TestRecord, read_test, to_csv};
+use fdi_data::{ReadOptions, TestRecord, read_file, to_csv};
 use proptest::prelude::*;
 
 fn record(samples: usize, inputs: usize, outputs: usize, values: &[f64], dt: f64) -> TestRecord {
@@ -29,7 +29,7 @@ proptest! {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("t.csv");
         std::fs::write(&path, to_csv(&written, None)).unwrap();
-        let read = read_test(&path, &Columns::default(), 5).unwrap();
+        let read = read_file(&path, &ReadOptions::default(), 5).unwrap();
         prop_assert_eq!(read.index, 5);
         prop_assert_eq!(&read.inputs, &written.inputs);
         prop_assert_eq!(&read.outputs, &written.outputs);
@@ -48,7 +48,7 @@ fn fixed_digits_round_to_that_many_significant_digits() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("t.csv");
     std::fs::write(&path, &text).unwrap();
-    let read = read_test(&path, &Columns::default(), 0).unwrap();
+    let read = read_file(&path, &ReadOptions::default(), 0).unwrap();
     for k in 0..3 {
         let (a, b) = (read.inputs[(k, 0)], written.inputs[(k, 0)]);
         assert!((a - b).abs() <= 5e-4 * b.abs(), "{a} vs {b}");

@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use faer::Mat;
 use fdi_data::UffProblem as P;
 use fdi_data::{
-    DataError, NodeDof, RecordSource, Role, TestRecord, UffAbscissaPart, UffChannels, UffDirectory,
-    UffInfo, UffPlace, UffPrecision, UffProblem, read_uff,
+    DataDirectory, DataError, NodeDof, ReadOptions, RecordSource, Role, TestRecord,
+    UffAbscissaPart, UffChannels, UffInfo, UffPlace, UffPrecision, UffProblem, read_uff,
 };
 
 /// The fixtures' sample interval (s) and samples.
@@ -554,11 +554,11 @@ fn a_directory_lists_universal_files_sorted_skipping_hidden_ones() {
         ("b.uff", "ascii-single.uff"),
         ("a.UNV", "binary-double.uff"),
         ("._a.uff", "ascii-single.uff"),
-        ("notes.txt", "ascii-single.uff"),
+        ("notes.md", "ascii-single.uff"),
     ] {
         fs::copy(fixture(from), dir.path().join(name)).unwrap();
     }
-    let source = UffDirectory::open(dir.path(), UffChannels::default()).unwrap();
+    let source = DataDirectory::open(dir.path(), ReadOptions::default()).unwrap();
     let names = crate::file_names(source.files());
     assert_eq!(names, ["a.UNV", "b.uff"]);
     assert_eq!(source.len(), 2);
@@ -571,6 +571,7 @@ fn a_directory_lists_universal_files_sorted_skipping_hidden_ones() {
     assert_eq!(record.index, 1);
     assert_column(&record.inputs, 0, 1, 1e-5, "directory");
     let (_, info) = source.load_with_info(0).unwrap();
+    let info = info.unwrap();
     assert!(info.channels.iter().all(|c| c.binary));
     assert!(matches!(
         source.load(2),
@@ -578,11 +579,11 @@ fn a_directory_lists_universal_files_sorted_skipping_hidden_ones() {
     ));
     let empty = tempfile::tempdir().unwrap();
     assert!(matches!(
-        UffDirectory::open(empty.path(), UffChannels::default()),
-        Err(DataError::NoUffFiles { .. })
+        DataDirectory::open(empty.path(), ReadOptions::default()),
+        Err(DataError::NoTestFiles { .. })
     ));
     assert!(matches!(
-        UffDirectory::open(&empty.path().join("absent"), UffChannels::default()),
+        DataDirectory::open(&empty.path().join("absent"), ReadOptions::default()),
         Err(DataError::UnreadableDirectory { .. })
     ));
 }

@@ -5,8 +5,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use fdi_pipeline::{
-    Columns, CsvDirectory, Pipeline, PipelineConfig, PipelineError, RecordSource, SettingProblem,
-    Side, Silent, study::StudyConfig,
+    DataDirectory, Pipeline, PipelineConfig, PipelineError, ReadOptions, RecordSource,
+    SettingProblem, Side, Silent, study::StudyConfig,
 };
 
 /// Writes `record` as a CSV file, claiming sample interval `dt`.
@@ -45,7 +45,7 @@ fn a_directory_must_agree_on_sample_interval_and_channels() {
         write_record(&dir.path().join(format!("t{k}.csv")), dt, &test);
     }
     let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
-    let source = CsvDirectory::open(dir.path(), Columns::default()).unwrap();
+    let source = DataDirectory::open(dir.path(), ReadOptions::default()).unwrap();
     assert_eq!(source.len(), 4);
     let err = pipeline.baseline(&source, &Silent).unwrap_err();
     assert!(
@@ -76,8 +76,8 @@ fn a_directory_must_agree_on_sample_interval_and_channels() {
     );
     // No CSV files at all.
     let empty = tempfile::tempdir().unwrap();
-    fs::write(empty.path().join("notes.txt"), "not data").unwrap();
-    let err = CsvDirectory::open(empty.path(), Columns::default())
+    fs::write(empty.path().join("notes.md"), "not data").unwrap();
+    let err = DataDirectory::open(empty.path(), ReadOptions::default())
         .unwrap_err()
         .to_string();
     assert!(err.contains("no .csv files in the directory"), "{err}");

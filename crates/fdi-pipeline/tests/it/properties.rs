@@ -9,7 +9,7 @@ use std::sync::OnceLock;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use fdi_pipeline::{
-    Baseline, Columns, CsvDirectory, Pipeline, PipelineConfig, Silent, read_test,
+    Baseline, DataDirectory, Pipeline, PipelineConfig, ReadOptions, Silent, read_file,
     study::StudyConfig,
 };
 use proptest::prelude::*;
@@ -161,10 +161,10 @@ fn apply(bytes: &[u8], edit: &Edit) -> Vec<u8> {
 fn check_read(dir: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
     let path = dir.join("t.csv");
     fs::write(&path, bytes).unwrap();
-    let result = catch_unwind(|| read_test(&path, &Columns::default(), 0));
+    let result = catch_unwind(|| read_file(&path, &ReadOptions::default(), 0));
     let Ok(result) = result else {
         return Err(TestCaseError::fail(format!(
-            "read_test panicked on {:?}",
+            "read_file panicked on {:?}",
             String::from_utf8_lossy(bytes)
         )));
     };
@@ -293,7 +293,8 @@ fn example_baseline() -> &'static (Pipeline, Baseline) {
     static BASELINE: OnceLock<(Pipeline, Baseline)> = OnceLock::new();
     BASELINE.get_or_init(|| {
         let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
-        let healthy = CsvDirectory::open(&examples().join("healthy"), Columns::default()).unwrap();
+        let healthy =
+            DataDirectory::open(&examples().join("healthy"), ReadOptions::default()).unwrap();
         let baseline = pipeline.baseline(&healthy, &Silent).unwrap();
         (pipeline, baseline)
     })
@@ -322,7 +323,7 @@ fn mutated_current_data_give_an_error_or_a_finite_diagnosis() {
                     fs::write(dir.path().join(format!("test-{k}.csv")), bytes).unwrap();
                 }
                 let run = catch_unwind(AssertUnwindSafe(|| {
-                    let current = CsvDirectory::open(dir.path(), Columns::default())?;
+                    let current = DataDirectory::open(dir.path(), ReadOptions::default())?;
                     pipeline.diagnose(baseline, &current, &Silent)
                 }));
                 let Ok(result) = run else {
@@ -385,7 +386,8 @@ fn mutated_baselines_are_refused_or_give_a_finite_diagnosis() {
     let good = serde_json::to_value(baseline).unwrap();
     let mut pointers = Vec::new();
     number_pointers(&good, String::new(), &mut pointers);
-    let current = CsvDirectory::open(&examples().join("structural"), Columns::default()).unwrap();
+    let current =
+        DataDirectory::open(&examples().join("structural"), ReadOptions::default()).unwrap();
     let values = [0.0, -1.0, 1e308, -1e308, 1e-308, 1e100, 2.5, -0.5, 7e3];
     let edit = prop_oneof![
         (0.0..1.0f64, proptest::sample::select(values.to_vec()))

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use fdi_data::{Columns, CsvDirectory};
+use fdi_data::{DataDirectory, ReadOptions};
 use fdi_pipeline::{Baseline, Pipeline, PipelineConfig, Report, Silent};
 use fdi_report::{DataSet, HtmlReport};
 
@@ -20,7 +20,7 @@ fn examples() -> PathBuf {
 fn diagnosis() -> &'static (Baseline, Report, DataSet) {
     static RUN: OnceLock<(Baseline, Report, DataSet)> = OnceLock::new();
     RUN.get_or_init(|| {
-        let open = |name: &str| CsvDirectory::open(&examples().join(name), Columns::default());
+        let open = |name: &str| DataDirectory::open(&examples().join(name), ReadOptions::default());
         let (healthy, current) = (open("healthy").unwrap(), open("sensor-2-damaged").unwrap());
         let pipeline = Pipeline::new(PipelineConfig::default()).unwrap();
         let baseline = pipeline.baseline(&healthy, &Silent).unwrap();
