@@ -38,16 +38,23 @@ impl fdi_pipeline::Progress for StageTimes {
     }
 }
 
-pub fn run() -> Result<()> {
-    let root = workspace_root();
-    let dir = root.join("target/bench-numpy");
-    let model = root.join("fixtures/models/foundation-chain-12.toml");
+/// Simulates the benchmark's data set into `dir`: 20 healthy tests and 20 with sensor 7 at gain
+/// 0.2, of 4000 samples each, from the 12-storey foundation chain.
+pub(crate) fn simulate_data_set(dir: &std::path::Path) -> Result<()> {
+    let model = workspace_root().join("fixtures/models/foundation-chain-12.toml");
     for (name, seed, extra) in [
         ("healthy", 1, &[][..]),
         ("current", 2, &["--fault", "sensor:7:gain=0.2"][..]),
     ] {
         crate::examples::simulate(&model, &dir.join(name), 80, 20, seed, extra)?;
     }
+    Ok(())
+}
+
+pub fn run() -> Result<()> {
+    let root = workspace_root();
+    let dir = root.join("target/bench-numpy");
+    simulate_data_set(&dir)?;
     let load = |name: &str| -> Result<Vec<fdi_data::TestRecord>> {
         let source = DataDirectory::open(&dir.join(name), ReadOptions::default())?;
         (0..source.len())

@@ -7,6 +7,7 @@ use std::process::{Command, ExitCode};
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 
+mod bench_io;
 mod bench_numpy;
 mod examples;
 mod figures;
@@ -41,6 +42,8 @@ enum Task {
         /// Sensors, order, realizations and samples.
         sizes: Vec<usize>,
     },
+    /// Reading speed against numpy.loadtxt and the disk, and what reading costs fdi diagnose.
+    BenchIo,
     /// Peak memory and speed of reading a 1,000,000-row test file.
     BenchLargeCsv {
         /// Rows of the file.
@@ -71,6 +74,7 @@ impl Task {
                 | Task::Robustness(_)
                 | Task::BenchNumpy
                 | Task::BenchScaling
+                | Task::BenchIo
                 | Task::BenchLargeCsv { .. }
         )
     }
@@ -98,6 +102,7 @@ fn main() -> ExitCode {
         Task::BenchNumpy => bench_numpy::run(),
         Task::BenchScaling => scaling::run(),
         Task::BenchScalingPoint { sizes } => scaling::point(&sizes),
+        Task::BenchIo => bench_io::run(),
         Task::BenchLargeCsv { rows } => large_csv::run(rows),
         Task::BenchLargeCsvChild { args } => large_csv::child(&args),
     };

@@ -30,6 +30,11 @@ const FIRST_CAPACITY: usize = 1 << 16;
 /// to trust the file), which keeps a corrupt header from costing memory or deep parsing.
 const MAX_HEADER: u64 = 10_000;
 
+/// The deepest nesting of brackets read: a structured dtype with a nested structured field of
+/// subarrays needs 6 (dict, list, tuple, list, tuple, shape), and npyz's parser then takes
+/// about 0.2 s at worst on a header of [`MAX_HEADER`] bytes (measured).
+const MAX_DEPTH: usize = 6;
+
 /// The signature every `.npy` starts with.
 const MAGIC: &[u8] = b"\x93NUMPY";
 
@@ -92,7 +97,7 @@ fn is_numeric<R: Read + io::Seek>(archive: &mut ZipArchive<R>, i: usize) -> bool
     })
 }
 
-/// The array of entry `i`, named `name`.
+/// The array of entry `i`, named `name`, its checksum checked.
 fn read_entry<R: Read + io::Seek>(
     archive: &mut ZipArchive<R>,
     i: usize,
@@ -102,7 +107,14 @@ fn read_entry<R: Read + io::Seek>(
         reason: format!("cannot read `{name}.npy` in the archive: {e}"),
     })?;
     let size = entry.size();
-    read_array(BufReader::new(entry), size, Some(name))
+    let mut reader = BufReader::new(entry);
+    let array = read_array(&mut reader, size, Some(name))?;
+    // The archive's checksum is checked at the end of the entry only: read on to it, so that a
+    // damaged entry is refused rather than read as other values (as numpy.load refuses it).
+    io::copy(&mut reader, &mut io::sink()).map_err(|e| ArrayProblem::Malformed {
+        reason: format!("`{name}.npy` in the archive is damaged: {e}"),
+    })?;
+    Ok(array)
 }
 
 /// The array of a `.npy` stream of `size` bytes (a file, or an archive entry), named `name`.
@@ -122,9 +134,8 @@ fn read_array(mut reader: impl Read, size: u64, name: Option<&str>) -> Result<Ar
             values: count.into(),
         });
     }
-    // Never past the values declared, whatever the stream holds after them.
-    let data = reader.take(count * kind.size());
-    let values = kind.read(data, &dtype, count)?;
+    // Exactly the values declared are read, whatever the stream holds after them.
+    let values = kind.read(reader, &dtype, count)?;
     let shape = header
         .shape()
         .iter()
@@ -179,15 +190,37 @@ fn read_header(reader: &mut impl Read, size: u64) -> Result<(NpyHeader, u64), Ar
     }
     let mut text = vec![0u8; length as usize];
     read_exactly(reader, &mut text)?;
-    check_shape(&text)?;
-    let header = NpyHeader::from_reader(Cursor::new(pre.to_vec()).chain(&text[..]))
-        .map_err(|e| malformed(&format!("bad header: {e}")))?;
+    check_header(&text)?;
+    let header =
+        NpyHeader::from_reader(Cursor::new(pre.to_vec()).chain(&text[..])).map_err(|e| {
+            // npyz's syntax errors quote the whole header on the lines after the first.
+            let e = e.to_string();
+            malformed(&format!(
+                "bad header: {}",
+                e.lines().next().unwrap_or_default()
+            ))
+        })?;
     Ok((header, header_bytes))
 }
 
-/// Refuses a header whose shape counts more than 2^64 values, on which npyz's own arithmetic
-/// would overflow; any other oddity of the header is left for npyz to report.
-fn check_shape(text: &[u8]) -> Result<(), ArrayProblem> {
+/// Refuses a header that nests brackets deeper than [`MAX_DEPTH`], which npyz's parser takes
+/// time exponential in the depth to read (20 levels: 10 s), or whose shape counts more than
+/// 2^64 values, on which npyz's arithmetic would overflow; any other oddity of the header is
+/// left for npyz to report.
+fn check_header(text: &[u8]) -> Result<(), ArrayProblem> {
+    let mut depth = 0usize;
+    for &b in text {
+        match b {
+            b'(' | b'[' | b'{' => depth += 1,
+            b')' | b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => continue,
+        }
+        if depth > MAX_DEPTH {
+            return Err(malformed(&format!(
+                "the header nests brackets more than {MAX_DEPTH} deep"
+            )));
+        }
+    }
     let text = String::from_utf8_lossy(text);
     for key in ["'shape'", "\"shape\""] {
         for (at, _) in text.match_indices(key) {
@@ -398,4 +431,152 @@ fn write_array(
         .begin_nd()?;
     writer.extend(values.iter().copied())?;
     writer.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A `.npy` of header `dict` padded to `length` bytes (with its newline), version
+    /// `version`, then `data`.
+    fn npy(version: u8, dict: &str, length: usize, data: &[u8]) -> Vec<u8> {
+        let mut text = format!("{dict:length$}").into_bytes();
+        text.truncate(length - 1);
+        text.push(b'\n');
+        let mut out = vec![0x93, b'N', b'U', b'M', b'P', b'Y', version, 0];
+        match version {
+            1 => out.extend((length as u16).to_le_bytes()),
+            _ => out.extend((length as u32).to_le_bytes()),
+        }
+        out.extend(text);
+        out.extend(data);
+        out
+    }
+
+    /// The header of a `(rows, cols)` little-endian float64 array.
+    fn dict(shape: &str) -> String {
+        format!("{{'descr': '<f8', 'fortran_order': False, 'shape': {shape}, }}")
+    }
+
+    fn floats(values: &[f64]) -> Vec<u8> {
+        values.iter().flat_map(|v| v.to_le_bytes()).collect()
+    }
+
+    fn read(bytes: &[u8]) -> Result<Array, ArrayProblem> {
+        read_array(bytes, bytes.len() as u64, None)
+    }
+
+    /// The reason a stream is malformed (or what it gave instead, which no check expects).
+    fn reason(bytes: &[u8]) -> String {
+        match read(bytes) {
+            Err(ArrayProblem::Malformed { reason }) => reason,
+            other => format!("not malformed: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn every_header_version_and_length_is_read() {
+        let data = floats(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        // 118 bytes as NumPy pads it; 320 and exactly the limit need both length bytes.
+        for (version, length) in [(1, 118), (1, 320), (2, 118), (3, 4000), (1, 10_000)] {
+            let array = read(&npy(version, &dict("(3, 2)"), length, &data)).unwrap();
+            assert_eq!(array.shape, [3, 2], "{version} {length}");
+            assert_eq!(array.values, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+            assert_eq!(array.name, None);
+        }
+        // No values at all: the header ends the file.
+        let empty = read(&npy(1, &dict("(0, 3)"), 118, &[])).unwrap();
+        assert_eq!((empty.shape, empty.values), (vec![0, 3], vec![]));
+    }
+
+    #[test]
+    fn corrupt_headers_are_malformed_with_their_reason() {
+        let data = floats(&[1.0, 2.0]);
+        let good = npy(1, &dict("(2,)"), 118, &data);
+        let mut magic = good.clone();
+        magic[1] = b'X';
+        assert!(reason(&magic).contains("signature"));
+        let mut version = good.clone();
+        version[6] = 4;
+        assert!(reason(&version).contains("version 4.0"));
+        version[6] = 1;
+        version[7] = 1;
+        assert!(reason(&version).contains("version 1.1"));
+        // A length beyond the file (a corrupt 4-byte length), refused before it is read.
+        let mut long = npy(2, &dict("(2,)"), 118, &data);
+        long[8..12].copy_from_slice(&0xFFFF_FFF0u32.to_le_bytes());
+        assert!(
+            reason(&long).contains("4294967280 bytes"),
+            "{}",
+            reason(&long)
+        );
+        assert!(reason(&npy(1, &dict("(2,)"), 10_001, &data)).contains("limit of 10000"));
+        assert!(reason(&good[..5]).contains("ends inside"));
+        assert!(reason(&good[..9]).contains("ends inside"));
+        assert!(reason(&good[..100]).contains("more than the file holds"));
+        assert!(reason(&npy(1, "{'descr': '<f8'", 118, &data)).starts_with("bad header: "));
+        assert!(!reason(&npy(1, "{'descr': '<f8'", 118, &data)).contains('\n'));
+    }
+
+    #[test]
+    fn deep_or_overflowing_shapes_are_refused_before_npyz_parses_them() {
+        let data = floats(&[1.0]);
+        for shape in ["(4294967296, 4294967296)", "[0, 4294967296, 4294967296]"] {
+            let reason = reason(&npy(1, &dict(shape), 118, &data));
+            assert!(reason.contains("2^64"), "{shape}: {reason}");
+        }
+        let quoted =
+            "{\"descr\": '<f8', \"fortran_order\": False, \"shape\" : (4294967296, 4294967296)}";
+        assert!(reason(&npy(1, quoted, 118, &data)).contains("2^64"));
+        // 2^32 x 2^31 = 2^63 fits: refused for its size instead.
+        let fits = read(&npy(1, &dict("(4294967296, 2147483648)"), 118, &data));
+        assert!(
+            matches!(fits, Err(ArrayProblem::TooLarge { .. })),
+            "{fits:?}"
+        );
+        let deep = format!("{}1{}", "[".repeat(6), "]".repeat(6));
+        assert!(reason(&npy(1, &dict(&deep), 128, &data)).contains("more than 6 deep"));
+        // Five levels (with the dict's), and closing brackets, are not too deep.
+        let nested = format!("{}2{}", "[".repeat(4), "]".repeat(4));
+        let shallow = reason(&npy(
+            1,
+            &format!("{}{}", dict(&nested), "]]]]]]]"),
+            128,
+            &data,
+        ));
+        assert!(shallow.starts_with("bad header"), "{shallow}");
+    }
+
+    #[test]
+    fn a_stream_shorter_than_its_size_says_how_many_values_it_held() {
+        let bytes = npy(1, &dict("(4,)"), 118, &floats(&[1.0, 2.0, 3.0]));
+        let error = read_array(&bytes[..], bytes.len() as u64 + 8, Some("y")).unwrap_err();
+        assert_eq!(
+            error,
+            malformed("the file ends after 3 of the 4 values its header declares")
+        );
+    }
+
+    #[test]
+    fn fortran_order_is_rearranged_in_c_order() {
+        // Fortran storage of a 2 x 3 x 4 array: element (i, j, k) at i + 2 j + 6 k.
+        let fortran: Vec<f64> = (0..24).map(f64::from).collect();
+        let c: Vec<f64> = (0..2)
+            .flat_map(|i| {
+                (0..3).flat_map(move |j| (0..4).map(move |k| f64::from(i + 2 * j + 6 * k)))
+            })
+            .collect();
+        assert_eq!(c_order(&[2, 3, 4], &fortran), c);
+        assert_eq!(c_order(&[3], &[1.0, 2.0, 3.0]), [1.0, 2.0, 3.0]);
+        assert_eq!(c_order(&[], &[7.0]), [7.0]);
+    }
+
+    #[test]
+    fn dtypes_not_read_are_named_as_numpy_names_them() {
+        let kind = |s: &str| numeric(&DType::Plain(s.parse().unwrap())).unwrap_err();
+        assert_eq!(kind("<c32"), "complex256");
+        assert_eq!(kind("<f16"), "float128");
+        assert_eq!(kind("|b1"), "bool");
+        assert_eq!(kind("<U7"), "<U7");
+    }
 }

@@ -1,4 +1,4 @@
-//! Writing test records as CSV, in the layout [`read_test`](crate::read_test) reads.
+//! Writing test records as CSV, in the layout [`read_file`](crate::read_file) reads.
 
 use std::fmt::Write;
 

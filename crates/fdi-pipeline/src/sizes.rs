@@ -312,8 +312,9 @@ impl Pipeline {
             .collect();
         indices.dedup();
         let prep = &self.config.preparation;
-        indices
-            .into_iter()
+        // Read in parallel: reading is most of what sizing costs a diagnosis from files.
+        let tests = indices
+            .into_par_iter()
             .map(|k| {
                 let fail = |problem: RecordProblem| PipelineError::Record {
                     side: Side::Healthy,
@@ -339,7 +340,9 @@ impl Pipeline {
                 })?;
                 Ok((source.name(k), first))
             })
-            .collect()
+            .collect::<Vec<Result<_>>>();
+        // The first failing test in test order, whichever thread failed first.
+        crate::reduce::in_order(tests)
     }
 }
 

@@ -31,7 +31,10 @@ fn bad_inputs_give_one_clear_error() {
     succeeded(simulate(&fixture(FIVE_DOF), &slow, options, &[], None));
     let named = |dir: &std::path::Path, file: &str| dir.join(file).display().to_string();
     for (current, needle) in [
-        (&empty, "no test files in the directory (looked for .csv".to_string()),
+        (
+            &empty,
+            "no test files in the directory (looked for .csv".to_string(),
+        ),
         (
             &other,
             format!(

@@ -5,6 +5,7 @@ mod classify;
 mod common;
 mod diagnose;
 mod diagnose_errors;
+mod formats;
 mod identify;
 mod outputs;
 mod reliability;

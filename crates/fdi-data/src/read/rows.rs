@@ -8,8 +8,8 @@ use crate::error::{CsvProblem, Result};
 /// Rows read before the column vectors are sized for the whole file.
 const SIZING_ROWS: usize = 256;
 
-/// The longest cell parsed through a copy when its decimal comma is replaced (longer cells are
-/// no number a writer prints, and are reported as they are).
+/// The longest cell whose decimal comma is replaced in a copy on the stack (longer ones, which
+/// only a writer of every digit of a subnormal prints, go through the heap).
 const DECIMAL_COMMA_CELL: usize = 64;
 
 /// How cells are split and read.
@@ -86,14 +86,18 @@ pub(super) fn split_whitespace_field(field: &[u8], collapse: bool) -> Vec<&[u8]>
 
 /// The number in `bytes`, which must be finite; `column` names it in a complaint.
 fn number(bytes: &[u8], decimal_comma: bool, column: &str) -> Result<f64, CsvProblem> {
-    let parsed = if decimal_comma && bytes.contains(&b',') && bytes.len() <= DECIMAL_COMMA_CELL {
-        let mut copy = [0u8; DECIMAL_COMMA_CELL];
-        let copy = &mut copy[..bytes.len()];
-        copy.copy_from_slice(bytes);
-        copy.iter_mut()
-            .filter(|b| **b == b',')
-            .for_each(|b| *b = b'.');
-        fast_float2::parse::<f64, _>(&*copy)
+    let bytes = bytes.trim_ascii();
+    let parsed = if decimal_comma && bytes.contains(&b',') {
+        let point = |b: &u8| if *b == b',' { b'.' } else { *b };
+        if bytes.len() <= DECIMAL_COMMA_CELL {
+            let mut copy = [0u8; DECIMAL_COMMA_CELL];
+            for (dst, src) in copy.iter_mut().zip(bytes) {
+                *dst = point(src);
+            }
+            fast_float2::parse::<f64, _>(&copy[..bytes.len()])
+        } else {
+            fast_float2::parse::<f64, _>(bytes.iter().map(point).collect::<Vec<u8>>())
+        }
     } else {
         fast_float2::parse::<f64, _>(bytes)
     };
@@ -166,7 +170,7 @@ pub(super) fn rows(
         } else {
             &record
         };
-        if row.is_empty() || (row.len() == 1 && row[0].is_empty()) {
+        if row.is_empty() || (row.len() == 1 && row[0].trim_ascii().is_empty()) {
             // A blank line.
             continue;
         }
@@ -179,7 +183,7 @@ pub(super) fn rows(
         let cell = |c: usize| number(&row[c], cells.decimal_comma, &headers[c]);
         if let Some(tc) = layout.time {
             let t = cell(tc).map_err(at)?;
-            data.time_decimals = data.time_decimals.max(printed_decimals(&row[tc]));
+            data.time_decimals = data.time_decimals.max(printed_decimals(row[tc].trim_ascii()));
             if let Some(&previous) = data.time.last()
                 && t <= previous
             {

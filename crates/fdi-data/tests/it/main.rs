@@ -7,6 +7,7 @@ mod npy;
 mod read;
 mod record;
 mod roundtrip;
+mod text;
 mod uff;
 
 /// The file names of a directory source's files, in its order.

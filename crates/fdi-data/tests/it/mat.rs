@@ -132,11 +132,32 @@ fn a_truncated_mat_file_is_malformed_not_short_of_variables() {
     for name in ["test-v6.mat", "test-v7.mat"] {
         let full = std::fs::read(fixture(name)).unwrap().len();
         // Inside the header, inside the first tag, inside each variable, inside the last.
-        for len in [0, 20, 127, 131, 135, 136, 1000, full / 2, full - 9, full - 1] {
+        for len in [
+            0,
+            20,
+            127,
+            131,
+            135,
+            136,
+            1000,
+            full / 2,
+            full - 9,
+            full - 1,
+        ] {
             let p = cut(name, len);
+            let ArrayProblem::Malformed { reason } = &p else {
+                panic!("{name} cut at {len}: {p:?}");
+            };
+            let expected = match len {
+                0..128 => "An error occurred while parsing the file",
+                131 | 135 => "the file ends inside the tag of variable 1",
+                136 | 1000 => "the file ends inside variable 1, which declares",
+                _ if len == full - 1 => "the file ends inside variable 3, which declares",
+                _ => "the file ends inside variable",
+            };
             assert!(
-                matches!(&p, ArrayProblem::Malformed { .. }),
-                "{name} cut at {len}: {p:?}"
+                reason.starts_with(expected),
+                "{name} cut at {len}: {reason}"
             );
         }
     }

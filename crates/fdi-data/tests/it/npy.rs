@@ -45,7 +45,9 @@ pub fn integers(bits: u32, signed: bool) -> Vec<f64> {
 
 /// The floats of `dtypes.npz` and `classes.mat`, exact in float32.
 pub fn floats() -> Vec<f64> {
-    (0..64).map(|k| ((37 * k) % 1000 - 500) as f64 / 8.0).collect()
+    (0..64)
+        .map(|k| ((37 * k) % 1000 - 500) as f64 / 8.0)
+        .collect()
 }
 
 /// Every sample of column `j` of `mat` against signal `name`, within `relative` of the value
@@ -142,14 +144,22 @@ fn float64_matrices_in_either_byte_order_are_read_by_column_number() {
         assert_signals(&record.outputs, &["y1", "y2"], 1e-15, name);
     }
     // Outputs numbered, in their order.
-    let record = read("matrix-f64.npy", &options(Some(&["2"]), Some(&["3", "1"]), Some(DT))).unwrap();
+    let record = read(
+        "matrix-f64.npy",
+        &options(Some(&["2"]), Some(&["3", "1"]), Some(DT)),
+    )
+    .unwrap();
     assert_signals(&record.inputs, &["y1"], 1e-15, "numbered");
     assert_signals(&record.outputs, &["y2", "u1"], 1e-15, "numbered");
 }
 
 #[test]
 fn a_float32_fortran_order_matrix_is_read_in_c_order() {
-    let record = read("matrix-f32-fortran.npy", &options(Some(&["1"]), None, Some(DT))).unwrap();
+    let record = read(
+        "matrix-f32-fortran.npy",
+        &options(Some(&["1"]), None, Some(DT)),
+    )
+    .unwrap();
     // float32 rounds to 2^-24 = 5.96e-8 of the value (measured: 5.7e-8).
     assert_signals(&record.inputs, &["u1"], 6e-8, "f32");
     assert_signals(&record.outputs, &["y1", "y2"], 6e-8, "f32");
@@ -209,7 +219,11 @@ fn every_integer_width_and_float_in_either_byte_order_is_read_exactly() {
         "i2", "i2be", "i4", "i4be", "i8", "i8be", "u1", "u2", "u2be", "u4", "u4be", "u8", "u8be",
         "f4", "f4be", "f8", "f8be",
     ];
-    let record = read("dtypes.npz", &options(Some(&["i1"]), Some(&names), Some(DT))).unwrap();
+    let record = read(
+        "dtypes.npz",
+        &options(Some(&["i1"]), Some(&names), Some(DT)),
+    )
+    .unwrap();
     assert_eq!(column(&record.inputs, 0), integers(8, true));
     for (j, name) in names.iter().enumerate() {
         let bits = name[1..2].parse::<u32>().unwrap() * 8;
@@ -247,7 +261,13 @@ fn bad_npz_files_give_their_problem() {
     );
     let p = npz_problem("jitter.npz", &ReadOptions::default());
     assert!(
-        matches!(&p, ArrayProblem::Time { sample: 11, problem: CsvProblem::NotUniform { .. } }),
+        matches!(
+            &p,
+            ArrayProblem::Time {
+                sample: 11,
+                problem: CsvProblem::NotUniform { .. }
+            }
+        ),
         "{p:?}"
     );
     // Refused from its header, before memory is set aside.
@@ -388,6 +408,25 @@ fn a_truncated_or_foreign_npz_is_malformed() {
     }
 }
 
+#[test]
+fn a_damaged_npz_entry_fails_its_checksum() {
+    // with-time.npz is stored (not deflated): change one value of `y`, its second array.
+    let mut bytes = std::fs::read(fixture("with-time.npz")).unwrap();
+    let starts: Vec<usize> = (0..bytes.len() - 6)
+        .filter(|&i| bytes[i..].starts_with(b"\x93NUMPY"))
+        .collect();
+    bytes[starts[1] + 128 + 8 * 10] ^= 0x40;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("damaged.npz");
+    std::fs::write(&path, bytes).unwrap();
+    let error = read_file(&path, &ReadOptions::default(), 0).unwrap_err();
+    let p = problem(error, &path, fdi_data::Format::Npz);
+    assert!(
+        matches!(&p, ArrayProblem::Malformed { reason } if reason.starts_with("`y.npy` in the archive is damaged")),
+        "{p:?}"
+    );
+}
+
 /// A record of `samples` x `inputs` and `samples` x `outputs` from `values`, cycled.
 fn record(samples: usize, inputs: usize, outputs: usize, dt: f64, values: &[f64]) -> TestRecord {
     let at = |k: usize| values[k % values.len()];
@@ -437,10 +476,4 @@ proptest! {
         prop_assert_eq!(&back.inputs, &original.inputs);
         prop_assert_eq!(&back.outputs, &original.outputs);
     }
-}
-
-#[test]
-fn zz_write_for_numpy() {
-    let r = record(50, 2, 3, DT, &[1.5, -2.25e-300, 3.0e300, 0.1, -0.0, 7.0]);
-    std::fs::write("/tmp/written.npz", to_npz(&r).unwrap()).unwrap();
 }
