@@ -173,10 +173,10 @@ fn read_header(reader: &mut impl Read, size: u64) -> Result<(NpyHeader, u64), Ar
     };
     let pre = &mut pre[..8 + width];
     read_exactly(reader, &mut pre[8..])?;
-    let length = pre[8..]
-        .iter()
-        .rev()
-        .fold(0u64, |n, &b| (n << 8) | u64::from(b));
+    let length = match width {
+        4 => u64::from(u32::from_le_bytes([pre[8], pre[9], pre[10], pre[11]])),
+        _ => u64::from(u16::from_le_bytes([pre[8], pre[9]])),
+    };
     let header_bytes = pre.len() as u64 + length;
     if header_bytes > size {
         return Err(malformed(&format!(
@@ -536,8 +536,8 @@ mod tests {
         );
         let deep = format!("{}1{}", "[".repeat(6), "]".repeat(6));
         assert!(reason(&npy(1, &dict(&deep), 128, &data)).contains("more than 6 deep"));
-        // Five levels (with the dict's), and closing brackets, are not too deep.
-        let nested = format!("{}2{}", "[".repeat(4), "]".repeat(4));
+        // Six levels (with the dict's), and closing brackets, are not too deep.
+        let nested = format!("{}2{}", "[".repeat(5), "]".repeat(5));
         let shallow = reason(&npy(
             1,
             &format!("{}{}", dict(&nested), "]]]]]]]"),
@@ -545,6 +545,15 @@ mod tests {
             &data,
         ));
         assert!(shallow.starts_with("bad header"), "{shallow}");
+    }
+
+    #[test]
+    fn brackets_count_by_depth_not_in_all() {
+        // Eight brackets, three deep: a structured dtype, refused as such.
+        let fields = "[('a', '<f8'), ('b', '<f8'), ('c', '<f8'), ('d', '<f8'), ('e', '<f8')]";
+        let dict = format!("{{'descr': {fields}, 'fortran_order': False, 'shape': (2,), }}");
+        let p = read(&npy(1, &dict, 128, &[0; 80]));
+        assert!(matches!(p, Err(ArrayProblem::NotNumeric { .. })), "{p:?}");
     }
 
     #[test]

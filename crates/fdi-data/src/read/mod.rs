@@ -64,13 +64,13 @@ impl Place<'_> {
     }
 }
 
-/// The CSV reader of one file, its lines bounded.
-pub(super) type Csv = csv::Reader<BufReader<LineLimited<File>>>;
+/// The lines of one file, bounded in length.
+pub(super) type Lines = BufReader<LineLimited<File>>;
 
 /// A text file opened for reading: the reader (at the header), the delimiter, the file's
 /// length and where it is.
 struct Opened<'a> {
-    reader: Csv,
+    reader: Lines,
     delimiter: Delimiter,
     file_len: u64,
     place: Place<'a>,
@@ -129,19 +129,8 @@ fn open<'a>(path: &'a Path, options: &ReadOptions) -> Result<Opened<'a>> {
         .delimiter
         .or_else(|| Delimiter::detect(&String::from_utf8_lossy(first)))
         .unwrap_or(Delimiter::Comma);
-    let reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .delimiter(delimiter.byte())
-        // Cells are trimmed as they are parsed, which costs a fifth of what trimming every
-        // record in the reader does.
-        .trim(csv::Trim::Headers)
-        .flexible(true)
-        // Records end at LF only; the CR of a CRLF end is trimmed as whitespace. With the
-        // default terminator the reader reports CRLF files' line numbers one line early.
-        .terminator(csv::Terminator::Any(b'\n'))
-        .from_reader(buffered);
     Ok(Opened {
-        reader,
+        reader: buffered,
         delimiter,
         file_len,
         place,
@@ -149,33 +138,69 @@ fn open<'a>(path: &'a Path, options: &ReadOptions) -> Result<Opened<'a>> {
 }
 
 /// The line limit that was exceeded, if one was.
-pub(super) fn line_limit(reader: &Csv) -> Option<usize> {
-    reader.get_ref().get_ref().exceeded()
+pub(super) fn line_limit(reader: &Lines) -> Option<usize> {
+    reader.get_ref().exceeded()
 }
 
-/// The header's names, unquoted (runs of the delimiter collapsed when it is whitespace).
-fn header(opened: &mut Opened) -> Result<csv::StringRecord> {
-    let Opened { reader, place, .. } = opened;
-    let read = reader.headers().cloned();
-    let headers = read.map_err(|e| {
-        let p = match e.kind() {
-            _ if line_limit(reader).is_some() => CsvProblem::LineTooLong {
-                limit: MAX_HEADER_LINE,
-            },
-            csv::ErrorKind::Utf8 { .. } => CsvProblem::HeaderNotUtf8,
-            _ => CsvProblem::Header {
+/// Reads the next line into `line` (cleared first): its length, 0 at the end of the file.
+/// `at` is the line's number, which a problem names.
+pub(super) fn next_line(
+    reader: &mut Lines,
+    line: &mut Vec<u8>,
+    place: Place,
+    at: u64,
+) -> Result<usize> {
+    line.clear();
+    reader.read_until(b'\n', line).map_err(|e| {
+        let p = match line_limit(reader) {
+            Some(limit) => CsvProblem::LineTooLong { limit },
+            None => CsvProblem::Unparsable {
                 reason: e.to_string(),
             },
         };
-        place.fail(Some(1), p)
-    })?;
-    reader
+        place.fail(Some(at), p)
+    })
+}
+
+/// The header's names, unquoted (runs of the delimiter collapsed when it is whitespace), and
+/// its line: the first line that is not blank.
+fn header(opened: &mut Opened) -> Result<(csv::StringRecord, u64)> {
+    let place = opened.place;
+    let mut line = Vec::new();
+    let mut number = 0;
+    loop {
+        number += 1;
+        if next_line(&mut opened.reader, &mut line, place, number)? == 0 {
+            return Err(place.fail(None, CsvProblem::Empty));
+        }
+        if !line.trim_ascii().is_empty() {
+            break;
+        }
+    }
+    let mut names = csv::StringRecord::new();
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .delimiter(opened.delimiter.byte())
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(line.trim_ascii_end())
+        .read_record(&mut names)
+        .map_err(|e| {
+            let p = match e.kind() {
+                csv::ErrorKind::Utf8 { .. } => CsvProblem::HeaderNotUtf8,
+                _ => CsvProblem::Header {
+                    reason: e.to_string(),
+                },
+            };
+            place.fail(Some(number), p)
+        })?;
+    opened
+        .reader
         .get_mut()
-        .get_mut()
-        .set_limit(max_data_line(headers.len()));
+        .set_limit(max_data_line(names.len()));
     let collapse = opened.delimiter == Delimiter::Whitespace;
     // `"u1"` stays quoted when a space precedes the quote; such names are meant unquoted.
-    let headers: csv::StringRecord = headers
+    let headers: csv::StringRecord = names
         .iter()
         .flat_map(|h| rows::split_whitespace_field(h.as_bytes(), collapse))
         .map(|h| {
@@ -186,9 +211,9 @@ fn header(opened: &mut Opened) -> Result<csv::StringRecord> {
         })
         .collect();
     if headers.iter().all(|h| h.is_empty()) {
-        return Err(opened.place.fail(None, CsvProblem::Empty));
+        return Err(place.fail(None, CsvProblem::Empty));
     }
-    Ok(headers)
+    Ok((headers, number))
 }
 
 /// Columns into a samples x columns matrix, each vector freed once copied: the peak stays one
@@ -219,18 +244,18 @@ pub(crate) fn to_matrix(n: usize, columns: Vec<Vec<f64>>) -> Mat<f64> {
 /// record for 8 channels (`cargo xtask bench-large-csv`), whatever the length of the file.
 pub(crate) fn read_text(path: &Path, options: &ReadOptions, index: u64) -> Result<TestRecord> {
     let mut opened = open(path, options)?;
-    let headers = header(&mut opened)?;
+    let (headers, header_line) = header(&mut opened)?;
     let place = opened.place;
     let layout = columns::locate(&headers, &options.columns, options.dt.is_some())
-        .map_err(|p| place.fail(Some(1), p))?;
+        .map_err(|p| place.fail(Some(header_line), p))?;
     let format = rows::Cells {
-        collapse: opened.delimiter == Delimiter::Whitespace,
+        delimiter: opened.delimiter,
         decimal_comma: opened.delimiter != Delimiter::Comma,
     };
     let data = rows::rows(
         &mut opened.reader,
         place,
-        &headers,
+        (&headers, header_line),
         &layout,
         format,
         opened.file_len,
@@ -253,7 +278,7 @@ pub(crate) fn read_text(path: &Path, options: &ReadOptions, index: u64) -> Resul
             }
         }
         (None, Some(dt)) => dt,
-        (None, None) => return Err(place.fail(Some(1), CsvProblem::NoTimeColumn)),
+        (None, None) => return Err(place.fail(Some(header_line), CsvProblem::NoTimeColumn)),
     };
     let rows::Columnar { u, y, .. } = data;
     Ok(TestRecord {

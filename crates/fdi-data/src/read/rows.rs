@@ -2,7 +2,8 @@
 
 use super::columns::Layout;
 use super::time::printed_decimals;
-use super::{Csv, Place, line_limit};
+use super::{Lines, Place, next_line};
+use crate::Delimiter;
 use crate::error::{CsvProblem, Result};
 
 /// Rows read before the column vectors are sized for the whole file.
@@ -15,8 +16,8 @@ const DECIMAL_COMMA_CELL: usize = 64;
 /// How cells are split and read.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Cells {
-    /// Whitespace-delimited: runs of spaces (and tabs) are one delimiter.
-    pub collapse: bool,
+    /// The delimiter (`Whitespace`: runs of spaces and tabs are one delimiter).
+    pub delimiter: Delimiter,
     /// A comma inside a number is its decimal separator (any delimiter but the comma).
     pub decimal_comma: bool,
 }
@@ -85,7 +86,7 @@ pub(super) fn split_whitespace_field(field: &[u8], collapse: bool) -> Vec<&[u8]>
 }
 
 /// The number in `bytes`, which must be finite; `column` names it in a complaint.
-fn number(bytes: &[u8], decimal_comma: bool, column: &str) -> Result<f64, CsvProblem> {
+fn number_in(bytes: &[u8], decimal_comma: bool, column: &str) -> Result<f64, CsvProblem> {
     let bytes = bytes.trim_ascii();
     let parsed = if decimal_comma && bytes.contains(&b',') {
         let point = |b: &u8| if *b == b',' { b'.' } else { *b };
@@ -120,19 +121,108 @@ fn number(bytes: &[u8], decimal_comma: bool, column: &str) -> Result<f64, CsvPro
     }
 }
 
-/// `record`'s non-empty whitespace-separated cells, into `out`.
-fn collapse(record: &csv::ByteRecord, out: &mut csv::ByteRecord) {
-    out.clear();
-    for field in record.iter().flat_map(|f| split_whitespace_field(f, true)) {
-        out.push_field(field);
+/// The cells of a line as byte ranges into `text` (the line, or for a line with quotes its
+/// fields unquoted by the CSV parser into `unquoted`).
+struct Row {
+    /// The cells' text.
+    unquoted: Vec<u8>,
+    /// Whether the cells are ranges of `unquoted` rather than of the line.
+    quoted: bool,
+    ranges: Vec<(usize, usize)>,
+}
+
+impl Row {
+    fn new(columns: usize) -> Self {
+        Self {
+            unquoted: Vec::new(),
+            quoted: false,
+            ranges: Vec::with_capacity(columns),
+        }
+    }
+
+    /// Splits `line` at `delimiter`. Data rows rarely hold a quote; one that does goes through
+    /// the CSV parser, so that quoted cells may hold the delimiter.
+    fn split(&mut self, line: &[u8], delimiter: Delimiter) {
+        self.ranges.clear();
+        self.quoted = false;
+        if delimiter == Delimiter::Whitespace {
+            self.quoted = memchr::memchr(b'"', line).is_some();
+            if self.quoted {
+                self.unquote(line, delimiter);
+                return;
+            }
+            let mut start = 0;
+            for field in line.split(|&b| b == b' ' || b == b'\t') {
+                if !field.trim_ascii().is_empty() {
+                    self.ranges.push((start, start + field.len()));
+                }
+                start += field.len() + 1;
+            }
+            return;
+        }
+        // One vectorised pass finds the delimiters and any quote.
+        let mut start = 0;
+        for at in memchr::memchr2_iter(delimiter.byte(), b'"', line) {
+            if line[at] == b'"' {
+                self.quoted = true;
+                self.unquote(line, delimiter);
+                return;
+            }
+            self.ranges.push((start, at));
+            start = at + 1;
+        }
+        self.ranges.push((start, line.len()));
+    }
+
+    /// Splits a line with quotes through the CSV parser into `unquoted`.
+    fn unquote(&mut self, line: &[u8], delimiter: Delimiter) {
+        self.unquoted.clear();
+        let mut record = csv::ByteRecord::new();
+        let parsed = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .delimiter(delimiter.byte())
+            .flexible(true)
+            .from_reader(line)
+            .read_byte_record(&mut record);
+        if !matches!(parsed, Ok(true)) {
+            return;
+        }
+        let collapse = delimiter == Delimiter::Whitespace;
+        for field in record
+            .iter()
+            .flat_map(|f| split_whitespace_field(f, collapse))
+        {
+            let start = self.unquoted.len();
+            self.unquoted.extend_from_slice(field);
+            self.ranges.push((start, self.unquoted.len()));
+        }
+    }
+
+    /// Cell `c` of the row whose line is `line`.
+    fn cell<'a>(&'a self, line: &'a [u8], c: usize) -> &'a [u8] {
+        let (a, b) = self.ranges[c];
+        if self.quoted {
+            &self.unquoted[a..b]
+        } else {
+            &line[a..b]
+        }
+    }
+
+    /// True for a blank line: no cells, or one of white space only.
+    fn is_blank(&self, line: &[u8]) -> bool {
+        match self.ranges.len() {
+            0 => true,
+            1 => self.cell(line, 0).trim_ascii().is_empty(),
+            _ => false,
+        }
     }
 }
 
-/// Reads every data row into columns.
+/// Reads every data row (the lines after the header's) into columns.
 pub(super) fn rows(
-    reader: &mut Csv,
+    reader: &mut Lines,
     place: Place,
-    headers: &csv::StringRecord,
+    (headers, header_line): (&csv::StringRecord, u64),
     layout: &Layout,
     cells: Cells,
     file_len: u64,
@@ -145,45 +235,33 @@ pub(super) fn rows(
         shifts: Vec::new(),
         time_decimals: 0,
     };
-    let mut record = csv::ByteRecord::new();
-    let mut collapsed = csv::ByteRecord::new();
-    let mut line: u64 = 1;
+    let mut line = Vec::new();
+    let mut row = Row::new(headers.len());
+    let mut number = header_line;
+    let mut bytes_read: u64 = 0;
     loop {
-        match reader.read_byte_record(&mut record) {
-            Ok(true) => {}
-            Ok(false) => break,
-            Err(e) => {
-                let p = match line_limit(reader) {
-                    Some(limit) => CsvProblem::LineTooLong { limit },
-                    None => CsvProblem::Unparsable {
-                        reason: e.to_string(),
-                    },
-                };
-                return Err(place.fail(Some(line + 1), p));
-            }
+        let read = next_line(reader, &mut line, place, number + 1)?;
+        if read == 0 {
+            break;
         }
-        line = record.position().map_or(line + 1, |p| p.line());
-        let at = |p| place.fail(Some(line), p);
-        let row = if cells.collapse {
-            collapse(&record, &mut collapsed);
-            &collapsed
-        } else {
-            &record
-        };
-        if row.is_empty() || (row.len() == 1 && row[0].trim_ascii().is_empty()) {
-            // A blank line.
+        number += 1;
+        bytes_read += read as u64;
+        let at = |p| place.fail(Some(number), p);
+        row.split(&line, cells.delimiter);
+        if row.is_blank(&line) {
             continue;
         }
-        if row.len() != headers.len() {
+        if row.ranges.len() != headers.len() {
             return Err(at(CsvProblem::FieldCount {
                 expected: headers.len(),
-                found: row.len(),
+                found: row.ranges.len(),
             }));
         }
-        let cell = |c: usize| number(&row[c], cells.decimal_comma, &headers[c]);
+        let cell = |c: usize| number_in(row.cell(&line, c), cells.decimal_comma, &headers[c]);
         if let Some(tc) = layout.time {
             let t = cell(tc).map_err(at)?;
-            data.time_decimals = data.time_decimals.max(printed_decimals(row[tc].trim_ascii()));
+            let printed = row.cell(&line, tc).trim_ascii();
+            data.time_decimals = data.time_decimals.max(printed_decimals(printed));
             if let Some(&previous) = data.time.last()
                 && t <= previous
             {
@@ -191,12 +269,10 @@ pub(super) fn rows(
             }
             data.time.push(t);
         }
-        if data.rows == SIZING_ROWS
-            && let Some(pos) = record.position()
-        {
-            data.reserve(pos.byte(), file_len, layout.time.is_some());
+        if data.rows == SIZING_ROWS {
+            data.reserve(bytes_read, file_len, layout.time.is_some());
         }
-        let extra = line.saturating_sub(data.rows as u64 + 2);
+        let extra = number.saturating_sub(data.rows as u64 + 2);
         if extra != data.shifts.last().map_or(0, |s| s.1) {
             data.shifts.push((data.rows, extra));
         }

@@ -1,6 +1,7 @@
 //! Integration tests of `fdi-data`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
+mod corrupt;
 mod limits;
 mod mat;
 mod npy;
