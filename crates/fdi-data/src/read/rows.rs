@@ -177,6 +177,7 @@ impl Row {
     /// Splits a line with quotes through the CSV parser into `unquoted`.
     fn unquote(&mut self, line: &[u8], delimiter: Delimiter) {
         self.unquoted.clear();
+        self.ranges.clear();
         let mut record = csv::ByteRecord::new();
         let parsed = csv::ReaderBuilder::new()
             .has_headers(false)
