@@ -28,6 +28,7 @@ pub(crate) struct Array {
 }
 
 /// An array's channels: samples x channels, column-major (one vector per channel).
+#[derive(Debug)]
 struct Channels {
     samples: usize,
     columns: Vec<Vec<f64>>,
@@ -53,29 +54,52 @@ impl Array {
                 });
             }
         };
-        let (samples, channels, at): (usize, usize, Box<dyn Fn(usize, usize) -> usize>) =
-            if cols > rows {
-                (cols, rows, Box::new(move |k, j| j * cols + k))
+        // Row-major storage: element (r, c) at r * cols + c.
+        let transposed = cols > rows;
+        let (samples, channels) = if transposed {
+            (cols, rows)
+        } else {
+            (rows, cols)
+        };
+        let at = |k: usize, j: usize| {
+            if transposed {
+                j * cols + k
             } else {
-                (rows, cols, Box::new(move |k, j| k * cols + j))
-            };
-        let mut columns = Vec::with_capacity(channels);
-        for j in 0..channels {
-            let mut column = Vec::with_capacity(samples);
-            for k in 0..samples {
-                let value = self.values[at(k, j)];
-                if !value.is_finite() {
-                    return Err(ArrayProblem::NonFinite {
-                        name: self.shown_name(),
-                        sample: k + 1,
-                        channel: j + 1,
-                        value,
-                    });
-                }
-                column.push(value);
+                k * cols + j
             }
-            columns.push(column);
+        };
+        // The first non-finite value in sample order, then channel order, is the one named.
+        if self.values.iter().any(|v| !v.is_finite()) {
+            let (k, j) = (0..self.values.len())
+                .filter(|&i| !self.values[i].is_finite())
+                .map(|i| {
+                    let (r, c) = (i / cols, i % cols);
+                    if transposed { (c, r) } else { (r, c) }
+                })
+                .min()
+                .unwrap_or((0, 0));
+            return Err(ArrayProblem::NonFinite {
+                name: self.shown_name(),
+                sample: k + 1,
+                channel: j + 1,
+                value: self.values[at(k, j)],
+            });
         }
+        // Copied in storage order, which for row-major samples x channels is one pass over the
+        // rows rather than one strided pass per channel.
+        let columns: Vec<Vec<f64>> = if transposed || channels <= 1 {
+            (0..channels)
+                .map(|j| (0..samples).map(|k| self.values[at(k, j)]).collect())
+                .collect()
+        } else {
+            let mut columns = vec![Vec::with_capacity(samples); channels];
+            for row in self.values.chunks_exact(cols) {
+                for (column, &v) in columns.iter_mut().zip(row) {
+                    column.push(v);
+                }
+            }
+            columns
+        };
         Ok(Channels { samples, columns })
     }
 }
@@ -127,6 +151,10 @@ pub(crate) fn record_from_named(
     let (n_y, y) = take(Role::Output, &options.columns.outputs)?;
     let mut samples = Some(n_u);
     same_samples(&mut samples, "y", n_y).map_err(at)?;
+    // Before the time vector is read: its step needs two samples.
+    if n_y < 2 {
+        return Err(at(ArrayProblem::TooFewSamples { samples: n_y }));
+    }
     let from_file = match (fetch("dt")?, fetch("t")?) {
         (Some(dt), _) => Some(scalar_interval(&dt).map_err(at)?),
         (None, Some(t)) => Some(time_interval(path, format, &t, n_y)?),
@@ -285,4 +313,92 @@ fn finish(
         inputs: to_matrix(samples, u),
         outputs: to_matrix(samples, y),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn array(shape: &[usize]) -> Array {
+        let n = shape.iter().product();
+        Array {
+            name: Some("a".into()),
+            shape: shape.to_vec(),
+            values: (0..n).map(|k| k as f64).collect(),
+        }
+    }
+
+    #[test]
+    fn samples_run_along_the_longer_dimension_and_vectors_are_one_channel() {
+        // Row-major [3, 2]: samples are rows.
+        let c = array(&[3, 2]).channels().unwrap();
+        assert_eq!(
+            (c.samples, c.columns.clone()),
+            (3, vec![vec![0.0, 2.0, 4.0], vec![1.0, 3.0, 5.0]])
+        );
+        // [2, 5]: channels x samples, read transposed.
+        let c = array(&[2, 5]).channels().unwrap();
+        assert_eq!(c.samples, 5);
+        assert_eq!(c.columns[1], vec![5.0, 6.0, 7.0, 8.0, 9.0]);
+        for shape in [&[4][..], &[1, 4], &[4, 1], &[1, 4, 1]] {
+            let c = array(shape).channels().unwrap();
+            assert_eq!((c.samples, c.columns.len()), (4, 1), "{shape:?}");
+        }
+        // A scalar, or any shape of ones, is one sample of one channel.
+        for shape in [&[][..], &[1], &[1, 1]] {
+            let c = array(shape).channels().unwrap();
+            assert_eq!((c.samples, c.columns.len()), (1, 1), "{shape:?}");
+        }
+        assert!(matches!(
+            array(&[2, 2, 2]).channels(),
+            Err(ArrayProblem::NotAMatrix { shape, .. }) if shape == [2, 2, 2]
+        ));
+    }
+
+    #[test]
+    fn a_non_finite_value_is_named_by_sample_and_channel_from_one() {
+        let mut a = array(&[2, 4]);
+        a.values[6] = f64::NAN; // row 1, column 2: channel 2, sample 3 (transposed)
+        assert!(matches!(
+            a.channels(),
+            Err(ArrayProblem::NonFinite {
+                sample: 3,
+                channel: 2,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn one_sample_is_too_few_before_its_time_vector_is_read() {
+        let one = |name: &str| Array {
+            name: Some(name.into()),
+            shape: vec![1, 1],
+            values: vec![0.5],
+        };
+        let names: Vec<String> = ["u", "y", "t"].map(String::from).to_vec();
+        let mut fetch = |name: &str| -> Result<Option<Array>> {
+            Ok(["u", "y", "t"].contains(&name).then(|| one(name)))
+        };
+        let err = record_from_named(
+            Path::new("x.npz"),
+            Format::Npz,
+            &names,
+            &mut fetch,
+            &ReadOptions::default(),
+            0,
+        )
+        .unwrap_err();
+        assert!(matches!(
+            err,
+            DataError::Array {
+                problem: ArrayProblem::TooFewSamples { samples: 1 },
+                ..
+            }
+        ));
+        assert_eq!(
+            crate::read::uniform_step(&[1.0], 0),
+            Err((0, crate::CsvProblem::TooFewRows { rows: 1 }))
+        );
+    }
 }

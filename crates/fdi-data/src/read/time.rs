@@ -54,6 +54,9 @@ fn allowed_deviation(median: f64, decimals: i32) -> f64 {
 /// returned (0-based) with the problem. At least two stamps.
 pub(crate) fn uniform_step(time: &[f64], decimals: i32) -> Result<f64, (usize, CsvProblem)> {
     let n = time.len();
+    if n < 2 {
+        return Err((0, CsvProblem::TooFewRows { rows: n }));
+    }
     if let Some(k) = (1..n).find(|&k| time[k] <= time[k - 1]) {
         return Err((
             k,
