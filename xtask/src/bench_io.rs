@@ -74,13 +74,20 @@ pub fn run() -> Result<()> {
         Ok(())
     })?;
     println!("one CSV file ({size:.2} MB, 4000 rows x 16 columns), median of {FILE_REPEATS}:");
-    println!("  fdi            {:8.2} ms  {:7.1} MB/s", fdi * 1e3, size / fdi);
+    println!(
+        "  fdi            {:8.2} ms  {:7.1} MB/s",
+        fdi * 1e3,
+        size / fdi
+    );
     println!(
         "  numpy.loadtxt  {:8.2} ms  {:7.1} MB/s",
         loadtxt * 1e3,
         size / loadtxt
     );
-    println!("  fdi is {:.1}x numpy.loadtxt (goal: at least 4x)", loadtxt / fdi);
+    println!(
+        "  fdi is {:.1}x numpy.loadtxt (goal: at least 4x)",
+        loadtxt / fdi
+    );
     binary_formats(&binary)?;
     whole_command(&root, &dir)
 }
@@ -163,8 +170,14 @@ fn whole_command(root: &Path, dir: &Path) -> Result<()> {
     })?;
     println!("fdi diagnose on 20 + 20 files, median of {RUN_REPEATS}:");
     println!("  the command          {:8.3} s", command);
-    println!("  its numerical part   {:8.3} s (records in memory)", numerical);
-    println!("  reading the 40 files {:8.3} s, one after another", read_both);
+    println!(
+        "  its numerical part   {:8.3} s (records in memory)",
+        numerical
+    );
+    println!(
+        "  reading the 40 files {:8.3} s, one after another",
+        read_both
+    );
     println!(
         "  the command is {:.2}x its numerical part (goal: at most 2x)",
         command / numerical

@@ -74,13 +74,16 @@ fn a_directory_must_agree_on_sample_interval_and_channels() {
         ),
         "{err}"
     );
-    // No CSV files at all.
+    // No test file of any format.
     let empty = tempfile::tempdir().unwrap();
     fs::write(empty.path().join("notes.md"), "not data").unwrap();
     let err = DataDirectory::open(empty.path(), ReadOptions::default())
         .unwrap_err()
         .to_string();
-    assert!(err.contains("no .csv files in the directory"), "{err}");
+    assert!(
+        err.contains("no test files in the directory (looked for .csv, .txt"),
+        "{err}"
+    );
 }
 
 #[test]
