@@ -349,6 +349,12 @@ mod tests {
             let c = array(shape).channels().unwrap();
             assert_eq!((c.samples, c.columns.len()), (1, 1), "{shape:?}");
         }
+        // A square matrix is ambiguous: its rows are the samples, as NumPy's layout has them.
+        let c = array(&[3, 3]).channels().unwrap();
+        assert_eq!(c.columns[0], vec![0.0, 3.0, 6.0]);
+        // An empty second dimension is no channel, not a fault.
+        let c = array(&[5, 0]).channels().unwrap();
+        assert_eq!((c.samples, c.columns.len()), (5, 0));
         assert!(matches!(
             array(&[2, 2, 2]).channels(),
             Err(ArrayProblem::NotAMatrix { shape, .. }) if shape == [2, 2, 2]
