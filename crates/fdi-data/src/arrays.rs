@@ -402,6 +402,25 @@ mod tests {
                 ..
             }
         ));
+        // Two samples are enough, and their time vector steps once.
+        let two = |name: &str| Array {
+            name: Some(name.into()),
+            shape: vec![2],
+            values: vec![0.25, 0.5],
+        };
+        let mut fetch = |name: &str| -> Result<Option<Array>> {
+            Ok(["u", "y", "t"].contains(&name).then(|| two(name)))
+        };
+        let record = record_from_named(
+            Path::new("x.npz"),
+            Format::Npz,
+            &names,
+            &mut fetch,
+            &ReadOptions::default(),
+            0,
+        )
+        .unwrap();
+        assert_eq!((record.samples(), record.dt), (2, 0.25));
         assert_eq!(
             crate::read::uniform_step(&[1.0], 0),
             Err((0, crate::CsvProblem::TooFewRows { rows: 1 }))
