@@ -457,6 +457,16 @@ fn to_npz_round_trips_exactly() {
     assert_eq!(to_npz(&original).unwrap(), to_npz(&original).unwrap());
 }
 
+#[test]
+fn arrays_longer_than_one_read_block_round_trip() {
+    // 20,000 values in `y`, 2.4 blocks of 8192: every block, the short last one included.
+    let values: Vec<f64> = (0..997).map(|k| (k as f64 * 0.37).sin()).collect();
+    let original = record(5000, 1, 4, DT, &values);
+    let back = round_trip(&original);
+    assert_eq!(back.outputs, original.outputs);
+    assert_eq!(back.inputs, original.inputs);
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
