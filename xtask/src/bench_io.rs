@@ -15,7 +15,7 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
-use anyhow::{Context, Result, ensure};
+use anyhow::{Result, ensure};
 use fdi_data::{DataDirectory, ReadOptions, RecordSource, read_file};
 use fdi_pipeline::{Pipeline, PipelineConfig, Silent};
 
@@ -49,24 +49,12 @@ pub fn run() -> Result<()> {
     let csv = dir.join("healthy/test-001.csv");
     let binary = dir.join("io");
     let script = root.join("crates/fdi-data/benches/io_reference.py");
-    let output = Command::new("python3")
-        .arg(&script)
-        .arg(&csv)
-        .arg(&binary)
-        .arg(FILE_REPEATS.to_string())
-        .output()
-        .context("cannot run python3 (numpy and scipy are needed)")?;
-    ensure!(
-        output.status.success(),
-        "the numpy reference failed: {}",
-        String::from_utf8_lossy(&output.stderr).trim()
-    );
-    let text = String::from_utf8_lossy(&output.stdout);
-    let loadtxt: f64 = text
-        .split_whitespace()
-        .nth(1)
-        .context("unexpected output of the numpy reference")?
-        .parse()?;
+    let args = [
+        csv.clone().into_os_string(),
+        binary.clone().into_os_string(),
+        FILE_REPEATS.to_string().into(),
+    ];
+    let (loadtxt, _) = crate::bench_numpy::run_reference(&script, &args)?;
     let size = megabytes(&csv)?;
     let options = ReadOptions::default();
     let fdi = median_time(FILE_REPEATS, || {

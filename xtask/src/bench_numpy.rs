@@ -38,6 +38,31 @@ impl fdi_pipeline::Progress for StageTimes {
     }
 }
 
+/// Runs a Python reference script with `args`; returns the number it prints second (its
+/// median time, s) and all it printed.
+pub(crate) fn run_reference(
+    script: &std::path::Path,
+    args: &[std::ffi::OsString],
+) -> Result<(f64, String)> {
+    let output = Command::new("python3")
+        .arg(script)
+        .args(args)
+        .output()
+        .context("cannot run python3 (numpy and scipy are needed)")?;
+    ensure!(
+        output.status.success(),
+        "the numpy reference failed: {}",
+        String::from_utf8_lossy(&output.stderr).trim()
+    );
+    let text = String::from_utf8_lossy(&output.stdout).into_owned();
+    let seconds: f64 = text
+        .split_whitespace()
+        .nth(1)
+        .context("unexpected output of the numpy reference")?
+        .parse()?;
+    Ok((seconds, text))
+}
+
 /// Simulates the benchmark's data set into `dir`: 20 healthy tests and 20 with sensor 7 at gain
 /// 0.2, of 4000 samples each, from the 12-storey foundation chain.
 pub(crate) fn simulate_data_set(dir: &std::path::Path) -> Result<()> {
@@ -108,31 +133,12 @@ pub fn run() -> Result<()> {
         h.alpha, h.beta, h.stride, sizes.decimation
     );
     let script = root.join("crates/fdi-pipeline/benches/numpy_reference.py");
-    let output = Command::new("python3")
-        .arg(&script)
-        .arg(dir.join("healthy"))
-        .arg(dir.join("current"))
-        .args([
-            "24".to_string(),
-            p.to_string(),
-            "5".to_string(),
-            h.alpha.to_string(),
-            h.beta.to_string(),
-            h.stride.to_string(),
-        ])
-        .output()
-        .context("cannot run python3 (numpy and scipy are needed)")?;
-    ensure!(
-        output.status.success(),
-        "the numpy reference failed: {}",
-        String::from_utf8_lossy(&output.stderr).trim()
-    );
-    let text = String::from_utf8_lossy(&output.stdout);
-    let numpy: f64 = text
-        .split_whitespace()
-        .nth(1)
-        .context("unexpected output of the numpy reference")?
-        .parse()?;
+    let mut args: Vec<std::ffi::OsString> =
+        vec![dir.join("healthy").into(), dir.join("current").into()];
+    for value in [24, p, 5, h.alpha, h.beta, h.stride] {
+        args.push(value.to_string().into());
+    }
+    let (numpy, text) = run_reference(&script, &args)?;
     println!(
         "numpy/scipy: median {numpy:.4} s over 5 runs; {}",
         text.trim()
