@@ -151,3 +151,33 @@ fn dtypes_not_read_are_named_as_numpy_names_them() {
     assert_eq!(kind("|b1"), "bool");
     assert_eq!(kind("<U7"), "<U7");
 }
+
+#[test]
+fn an_interrupted_read_is_retried_and_a_short_stream_filled_as_far_as_it_goes() {
+    /// Interrupted once, then the bytes of `data`.
+    struct Flaky {
+        interrupted: bool,
+        data: &'static [u8],
+    }
+    impl std::io::Read for Flaky {
+        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+            if !self.interrupted {
+                self.interrupted = true;
+                return Err(std::io::ErrorKind::Interrupted.into());
+            }
+            self.data.read(buf)
+        }
+    }
+    let mut buf = [0u8; 4];
+    let mut flaky = Flaky {
+        interrupted: false,
+        data: b"abcd",
+    };
+    assert_eq!(fill(&mut flaky, &mut buf).unwrap(), 4);
+    assert_eq!(&buf, b"abcd");
+    let mut short = Flaky {
+        interrupted: true,
+        data: b"ab",
+    };
+    assert_eq!(fill(&mut short, &mut buf).unwrap(), 2);
+}
