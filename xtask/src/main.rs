@@ -9,6 +9,7 @@ use clap::Parser;
 
 mod bench_io;
 mod bench_numpy;
+mod detectability;
 mod examples;
 mod figures;
 mod large_csv;
@@ -32,6 +33,9 @@ enum Task {
     /// The robustness matrix: every sensor and actuator failed, stiffness losses and healthy
     /// sets on four structures under several conditions.
     Robustness(robustness::Options),
+    /// Probability of detection against fault severity, false-alarm rates with the paper's and
+    /// calibrated thresholds, and operational variability.
+    Detectability(detectability::Options),
     /// Time fdi diagnose's computation against a numpy/scipy implementation.
     BenchNumpy,
     /// Time every stage against sensors, order, realizations and record length.
@@ -72,6 +76,7 @@ impl Task {
             Task::ReproduceTable2(_)
                 | Task::ReproduceTable4(_)
                 | Task::Robustness(_)
+                | Task::Detectability(_)
                 | Task::BenchNumpy
                 | Task::BenchScaling
                 | Task::BenchIo
@@ -98,6 +103,7 @@ fn main() -> ExitCode {
         Task::ReproduceTable2(o) => table2::run(&o),
         Task::ReproduceTable4(o) => table4::run(&o),
         Task::Robustness(o) => robustness::run(&o),
+        Task::Detectability(o) => detectability::run(&o),
         Task::Examples => examples::run(),
         Task::BenchNumpy => bench_numpy::run(),
         Task::BenchScaling => scaling::run(),

@@ -40,6 +40,11 @@ pub struct AnalysisArgs {
     /// of the slowest mode, within the decay of the Markov parameters).
     #[arg(long, value_name = "ALPHA,BETA")]
     hankel: Option<String>,
+    /// Calibrate the failure test's thresholds on the healthy tests so that a healthy current
+    /// set alarms with probability P (e.g. 0.05), by resampling the healthy realizations.
+    /// Default: keep the paper's thresholds (their rate is still estimated and reported).
+    #[arg(long = "false-alarm-rate", value_name = "P")]
+    false_alarm_rate: Option<f64>,
     /// Full pipeline settings (TOML); the options above override it.
     #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
@@ -53,6 +58,7 @@ impl AnalysisArgs {
             || self.config.is_some()
             || self.observer_order.is_some()
             || self.hankel.is_some()
+            || self.false_alarm_rate.is_some()
     }
 
     /// `inputs` and the settings file these options read.
@@ -84,6 +90,9 @@ impl AnalysisArgs {
         }
         if let Some(preset) = self.stats {
             config.statistics = preset.params();
+        }
+        if let Some(p) = self.false_alarm_rate {
+            config.calibration.false_alarm_rate = Some(p);
         }
         Ok(config)
     }
@@ -211,6 +220,9 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
         .map(|f| format!("{f:.4}"))
         .collect();
     outln!("reference frequencies (Hz): {}", freqs.join(", "));
+    for line in fdi_report::describe_calibration(b) {
+        outln!("{line}");
+    }
     for w in &b.warnings {
         outln!("warning: {w}");
     }

@@ -65,9 +65,7 @@ fn failure_test(tests: &RuleTests) -> (bool, String) {
     );
     let (gains, misfit) = (tests.gain_deviation.as_ref(), tests.misfit_chg.as_ref());
     let matrices = ta.exceeded || tb.exceeded || tc.exceeded;
-    let free = gains.is_some() && misfit.is_some();
-    let evidence = tf.exceeded || fired(gains) || fired(misfit);
-    let failure = evidence || (matrices && !free);
+    let failure = failure(tests);
     let mut listed = vec![
         ta.to_string(),
         tb.to_string(),
@@ -89,6 +87,16 @@ fn failure_test(tests: &RuleTests) -> (bool, String) {
         }
     );
     (failure, line)
+}
+
+/// Whether rule 1 finds a failure: moved frequencies, a deviating gain or a misfit, or, without
+/// the coordinate-free tests, a changed aligned matrix.
+pub(crate) fn failure(tests: &RuleTests) -> bool {
+    let (gains, misfit) = (tests.gain_deviation.as_ref(), tests.misfit_chg.as_ref());
+    let matrices = tests.a_dis_chg.exceeded || tests.b_dis_chg.exceeded || tests.c_dis_chg.exceeded;
+    let free = gains.is_some() && misfit.is_some();
+    let evidence = tests.f_chg.exceeded || fired(gains) || fired(misfit);
+    evidence || (matrices && !free)
 }
 
 /// A sensor (output) or actuator (input) the gain test singled out, 0-based.

@@ -93,6 +93,19 @@ impl Rules {
     }
 }
 
+impl Rules {
+    /// Whether the first rule, the failure test, fires: a diagnosis is healthy exactly when it
+    /// does not, so a healthy data set that makes it fire is a false alarm. The false-alarm
+    /// calibration evaluates this alone, over many resampled healthy sets.
+    pub fn failure_present(self, c: &Coefficients, evidence: &Evidence, t: &Thresholds) -> bool {
+        let tests = RuleTests::new(c, evidence, t, self);
+        match self {
+            Rules::Paper => paper::failure(&tests),
+            Rules::Improved => improved::failure(&tests),
+        }
+    }
+}
+
 impl std::str::FromStr for Rules {
     type Err = ExpertError;
 

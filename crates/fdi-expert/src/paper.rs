@@ -9,7 +9,7 @@ pub(crate) fn diagnose(c: &Coefficients, e: &Evidence, t: &Thresholds) -> Diagno
     let mut trace = e.notes.clone();
     let tests = RuleTests::new(c, e, t, Rules::Paper);
     let (ta, tb, tc) = (&tests.a_dis_chg, &tests.b_dis_chg, &tests.c_dis_chg);
-    let failure = ta.exceeded || tb.exceeded || tc.exceeded;
+    let failure = failure(&tests);
     trace.push(format!(
         "failure test: {ta}, {tb}, {tc}: {}",
         if failure {
@@ -22,6 +22,11 @@ pub(crate) fn diagnose(c: &Coefficients, e: &Evidence, t: &Thresholds) -> Diagno
         return Diagnosis::new(Class::Healthy, None, None, trace);
     }
     after_failure(c, e, t, &tests, trace)
+}
+
+/// Rule 1 of Fig. 6: a failure if A, B or C changed.
+pub(crate) fn failure(tests: &RuleTests) -> bool {
+    tests.a_dis_chg.exceeded || tests.b_dis_chg.exceeded || tests.c_dis_chg.exceeded
 }
 
 /// The branches of Fig. 6 below the failure test: a peaking C row with unmoved frequencies is a

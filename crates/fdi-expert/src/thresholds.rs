@@ -86,6 +86,43 @@ impl Thresholds {
         fdi_vocab::coefficient_field!(self, which)
     }
 
+    /// The limit named by its key in the thresholds file (`f_chg`, `gain_deviation`, ...).
+    pub fn get(&self, key: &str) -> Option<f64> {
+        self.clone()
+            .fields()
+            .into_iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, v)| *v)
+    }
+
+    /// Sets the limit named `key`; `false` for a key there is not.
+    pub fn set(&mut self, key: &str, value: f64) -> bool {
+        match self.fields().into_iter().find(|(k, _)| *k == key) {
+            Some((_, slot)) => {
+                *slot = value;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Every limit with its key, in the order of the file.
+    fn fields(&mut self) -> [(&'static str, &mut f64); 11] {
+        [
+            ("a_dis_chg", &mut self.a_dis_chg),
+            ("b_dis_chg", &mut self.b_dis_chg),
+            ("c_dis_chg", &mut self.c_dis_chg),
+            ("c_disrow_peak", &mut self.c_disrow_peak),
+            ("f_chg", &mut self.f_chg),
+            ("n_cc", &mut self.n_cc),
+            ("n_cc_relative", &mut self.n_cc_relative),
+            ("dead_gain", &mut self.dead_gain),
+            ("gain_deviation", &mut self.gain_deviation),
+            ("misfit_chg", &mut self.misfit_chg),
+            ("clean_misfit", &mut self.clean_misfit),
+        ]
+    }
+
     /// Checks that every limit is finite and positive.
     pub fn check(self) -> Result<Self> {
         let six = Coefficient::ALL.map(|c| (c.key(), self.limit(c)));

@@ -51,6 +51,8 @@ pub struct Baseline {
     pub conditions: Vec<f64>,
     /// Number of healthy realizations (tests times segments times copies).
     pub tests: usize,
+    /// The false-alarm draws of resampled healthy sets, and the calibrated thresholds.
+    pub calibration: crate::Calibration,
 }
 
 impl Baseline {

@@ -129,6 +129,8 @@ pub struct PipelineConfig {
     pub thresholds: Thresholds,
     /// Which rules classify (the improved ones by default; `paper` for Fig. 6 exactly).
     pub rules: Rules,
+    /// The false-alarm estimate and the calibration of the thresholds to a rate.
+    pub calibration: crate::CalibrationSettings,
 }
 
 impl PipelineConfig {
@@ -190,6 +192,7 @@ impl PipelineConfig {
         }
         self.matching.check()?;
         self.statistics.check()?;
+        self.calibration.check()?;
         let thresholds = self.thresholds.clone().check()?;
         Ok(Self { thresholds, ..self })
     }

@@ -22,6 +22,8 @@
 //! than [`MISFIT_EFFECT`]: at most about 1 for two healthy sets, whatever their noise and size,
 //! and far above it when the dynamics changed.
 
+use std::borrow::Borrow;
+
 use faer::Mat;
 use fdi_era::MarkovParameters;
 use serde::{Deserialize, Serialize};
@@ -85,7 +87,7 @@ impl Band {
     }
 
     /// [`Band::transform`] of every sequence, with one table of the Fourier kernel per length.
-    fn transform_all(&self, ys: &[&MarkovParameters]) -> Vec<Spectrum> {
+    pub(crate) fn transform_all(&self, ys: &[&MarkovParameters]) -> Vec<Spectrum> {
         let mut kernels: Vec<(usize, Mat<f64>, Mat<f64>)> = Vec::new();
         ys.iter()
             .map(|y| {
@@ -137,7 +139,8 @@ fn frequency(k: usize, dt: f64) -> f64 {
 }
 
 /// Weighted transfer functions (see [`Band::transform`]).
-struct Spectrum {
+#[derive(Clone)]
+pub(crate) struct Spectrum {
     re: Mat<f64>,
     im: Mat<f64>,
     m: usize,
@@ -314,19 +317,13 @@ impl GainBaseline {
         let mean = MarkovParameters::average(&owned)?;
         let mut spectra = band.transform_all(&[&[&mean][..], healthy].concat());
         let center = spectra.remove(0);
-        let fits: Vec<GainFit> = spectra
-            .iter()
-            .map(|y| fit(&products(y, &leave_out(&center, y, n))))
-            .collect();
-        let (m, r) = (mean.n_outputs(), mean.n_inputs());
-        let outputs: Vec<(f64, f64)> = (0..m).map(|i| column(&fits, |f| f.outputs[i])).collect();
-        let inputs: Vec<(f64, f64)> = (0..r).map(|j| column(&fits, |f| f.inputs[j])).collect();
+        let s = GainScatter::fit(&spectra, &center);
         Ok(Self {
-            output_mean: outputs.iter().map(|x| x.0).collect(),
-            output_sd: outputs.iter().map(|x| x.1).collect(),
-            input_mean: inputs.iter().map(|x| x.0).collect(),
-            input_sd: inputs.iter().map(|x| x.1).collect(),
-            scatter: scatter(&spectra, &center),
+            output_mean: s.output_mean,
+            output_sd: s.output_sd,
+            input_mean: s.input_mean,
+            input_sd: s.input_sd,
+            scatter: s.scatter,
             mean,
             band,
             tests: n,
@@ -339,9 +336,63 @@ impl GainBaseline {
             .band
             .transform_all(&[&[&self.mean][..], current].concat());
         let healthy = spectra.remove(0);
+        let scatter = GainScatter {
+            output_mean: self.output_mean.clone(),
+            output_sd: self.output_sd.clone(),
+            input_mean: self.input_mean.clone(),
+            input_sd: self.input_sd.clone(),
+            scatter: self.scatter,
+            tests: self.tests,
+        };
+        scatter.compare(&healthy, &spectra)
+    }
+}
+
+/// The healthy side of the gain comparison on spectra: what [`GainBaseline`] holds besides its
+/// mean and band, so that subsets of the healthy tests can be compared among themselves
+/// (the false-alarm calibration) without transforming their Markov parameters again.
+pub(crate) struct GainScatter {
+    output_mean: Vec<f64>,
+    output_sd: Vec<f64>,
+    input_mean: Vec<f64>,
+    input_sd: Vec<f64>,
+    scatter: f64,
+    tests: usize,
+}
+
+impl GainScatter {
+    /// The leave-one-out gains of every healthy spectrum against `center`, their mean.
+    pub(crate) fn fit<S: Borrow<Spectrum>>(spectra: &[S], center: &Spectrum) -> Self {
+        let n = spectra.len();
         let fits: Vec<GainFit> = spectra
             .iter()
-            .map(|y| fit(&products(y, &healthy)))
+            .map(|y| {
+                let y = y.borrow();
+                fit(&products(y, &leave_out(center, y, n)))
+            })
+            .collect();
+        let (m, r) = (center.m, center.r);
+        let outputs: Vec<(f64, f64)> = (0..m).map(|i| column(&fits, |f| f.outputs[i])).collect();
+        let inputs: Vec<(f64, f64)> = (0..r).map(|j| column(&fits, |f| f.inputs[j])).collect();
+        Self {
+            output_mean: outputs.iter().map(|x| x.0).collect(),
+            output_sd: outputs.iter().map(|x| x.1).collect(),
+            input_mean: inputs.iter().map(|x| x.0).collect(),
+            input_sd: inputs.iter().map(|x| x.1).collect(),
+            scatter: scatter(spectra, center),
+            tests: n,
+        }
+    }
+
+    /// The current spectra against the healthy mean spectrum `healthy`.
+    pub(crate) fn compare<S: Borrow<Spectrum>>(
+        &self,
+        healthy: &Spectrum,
+        spectra: &[S],
+    ) -> GainComparison {
+        let fits: Vec<GainFit> = spectra
+            .iter()
+            .map(|y| fit(&products(y.borrow(), healthy)))
             .collect();
         let (nh, nc) = (self.tests as f64, fits.len().max(1) as f64);
         let side =
@@ -362,12 +413,12 @@ impl GainBaseline {
             side(&self.output_mean, &self.output_sd, &|f, i| f.outputs[i]);
         let (input_gains, input_deviations) =
             side(&self.input_mean, &self.input_sd, &|f, j| f.inputs[j]);
-        let (misfit, misfit_noise) = match mean_spectrum(&spectra) {
+        let (misfit, misfit_noise) = match mean_spectrum(spectra) {
             Some(mean) => {
-                let systematic = fit(&products(&mean, &healthy)).misfit;
+                let systematic = fit(&products(&mean, healthy)).misfit;
                 let noise = self.scatter / nh
-                    + if current.len() > 1 {
-                        scatter(&spectra, &mean) / nc
+                    + if spectra.len() > 1 {
+                        scatter(spectra, &mean) / nc
                     } else {
                         // One test has no scatter of its own: take the healthy one's.
                         self.scatter / nc
@@ -439,9 +490,9 @@ impl GainBaseline {
 }
 
 /// sum over tests of |Y_t - mean|^2 (weighted over the band), over (N - 1) |mean|^2.
-fn scatter(tests: &[Spectrum], mean: &Spectrum) -> f64 {
+fn scatter<S: Borrow<Spectrum>>(tests: &[S], mean: &Spectrum) -> f64 {
     let energy = mean.energy();
-    let deviation: f64 = tests.iter().map(|t| t.distance(mean)).sum();
+    let deviation: f64 = tests.iter().map(|t| t.borrow().distance(mean)).sum();
     let dof = (tests.len().max(2) - 1) as f64;
     if energy > 0.0 {
         deviation / (dof * energy)
@@ -451,14 +502,14 @@ fn scatter(tests: &[Spectrum], mean: &Spectrum) -> f64 {
 }
 
 /// The mean of spectra (`None` for none).
-fn mean_spectrum(spectra: &[Spectrum]) -> Option<Spectrum> {
-    let first = spectra.first()?;
+pub(crate) fn mean_spectrum<S: Borrow<Spectrum>>(spectra: &[S]) -> Option<Spectrum> {
+    let first = spectra.first()?.borrow();
     let k = spectra.len() as f64;
     let mut re = first.re.clone();
     let mut im = first.im.clone();
     for s in &spectra[1..] {
-        re += &s.re;
-        im += &s.im;
+        re += &s.borrow().re;
+        im += &s.borrow().im;
     }
     Some(Spectrum {
         re: re / k,

@@ -41,10 +41,13 @@
 //! ```
 
 mod baseline;
+pub mod calibration;
 mod config;
 mod decimation;
+pub mod detectability;
 mod error;
 pub mod evidence;
+mod false_alarm;
 pub mod gains;
 mod noise;
 mod observe;
@@ -59,11 +62,13 @@ mod source;
 pub mod study;
 
 pub use baseline::Baseline;
+pub use calibration::CalibrationSettings;
 pub use config::{
     IdentificationConfig, MarkovMethod, PipelineConfig, Preparation, ReferenceChoice,
 };
 pub use decimation::decimation;
 pub use error::{BaselinePart, PipelineError, RecordProblem, Result, SettingProblem};
+pub use false_alarm::{Calibrated, Calibration, FalseAlarm, ThresholdSource, wilson};
 pub use fdi_data::{Columns, DataDirectory, ReadOptions, RecordSource, TestRecord, read_file};
 pub use noise::{NOISE_MARGIN, OrderRule};
 pub use reduce::Side;
@@ -73,7 +78,7 @@ pub use sizes::{SIZING_TESTS, Sizes};
 pub use source::{Progress, Silent, SimulatedSource};
 
 /// Version of the [`Baseline`] file format.
-pub const BASELINE_FORMAT_VERSION: u32 = 2;
+pub const BASELINE_FORMAT_VERSION: u32 = 3;
 
 pub use fdi_era::{SAME_INTERVAL, same_interval};
 

@@ -20,9 +20,14 @@ use crate::{Pipeline, Progress};
 /// own set is the measure, so that a fault, which moves the whole set, sets nothing aside.
 pub const OUTLYING_CONDITION: f64 = 30.0;
 
-/// The aligned observations with each similarity transform's condition number, and the
-/// warnings naming the realizations that could not be aligned or were set aside.
-type Observed = (Vec<(Observation, f64)>, Vec<String>);
+/// The aligned observations with each similarity transform's condition number, in test order;
+/// the index (in the reduced list) of each; and the warnings naming the realizations that could
+/// not be aligned or were set aside.
+pub(crate) struct Observed {
+    pub(crate) observed: Vec<(Observation, f64)>,
+    pub(crate) indices: Vec<usize>,
+    pub(crate) warnings: Vec<String>,
+}
 
 impl Pipeline {
     /// Realizes every test at the given order, then aligns it and reads its modes (two stages);
@@ -153,20 +158,32 @@ fn without_unaligned(
         })
         .into_iter()
         .collect();
-    let aligned: Vec<(Observation, f64)> = out.into_iter().flatten().collect();
+    let aligned: Vec<Indexed> = out
+        .into_iter()
+        .enumerate()
+        .filter_map(|(k, o)| o.map(|o| (k, o)))
+        .collect();
     let (kept, outlying) = set_aside_outlying(aligned, &labels, which);
     warnings.extend(outlying);
-    Ok((kept, warnings))
+    let (indices, observed) = kept.into_iter().unzip();
+    Ok(Observed {
+        observed,
+        indices,
+        warnings,
+    })
 }
+
+/// An aligned observation and its condition, with the index of its realization.
+type Indexed = (usize, (Observation, f64));
 
 /// Sets aside the realizations whose alignment condition exceeds [`OUTLYING_CONDITION`] times
 /// the median of the set, with a warning naming them.
 fn set_aside_outlying(
-    aligned: Vec<(Observation, f64)>,
+    aligned: Vec<Indexed>,
     labels: &[&str],
     which: Side,
-) -> (Vec<(Observation, f64)>, Option<String>) {
-    let conditions: Vec<f64> = aligned.iter().map(|(_, c)| *c).collect();
+) -> (Vec<Indexed>, Option<String>) {
+    let conditions: Vec<f64> = aligned.iter().map(|(_, (_, c))| *c).collect();
     let outlying = outlying(&conditions);
     if outlying.is_empty() {
         return (aligned, None);

@@ -9,6 +9,9 @@ use serde::{Deserialize, Serialize};
 pub struct Report {
     /// The verdict.
     pub diagnosis: Diagnosis,
+    /// How often the thresholds applied alarm on healthy data sets of this size, from the
+    /// baseline's resampled healthy realizations.
+    pub false_alarm: crate::FalseAlarm,
     /// The settings that produced it: the rules that reached it, the thresholds they applied,
     /// and how the tests were identified.
     pub config: crate::PipelineConfig,

@@ -292,7 +292,7 @@ pub struct CaseOutcome {
 }
 
 /// How a structure is tested under a condition: sample interval, samples and excitation.
-fn simulation(
+pub(crate) fn simulation(
     model: &Model,
     s: &StructureSettings,
     c: &Condition,

@@ -11,6 +11,7 @@ use crate::error::{PipelineError, Result};
 use crate::evidence::{input_psd, mode_excitation, spectrum_lags};
 use crate::gains::{Band, GainBaseline, GainComparison};
 use crate::noise::OrderRule;
+use crate::observe::Observed;
 use crate::reduce::{Reduced, Side, deficient_warning, dropped_channel_warnings, glitch_warnings};
 use crate::sizes::Sizes;
 use crate::{
@@ -156,7 +157,7 @@ impl Pipeline {
         let order = reference.order();
         warnings.extend(deficient_warning(&reduced, Side::Healthy));
         let aligner = Aligner::new(&reference, self.alignment(sizes.hankel.stride))?;
-        let (observed, unaligned) = self.observe(
+        let observed = self.observe(
             &reduced,
             order,
             sizes.hankel,
@@ -164,9 +165,27 @@ impl Pipeline {
             Side::Healthy,
             progress,
         )?;
-        warnings.extend(unaligned);
-        let (statistics, conditions) = self.healthy_statistics(observed, progress)?;
+        warnings.extend(observed.warnings);
+        let observations: Vec<Observation> =
+            observed.observed.iter().map(|(o, _)| o.clone()).collect();
+        let (statistics, conditions) = self.healthy_statistics(observed.observed, progress)?;
         let inputs_seen = self.healthy_inputs(&reduced, step, &aligner)?;
+        progress.start("false-alarm rate: resampled healthy sets", 1);
+        let markovs: Vec<&MarkovParameters> = reduced.iter().map(|r| &r.markov).collect();
+        let calibration = self.calibration(
+            &markovs,
+            &observations,
+            &observed.indices,
+            &inputs_seen.gains.band,
+        );
+        progress.advance();
+        progress.finish();
+        if let Some(why) = &calibration.not_calibrated {
+            warnings.push(format!(
+                "the thresholds were not calibrated to the false-alarm rate asked for: {why}; \
+                 the configured thresholds are kept"
+            ));
+        }
         let baseline = Baseline {
             format_version: BASELINE_FORMAT_VERSION,
             config: self.config.clone(),
@@ -185,6 +204,7 @@ impl Pipeline {
             warnings,
             conditions,
             tests: reduced.len(),
+            calibration,
         };
         // What a stored baseline is checked for on reading holds for a new one too: this
         // catches a non-finite statistic before it is written anywhere.
@@ -241,7 +261,11 @@ impl Pipeline {
             &baseline.reference,
             self.alignment(baseline.sizes.hankel.stride),
         )?;
-        let (observed, unaligned) = self.observe(
+        let Observed {
+            observed,
+            warnings: unaligned,
+            ..
+        } = self.observe(
             &reduced,
             baseline.order,
             baseline.sizes.hankel,
@@ -264,14 +288,26 @@ impl Pipeline {
         warnings.extend(unaligned);
         warnings.extend(current_warnings(&reduced, current, &conditions));
         let evidence = capped_evidence(baseline.inputs, &gains, comparison.notes.clone());
-        let diagnosis = self.config.rules.diagnose(
-            &comparison.coefficients,
-            &evidence,
-            &self.config.thresholds,
-        )?;
+        let rules = self.config.rules;
+        let (thresholds, source) = baseline
+            .calibration
+            .thresholds_for(&self.config.thresholds, rules);
+        let diagnosis = rules.diagnose(&comparison.coefficients, &evidence, &thresholds)?;
+        let false_alarm = baseline.calibration.false_alarm(
+            rules,
+            &thresholds,
+            source,
+            reduced.len(),
+            self.config.calibration.level(),
+        );
+        warnings.extend(false_alarm.warning(baseline.tests));
         let report = Report {
             diagnosis,
-            config: self.config.clone(),
+            false_alarm,
+            config: PipelineConfig {
+                thresholds,
+                ..self.config.clone()
+            },
             healthy: baseline.statistics.healthy.clone(),
             current_frequencies: frequencies_by_mode(
                 baseline.reference_frequencies_hz.len(),

@@ -57,6 +57,12 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
     let mut h = String::new();
     verdict(&mut h, input.title, r);
     coefficients(&mut h, r);
+    let _ = writeln!(
+        h,
+        "<p class=\"alarm\">{}<br>{}</p>",
+        escape(&crate::alarm::rate_line(r)),
+        escape(&crate::alarm::thresholds_line(r, input.baseline))
+    );
     trace(&mut h, r);
     sensors(&mut h, r);
     inputs(&mut h, r);

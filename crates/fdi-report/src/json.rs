@@ -73,6 +73,7 @@ pub fn report_json(report: &Report, baseline: &Baseline, data: &DataSet) -> serd
             "trace": d.trace,
         },
         "coefficients": k.to_json(),
+        "false_alarm": crate::alarm::false_alarm_json(report, baseline),
         "f_chg_median": k.f_chg_median,
         "evidence": evidence_json(&report.evidence),
         "rules": report.config.rules,

@@ -25,6 +25,8 @@
 //! # Ok::<(), fdi_report::ReportError>(())
 //! ```
 
+mod alarm;
+mod detectability;
 mod figures;
 mod html;
 mod identify;
@@ -32,6 +34,8 @@ mod json;
 mod plots;
 mod text;
 
+pub use alarm::describe_calibration;
+pub use detectability::{pod_figure, roc_figure, roc_points};
 pub use figures::{FIGURE_FILES, Figure, figures};
 pub use html::{HtmlReport, escape, render_html};
 pub use identify::{identification_json, render_identification};

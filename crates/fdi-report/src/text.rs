@@ -29,6 +29,8 @@ pub fn render_text(report: &Report, baseline: &Baseline) -> String {
             if test.exceeded { "   <- exceeded" } else { "" }
         );
     }
+    let _ = writeln!(s, "{}", crate::alarm::rate_line(report));
+    let _ = writeln!(s, "{}", crate::alarm::thresholds_line(report, baseline));
     let _ = writeln!(s);
     let _ = writeln!(s, "rule trace:");
     for line in &d.trace {

@@ -58,9 +58,9 @@ fn a_stored_baseline_gives_the_same_diagnosis() {
         .baseline(&SimulatedSource::new(&healthy, 0, 30), &progress)
         .unwrap();
     // Sizes (one step), Markov parameters, ERA, alignment (one step per test each), then the
-    // statistics.
-    assert_eq!(progress.stages.load(Ordering::Relaxed), 5);
-    assert_eq!(progress.steps.load(Ordering::Relaxed), 92);
+    // statistics and the false-alarm resampling (one step each).
+    assert_eq!(progress.stages.load(Ordering::Relaxed), 6);
+    assert_eq!(progress.steps.load(Ordering::Relaxed), 93);
     assert_eq!(
         baseline.order, 10,
         "the automatic order of the 5-DOF system"
