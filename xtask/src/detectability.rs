@@ -35,9 +35,31 @@ pub(crate) struct Options {
     /// Write POD and ROC curves as SVG into this directory.
     #[arg(long, value_name = "DIR")]
     figures: Option<PathBuf>,
+    /// Draw the figures (into --figures) of a sweep written with --json, without running it.
+    #[arg(long, value_name = "JSON", requires = "figures")]
+    replot: Option<PathBuf>,
+}
+
+/// The figures of a stored sweep.
+fn replot(json: &std::path::Path, dir: &std::path::Path) -> Result<()> {
+    let text =
+        std::fs::read_to_string(json).with_context(|| format!("cannot read {}", json.display()))?;
+    let value: serde_json::Value = serde_json::from_str(&text)?;
+    let structures = value["structures"]
+        .as_array()
+        .context("no structures in the JSON")?;
+    for s in structures {
+        let r: StructureResult = serde_json::from_value(s["result"].clone())?;
+        let curves = detectability::curves(&r.points, &r.labels);
+        write_figures(dir, &r, &curves)?;
+    }
+    Ok(())
 }
 
 pub fn run(o: &Options) -> Result<()> {
+    if let (Some(json), Some(dir)) = (&o.replot, &o.figures) {
+        return replot(json, dir);
+    }
     let file = if o.quick {
         "detectability-quick.toml"
     } else {
@@ -72,9 +94,9 @@ pub fn run(o: &Options) -> Result<()> {
     let mut failures = Vec::new();
     let mut all_curves = Vec::new();
     for r in &results {
-        let curves = detectability::curves(&r.points);
-        print!("{}", render(r, &curves, config.false_alarm_rate));
-        failures.extend(check(r, &curves, config.false_alarm_rate));
+        let curves = detectability::curves(&r.points, &r.labels);
+        print!("{}", render(r, &curves));
+        failures.extend(check(r, &curves, &config.false_alarm_rates));
         if let Some(dir) = &o.figures {
             write_figures(dir, r, &curves)?;
         }
@@ -108,65 +130,74 @@ fn interval(t: &Tally) -> String {
     format!("[{:.1}, {:.1}] %", 100.0 * lo, 100.0 * hi)
 }
 
-fn severity(v: Option<f64>) -> String {
-    v.map_or("beyond the sweep".into(), |s| format!("{:.3}", s))
+/// A severity as a percentage; "<= x" when the curve starts at or above the level.
+fn severity(v: Option<f64>, first: f64) -> String {
+    match v {
+        None => "beyond".into(),
+        Some(s) if s <= first => format!("<= {:.1} %", 100.0 * s),
+        Some(s) => format!("{:.1} %", 100.0 * s),
+    }
 }
 
 /// The structure's false alarms, operational cases and curves as text.
-fn render(r: &StructureResult, curves: &[Curve], p: f64) -> String {
+fn render(r: &StructureResult, curves: &[Curve]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "\n== {} ({}) ==", r.name, r.condition);
-    let estimated: Vec<String> = r
-        .estimated_rate
-        .iter()
-        .map(|e| e.map_or("-".into(), |v| format!("{:.3}", v)))
-        .collect();
     let _ = writeln!(
         s,
-        "false alarms on {} fresh healthy sets: paper's thresholds {} {}, calibrated to {p} {} {} \
-         (rate on each baseline's draws: {})",
-        r.healthy.trials,
-        percent(r.healthy.detected, r.healthy.trials),
-        interval(&r.healthy),
-        percent(r.healthy_calibrated.detected, r.healthy_calibrated.trials),
-        interval(&r.healthy_calibrated),
-        estimated.join(", ")
+        "false alarms on {} fresh healthy sets:",
+        r.healthy[0].trials
     );
+    for (k, (label, t)) in r.labels.iter().zip(&r.healthy).enumerate() {
+        let estimated: Vec<String> = r
+            .estimated_rate
+            .iter()
+            .map(|e| e[k].map_or("-".into(), |v| format!("{v:.3}")))
+            .collect();
+        let _ = writeln!(
+            s,
+            "  {label:<18} {} {}   (on each baseline's draws: {})",
+            percent(t.detected, t.trials),
+            interval(t),
+            estimated.join(", ")
+        );
+    }
     let _ = writeln!(s, "operational variability (healthy current data), alarms:");
     for pr in r
         .points
         .iter()
         .filter(|p| p.point.family == Family::Operational)
     {
-        let _ = writeln!(
-            s,
-            "  {:<28} paper {} calibrated {} of {}",
-            pr.point.place,
-            percent(pr.paper.detected, pr.paper.trials),
-            percent(pr.calibrated.detected, pr.calibrated.trials),
-            pr.paper.trials
-        );
+        let each: Vec<String> = r
+            .labels
+            .iter()
+            .zip(&pr.tallies)
+            .map(|(l, t)| format!("{l} {}", percent(t.detected, t.trials)))
+            .collect();
+        let _ = writeln!(s, "  {:<26} {}", pr.point.place, each.join(", "));
     }
     let _ = writeln!(
         s,
-        "{:<14} {:<12} {:<10} {:>10} {:>10}   POD by severity",
-        "fault", "place", "thresholds", "a90", "a90/95"
+        "{:<14} {:<13} {:<16} {:>10} {:>10} {:>6}   POD at each loss (%)",
+        "fault", "place", "thresholds", "a90", "a90/95", "right"
     );
     for c in curves {
         let pods: Vec<String> = c
             .severities
             .iter()
             .zip(&c.pod)
-            .map(|(sv, p)| format!("{sv}:{:.2}", p))
+            .map(|(sv, p)| format!("{}:{:.2}", 100.0 * sv, p))
             .collect();
+        let first = c.severities.first().copied().unwrap_or(0.0);
         let _ = writeln!(
             s,
-            "{:<14} {:<12} {:<10} {:>10} {:>10}   {}",
+            "{:<14} {:<13} {:<16} {:>10} {:>10} {:>6.2}   {}",
             family_name(c.family),
             c.place,
             c.thresholds,
-            severity(c.a90),
-            severity(c.a90_95),
+            severity(c.a90, first),
+            severity(c.a90_95, first),
+            c.right.last().copied().unwrap_or(0.0),
             pods.join(" ")
         );
     }
@@ -182,31 +213,33 @@ pub(crate) fn family_name(f: Family) -> &'static str {
     }
 }
 
-/// What the sweep asserts: detection at the largest severity at least that at the smallest,
-/// and reaching 90 % by the largest; the calibrated rate on fresh sets inside the 95 %
-/// interval of the rate asked for.
-fn check(r: &StructureResult, curves: &[Curve], p: f64) -> Vec<String> {
+/// What the sweep asserts: with every calibrated set of thresholds, detection rising with
+/// severity to 90 % at the largest, and the false-alarm rate on fresh healthy sets inside the
+/// 95 % interval of the rate asked for.
+fn check(r: &StructureResult, curves: &[Curve], rates: &[f64]) -> Vec<String> {
     let mut out = Vec::new();
-    for c in curves.iter().filter(|c| c.thresholds == "calibrated") {
+    for c in curves.iter().filter(|c| c.thresholds != "paper") {
         let (first, last) = (c.pod[0], c.pod[c.pod.len() - 1]);
         if last < first || last < 0.9 {
             out.push(format!(
-                "{}: {} at {}: detection does not rise to 90 % with severity ({:?})",
+                "{}: {} at {} ({}): detection does not rise to 90 % with severity ({:?})",
                 r.name,
                 family_name(c.family),
                 c.place,
+                c.thresholds,
                 c.pod
             ));
         }
     }
-    let t = &r.healthy_calibrated;
-    let [lo, hi] = clopper_pearson(t.detected, t.trials);
-    if !(lo <= p && p <= hi) {
-        out.push(format!(
-            "{}: calibrated false-alarm rate {}/{} on fresh healthy sets, 95 % interval [{lo:.3}, \
-             {hi:.3}], does not hold the {p} asked for",
-            r.name, t.detected, t.trials
-        ));
+    for (p, t) in rates.iter().zip(&r.healthy[1..]) {
+        let [lo, hi] = clopper_pearson(t.detected, t.trials);
+        if !(lo <= *p && *p <= hi) {
+            out.push(format!(
+                "{}: false-alarm rate calibrated to {p}: {}/{} on fresh healthy sets, 95 % \
+                 interval [{lo:.3}, {hi:.3}]",
+                r.name, t.detected, t.trials
+            ));
+        }
     }
     out
 }

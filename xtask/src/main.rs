@@ -63,7 +63,7 @@ enum Task {
     /// Regenerate fixtures/examples/ with fdi simulate.
     Examples,
     /// Run what CI runs: cargo fmt --check, clippy -D warnings, the test suite, a build of the
-    /// benchmarks.
+    /// benchmarks, the reduced detectability sweep.
     Ci,
 }
 
@@ -172,5 +172,6 @@ fn ci() -> Result<()> {
         "warnings",
     ])?;
     cargo(&["test", "--workspace"])?;
-    cargo(&["bench", "--workspace", "--no-run"])
+    cargo(&["bench", "--workspace", "--no-run"])?;
+    cargo(&["xtask", "detectability", "--quick"])
 }

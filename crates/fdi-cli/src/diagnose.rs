@@ -318,8 +318,9 @@ fn healthy_side(args: &DiagnoseArgs, reading: &ReadOptions, bar: &Bar) -> Result
         (Some(path), _) => {
             if args.analysis.given() {
                 bail!(
-                    "--order, --segments, --stats, --observer-order, --hankel and --config are \
-                     fixed by the baseline {}; build a new baseline to change them",
+                    "--order, --segments, --stats, --observer-order, --hankel, \
+                     --false-alarm-rate and --config are fixed by the baseline {}; build a new \
+                     baseline to change them",
                     path.display()
                 );
             }
@@ -333,8 +334,16 @@ fn healthy_side(args: &DiagnoseArgs, reading: &ReadOptions, bar: &Bar) -> Result
             })
         }
         (None, Some(dir)) => {
-            let pipeline =
-                fdi_pipeline::Pipeline::new(args.analysis.apply(PipelineConfig::default())?)?;
+            let mut config = args.analysis.apply(PipelineConfig::default())?;
+            // The current set's size is known: calibrate for it, unless the settings say.
+            if config.calibration.current_tests.is_none() {
+                let current = fdi_data::DataDirectory::open(&args.current, reading.clone())
+                    .map(|d| d.files().len())
+                    .unwrap_or(0);
+                let realizations = current * config.preparation.segments;
+                config.calibration.current_tests = (realizations > 0).then_some(realizations);
+            }
+            let pipeline = fdi_pipeline::Pipeline::new(config)?;
             let healthy = open(dir, reading)?;
             let files = healthy.len();
             Ok(HealthySide {

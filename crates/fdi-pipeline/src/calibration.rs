@@ -15,6 +15,7 @@
 //! The pseudo-healthy set is never smaller than half the realizations: the estimate then errs
 //! towards more alarms, since a smaller baseline scatters more.
 
+use faer::Mat;
 use fdi_expert::{Coefficients, Evidence, Rules, Thresholds};
 use fdi_outlier::Observation;
 use rand::{RngExt, SeedableRng};
@@ -46,6 +47,9 @@ pub struct CalibrationSettings {
     /// Calibrate the failure test's thresholds so that a healthy current set alarms with this
     /// probability (`None`: keep the configured thresholds, and only estimate their rate).
     pub false_alarm_rate: Option<f64>,
+    /// The size of current set the thresholds are calibrated for (default: the largest the
+    /// healthy realizations support, half of them). Draws are made for this size too.
+    pub current_tests: Option<usize>,
     /// Resampled pseudo-current sets per size (more are drawn to calibrate a small rate).
     pub resamples: usize,
     /// Seed of the resampling.
@@ -56,6 +60,7 @@ impl Default for CalibrationSettings {
     fn default() -> Self {
         Self {
             false_alarm_rate: None,
+            current_tests: None,
             resamples: 100,
             seed: 0,
         }
@@ -75,6 +80,12 @@ impl CalibrationSettings {
                     found: p,
                     why: "a false-alarm rate lies in (0, 0.5]",
                 },
+            });
+        }
+        if self.current_tests == Some(0) {
+            return Err(PipelineError::Setting {
+                key: "current_tests",
+                problem: SettingProblem::AtLeast { min: 1, found: 0 },
             });
         }
         if self.resamples < 20 {
@@ -228,13 +239,23 @@ pub(crate) fn binomial(n: usize, k: usize) -> f64 {
     (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
 }
 
-/// The sizes of pseudo-current set that `n` realizations support: at most half of them, and
-/// at least 3 left to fit the statistics.
-pub(crate) fn sizes_for(n: usize) -> Vec<usize> {
-    CURRENT_SIZES
-        .into_iter()
-        .filter(|&k| 2 * k <= n && n - k >= 3)
-        .collect()
+/// The sizes of pseudo-current set that `n` realizations support, with `extra` among them:
+/// at most half of them, and at least 3 left to fit the statistics.
+pub(crate) fn sizes_for(n: usize, extra: Option<usize>) -> Vec<usize> {
+    let mut sizes: Vec<usize> = CURRENT_SIZES.into_iter().chain(extra).collect();
+    sizes.sort_unstable();
+    sizes.dedup();
+    sizes.retain(|&k| k > 0 && 2 * k <= n && n - k >= 3);
+    sizes
+}
+
+/// The size the thresholds are calibrated at: the one asked for when it is supported, else the
+/// largest supported.
+pub(crate) fn calibration_size(sizes: &[usize], asked: Option<usize>) -> Option<usize> {
+    match asked {
+        Some(k) if sizes.contains(&k) => Some(k),
+        _ => sizes.last().copied(),
+    }
 }
 
 /// The pseudo-current sets of size `k` of `n` realizations: all of them (in lexicographic
@@ -282,6 +303,35 @@ pub(crate) struct HealthySet<'a> {
     pub(crate) spectra: &'a [Spectrum],
     /// The statistics settings.
     pub(crate) statistics: &'a fdi_outlier::StatsParams,
+    /// Every realization's input autocorrelation, and what turns two sets of them into each
+    /// compared mode's excitation, as a diagnosis does.
+    pub(crate) autocorrelations: &'a [Mat<f64>],
+    pub(crate) excitation: Excitation<'a>,
+}
+
+/// The compared reference modes, their frequencies (Hz) and the interval of the Markov
+/// parameters.
+pub(crate) struct Excitation<'a> {
+    pub(crate) modes: Vec<&'a fdi_era::Mode>,
+    pub(crate) frequencies_hz: &'a [f64],
+    pub(crate) step: f64,
+}
+
+impl Excitation<'_> {
+    /// The input spectra of the realizations `set` at every compared mode.
+    fn psd(&self, autocorrelations: &[&Mat<f64>]) -> Vec<Vec<f64>> {
+        let Some(first) = autocorrelations.first() else {
+            return Vec::new();
+        };
+        let n = autocorrelations.len() as f64;
+        let mean = Mat::from_fn(first.nrows(), first.ncols(), |i, j| {
+            autocorrelations.iter().map(|a| a[(i, j)]).sum::<f64>() / n
+        });
+        self.frequencies_hz
+            .iter()
+            .map(|f| crate::evidence::input_psd(&mean, self.step, *f))
+            .collect()
+    }
 }
 
 impl HealthySet<'_> {
@@ -302,22 +352,24 @@ impl HealthySet<'_> {
         if obs_c.is_empty() || obs_h.len() < 3 {
             return None;
         }
-        let stats = fdi_outlier::Baseline::fit(&obs_h, self.statistics).ok()?;
-        let modes = stats.shape.3;
-        let comparison = stats
-            .compare_with_excitation(&obs_c, &vec![Some(1.0); modes])
-            .ok()?;
         let (mut spec_c, mut spec_h) = (Vec::new(), Vec::new());
+        let (mut auto_c, mut auto_h) = (Vec::new(), Vec::new());
         for k in 0..n {
-            if in_current(&k) {
-                &mut spec_c
+            let (spec, auto) = if in_current(&k) {
+                (&mut spec_c, &mut auto_c)
             } else {
-                &mut spec_h
-            }
-            .push(&self.spectra[k]);
+                (&mut spec_h, &mut auto_h)
+            };
+            spec.push(&self.spectra[k]);
+            auto.push(&self.autocorrelations[k]);
         }
         let center = mean_spectrum(&spec_h)?;
         let gains = GainScatter::fit(&spec_h, &center).compare(&center, &spec_c);
+        let x = &self.excitation;
+        let excitation =
+            crate::evidence::mode_excitation(&x.modes, &x.psd(&auto_h), &x.psd(&auto_c), &gains);
+        let stats = fdi_outlier::Baseline::fit(&obs_h, self.statistics).ok()?;
+        let comparison = stats.compare_with_excitation(&obs_c, &excitation).ok()?;
         let evidence = Evidence {
             output_deviations: gains.output_deviations,
             input_deviations: gains.input_deviations,
@@ -332,8 +384,8 @@ impl HealthySet<'_> {
     /// small rate is to be calibrated).
     pub(crate) fn samples(&self, settings: &CalibrationSettings) -> Vec<NullSample> {
         let n = self.spectra.len();
-        let sizes = sizes_for(n);
-        let last = sizes.last().copied();
+        let sizes = sizes_for(n, settings.current_tests);
+        let last = calibration_size(&sizes, settings.current_tests);
         sizes
             .into_iter()
             .map(|k| {
@@ -363,23 +415,32 @@ impl crate::Pipeline {
     /// thresholds.
     pub(crate) fn calibration(
         &self,
-        markovs: &[&fdi_era::MarkovParameters],
+        reduced: &[crate::reduce::Reduced],
         observations: &[Observation],
         observed: &[usize],
         band: &crate::gains::Band,
+        excitation: Excitation<'_>,
     ) -> crate::false_alarm::Calibration {
         let settings = &self.config.calibration;
-        let spectra = band.transform_all(markovs);
+        let markovs: Vec<&fdi_era::MarkovParameters> = reduced.iter().map(|r| &r.markov).collect();
+        let autocorrelations: Vec<Mat<f64>> = reduced
+            .iter()
+            .map(|r| r.input_autocorrelation.clone())
+            .collect();
+        let spectra = band.transform_all(&markovs);
         let set = HealthySet {
             observations,
             observed,
             spectra: &spectra,
             statistics: &self.config.statistics,
+            autocorrelations: &autocorrelations,
+            excitation,
         };
         let samples = set.samples(settings);
         let (calibrated, not_calibrated) = match settings.false_alarm_rate {
             Some(p) => match crate::false_alarm::calibrate(
                 &samples,
+                settings.current_tests,
                 self.config.rules,
                 &self.config.thresholds,
                 p,

@@ -5,7 +5,7 @@ use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::calibration::{NullDraw, NullSample, binomial, sizes_for, subsets};
+use crate::calibration::{NullDraw, NullSample, binomial, calibration_size, sizes_for, subsets};
 use crate::false_alarm::{Calibration, ThresholdSource, calibrate, wilson};
 
 fn draw(v: [f64; 7]) -> NullDraw {
@@ -45,12 +45,25 @@ fn binomial_coefficients_are_the_closed_form() {
 
 #[test]
 fn sizes_leave_at_least_half_and_three_to_fit() {
-    assert!(sizes_for(3).is_empty());
-    assert_eq!(sizes_for(4), vec![1]);
-    assert_eq!(sizes_for(5), vec![1]);
-    assert_eq!(sizes_for(6), vec![1, 3]);
-    assert_eq!(sizes_for(20), vec![1, 3, 10]);
-    assert_eq!(sizes_for(100), vec![1, 3, 10, 30]);
+    assert!(sizes_for(3, None).is_empty());
+    assert_eq!(sizes_for(4, None), vec![1]);
+    assert_eq!(sizes_for(5, None), vec![1]);
+    assert_eq!(sizes_for(6, None), vec![1, 3]);
+    assert_eq!(sizes_for(20, None), vec![1, 3, 10]);
+    assert_eq!(sizes_for(100, None), vec![1, 3, 10, 30]);
+    // A size asked for joins the grid when the realizations support it.
+    assert_eq!(sizes_for(20, Some(5)), vec![1, 3, 5, 10]);
+    assert_eq!(sizes_for(20, Some(3)), vec![1, 3, 10]);
+    assert_eq!(sizes_for(20, Some(11)), vec![1, 3, 10]);
+    assert_eq!(sizes_for(20, Some(0)), vec![1, 3, 10]);
+}
+
+#[test]
+fn the_calibration_size_is_the_one_asked_for_when_supported() {
+    assert_eq!(calibration_size(&[1, 3, 5, 10], Some(5)), Some(5));
+    assert_eq!(calibration_size(&[1, 3, 10], Some(5)), Some(10));
+    assert_eq!(calibration_size(&[1, 3, 10], None), Some(10));
+    assert_eq!(calibration_size(&[], Some(5)), None);
 }
 
 #[test]
@@ -119,6 +132,7 @@ fn independent_statistics_share_the_rate_and_fresh_draws_keep_it() {
     let s = sample(4000, 1, three);
     let c = calibrate(
         std::slice::from_ref(&s),
+        None,
         Rules::Improved,
         &Thresholds::default(),
         p,
@@ -156,6 +170,7 @@ fn identical_statistics_each_get_the_plain_quantile() {
     });
     let c = calibrate(
         std::slice::from_ref(&s),
+        None,
         Rules::Improved,
         &Thresholds::default(),
         0.05,
@@ -172,12 +187,12 @@ fn a_rate_the_draws_cannot_support_is_refused() {
         distinct: 10.0,
         ..sample(10, 4, |rng| [exponential(rng); 3])
     };
-    let why = calibrate(&[s], Rules::Improved, &Thresholds::default(), 0.05).unwrap_err();
+    let why = calibrate(&[s], None, Rules::Improved, &Thresholds::default(), 0.05).unwrap_err();
     assert!(
         why.contains("10 distinct sets") && why.contains("200"),
         "{why}"
     );
-    assert!(calibrate(&[], Rules::Improved, &Thresholds::default(), 0.05).is_err());
+    assert!(calibrate(&[], None, Rules::Improved, &Thresholds::default(), 0.05).is_err());
     // 200 distinct sets support 0.05 but not 0.01.
     let s = NullSample {
         distinct: 300.0,
@@ -186,13 +201,14 @@ fn a_rate_the_draws_cannot_support_is_refused() {
     assert!(
         calibrate(
             std::slice::from_ref(&s),
+            None,
             Rules::Improved,
             &Thresholds::default(),
             0.05
         )
         .is_ok()
     );
-    assert!(calibrate(&[s], Rules::Improved, &Thresholds::default(), 0.01).is_err());
+    assert!(calibrate(&[s], None, Rules::Improved, &Thresholds::default(), 0.01).is_err());
 }
 
 #[test]
@@ -259,7 +275,14 @@ fn the_estimate_reads_the_largest_sample_not_above_the_current_size() {
 fn calibrated_thresholds_apply_only_to_the_settings_they_came_from() {
     let s = sample(1000, 8, |rng| [exponential(rng); 3]);
     let configured = Thresholds::default();
-    let cal = calibrate(std::slice::from_ref(&s), Rules::Improved, &configured, 0.05).unwrap();
+    let cal = calibrate(
+        std::slice::from_ref(&s),
+        None,
+        Rules::Improved,
+        &configured,
+        0.05,
+    )
+    .unwrap();
     let c = Calibration {
         calibrated: Some(cal.clone()),
         ..calibration_with(vec![s])

@@ -133,6 +133,18 @@ impl Calibration {
         }
     }
 
+    /// Thresholds calibrated from these draws to rate `p` for current sets of `current`
+    /// realizations (what the baseline did for the rate asked for, for another rate).
+    pub fn calibrate_to(
+        &self,
+        rules: Rules,
+        configured: &Thresholds,
+        p: f64,
+        current: Option<usize>,
+    ) -> Result<Calibrated, String> {
+        calibrate(&self.samples, current, rules, configured, p)
+    }
+
     /// The rate of `t` under `rules` for a current set of `current` realizations, held to
     /// `level`.
     pub fn false_alarm(
@@ -194,18 +206,22 @@ pub(crate) fn failure_statistics(rules: Rules) -> Vec<Statistic> {
     }
 }
 
-/// Calibrates the failure test of `rules` to rate `p` on the largest sample. Every statistic
+/// Calibrates the failure test of `rules` to rate `p` on the sample of `current` realizations
+/// (the largest sample when that size has none). Every statistic
 /// the test reads gets the limit that its own J largest draws exceed, with one J for all, the
 /// largest at which the draws exceeding any limit are at most a fraction `p`: the statistics
 /// share the rate in proportion to how often they alarm together. Each limit lies halfway
 /// between the J-th and (J+1)-th largest value. `Err(why)` when the draws cannot support `p`.
 pub(crate) fn calibrate(
     samples: &[NullSample],
+    current: Option<usize>,
     rules: Rules,
     configured: &Thresholds,
     p: f64,
 ) -> Result<Calibrated, String> {
-    let Some(sample) = samples.last() else {
+    let sizes: Vec<usize> = samples.iter().map(|s| s.current).collect();
+    let size = crate::calibration::calibration_size(&sizes, current);
+    let Some(sample) = samples.iter().find(|s| Some(s.current) == size) else {
         return Err("fewer than 4 healthy realizations: none can be set aside".into());
     };
     let (n, draws) = (sample.current + sample.healthy, sample.draws.len());

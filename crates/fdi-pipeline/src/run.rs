@@ -171,12 +171,17 @@ impl Pipeline {
         let (statistics, conditions) = self.healthy_statistics(observed.observed, progress)?;
         let inputs_seen = self.healthy_inputs(&reduced, step, &aligner)?;
         progress.start("false-alarm rate: resampled healthy sets", 1);
-        let markovs: Vec<&MarkovParameters> = reduced.iter().map(|r| &r.markov).collect();
+        let excitation = crate::calibration::Excitation {
+            modes: self.slot_modes(&aligner),
+            frequencies_hz: &inputs_seen.reference_frequencies_hz,
+            step,
+        };
         let calibration = self.calibration(
-            &markovs,
+            &reduced,
             &observations,
             &observed.indices,
             &inputs_seen.gains.band,
+            excitation,
         );
         progress.advance();
         progress.finish();
@@ -288,18 +293,11 @@ impl Pipeline {
         warnings.extend(unaligned);
         warnings.extend(current_warnings(&reduced, current, &conditions));
         let evidence = capped_evidence(baseline.inputs, &gains, comparison.notes.clone());
-        let rules = self.config.rules;
-        let (thresholds, source) = baseline
-            .calibration
-            .thresholds_for(&self.config.thresholds, rules);
-        let diagnosis = rules.diagnose(&comparison.coefficients, &evidence, &thresholds)?;
-        let false_alarm = baseline.calibration.false_alarm(
-            rules,
-            &thresholds,
-            source,
-            reduced.len(),
-            self.config.calibration.level(),
-        );
+        let (thresholds, false_alarm) = self.thresholds_in_use(baseline, reduced.len());
+        let diagnosis =
+            self.config
+                .rules
+                .diagnose(&comparison.coefficients, &evidence, &thresholds)?;
         warnings.extend(false_alarm.warning(baseline.tests));
         let report = Report {
             diagnosis,
@@ -327,6 +325,27 @@ impl Pipeline {
             Some(field) => Err(PipelineError::NonFinite { field }),
             None => Ok(report),
         }
+    }
+
+    /// The thresholds a diagnosis of `current` realizations applies (the baseline's calibrated
+    /// ones unless others are configured) and the false-alarm rate they imply.
+    fn thresholds_in_use(
+        &self,
+        baseline: &Baseline,
+        current: usize,
+    ) -> (fdi_expert::Thresholds, crate::FalseAlarm) {
+        let rules = self.config.rules;
+        let (thresholds, source) = baseline
+            .calibration
+            .thresholds_for(&self.config.thresholds, rules);
+        let false_alarm = baseline.calibration.false_alarm(
+            rules,
+            &thresholds,
+            source,
+            current,
+            self.config.calibration.level(),
+        );
+        (thresholds, false_alarm)
     }
 
     /// The current tests reduced with the baseline's sizes, each checked against the
@@ -368,14 +387,22 @@ impl Pipeline {
             .iter()
             .map(|f| input_psd(&now, baseline.reference.dt, *f))
             .collect();
-        let slot_modes: Vec<&Mode> = self
-            .config
+        mode_excitation(
+            &self.slot_modes(aligner),
+            &baseline.input_psd,
+            &current_psd,
+            gains,
+        )
+    }
+
+    /// The reference modes compared (the frequency slots), in slot order.
+    fn slot_modes<'a>(&self, aligner: &'a Aligner) -> Vec<&'a Mode> {
+        self.config
             .matching
             .slots(aligner.reference_modes())
             .into_iter()
             .map(|i| &aligner.reference_modes()[i])
-            .collect();
-        mode_excitation(&slot_modes, &baseline.input_psd, &current_psd, gains)
+            .collect()
     }
 }
 

@@ -2,6 +2,7 @@
 //! curves.
 
 use fdi_pipeline::detectability::{Curve, Family, PointResult, StructureResult};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::{ReportError, Result};
@@ -44,72 +45,47 @@ pub fn pod_figure(structure: &str, curves: &[Curve]) -> Result<String> {
         let panels = root.split_evenly((1, FAMILIES.len()));
         for (area, (family, axis)) in panels.iter().zip(FAMILIES) {
             let mine: Vec<&Curve> = curves.iter().filter(|c| c.family == family).collect();
-            let top = mine
-                .iter()
-                .flat_map(|c| c.severities.iter())
-                .fold(0.0f64, |a, s| a.max(*s))
-                .max(0.01);
+            let severities = mine.iter().flat_map(|c| c.severities.iter().copied());
+            let (low, top) = severities
+                .filter(|s| *s > 0.0)
+                .fold((f64::INFINITY, 0.0f64), |(l, h), s| (l.min(s), h.max(s)));
+            let (low, top) = if top > 0.0 {
+                (100.0 * low / 1.5, 150.0 * top)
+            } else {
+                (0.1, 100.0)
+            };
             let mut chart = ChartBuilder::on(area)
                 .caption(format!("{structure}: {axis}"), ("sans-serif", TITLE))
                 .margin(12)
                 .x_label_area_size(44)
                 .y_label_area_size(56)
-                .build_cartesian_2d(0.0..100.0 * top, 0.0..1.02)
+                .build_cartesian_2d((low..top).log_scale(), 0.0..1.02)
                 .map_err(&e)?;
             chart
                 .configure_mesh()
                 .x_desc(axis)
                 .y_desc("probability of detection")
+                .x_label_formatter(&|v| format!("{v} %"))
                 .label_style(("sans-serif", LABEL))
                 .axis_desc_style(("sans-serif", LABEL))
                 .draw()
                 .map_err(&e)?;
             chart
-                .draw_series(LineSeries::new(
-                    [(0.0, 0.9), (100.0 * top, 0.9)],
-                    BLACK.mix(0.4),
-                ))
+                .draw_series(LineSeries::new([(low, 0.9), (top, 0.9)], BLACK.mix(0.4)))
                 .map_err(&e)?
                 .label("90 %")
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.mix(0.4)));
-            let places: Vec<&str> =
-                mine.iter()
-                    .map(|c| c.place.as_str())
-                    .fold(Vec::new(), |mut v, p| {
-                        if !v.contains(&p) {
-                            v.push(p);
-                        }
-                        v
-                    });
+            let mut places: Vec<&str> = Vec::new();
+            for c in &mine {
+                if !places.contains(&c.place.as_str()) {
+                    places.push(&c.place);
+                }
+            }
+            let solid = labels_second(&mine);
             for (k, place) in places.iter().enumerate() {
                 let colour = COLOURS[k % COLOURS.len()];
                 for c in mine.iter().filter(|c| c.place == *place) {
-                    let points: Vec<(f64, f64)> = c
-                        .severities
-                        .iter()
-                        .zip(&c.pod)
-                        .map(|(s, p)| (100.0 * s, *p))
-                        .collect();
-                    if c.thresholds == "calibrated" {
-                        chart
-                            .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))
-                            .map_err(&e)?
-                            .label(format!("{place} (calibrated)"))
-                            .legend(move |(x, y)| {
-                                PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
-                            });
-                        chart
-                            .draw_series(points.iter().map(|p| Circle::new(*p, 3, colour.filled())))
-                            .map_err(&e)?;
-                    } else {
-                        chart
-                            .draw_series(LineSeries::new(points, colour.mix(0.35)))
-                            .map_err(&e)?
-                            .label(format!("{place} (paper's)"))
-                            .legend(move |(x, y)| {
-                                PathElement::new([(x, y), (x + 16, y)], colour.mix(0.35))
-                            });
-                    }
+                    draw_pod(&mut chart, c, colour, c.thresholds == solid).map_err(&e)?;
                 }
             }
             chart
@@ -124,6 +100,49 @@ pub fn pod_figure(structure: &str, curves: &[Curve]) -> Result<String> {
         root.present().map_err(&e)?;
     }
     Ok(svg)
+}
+
+/// A POD chart's coordinates: severity (%) on a log axis, probability up.
+type Linear = Cartesian2d<LogCoord<f64>, RangedCoordf64>;
+
+/// One POD curve: solid with points for the first calibrated thresholds, faint for the
+/// paper's, and none for the others (they are in the JSON and the text).
+fn draw_pod<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Linear>,
+    c: &Curve,
+    colour: RGBColor,
+    solid: bool,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let points: Vec<(f64, f64)> = c
+        .severities
+        .iter()
+        .zip(&c.pod)
+        .map(|(s, p)| (100.0 * s, *p))
+        .collect();
+    let place = c.place.clone();
+    if solid {
+        let label = format!("{place} ({})", c.thresholds);
+        chart
+            .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2)));
+        chart.draw_series(points.iter().map(|p| Circle::new(*p, 3, colour.filled())))?;
+    } else if c.thresholds == "paper" {
+        chart
+            .draw_series(LineSeries::new(points, colour.mix(0.35)))?
+            .label(format!("{place} (paper's)"))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], colour.mix(0.35)));
+    }
+    Ok(())
+}
+
+/// The first calibrated set of thresholds among the curves (drawn solid; the paper's faint).
+fn labels_second(curves: &[&Curve]) -> String {
+    curves
+        .iter()
+        .map(|c| c.thresholds.clone())
+        .find(|t| t != "paper")
+        .unwrap_or_default()
 }
 
 /// The (false-alarm rate, detection rate) pairs as every limit is scaled by one factor: the
@@ -145,10 +164,11 @@ pub fn roc_points(healthy: &[f64], faulty: &[f64]) -> Vec<(f64, f64)> {
 fn roc_case(points: &[PointResult], family: Family) -> Option<&PointResult> {
     points
         .iter()
-        .filter(|p| p.point.family == family && p.paper.trials > 0)
+        .filter(|p| p.point.family == family && p.tallies[0].trials > 0)
         .min_by(|a, b| {
-            let gap =
-                |p: &PointResult| (p.paper.detected as f64 / p.paper.trials as f64 - 0.5).abs();
+            let gap = |p: &PointResult| {
+                (p.tallies[0].detected as f64 / p.tallies[0].trials as f64 - 0.5).abs()
+            };
             gap(a).total_cmp(&gap(b))
         })
 }
@@ -185,7 +205,7 @@ pub fn roc_figure(structure: &str, r: &StructureResult) -> Result<String> {
                 continue;
             };
             let colour = COLOURS[k];
-            let curve = roc_points(&r.healthy.scores, &case.paper.scores);
+            let curve = roc_points(&r.healthy[0].scores, &case.tallies[0].scores);
             chart
                 .draw_series(LineSeries::new(curve, colour.stroke_width(2)))
                 .map_err(&e)?
@@ -198,14 +218,13 @@ pub fn roc_figure(structure: &str, r: &StructureResult) -> Result<String> {
                     PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
                 });
             let rate = |x: usize, n: usize| x as f64 / n.max(1) as f64;
-            let paper = (
-                rate(r.healthy.detected, r.healthy.trials),
-                rate(case.paper.detected, case.paper.trials),
-            );
-            let calibrated = (
-                rate(r.healthy_calibrated.detected, r.healthy_calibrated.trials),
-                rate(case.calibrated.detected, case.calibrated.trials),
-            );
+            let point = |k: usize| {
+                (
+                    rate(r.healthy[k].detected, r.healthy[k].trials),
+                    rate(case.tallies[k].detected, case.tallies[k].trials),
+                )
+            };
+            let (paper, calibrated) = (point(0), point(1.min(r.healthy.len() - 1)));
             chart
                 .draw_series([Circle::new(paper, 5, colour.filled())])
                 .map_err(&e)?;

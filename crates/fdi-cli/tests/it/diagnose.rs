@@ -241,3 +241,74 @@ fn one_long_test_can_be_segmented_and_few_tests_augmented() {
     );
     assert_eq!(read_json(&aug)["baseline"]["tests"], 20);
 }
+
+/// Three healthy tests cannot be resampled: the terminal, the JSON and the HTML report each say
+/// that the false-alarm rate is unknown; twenty give a rate, and calibrating to 5 % is applied
+/// and shown beside the paper's values.
+#[test]
+fn every_report_states_the_false_alarm_rate_of_its_thresholds() {
+    let dir = tempfile::tempdir().unwrap();
+    let (few, many, current) = (
+        dir.path().join("few"),
+        dir.path().join("many"),
+        dir.path().join("c"),
+    );
+    simulate_five_dof(&few, 3, &[]);
+    simulate_records(FIVE_DOF, &many, 20, 1, "40", &[]);
+    simulate_records(FIVE_DOF, &current, 5, 2, "40", &[]);
+    let html = dir.path().join("r.html");
+    let json = dir.path().join("r.json");
+    let run = |healthy: &std::path::Path, extra: &[&str]| {
+        let args = [
+            &[
+                "diagnose",
+                "--healthy",
+                arg(healthy),
+                "--current",
+                arg(&current),
+                "--json",
+                arg(&json),
+                "--report",
+                arg(&html),
+                "--quiet",
+            ],
+            extra,
+        ]
+        .concat();
+        let text = succeeded(fdi(&args, None));
+        (text, read_json(&json), fs::read_to_string(&html).unwrap())
+    };
+    let (text, v, page) = run(&few, &[]);
+    let unknown = "3 healthy realizations are too few to estimate it";
+    assert!(text.contains(unknown), "{text}");
+    assert!(text.contains("false-alarm rate unknown"), "{text}");
+    assert_eq!(v["false_alarm"]["too_high"], true);
+    assert!(v["false_alarm"]["rate"].is_null());
+    assert!(
+        v["warnings"].to_string().contains(unknown),
+        "{}",
+        v["warnings"]
+    );
+    assert!(page.contains(unknown) && page.contains("false-alarm rate unknown"));
+    // Twenty healthy tests, calibrated to 5 % for these 5 current tests.
+    let (text, v, page) = run(&many, &["--false-alarm-rate", "0.05"]);
+    assert_eq!(v["false_alarm"]["thresholds"], "calibrated");
+    assert_eq!(v["false_alarm"]["too_high"], false);
+    assert_eq!(v["false_alarm"]["pseudo_current"], 5);
+    let limits = &v["false_alarm"]["calibration"]["thresholds"];
+    assert_eq!(limits["f_chg"]["paper"], 10.0);
+    let f_chg = limits["f_chg"]["calibrated"].as_f64().unwrap();
+    assert_eq!(
+        v["settings"]["pipeline"]["thresholds"]["f_chg"].as_f64(),
+        Some(f_chg)
+    );
+    assert!(
+        text.contains("thresholds calibrated to a false-alarm rate of 5.0 %"),
+        "{text}"
+    );
+    assert!(
+        page.contains("(paper 10)"),
+        "the HTML report shows the paper's limits"
+    );
+    assert!(!text.contains("warning: these thresholds alarm"), "{text}");
+}

@@ -8,21 +8,19 @@
 //! second set of thresholds re-reads the same coefficients and evidence, so the two operating
 //! points compare the same data.
 
+mod run;
 mod stats;
 
 use std::path::{Path, PathBuf};
 
-use fdi_expert::{Class, Rules, Thresholds};
-use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator, StructuralChange};
-use rayon::prelude::*;
+use fdi_structure::{Excitation, Fault, Model, SimulationParams, StructuralChange};
 use serde::{Deserialize, Serialize};
 
+pub use run::{StructureResult, run_structure};
 pub use stats::{clopper_pearson, clopper_pearson_lower, clopper_pearson_upper, crossing};
 
-use crate::calibration::NullDraw;
 use crate::error::{PipelineError, Result, SettingProblem};
 use crate::robustness::{RobustnessConfig, StructureSettings, Truth};
-use crate::{Pipeline, PipelineConfig, Progress, SimulatedSource};
 
 /// The sweep's settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -46,8 +44,9 @@ pub struct DetectabilityConfig {
     pub repeats: usize,
     /// Healthy current sets per structure, for the false-alarm rate.
     pub healthy_sets: usize,
-    /// The false-alarm rate the thresholds are calibrated to.
-    pub false_alarm_rate: f64,
+    /// The false-alarm rates the thresholds are calibrated to (each baseline draws enough
+    /// healthy sets for the smallest).
+    pub false_alarm_rates: Vec<f64>,
     /// Stiffness losses swept (fractions: 0.05 is a 5 % loss), ascending.
     pub losses: Vec<f64>,
     /// Sensor and actuator gains swept, descending (0 is a dead channel).
@@ -101,19 +100,40 @@ impl DetectabilityConfig {
                 },
             );
         }
-        CalibrationCheck(self.false_alarm_rate).check()
-    }
-}
-
-struct CalibrationCheck(f64);
-
-impl CalibrationCheck {
-    fn check(&self) -> Result<()> {
-        crate::CalibrationSettings {
-            false_alarm_rate: Some(self.0),
-            ..Default::default()
+        if self.false_alarm_rates.is_empty() {
+            return setting(
+                "false_alarm_rates",
+                SettingProblem::AtLeast { min: 1, found: 0 },
+            );
         }
-        .check()
+        for &p in &self.false_alarm_rates {
+            crate::CalibrationSettings {
+                false_alarm_rate: Some(p),
+                ..Default::default()
+            }
+            .check()?;
+        }
+        Ok(())
+    }
+
+    /// The smallest rate, which the baselines draw enough healthy sets for.
+    fn smallest_rate(&self) -> f64 {
+        self.false_alarm_rates
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The names of the threshold sets every point is judged with: the paper's, then each
+    /// calibrated rate.
+    pub fn threshold_labels(&self) -> Vec<String> {
+        std::iter::once("paper".to_string())
+            .chain(
+                self.false_alarm_rates
+                    .iter()
+                    .map(|p| format!("calibrated {p}")),
+            )
+            .collect()
     }
 }
 
@@ -166,10 +186,8 @@ pub struct PointResult {
     pub structure: String,
     /// The point.
     pub point: Point,
-    /// With the paper's thresholds.
-    pub paper: Tally,
-    /// With the calibrated thresholds.
-    pub calibrated: Tally,
+    /// Under each set of thresholds ([`DetectabilityConfig::threshold_labels`]).
+    pub tallies: Vec<Tally>,
 }
 
 /// A severity-swept fault's curve: where it reaches 90 % detection.
@@ -181,7 +199,7 @@ pub struct Curve {
     pub family: Family,
     /// See [`Point::place`].
     pub place: String,
-    /// Which thresholds: "paper" or "calibrated".
+    /// Which thresholds ([`DetectabilityConfig::threshold_labels`]).
     pub thresholds: String,
     /// Severities, ascending.
     pub severities: Vec<f64>,
@@ -197,8 +215,9 @@ pub struct Curve {
     pub a90_95: Option<f64>,
 }
 
-/// Builds the curves of a structure's severity sweeps from its point results.
-pub fn curves(results: &[PointResult]) -> Vec<Curve> {
+/// Builds the curves of a structure's severity sweeps from its point results, one per place
+/// and set of thresholds (named by `labels`).
+pub fn curves(results: &[PointResult], labels: &[String]) -> Vec<Curve> {
     let mut out = Vec::new();
     let mut keys: Vec<(String, Family, String)> = Vec::new();
     for r in results
@@ -217,15 +236,8 @@ pub fn curves(results: &[PointResult]) -> Vec<Curve> {
                 r.structure == structure && r.point.family == family && r.point.place == place
             })
             .collect();
-        for which in ["paper", "calibrated"] {
-            let tally = |r: &PointResult| {
-                if which == "paper" {
-                    r.paper.clone()
-                } else {
-                    r.calibrated.clone()
-                }
-            };
-            let tallies: Vec<Tally> = points.iter().map(|r| tally(r)).collect();
+        for (which, label) in labels.iter().enumerate() {
+            let tallies: Vec<&Tally> = points.iter().map(|r| &r.tallies[which]).collect();
             let share = |x: usize, n: usize| x as f64 / n.max(1) as f64;
             let severities: Vec<f64> = points.iter().map(|r| r.point.severity).collect();
             let pod: Vec<f64> = tallies
@@ -240,7 +252,7 @@ pub fn curves(results: &[PointResult]) -> Vec<Curve> {
                 structure: structure.clone(),
                 family,
                 place: place.clone(),
-                thresholds: which.to_string(),
+                thresholds: label.clone(),
                 a90: crossing(&severities, &pod, 0.9),
                 a90_95: crossing(&severities, &lower, 0.9),
                 interval: tallies
@@ -293,7 +305,8 @@ pub fn points(config: &DetectabilityConfig, s: &StructureSettings, model: &Model
                     if sensor { "sensor" } else { "actuator" },
                     index + 1
                 ),
-                severity: 1.0 - gain,
+                // Rounded so that 1 - 0.99 reads 0.01.
+                severity: ((1.0 - gain) * 1e9).round() / 1e9,
                 truth: if sensor {
                     Truth::Sensor(index)
                 } else {
@@ -313,9 +326,9 @@ pub fn points(config: &DetectabilityConfig, s: &StructureSettings, model: &Model
     out
 }
 
-/// The operational changes: healthy current sets recorded otherwise than the baseline.
-pub const OPERATIONAL: [&str; 5] = [
-    "same as the baseline",
+/// The operational changes: healthy current sets recorded otherwise than the baseline (the
+/// healthy sets recorded as the baseline are counted apart).
+pub const OPERATIONAL: [&str; 4] = [
     "another excitation band",
     "3x the output noise",
     "half the record length",
@@ -345,7 +358,7 @@ fn rescaled(change: &StructuralChange, scale: f64) -> StructuralChange {
 }
 
 /// The faults and simulation of a point's current sets.
-fn current_case(
+pub(crate) fn current_case(
     point: &Point,
     s: &StructureSettings,
     params: &SimulationParams,
@@ -381,11 +394,14 @@ fn current_case(
             )]
         }
         Family::Operational => {
-            match OPERATIONAL.iter().position(|o| *o == point.place) {
-                Some(1) => params.excitation = other_band(&params.excitation, band_top, params.dt),
-                Some(2) => params.noise_level *= 3.0,
-                Some(3) => params.samples /= 2,
-                Some(4) => tests = tests.min(3),
+            let [band, noise, short, few] = OPERATIONAL;
+            match point.place.as_str() {
+                p if p == band => {
+                    params.excitation = other_band(&params.excitation, band_top, params.dt)
+                }
+                p if p == noise => params.noise_level *= 3.0,
+                p if p == short => params.samples /= 2,
+                p if p == few => tests = tests.min(3),
                 _ => {}
             }
             Vec::new()
@@ -406,119 +422,8 @@ fn other_band(e: &Excitation, band_top: f64, dt: f64) -> Excitation {
     }
 }
 
-/// Everything one structure gives.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct StructureResult {
-    /// Its name.
-    pub name: String,
-    /// The condition swept.
-    pub condition: String,
-    /// Every point.
-    pub points: Vec<PointResult>,
-    /// The calibrated thresholds of each baseline (`None` where the rate was not supported).
-    pub calibrated: Vec<Option<Thresholds>>,
-    /// The false-alarm rate each baseline's draws estimate for its calibrated thresholds.
-    pub estimated_rate: Vec<Option<f64>>,
-    /// Healthy sets diagnosed, and false alarms with the paper's and the calibrated
-    /// thresholds.
-    pub healthy: Tally,
-    /// See `healthy`.
-    pub healthy_calibrated: Tally,
-}
-
-/// Runs the sweep of one structure.
-pub fn run_structure(
-    config: &DetectabilityConfig,
-    matrix: &RobustnessConfig,
-    s: &StructureSettings,
-    progress: &dyn Progress,
-) -> Result<StructureResult> {
-    let model = Model::from_file(&s.model)?;
-    let Some(condition) = s.conditions.first() else {
-        return Err(PipelineError::Setting {
-            key: "condition",
-            problem: SettingProblem::AtLeast { min: 1, found: 0 },
-        });
-    };
-    let mut pipeline_config: PipelineConfig = s.pipeline.clone().unwrap_or_default();
-    pipeline_config.calibration.false_alarm_rate = Some(config.false_alarm_rate);
-    pipeline_config.calibration.seed = config.seed;
-    let pipeline = Pipeline::new(pipeline_config)?;
-    let mut params = crate::robustness::simulation(&model, s, condition, matrix)?;
-    params.seed = config.seed;
-    let top = band_top(&model, s);
-    let points = points(config, s, &model);
-    let mut results: Vec<PointResult> = points
-        .iter()
-        .map(|p| PointResult {
-            structure: s.name.clone(),
-            point: p.clone(),
-            paper: Tally::default(),
-            calibrated: Tally::default(),
-        })
-        .collect();
-    let (mut healthy, mut healthy_calibrated) = (Tally::default(), Tally::default());
-    let (mut calibrated, mut estimated_rate) = (Vec::new(), Vec::new());
-    let per_baseline = config.repeats.div_ceil(config.baselines);
-    let healthy_per_baseline = config.healthy_sets.div_ceil(config.baselines);
-    for b in 0..config.baselines {
-        let base = 10_000_000 * (b as u64 + 1);
-        let simulator = |faults: &[Fault], p: &SimulationParams| -> Result<Simulator> {
-            Ok(Simulator::new(&model, faults, p.clone())?
-                .with_input_noise(condition.input_noise)?)
-        };
-        let healthy_sim = simulator(&[], &params)?;
-        let baseline = pipeline.baseline(
-            &SimulatedSource::new(&healthy_sim, base, config.healthy_tests),
-            progress,
-        )?;
-        let cal = baseline.calibration.calibrated.as_ref();
-        calibrated.push(cal.map(|c| c.thresholds.clone()));
-        estimated_rate.push(cal.map(|c| c.rate));
-        // Every current set takes the next streams, in point order, so a set's data depend
-        // on the sweep's settings alone.
-        let mut stream = base + config.healthy_tests as u64;
-        for (point, result) in points.iter().zip(results.iter_mut()) {
-            let (faults, p, tests) = current_case(point, s, &params, top, config.current_tests);
-            let sim = simulator(&faults, &p)?;
-            let first = stream;
-            stream += (per_baseline * tests) as u64;
-            let judged: Vec<Option<Judged>> = (0..per_baseline)
-                .into_par_iter()
-                .map(|r| {
-                    let source = SimulatedSource::new(&sim, first + (r * tests) as u64, tests);
-                    judge(&pipeline, &baseline, &source, point.truth, progress)
-                })
-                .collect();
-            judged.iter().for_each(|j| result.add(j.as_ref()));
-        }
-        let tests = config.current_tests;
-        let first = stream;
-        let judged: Vec<Option<Judged>> = (0..healthy_per_baseline)
-            .into_par_iter()
-            .map(|r| {
-                let source = SimulatedSource::new(&healthy_sim, first + (r * tests) as u64, tests);
-                judge(&pipeline, &baseline, &source, Truth::Healthy, progress)
-            })
-            .collect();
-        for j in &judged {
-            healthy.add(j.as_ref().map(|j| &j.paper));
-            healthy_calibrated.add(j.as_ref().map(|j| &j.calibrated));
-        }
-    }
-    Ok(StructureResult {
-        name: s.name.clone(),
-        condition: condition.label(),
-        points: results,
-        calibrated,
-        estimated_rate,
-        healthy,
-        healthy_calibrated,
-    })
-}
-
 /// The top of a structure's band (Hz).
-fn band_top(model: &Model, s: &StructureSettings) -> f64 {
+pub(crate) fn band_top(model: &Model, s: &StructureSettings) -> f64 {
     match s.band_hz {
         Some([_, high]) => high,
         None => model
@@ -527,68 +432,4 @@ fn band_top(model: &Model, s: &StructureSettings) -> f64 {
             .and_then(|m| m.natural_frequencies_hz.last().copied())
             .unwrap_or(1.0),
     }
-}
-
-/// One diagnosis under one set of thresholds.
-#[derive(Debug, Clone, Copy)]
-struct Verdict {
-    detected: bool,
-    right: bool,
-    score: f64,
-}
-
-/// One current set judged with the paper's and the calibrated thresholds.
-struct Judged {
-    paper: Verdict,
-    calibrated: Verdict,
-}
-
-impl Tally {
-    /// Counts one verdict (`None`: the run ended in an error).
-    fn add(&mut self, v: Option<&Verdict>) {
-        self.trials += 1;
-        match v {
-            Some(v) => {
-                self.detected += usize::from(v.detected);
-                self.right += usize::from(v.right);
-                self.scores.push(v.score);
-            }
-            None => self.errors += 1,
-        }
-    }
-}
-
-impl PointResult {
-    fn add(&mut self, j: Option<&Judged>) {
-        self.paper.add(j.map(|j| &j.paper));
-        self.calibrated.add(j.map(|j| &j.calibrated));
-    }
-}
-
-/// Diagnoses one current set, and classifies its coefficients and evidence again with the
-/// paper's thresholds; `None` when the diagnosis ends in an error.
-fn judge(
-    pipeline: &Pipeline,
-    baseline: &crate::Baseline,
-    source: &SimulatedSource<'_>,
-    truth: Truth,
-    progress: &dyn Progress,
-) -> Option<Judged> {
-    let report = pipeline.diagnose(baseline, source, progress).ok()?;
-    let rules: Rules = report.config.rules;
-    let coefficients = &report.comparison.coefficients;
-    let draw = NullDraw::of(coefficients, &report.evidence);
-    let verdict = |t: &Thresholds| -> Option<Verdict> {
-        let d = rules.diagnose(coefficients, &report.evidence, t).ok()?;
-        Some(Verdict {
-            detected: d.class != Class::Healthy,
-            right: truth.matches(&d),
-            score: draw.score(rules, t),
-        })
-    };
-    Some(Judged {
-        paper: verdict(&Thresholds::default())?,
-        // The report's thresholds are the calibrated ones where the baseline has them.
-        calibrated: verdict(&report.config.thresholds)?,
-    })
 }

@@ -152,3 +152,35 @@ fn the_calibration_does_not_depend_on_the_thread_count() {
         "the calibration differs between 1 and 2 threads"
     );
 }
+
+/// Healthy current data recorded with half the record length, or with fewer tests, than the
+/// baseline's stay healthy with the paper's thresholds. Thresholds calibrated for sets like
+/// the baseline's tests are not held to that (docs/detectability.md): the diagnosis of the 3
+/// tests reads its false-alarm rate at its own size.
+#[test]
+fn shorter_records_and_fewer_tests_do_not_alarm_with_the_paper_thresholds() {
+    let pipeline = calibrated_pipeline(None);
+    let b = baseline(&pipeline, 20);
+    let short = {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fixtures/models/five-dof.toml");
+        let params = SimulationParams {
+            dt: 0.02,
+            samples: 1000,
+            excitation: Excitation::WhiteNoise,
+            noise_level: 0.05,
+            seed: 11,
+        };
+        Simulator::new(&Model::from_file(path).unwrap(), &[], params).unwrap()
+    };
+    let healthy = simulator(&[]);
+    for (what, source, size) in [
+        ("half the record", SimulatedSource::new(&short, 300, 10), 10),
+        ("3 tests", SimulatedSource::new(&healthy, 400, 3), 3),
+    ] {
+        let report = pipeline.diagnose(&b, &source, &Silent).unwrap();
+        let d = &report.diagnosis;
+        assert_eq!(d.class, Class::Healthy, "{what}: {:?}", d.trace);
+        assert_eq!(report.false_alarm.pseudo_current, Some(size), "{what}");
+    }
+}

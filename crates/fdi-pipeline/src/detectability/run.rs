@@ -1,0 +1,270 @@
+//! Running a structure's sweep: baselines, current sets in parallel, each judged under every
+//! set of thresholds.
+
+use fdi_expert::{Class, Rules, Thresholds};
+use fdi_structure::{Fault, Model, SimulationParams, Simulator};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::{DetectabilityConfig, Point, PointResult, Tally, current_case, points};
+use crate::calibration::NullDraw;
+use crate::error::{PipelineError, Result, SettingProblem};
+use crate::robustness::{RobustnessConfig, StructureSettings, Truth};
+use crate::{Baseline, Pipeline, PipelineConfig, Progress, SimulatedSource};
+
+/// Everything one structure gives.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StructureResult {
+    /// Its name.
+    pub name: String,
+    /// The condition swept.
+    pub condition: String,
+    /// The threshold sets, in the order of every tally.
+    pub labels: Vec<String>,
+    /// Every point.
+    pub points: Vec<PointResult>,
+    /// The thresholds of each baseline (outer) under each set (inner); a rate the draws could
+    /// not support keeps the paper's, and is `None` here.
+    pub thresholds: Vec<Vec<Option<Thresholds>>>,
+    /// The rate each baseline's calibrated thresholds give on its own draws.
+    pub estimated_rate: Vec<Vec<Option<f64>>>,
+    /// The fresh healthy sets, recorded as the baseline, under each set.
+    pub healthy: Vec<Tally>,
+}
+
+/// What every current set of a structure is run with.
+struct Sweep<'a> {
+    config: &'a DetectabilityConfig,
+    s: &'a StructureSettings,
+    model: Model,
+    input_noise: f64,
+    params: SimulationParams,
+    band_top: f64,
+    pipeline: Pipeline,
+    points: Vec<Point>,
+    progress: &'a dyn Progress,
+}
+
+/// Runs the sweep of one structure.
+pub fn run_structure(
+    config: &DetectabilityConfig,
+    matrix: &RobustnessConfig,
+    s: &StructureSettings,
+    progress: &dyn Progress,
+) -> Result<StructureResult> {
+    let model = Model::from_file(&s.model)?;
+    let Some(condition) = s.conditions.first() else {
+        return Err(PipelineError::Setting {
+            key: "condition",
+            problem: SettingProblem::AtLeast { min: 1, found: 0 },
+        });
+    };
+    let mut pipeline_config: PipelineConfig = s.pipeline.clone().unwrap_or_default();
+    pipeline_config.calibration.false_alarm_rate = Some(config.smallest_rate());
+    pipeline_config.calibration.seed = config.seed;
+    pipeline_config.calibration.current_tests = Some(config.current_tests);
+    let mut params = crate::robustness::simulation(&model, s, condition, matrix)?;
+    params.seed = config.seed;
+    let sweep = Sweep {
+        config,
+        s,
+        band_top: super::band_top(&model, s),
+        points: points(config, s, &model),
+        model,
+        input_noise: condition.input_noise,
+        params,
+        pipeline: Pipeline::new(pipeline_config)?,
+        progress,
+    };
+    let labels = config.threshold_labels();
+    let mut out = StructureResult {
+        name: s.name.clone(),
+        condition: condition.label(),
+        points: sweep
+            .points
+            .iter()
+            .map(|p| PointResult {
+                structure: s.name.clone(),
+                point: p.clone(),
+                tallies: vec![Tally::default(); labels.len()],
+            })
+            .collect(),
+        labels,
+        thresholds: Vec::new(),
+        estimated_rate: Vec::new(),
+        healthy: vec![Tally::default(); config.false_alarm_rates.len() + 1],
+    };
+    for b in 0..config.baselines {
+        sweep.run_baseline(b, &mut out)?;
+    }
+    Ok(out)
+}
+
+impl Sweep<'_> {
+    fn simulator(&self, faults: &[Fault], p: &SimulationParams) -> Result<Simulator> {
+        Ok(Simulator::new(&self.model, faults, p.clone())?.with_input_noise(self.input_noise)?)
+    }
+
+    /// The paper's thresholds and those calibrated on `baseline` to each rate (the paper's
+    /// where the draws do not support a rate, with `None` in the record).
+    fn threshold_sets(
+        &self,
+        baseline: &Baseline,
+    ) -> (Vec<Thresholds>, Vec<Option<Thresholds>>, Vec<Option<f64>>) {
+        let configured = &self.pipeline.config().thresholds;
+        let rules = self.pipeline.config().rules;
+        let mut sets = vec![Thresholds::default()];
+        let (mut record, mut rates) = (vec![Some(Thresholds::default())], vec![None]);
+        for &p in &self.config.false_alarm_rates {
+            let c = baseline
+                .calibration
+                .calibrate_to(rules, configured, p, Some(self.config.current_tests))
+                .ok();
+            sets.push(
+                c.as_ref()
+                    .map_or_else(Thresholds::default, |c| c.thresholds.clone()),
+            );
+            record.push(c.as_ref().map(|c| c.thresholds.clone()));
+            rates.push(c.map(|c| c.rate));
+        }
+        (sets, record, rates)
+    }
+
+    /// Baseline `b` from its own streams, then every point's current sets and the fresh
+    /// healthy sets against it, each set taking the next streams in point order.
+    fn run_baseline(&self, b: usize, out: &mut StructureResult) -> Result<()> {
+        let config = self.config;
+        let base = 10_000_000 * (b as u64 + 1);
+        let healthy = self.simulator(&[], &self.params)?;
+        let baseline = self.pipeline.baseline(
+            &SimulatedSource::new(&healthy, base, config.healthy_tests),
+            self.progress,
+        )?;
+        let (sets, record, rates) = self.threshold_sets(&baseline);
+        out.thresholds.push(record);
+        out.estimated_rate.push(rates);
+        let per_baseline = config.repeats.div_ceil(config.baselines);
+        let mut stream = base + config.healthy_tests as u64;
+        for (point, result) in self.points.iter().zip(out.points.iter_mut()) {
+            let (faults, p, tests) = current_case(
+                point,
+                self.s,
+                &self.params,
+                self.band_top,
+                config.current_tests,
+            );
+            let sim = self.simulator(&faults, &p)?;
+            let judged = self.judge_all(
+                &sim,
+                &baseline,
+                &sets,
+                stream,
+                tests,
+                per_baseline,
+                point.truth,
+            );
+            stream += (per_baseline * tests) as u64;
+            for j in &judged {
+                add_all(&mut result.tallies, j.as_deref());
+            }
+        }
+        let sets_per_baseline = config.healthy_sets.div_ceil(config.baselines);
+        let tests = config.current_tests;
+        let judged = self.judge_all(
+            &healthy,
+            &baseline,
+            &sets,
+            stream,
+            tests,
+            sets_per_baseline,
+            Truth::Healthy,
+        );
+        for j in &judged {
+            add_all(&mut out.healthy, j.as_deref());
+        }
+        Ok(())
+    }
+
+    /// `count` current sets of `tests` tests from stream `first` on, in parallel and in order.
+    #[allow(clippy::too_many_arguments)]
+    fn judge_all(
+        &self,
+        sim: &Simulator,
+        baseline: &Baseline,
+        sets: &[Thresholds],
+        first: u64,
+        tests: usize,
+        count: usize,
+        truth: Truth,
+    ) -> Vec<Option<Vec<Verdict>>> {
+        (0..count)
+            .into_par_iter()
+            .map(|r| {
+                let source = SimulatedSource::new(sim, first + (r * tests) as u64, tests);
+                judge(
+                    &self.pipeline,
+                    baseline,
+                    &source,
+                    sets,
+                    truth,
+                    self.progress,
+                )
+            })
+            .collect()
+    }
+}
+
+fn add_all(tallies: &mut [Tally], verdicts: Option<&[Verdict]>) {
+    for (k, t) in tallies.iter_mut().enumerate() {
+        t.add(verdicts.map(|v| &v[k]));
+    }
+}
+
+/// One diagnosis under one set of thresholds.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Verdict {
+    detected: bool,
+    right: bool,
+    score: f64,
+}
+
+impl Tally {
+    /// Counts one verdict (`None`: the run ended in an error).
+    fn add(&mut self, v: Option<&Verdict>) {
+        self.trials += 1;
+        match v {
+            Some(v) => {
+                self.detected += usize::from(v.detected);
+                self.right += usize::from(v.right);
+                self.scores.push(v.score);
+            }
+            None => self.errors += 1,
+        }
+    }
+}
+
+/// Diagnoses one current set, and classifies its coefficients and evidence under every set of
+/// thresholds; `None` when the diagnosis ends in an error.
+fn judge(
+    pipeline: &Pipeline,
+    baseline: &Baseline,
+    source: &SimulatedSource<'_>,
+    sets: &[Thresholds],
+    truth: Truth,
+    progress: &dyn Progress,
+) -> Option<Vec<Verdict>> {
+    let report = pipeline.diagnose(baseline, source, progress).ok()?;
+    let rules: Rules = report.config.rules;
+    let coefficients = &report.comparison.coefficients;
+    let draw = NullDraw::of(coefficients, &report.evidence);
+    sets.iter()
+        .map(|t| {
+            let d = rules.diagnose(coefficients, &report.evidence, t).ok()?;
+            Some(Verdict {
+                detected: d.class != Class::Healthy,
+                right: truth.matches(&d),
+                score: draw.score(rules, t),
+            })
+        })
+        .collect()
+}
