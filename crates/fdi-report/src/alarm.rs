@@ -5,6 +5,15 @@ use fdi_expert::Thresholds;
 use fdi_pipeline::{Baseline, Report, ThresholdSource};
 use serde_json::json;
 
+/// "1 realization", "5 realizations".
+fn realizations(k: usize) -> String {
+    if k == 1 {
+        "1 realization".into()
+    } else {
+        format!("{k} realizations")
+    }
+}
+
 fn percent(v: f64) -> String {
     format!("{:.1} %", 100.0 * v)
 }
@@ -15,12 +24,13 @@ pub(crate) fn rate_line(report: &Report) -> String {
     let f = &report.false_alarm;
     match (f.rate, f.interval, f.pseudo_current, f.pseudo_healthy) {
         (Some(rate), Some([low, high]), Some(k), Some(n)) => format!(
-            "false-alarm rate {} (95 % interval {}-{}) over {} resampled healthy sets of {k} \
-             realizations against {n}; level {}",
+            "false-alarm rate {} (95 % interval {}-{}) over {} resampled healthy sets of {} \
+             against {n}; level {}",
             percent(rate),
             percent(low),
             percent(high),
             f.draws,
+            realizations(k),
             percent(f.level)
         ),
         _ => format!(
@@ -121,10 +131,10 @@ pub fn describe_calibration(baseline: &Baseline) -> Vec<String> {
     let rate = sample.rate(config.rules, &config.thresholds);
     let mut lines = vec![format!(
         "false-alarm rate of the configured thresholds {} over {} resampled healthy sets of {} \
-         realizations against {}",
+         against {}",
         percent(rate),
         sample.draws.len(),
-        sample.current,
+        realizations(sample.current),
         sample.healthy
     )];
     if let Some(cal) = &c.calibrated {

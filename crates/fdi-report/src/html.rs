@@ -45,7 +45,8 @@ table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;paddin
 th{background:#f4f4f4}td.l,th.l{text-align:left}.verdict{font-size:1.3em;padding:0.6em 1em;border-radius:6px}\
 .healthy{background:#e6f4ea;border:1px solid #8c8}.fault{background:#fdecea;border:1px solid #e99}\
 .hit{font-weight:bold;color:#b00}pre{background:#f7f7f7;padding:0.8em;overflow:auto;font-size:0.85em}\
-figure{margin:1em 0}figcaption{color:#555;font-size:0.9em}svg{max-width:100%;height:auto}";
+figure{margin:1em 0}figcaption{color:#555;font-size:0.9em}svg{max-width:100%;height:auto}\
+.alarm{color:#444}.warning{background:#fff4e0;border:1px solid #e0a040;padding:0.5em 1em;border-radius:6px}";
 
 fn sci(v: f64) -> String {
     format!("{v:.3e}")
@@ -56,13 +57,19 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
     let r = input.report;
     let mut h = String::new();
     verdict(&mut h, input.title, r);
-    coefficients(&mut h, r);
+    // Next to the verdict: how far a failure verdict can be trusted.
     let _ = writeln!(
         h,
-        "<p class=\"alarm\">{}<br>{}</p>",
+        "<p class=\"{}\">{}<br>{}</p>",
+        if r.false_alarm.too_high {
+            "warning"
+        } else {
+            "alarm"
+        },
         escape(&crate::alarm::rate_line(r)),
         escape(&crate::alarm::thresholds_line(r, input.baseline))
     );
+    coefficients(&mut h, r);
     trace(&mut h, r);
     sensors(&mut h, r);
     inputs(&mut h, r);

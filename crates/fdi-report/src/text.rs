@@ -11,6 +11,8 @@ pub fn render_text(report: &Report, baseline: &Baseline) -> String {
     let mut s = String::new();
     let d = &report.diagnosis;
     let _ = writeln!(s, "diagnosis: {d}");
+    let _ = writeln!(s, "{}", crate::alarm::rate_line(report));
+    let _ = writeln!(s, "{}", crate::alarm::thresholds_line(report, baseline));
     let _ = writeln!(s);
     let k = &report.comparison.coefficients;
     let _ = writeln!(s, "coefficient              value     rule");
@@ -29,8 +31,6 @@ pub fn render_text(report: &Report, baseline: &Baseline) -> String {
             if test.exceeded { "   <- exceeded" } else { "" }
         );
     }
-    let _ = writeln!(s, "{}", crate::alarm::rate_line(report));
-    let _ = writeln!(s, "{}", crate::alarm::thresholds_line(report, baseline));
     let _ = writeln!(s);
     let _ = writeln!(s, "rule trace:");
     for line in &d.trace {
