@@ -304,3 +304,23 @@ fn calibrated_thresholds_apply_only_to_the_settings_they_came_from() {
         ThresholdSource::Configured
     );
 }
+
+#[test]
+fn both_the_distinct_sets_and_the_draws_must_reach_ten_over_the_rate() {
+    let with = |distinct: f64, draws: usize| NullSample {
+        distinct,
+        ..sample(draws, 9, |rng| [exponential(rng); 3])
+    };
+    let calibrated =
+        |s: NullSample| calibrate(&[s], None, Rules::Improved, &Thresholds::default(), 0.05);
+    // 10 / 0.05 = 200 of each, exactly, suffices.
+    assert!(calibrated(with(200.0, 200)).is_ok());
+    // Many distinct sets but few draws, or the other way round, does not.
+    assert!(calibrated(with(1e6, 199)).is_err());
+    let why = calibrated(with(199.0, 400)).unwrap_err();
+    // The message counts the realizations, 10 set aside and 30 fitted.
+    assert!(
+        why.starts_with("40 healthy realizations give 199 distinct sets of 10"),
+        "{why}"
+    );
+}
