@@ -324,3 +324,30 @@ fn both_the_distinct_sets_and_the_draws_must_reach_ten_over_the_rate() {
         "{why}"
     );
 }
+
+#[test]
+fn each_limit_lies_halfway_between_two_ranked_draws_and_a_silent_statistic_keeps_its_own() {
+    // 200 draws: f_chg (medians) = 1, 2, ..., 200; gain deviations 0.5 below it; misfit 0.
+    // At 5 %, 10 draws may alarm; f_chg and the gains flag the same draws, so J = 10 and the
+    // limits lie between the 10th and 11th largest: 190.5 and 190.
+    let draws = (1..=200)
+        .map(|k| {
+            let f = k as f64;
+            draw([0.0, 0.0, 0.0, f, f, f - 0.5, 0.0])
+        })
+        .collect();
+    let s = NullSample {
+        current: 10,
+        healthy: 30,
+        distinct: 1e6,
+        draws,
+    };
+    let c = calibrate(&[s], None, Rules::Improved, &Thresholds::default(), 0.05).unwrap();
+    assert_eq!(c.flagged_each, 10);
+    assert_eq!(c.thresholds.f_chg, 190.5);
+    assert_eq!(c.thresholds.gain_deviation, 190.0);
+    // misfit_chg is 0 on every draw: no limit can be read, the configured one stays.
+    assert_eq!(c.thresholds.misfit_chg, 10.0);
+    assert_eq!(c.keys, ["f_chg", "gain_deviation"]);
+    assert_eq!(c.rate, 0.05);
+}

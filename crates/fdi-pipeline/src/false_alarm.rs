@@ -244,33 +244,34 @@ pub(crate) fn calibrate(
             order
         })
         .collect();
-    let flagged = |j: usize| {
-        let mut any = vec![false; draws];
-        for order in &ranked {
-            order[..j].iter().for_each(|&d| any[d] = true);
+    // The limits at rank j: halfway between each statistic's j-th and (j+1)-th largest draw;
+    // a statistic with no positive value there (zero on most draws: no compared mode) keeps its
+    // configured limit.
+    let limits_at = |j: usize| -> Thresholds {
+        let mut t = configured.clone();
+        for ((key, value), order) in statistics.iter().zip(&ranked) {
+            let limit = 0.5 * (value(&sample.draws[order[j - 1]]) + value(&sample.draws[order[j]]));
+            if limit > 0.0 && limit.is_finite() {
+                t.set(key, limit);
+            }
         }
-        any.iter().filter(|x| **x).count()
+        t
     };
+    let alarms = |t: &Thresholds| sample.draws.iter().filter(|d| d.alarms(rules, t)).count();
     let allowed = (p * draws as f64).floor() as usize;
-    let mut j = 0;
-    while j < draws - 1 && flagged(j + 1) <= allowed {
+    // The largest rank whose limits alarm on at most `allowed` draws: each step lowers every
+    // limit, so the count only grows, and with at least 10 / P draws rank 1 alarms on at most
+    // one draw per statistic.
+    let mut j = 1;
+    while j + 1 < draws && alarms(&limits_at(j + 1)) <= allowed {
         j += 1;
     }
-    let mut thresholds = configured.clone();
-    let mut keys = Vec::new();
-    for ((key, value), order) in statistics.iter().zip(&ranked) {
-        let below = value(&sample.draws[order[j]]);
-        let limit = if j == 0 {
-            below
-        } else {
-            0.5 * (below + value(&sample.draws[order[j - 1]]))
-        };
-        // A statistic that is zero on most draws (no compared mode) keeps its limit.
-        if limit > 0.0 && limit.is_finite() {
-            thresholds.set(key, limit);
-            keys.push((*key).to_string());
-        }
-    }
+    let thresholds = limits_at(j);
+    let keys: Vec<String> = statistics
+        .iter()
+        .filter(|(key, _)| thresholds.get(key) != configured.get(key))
+        .map(|(key, _)| (*key).to_string())
+        .collect();
     let rate = sample.rate(rules, &thresholds);
     Ok(Calibrated {
         thresholds,
