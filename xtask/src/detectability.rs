@@ -11,7 +11,8 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use fdi_pipeline::Silent;
 use fdi_pipeline::detectability::{
-    self, Curve, DetectabilityConfig, Family, StructureResult, Tally, clopper_pearson,
+    self, ConditionResult, Curve, DetectabilityConfig, Family, StructureResult, Tally,
+    clopper_pearson,
 };
 use serde_json::json;
 
@@ -90,7 +91,7 @@ pub fn run(o: &Options) -> Result<()> {
         eprintln!("{}: {:.1} s", s.name, t.elapsed().as_secs_f64());
         results.push(r);
     }
-    let seconds = start.elapsed().as_secs_f64();
+    let conditions = run_conditions(&config, &matrix)?;
     let mut failures = Vec::new();
     let mut all_curves = Vec::new();
     for r in &results {
@@ -102,6 +103,10 @@ pub fn run(o: &Options) -> Result<()> {
         }
         all_curves.push(curves);
     }
+    if let Some(c) = &conditions {
+        print!("{}", render_conditions(c));
+    }
+    let seconds = start.elapsed().as_secs_f64();
     println!("wall time {seconds:.1} s");
     if let Some(json_path) = &o.json {
         let value = json!({
@@ -111,6 +116,7 @@ pub fn run(o: &Options) -> Result<()> {
                 "result": r,
                 "curves": c,
             })).collect::<Vec<_>>(),
+            "conditions": conditions,
         });
         std::fs::write(json_path, serde_json::to_string_pretty(&value)?)
             .with_context(|| format!("cannot write {}", json_path.display()))?;
@@ -162,12 +168,12 @@ fn render(r: &StructureResult, curves: &[Curve]) -> String {
             estimated.join(", ")
         );
     }
-    let _ = writeln!(s, "operational variability (healthy current data), alarms:");
-    for pr in r
-        .points
-        .iter()
-        .filter(|p| p.point.family == Family::Operational)
-    {
+    let _ = writeln!(
+        s,
+        "operational variability (healthy current data, and a drift outside the spread), \
+         alarms:"
+    );
+    for pr in r.points.iter().filter(|p| !p.point.family.is_fault_sweep()) {
         let each: Vec<String> = r
             .labels
             .iter()
@@ -178,7 +184,7 @@ fn render(r: &StructureResult, curves: &[Curve]) -> String {
     }
     let _ = writeln!(
         s,
-        "{:<14} {:<13} {:<16} {:>10} {:>10} {:>6}   POD at each loss (%)",
+        "{:<14} {:<14} {:<16} {:>10} {:>10} {:>6}   POD at each severity (%)",
         "fault", "place", "thresholds", "a90", "a90/95", "right"
     );
     for c in curves {
@@ -191,7 +197,7 @@ fn render(r: &StructureResult, curves: &[Curve]) -> String {
         let first = c.severities.first().copied().unwrap_or(0.0);
         let _ = writeln!(
             s,
-            "{:<14} {:<13} {:<16} {:>10} {:>10} {:>6.2}   {}",
+            "{:<14} {:<14} {:<16} {:>10} {:>10} {:>6.2}   {}",
             family_name(c.family),
             c.place,
             c.thresholds,
@@ -209,13 +215,17 @@ pub(crate) fn family_name(f: Family) -> &'static str {
         Family::Stiffness => "stiffness loss",
         Family::SensorGain => "sensor gain",
         Family::ActuatorGain => "actuator gain",
+        Family::SensorBias => "sensor bias",
+        Family::SensorDrift => "sensor drift",
         Family::Operational => "operational",
+        Family::Spread => "spread baseline",
     }
 }
 
 /// What the sweep asserts: with every calibrated set of thresholds, detection rising with
-/// severity to 90 % at the largest, and the false-alarm rate on fresh healthy sets inside the
-/// 95 % interval of the rate asked for.
+/// severity to 90 % at the largest, healthy sets inside the spread baseline's spread alarming
+/// no more than asked and a drift outside it found, and the false-alarm rate on fresh healthy
+/// sets inside the 95 % interval of the rate asked for.
 fn check(r: &StructureResult, curves: &[Curve], rates: &[f64]) -> Vec<String> {
     let mut out = Vec::new();
     for c in curves.iter().filter(|c| c.thresholds != "paper") {
@@ -231,6 +241,24 @@ fn check(r: &StructureResult, curves: &[Curve], rates: &[f64]) -> Vec<String> {
             ));
         }
     }
+    // Against the spread baseline: healthy sets inside its spread alarm no more often than
+    // the rate asked for (the interval of their alarm rate reaches down to it), and a drift
+    // three times outside it is found.
+    for pr in r.points.iter().filter(|p| p.point.family == Family::Spread) {
+        for (p, t) in rates.iter().zip(&pr.tallies[1..]) {
+            let [lo, _] = clopper_pearson(t.detected, t.trials);
+            let fails = match pr.point.truth {
+                fdi_pipeline::robustness::Truth::Healthy => lo > *p,
+                _ => (t.detected as f64) < 0.9 * t.trials as f64,
+            };
+            if fails {
+                out.push(format!(
+                    "{}: {} (calibrated to {p}): {}/{} sets alarmed",
+                    r.name, pr.point.place, t.detected, t.trials
+                ));
+            }
+        }
+    }
     for (p, t) in rates.iter().zip(&r.healthy[1..]) {
         let [lo, hi] = clopper_pearson(t.detected, t.trials);
         if !(lo <= *p && *p <= hi) {
@@ -242,6 +270,69 @@ fn check(r: &StructureResult, curves: &[Curve], rates: &[f64]) -> Vec<String> {
         }
     }
     out
+}
+
+/// The condition sweeps on their structure (the first swept unless named).
+fn run_conditions(
+    config: &DetectabilityConfig,
+    matrix: &fdi_pipeline::robustness::RobustnessConfig,
+) -> Result<Option<ConditionResult>> {
+    let Some(sweep) = &config.conditions else {
+        return Ok(None);
+    };
+    let name = sweep
+        .structure
+        .clone()
+        .or_else(|| config.structures.first().cloned());
+    let s = matrix
+        .structures
+        .iter()
+        .find(|s| name.as_ref().is_none_or(|n| &s.name == n))
+        .with_context(|| format!("no structure {name:?} for the condition sweeps"))?;
+    let t = Instant::now();
+    let r = detectability::run_conditions(config, matrix, s, &Silent)?;
+    eprintln!(
+        "conditions on {}: {:.1} s",
+        s.name,
+        t.elapsed().as_secs_f64()
+    );
+    Ok(r)
+}
+
+/// The condition sweeps as a table: per value, the false-alarm rate and each fault's POD
+/// under every set of thresholds.
+fn render_conditions(c: &ConditionResult) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "\n== recording conditions on {} ==", c.structure);
+    let _ = writeln!(
+        s,
+        "(false-alarm rate; then POD of the stiffness loss, sensor gain and actuator gain)"
+    );
+    for v in &c.values {
+        let _ = write!(s, "{:<14} {:>7}", v.condition.to_string(), v.value);
+        if let Some(e) = &v.error {
+            let _ = writeln!(s, "  not run: {e}");
+            continue;
+        }
+        for (k, label) in c.labels.iter().enumerate() {
+            let supported = k == 0 || v.calibrated.get(k - 1).copied().unwrap_or(false);
+            let mark = if supported { "" } else { " (paper's)" };
+            let far = &v.healthy[k];
+            let pods: Vec<String> = v
+                .points
+                .iter()
+                .map(|p| percent(p.tallies[k].detected, p.tallies[k].trials))
+                .collect();
+            let _ = write!(
+                s,
+                "  {label}{mark}: FAR {} POD {}",
+                percent(far.detected, far.trials),
+                pods.join(" ")
+            );
+        }
+        let _ = writeln!(s);
+    }
+    s
 }
 
 fn write_figures(dir: &std::path::Path, r: &StructureResult, curves: &[Curve]) -> Result<()> {

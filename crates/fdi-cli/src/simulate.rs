@@ -47,8 +47,10 @@ pub struct SimulateArgs {
     /// Random seed; test k uses stream k of this seed.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Fault to inject (repeatable): sensor:I:gain=G, sensor:I:dead, actuator:J:gain=G,
-    /// actuator:J:dead, mass:I:scale=F, spring:I:scale=F, element:I:scale=F (1-based).
+    /// Fault to inject (repeatable): sensor:I:gain=G, sensor:I:dead, sensor:I:bias=B (B times
+    /// the channel's healthy RMS), sensor:I:drift=R (R times that RMS per second),
+    /// actuator:J:gain=G, actuator:J:dead, mass:I:scale=F, spring:I:scale=F, element:I:scale=F,
+    /// stiffness:all:scale=F (1-based).
     #[arg(long = "fault", value_name = "SPEC")]
     faults: Vec<String>,
     /// Significant digits of the written values (default: as many as round-trip exactly).

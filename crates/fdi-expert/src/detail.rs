@@ -2,13 +2,22 @@
 
 use crate::{Evidence, Thresholds};
 
-/// "dead (response 2.0 % of healthy)" or "damaged (gain 0.20)" for output `row`, when its gain
-/// is known.
+/// "dead (response 2.0 % of healthy)", "damaged (gain 0.20)" or "offset (its zero 25 standard
+/// errors off)" for output `row`, when its gain is known.
 pub(crate) fn sensor_detail(
     evidence: &Evidence,
     row: Option<usize>,
     t: &Thresholds,
 ) -> Option<String> {
+    if let Some(r) = row
+        && evidence.offset_dominates(r)
+        && evidence.output_offsets[r].abs() > t.gain_deviation
+    {
+        return Some(format!(
+            "offset (its zero {:.3e} standard errors off: a bias or a drift)",
+            evidence.output_offsets[r]
+        ));
+    }
     row.and_then(|r| evidence.output_gains.get(r)).map(|g| {
         if *g < t.dead_gain {
             format!("dead (response {:.1} % of healthy)", 100.0 * g.max(0.0))

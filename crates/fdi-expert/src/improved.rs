@@ -173,6 +173,12 @@ fn changed_channel(e: &Evidence, t: &Thresholds, tests: &RuleTests, channel: Cha
             .map_or(String::new(), |m| format!(" and {m}"))
     );
     match channel {
+        Channel::Output(i) if e.offset_dominates(i) => format!(
+            "zero test: output {}'s mean or drift lies {:.3e} standard errors from healthy, \
+             {within}{unchanged}: one sensor failed",
+            i + 1,
+            e.output_offsets[i]
+        ),
         Channel::Output(i) => format!(
             "gain test: output {} deviates by {:.3e} standard errors, {within}{unchanged}: \
              one sensor failed",

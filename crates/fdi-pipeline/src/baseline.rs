@@ -37,6 +37,8 @@ pub struct Baseline {
     pub sizes: Sizes,
     /// The healthy gains of every output and input and their scatter.
     pub gains: GainBaseline,
+    /// The healthy zeros (mean and drift) of every output and their scatter.
+    pub zeros: crate::zeros::ZeroBaseline,
     /// Mean autocorrelation of each input over the healthy tests (lags + 1 x inputs).
     #[serde(with = "fdi_era::serde_mat")]
     pub input_autocorrelation: Mat<f64>,
@@ -88,6 +90,9 @@ impl Baseline {
         self.gains
             .check(self.outputs, self.inputs, self.sizes.markov_count())
             .map_err(at(BaselinePart::Gains))?;
+        self.zeros
+            .check(self.outputs)
+            .map_err(|d| (BaselinePart::Zeros, d.to_string()))?;
         self.check_summaries_finite()
             .map_err(at(BaselinePart::Values))?;
         self.check_ranges().map_err(at(BaselinePart::Ranges))

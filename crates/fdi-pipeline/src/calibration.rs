@@ -301,6 +301,8 @@ pub(crate) struct HealthySet<'a> {
     pub(crate) observed: &'a [usize],
     /// Every realization's weighted transfer functions (the gain evidence).
     pub(crate) spectra: &'a [Spectrum],
+    /// Every realization's output zeros.
+    pub(crate) zeros: &'a [&'a [crate::zeros::Zero]],
     /// The statistics settings.
     pub(crate) statistics: &'a fdi_outlier::StatsParams,
     /// Every realization's input autocorrelation, and what turns two sets of them into each
@@ -354,14 +356,16 @@ impl HealthySet<'_> {
         }
         let (mut spec_c, mut spec_h) = (Vec::new(), Vec::new());
         let (mut auto_c, mut auto_h) = (Vec::new(), Vec::new());
+        let (mut zero_c, mut zero_h) = (Vec::new(), Vec::new());
         for k in 0..n {
-            let (spec, auto) = if in_current(&k) {
-                (&mut spec_c, &mut auto_c)
+            let (spec, auto, zero) = if in_current(&k) {
+                (&mut spec_c, &mut auto_c, &mut zero_c)
             } else {
-                (&mut spec_h, &mut auto_h)
+                (&mut spec_h, &mut auto_h, &mut zero_h)
             };
             spec.push(&self.spectra[k]);
             auto.push(&self.autocorrelations[k]);
+            zero.push(self.zeros[k]);
         }
         let center = mean_spectrum(&spec_h)?;
         let gains = GainScatter::fit(&spec_h, &center).compare(&center, &spec_c);
@@ -373,6 +377,7 @@ impl HealthySet<'_> {
         let evidence = Evidence {
             output_deviations: gains.output_deviations,
             input_deviations: gains.input_deviations,
+            output_offsets: crate::zeros::ZeroBaseline::fit(&zero_h).compare(&zero_c),
             misfit_chg: Some(gains.misfit_chg),
             ..Evidence::inputs(1)
         };
@@ -428,10 +433,12 @@ impl crate::Pipeline {
             .map(|r| r.input_autocorrelation.clone())
             .collect();
         let spectra = band.transform_all(&markovs);
+        let zeros = crate::run::zeros_of_all(reduced);
         let set = HealthySet {
             observations,
             observed,
             spectra: &spectra,
+            zeros: &zeros,
             statistics: &self.config.statistics,
             autocorrelations: &autocorrelations,
             excitation,

@@ -384,6 +384,8 @@ pub enum BaselinePart {
     Shapes,
     /// The gain baseline.
     Gains,
+    /// The healthy zeros of the outputs.
+    Zeros,
     /// The healthy summaries' values (finite).
     Values,
     /// Values that are finite but impossible (counts, frequencies, shrinkage, caps).

@@ -17,10 +17,11 @@
 //! The misfit of one test mixes its noise with any systematic change, and noise grows whenever
 //! a failed channel lowers the signal (a dead actuator, an input that is not recorded). So the
 //! misfit compared is that of the *mean* current Markov parameters against the healthy mean, in
-//! units of what the two sets' scatter alone would give it, s_c / N_c + s_h / N_h (s the mean
-//! squared deviation of one test from its set's mean, over the energy of X), and never of less
-//! than [`MISFIT_EFFECT`]: at most about 1 for two healthy sets, whatever their noise and size,
-//! and far above it when the dynamics changed.
+//! units of what the two sets' scatter alone would give it ([`set_mean_variance`]: s_c / N_c +
+//! s_h / N_h, plus the part of the healthy scatter the current set lacks; s the mean squared
+//! deviation of one test from its set's mean, over the energy of X), and never of less than
+//! [`MISFIT_EFFECT`]: at most about 1 for two healthy sets, whatever their noise and size, and
+//! far above it when the dynamics changed.
 
 use std::borrow::Borrow;
 
@@ -40,6 +41,21 @@ pub const GAIN_SCATTER_FLOOR: f64 = 0.01;
 /// parameters' shape untouched), so only a change beyond it speaks of the dynamics. A 5 %
 /// spring loss there gives 9 %.
 pub const MISFIT_EFFECT: f64 = 4e-4;
+
+/// The variance the difference of the current and healthy set means has when both sets are
+/// healthy, from each set's test-to-test variance and size.
+///
+/// The healthy tests are taken to be recorded over varying conditions (temperature, mounting,
+/// the day's noise), so their variance is a within-condition part plus a between-condition
+/// part; a current set recorded in one session carries the whole between part in its mean, as
+/// in a one-way random-effects model. The current set's own variance measures the within part,
+/// and the rest of the healthy variance, max(0, v_h - v_c), is the between part. With no
+/// varying condition the two variances agree and this is v_h / N_h + v_c / N_c; a single
+/// current test has no variance of its own and takes the healthy one's.
+pub(crate) fn set_mean_variance(healthy: f64, nh: f64, current: Option<f64>, nc: f64) -> f64 {
+    let current = current.unwrap_or(healthy);
+    healthy / nh + current / nc + (healthy - current).max(0.0)
+}
 
 /// Frequencies of the fit, evenly spaced over (0, Nyquist).
 pub const FREQUENCIES: usize = 128;
@@ -289,13 +305,14 @@ pub struct GainComparison {
     /// Misfit of the mean current Markov parameters against the healthy mean, after the
     /// gains (relative to the healthy energy).
     pub misfit: f64,
-    /// What the scatter of the two sets alone gives that misfit, s_c / N_c + s_h / N_h.
+    /// What the scatter of the two sets alone gives that misfit ([`set_mean_variance`]).
     pub misfit_noise: f64,
     /// misfit / max(misfit_noise, [`MISFIT_EFFECT`]).
     pub misfit_chg: f64,
 }
 
-fn mean_sd(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+/// The mean and the (N - 1) standard deviation of `values` (0 for one value).
+pub(crate) fn mean_sd(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     let n = values.clone().count().max(1) as f64;
     let mean = values.clone().sum::<f64>() / n;
     let var = values.map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
@@ -401,9 +418,9 @@ impl GainScatter {
                 let mut deviations = Vec::with_capacity(healthy_mean.len());
                 for (i, (&hm, &hs)) in healthy_mean.iter().zip(healthy_sd).enumerate() {
                     let (cm, cs) = mean_sd(fits.iter().map(|f| pick(f, i)));
-                    let se = (hs.max(GAIN_SCATTER_FLOOR).powi(2) / nh
-                        + cs.max(GAIN_SCATTER_FLOOR).powi(2) / nc)
-                        .sqrt();
+                    let own = (fits.len() > 1).then(|| cs.max(GAIN_SCATTER_FLOOR).powi(2));
+                    let healthy_var = hs.max(GAIN_SCATTER_FLOOR).powi(2);
+                    let se = set_mean_variance(healthy_var, nh, own, nc).sqrt();
                     gains.push(if hm != 0.0 { cm / hm } else { cm });
                     deviations.push((cm - hm) / se);
                 }
@@ -416,14 +433,8 @@ impl GainScatter {
         let (misfit, misfit_noise) = match mean_spectrum(spectra) {
             Some(mean) => {
                 let systematic = fit(&products(&mean, healthy)).misfit;
-                let noise = self.scatter / nh
-                    + if spectra.len() > 1 {
-                        scatter(spectra, &mean) / nc
-                    } else {
-                        // One test has no scatter of its own: take the healthy one's.
-                        self.scatter / nc
-                    };
-                (systematic, noise)
+                let own = (spectra.len() > 1).then(|| scatter(spectra, &mean));
+                (systematic, set_mean_variance(self.scatter, nh, own, nc))
             }
             None => (0.0, 0.0),
         };

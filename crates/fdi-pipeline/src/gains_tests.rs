@@ -61,3 +61,54 @@ fn white_weights_give_the_time_domain_energy() {
     let ratio = band.transform(&y).energy() / (FREQUENCIES as f64 * time);
     assert!((ratio - 1.0).abs() < 1e-12, "{ratio}");
 }
+
+#[test]
+fn set_mean_variance_is_the_two_sample_variance_without_a_varying_condition() {
+    // Equal within-set variances: v/N_h + v/N_c, nothing between.
+    assert!((set_mean_variance(2.0, 20.0, Some(2.0), 5.0) - (0.1 + 0.4)).abs() < 1e-15);
+    // A single current test takes the healthy variance as its own.
+    assert!((set_mean_variance(2.0, 20.0, None, 1.0) - (0.1 + 2.0)).abs() < 1e-15);
+    // A noisier current set adds nothing between: the positive part of 2 - 3 is 0.
+    assert!((set_mean_variance(2.0, 20.0, Some(3.0), 5.0) - (0.1 + 0.6)).abs() < 1e-15);
+    // A quieter one carries the rest of the healthy variance: 0.1 + 0.5 / 5 + 1.5.
+    assert!((set_mean_variance(2.0, 20.0, Some(0.5), 5.0) - 1.7).abs() < 1e-15);
+}
+
+#[test]
+fn set_mean_variance_matches_a_one_way_random_effects_population() {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    // Healthy tests each from their own session (between sd 2, within sd 1, so v_h = 5); the
+    // current set of 5 tests from one new session. The variance of the difference of the
+    // means is 5/40 + 2^2 + 1/5 = 4.325, and set_mean_variance estimates it from v_h and the
+    // current set's own variance: their ratio averages 1 (within 3 % for 4000 trials).
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let (between, within) = (
+        Normal::new(0.0, 2.0).unwrap(),
+        Normal::new(0.0, 1.0).unwrap(),
+    );
+    let (nh, nc, trials) = (40usize, 5usize, 4000usize);
+    let (mut squares, mut predicted) = (0.0, 0.0);
+    for _ in 0..trials {
+        let healthy: Vec<f64> = (0..nh)
+            .map(|_| between.sample(&mut rng) + within.sample(&mut rng))
+            .collect();
+        let session = between.sample(&mut rng);
+        let current: Vec<f64> = (0..nc).map(|_| session + within.sample(&mut rng)).collect();
+        let (hm, hs) = mean_sd(healthy.iter().copied());
+        let (cm, cs) = mean_sd(current.iter().copied());
+        squares += (cm - hm).powi(2);
+        predicted += set_mean_variance(hs * hs, nh as f64, Some(cs * cs), nc as f64);
+    }
+    let truth = 5.0 / 40.0 + 4.0 + 1.0 / 5.0;
+    let (observed, estimate) = (squares / trials as f64, predicted / trials as f64);
+    assert!(
+        (observed / truth - 1.0).abs() < 0.06,
+        "observed {observed} vs {truth}"
+    );
+    assert!(
+        (estimate / truth - 1.0).abs() < 0.03,
+        "estimate {estimate} vs {truth}"
+    );
+    // The two-sample variance alone, v_h/N_h + v_c/N_c, would be about 0.33: 13 times short.
+}

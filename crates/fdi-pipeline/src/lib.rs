@@ -60,6 +60,7 @@ mod single;
 mod sizes;
 mod source;
 pub mod study;
+pub mod zeros;
 
 pub use baseline::Baseline;
 pub use calibration::CalibrationSettings;
@@ -78,7 +79,7 @@ pub use sizes::{SIZING_TESTS, Sizes};
 pub use source::{Progress, Silent, SimulatedSource};
 
 /// Version of the [`Baseline`] file format.
-pub const BASELINE_FORMAT_VERSION: u32 = 3;
+pub const BASELINE_FORMAT_VERSION: u32 = 4;
 
 pub use fdi_era::{SAME_INTERVAL, same_interval};
 

@@ -44,6 +44,8 @@ pub(crate) struct Reduced {
     pub(crate) deficient: Option<(usize, usize)>,
     /// Gross outliers of the source test (current tests only: a healthy one is refused).
     pub(crate) glitches: Vec<fdi_data::Glitch>,
+    /// The zero (mean and drift) of every output.
+    pub(crate) zeros: Vec<crate::zeros::Zero>,
 }
 
 /// How each piece is identified.
@@ -165,6 +167,7 @@ impl Pipeline {
                     ),
                     deficient,
                     glitches: glitches.clone(),
+                    zeros: crate::zeros::zeros_of(piece.outputs.as_ref(), piece.dt),
                 })
             })
             .collect()

@@ -104,6 +104,7 @@ impl Report {
             .or_else(|| scan("input gains", &self.evidence.input_gains))
             .or_else(|| scan("output deviations", &self.evidence.output_deviations))
             .or_else(|| scan("input deviations", &self.evidence.input_deviations))
+            .or_else(|| scan("output zero deviations", &self.evidence.output_offsets))
             .or_else(|| scan_opt("misfit", &[self.evidence.misfit_chg]))
             .or_else(|| scan("Hankel singular values", &self.hankel_singular_values))
     }

@@ -14,6 +14,7 @@ use crate::noise::OrderRule;
 use crate::observe::Observed;
 use crate::reduce::{Reduced, Side, deficient_warning, dropped_channel_warnings, glitch_warnings};
 use crate::sizes::Sizes;
+use crate::zeros::{Zero, ZeroBaseline};
 use crate::{
     BASELINE_FORMAT_VERSION, Baseline, Pipeline, PipelineConfig, Progress, RecordSource,
     ReferenceChoice, Report, SequentialFaer,
@@ -204,6 +205,7 @@ impl Pipeline {
             statistics,
             sizes,
             gains: inputs_seen.gains,
+            zeros: ZeroBaseline::fit(&zeros_of_all(&reduced)),
             input_autocorrelation: inputs_seen.input_autocorrelation,
             input_psd: inputs_seen.input_psd,
             warnings,
@@ -281,6 +283,7 @@ impl Pipeline {
         let (observations, conditions): (Vec<Observation>, Vec<f64>) = observed.into_iter().unzip();
         let markovs: Vec<&MarkovParameters> = reduced.iter().map(|r| &r.markov).collect();
         let gains = baseline.gains.compare(&markovs);
+        let offsets = baseline.zeros.compare(&zeros_of_all(&reduced));
         let excitation = self.current_excitation(baseline, &reduced, &aligner, &gains);
         progress.start("current statistics", 1);
         let comparison = baseline
@@ -292,7 +295,7 @@ impl Pipeline {
         let mut warnings = baseline.warnings.clone();
         warnings.extend(unaligned);
         warnings.extend(current_warnings(&reduced, current, &conditions));
-        let evidence = capped_evidence(baseline.inputs, &gains, comparison.notes.clone());
+        let evidence = capped_evidence(baseline.inputs, &gains, offsets, comparison.notes.clone());
         let (thresholds, false_alarm) = self.thresholds_in_use(baseline, reduced.len());
         let diagnosis =
             self.config
@@ -434,7 +437,12 @@ fn ill_conditioned_warning(conditions: &[f64]) -> Option<String> {
 
 /// The coordinate-free evidence for the rules, capped like the discordances: beyond 1e100 a
 /// gain only says "orders of magnitude".
-fn capped_evidence(inputs: usize, gains: &GainComparison, notes: Vec<String>) -> Evidence {
+fn capped_evidence(
+    inputs: usize,
+    gains: &GainComparison,
+    offsets: Vec<f64>,
+    notes: Vec<String>,
+) -> Evidence {
     let cap = |v: Vec<f64>| -> Vec<f64> {
         v.into_iter()
             .map(|x| x.clamp(-fdi_outlier::DISCORDANCE_CAP, fdi_outlier::DISCORDANCE_CAP))
@@ -446,9 +454,15 @@ fn capped_evidence(inputs: usize, gains: &GainComparison, notes: Vec<String>) ->
         input_gains: cap(gains.input_gains.clone()),
         output_deviations: cap(gains.output_deviations.clone()),
         input_deviations: cap(gains.input_deviations.clone()),
+        output_offsets: cap(offsets),
         misfit_chg: Some(gains.misfit_chg.min(fdi_outlier::DISCORDANCE_CAP)),
         notes,
     }
+}
+
+/// The output zeros of every reduced test, in order.
+pub(crate) fn zeros_of_all(reduced: &[Reduced]) -> Vec<&[Zero]> {
+    reduced.iter().map(|r| r.zeros.as_slice()).collect()
 }
 
 /// The frequency of each of the `modes` compared modes in every observation:

@@ -11,11 +11,17 @@ use crate::{ReportError, Result};
 const TITLE: u32 = 18;
 const LABEL: u32 = 14;
 
-const FAMILIES: [(Family, &str); 3] = [
+const FAMILIES: [(Family, &str); 5] = [
     (Family::Stiffness, "stiffness loss (%)"),
     (Family::SensorGain, "sensor gain loss (%)"),
     (Family::ActuatorGain, "actuator gain loss (%)"),
+    (Family::SensorBias, "sensor bias (% of its RMS)"),
+    (Family::SensorDrift, "drift over the record (% of RMS)"),
 ];
+
+/// Panels per row of the POD figure, and the size of one.
+const PANELS_PER_ROW: usize = 3;
+const PANEL: (u32, u32) = (420, 440);
 
 const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
@@ -33,17 +39,24 @@ fn err<E: std::fmt::Display>(figure: &str) -> impl Fn(E) -> ReportError + '_ {
     }
 }
 
-/// One panel per fault family: detection against severity for every place, with the
-/// calibrated thresholds (solid, with points) and the paper's (faint), and the 90 % line.
+/// One panel per fault family swept, three to a row: detection against severity for every
+/// place, with the calibrated thresholds (solid, with points) and the paper's (faint), and the
+/// 90 % line.
 pub fn pod_figure(structure: &str, curves: &[Curve]) -> Result<String> {
     let name = format!("{structure} POD");
     let e = err(&name);
+    let families: Vec<(Family, &str)> = FAMILIES
+        .into_iter()
+        .filter(|(f, _)| curves.iter().any(|c| c.family == *f))
+        .collect();
+    let rows = families.len().div_ceil(PANELS_PER_ROW).max(1);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1260, 440)).into_drawing_area();
+        let size = (PANEL.0 * PANELS_PER_ROW as u32, PANEL.1 * rows as u32);
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(&e)?;
-        let panels = root.split_evenly((1, FAMILIES.len()));
-        for (area, (family, axis)) in panels.iter().zip(FAMILIES) {
+        let panels = root.split_evenly((rows, PANELS_PER_ROW));
+        for (area, (family, axis)) in panels.iter().zip(families) {
             let mine: Vec<&Curve> = curves.iter().filter(|c| c.family == family).collect();
             let severities = mine.iter().flat_map(|c| c.severities.iter().copied());
             let (low, top) = severities

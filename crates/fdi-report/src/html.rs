@@ -150,12 +150,12 @@ fn sci_or_dash(values: &[f64], i: usize) -> String {
     values.get(i).map_or("-".into(), |z| sci(*z))
 }
 
-/// Each sensor's discordance, response gain and gain deviation.
+/// Each sensor's discordance, response gain, gain deviation and zero deviation.
 fn sensors(h: &mut String, r: &Report) {
     let k = &r.comparison.coefficients;
     let _ = writeln!(
         h,
-        "<h2>Sensors: mean current discordance of each row of C</h2><table><tr><th>sensor</th><th>C_disrow</th><th>response gain</th><th>gain deviation</th></tr>"
+        "<h2>Sensors: mean current discordance of each row of C</h2><table><tr><th>sensor</th><th>C_disrow</th><th>response gain</th><th>gain deviation</th><th>zero deviation</th></tr>"
     );
     for (i, v) in r.comparison.c_disrow.iter().enumerate() {
         let gain = r
@@ -164,6 +164,7 @@ fn sensors(h: &mut String, r: &Report) {
             .get(i)
             .map_or("-".into(), |g| format!("{g:.3}"));
         let deviation = sci_or_dash(&r.evidence.output_deviations, i);
+        let zero = sci_or_dash(&r.evidence.output_offsets, i);
         let mark = if k.c_disrow_peak_row == Some(i) {
             " class=\"hit\""
         } else {
@@ -171,7 +172,7 @@ fn sensors(h: &mut String, r: &Report) {
         };
         let _ = writeln!(
             h,
-            "<tr><td>{}</td><td{mark}>{}</td><td>{gain}</td><td>{deviation}</td></tr>",
+            "<tr><td>{}</td><td{mark}>{}</td><td>{gain}</td><td>{deviation}</td><td>{zero}</td></tr>",
             i + 1,
             sci(*v)
         );

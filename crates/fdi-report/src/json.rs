@@ -104,13 +104,15 @@ pub fn report_json(report: &Report, baseline: &Baseline, data: &DataSet) -> serd
 
 /// The coordinate-free evidence the improved rules read: every output's and input's gain
 /// against healthy and its deviation in units of the healthy scatter (in channel order, so
-/// entry k is sensor or actuator k + 1), and the misfit of the mean Markov parameters.
+/// entry k is sensor or actuator k + 1), every output's zero deviation, and the misfit of the
+/// mean Markov parameters.
 fn evidence_json(e: &fdi_expert::Evidence) -> serde_json::Value {
     json!({
         "output_gains": e.output_gains,
         "input_gains": e.input_gains,
         "output_deviations": e.output_deviations,
         "input_deviations": e.input_deviations,
+        "output_offsets": e.output_offsets,
         "misfit_chg": e.misfit_chg,
         // What the rules were told about modes left out, so that `fdi classify` on this
         // report traces the same way.

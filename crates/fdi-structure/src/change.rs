@@ -43,6 +43,13 @@ pub enum StructuralChange {
         /// Factor.
         scale: f64,
     },
+    /// Scale every stiffness of the structure by one factor: every spring, element and
+    /// stiffness-matrix entry. A uniform change of the modulus, as temperature gives: every
+    /// natural frequency moves by the factor's square root and no mode shape changes.
+    AllStiffness {
+        /// Factor.
+        scale: f64,
+    },
     /// Scale entry (row, col) and its mirror of a full stiffness matrix.
     StiffnessEntry {
         /// 0-based row.
@@ -56,6 +63,11 @@ pub enum StructuralChange {
 
 impl StructuralChange {
     pub(crate) fn apply(&self, structure: &mut Structure) -> Result<()> {
+        if let StructuralChange::AllStiffness { scale } = *self {
+            check_scale(scale, true)?;
+            scale_all_stiffness(structure, scale);
+            return Ok(());
+        }
         match structure {
             Structure::Chain {
                 masses, springs, ..
@@ -78,6 +90,8 @@ impl StructuralChange {
             StructuralChange::MassEntry { .. } | StructuralChange::StiffnessEntry { .. } => {
                 return Err(lacks(CHAIN, "matrix entries"));
             }
+            // Applied to the whole structure before the per-kind changes.
+            StructuralChange::AllStiffness { .. } => {}
         }
         Ok(())
     }
@@ -107,6 +121,7 @@ impl StructuralChange {
                     instead: "a mass or stiffness entry",
                 });
             }
+            StructuralChange::AllStiffness { .. } => {}
         }
         Ok(())
     }
@@ -124,6 +139,7 @@ impl StructuralChange {
             StructuralChange::MassEntry { .. } | StructuralChange::StiffnessEntry { .. } => {
                 return Err(lacks(FRAME, "matrix entries"));
             }
+            StructuralChange::AllStiffness { .. } => {}
         }
         Ok(())
     }
@@ -144,8 +160,22 @@ impl StructuralChange {
             StructuralChange::StiffnessEntry { .. } => {
                 return Err(lacks(ELEMENTS, "stiffness entries"));
             }
+            StructuralChange::AllStiffness { .. } => {}
         }
         Ok(())
+    }
+}
+
+/// Every stiffness of `structure` times `scale`.
+fn scale_all_stiffness(structure: &mut Structure, scale: f64) {
+    match structure {
+        Structure::Chain { springs, .. } => springs.iter_mut().for_each(|k| *k *= scale),
+        Structure::Matrices { stiffness, .. } => *stiffness = &*stiffness * faer::Scale(scale),
+        Structure::Frame(f) => {
+            f.elements.iter_mut().for_each(|e| e.3 *= scale);
+            f.springs.iter_mut().for_each(|s| s.1 *= scale);
+        }
+        Structure::Elements(e) => e.elements.iter_mut().for_each(|e| e.stiffness *= scale),
     }
 }
 

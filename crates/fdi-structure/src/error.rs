@@ -465,8 +465,10 @@ pub enum StructureError {
     /// A supplied command with NaN or infinite values.
     #[error("invalid simulation settings: the supplied command holds non-finite values")]
     SuppliedNonFinite,
-    /// A sensor or actuator fault whose gain is NaN or infinite.
-    #[error("invalid simulation settings: fault gains must be finite, got {fault}")]
+    /// A sensor or actuator fault whose gain, bias or drift is NaN or infinite.
+    #[error(
+        "invalid simulation settings: fault gains, biases and drifts must be finite, got {fault}"
+    )]
     NonFiniteGain {
         /// The fault.
         fault: Fault,

@@ -97,6 +97,27 @@ pub enum Fault {
         /// When it acts (always if `None`).
         window: Option<Window>,
     },
+    /// The sensor reads the true value plus a constant offset of `bias` times the RMS of its
+    /// noise-free healthy response (a zero shift, a loose mounting's static tilt).
+    SensorBias {
+        /// 0-based output.
+        sensor: usize,
+        /// Offset, as a fraction of the channel's healthy RMS.
+        bias: f64,
+        /// When it acts (always if `None`).
+        window: Option<Window>,
+    },
+    /// The sensor's zero drifts: it reads the true value plus `rate` times its healthy RMS per
+    /// second, counted from the start of the test or of the window (a warming charge
+    /// amplifier, a creeping strain gauge).
+    SensorDrift {
+        /// 0-based output.
+        sensor: usize,
+        /// Drift rate, as a fraction of the channel's healthy RMS per second.
+        rate: f64,
+        /// When it acts (always if `None`).
+        window: Option<Window>,
+    },
     /// The structure itself changed.
     Structural(StructuralChange),
 }
@@ -136,6 +157,23 @@ impl Fault {
     pub fn is_structural(&self) -> bool {
         matches!(self, Fault::Structural(_))
     }
+
+    /// The sensor an offset fault (bias or drift) acts on, with its bias, drift rate and window.
+    pub(crate) fn offset(&self) -> Option<(usize, f64, f64, Option<Window>)> {
+        match *self {
+            Fault::SensorBias {
+                sensor,
+                bias,
+                window,
+            } => Some((sensor, bias, 0.0, window)),
+            Fault::SensorDrift {
+                sensor,
+                rate,
+                window,
+            } => Some((sensor, 0.0, rate, window)),
+            _ => None,
+        }
+    }
 }
 
 impl fmt::Display for Fault {
@@ -154,6 +192,22 @@ impl fmt::Display for Fault {
             Fault::SensorDead { sensor, window } => ("sensor", sensor, None, window),
             Fault::ActuatorDead { actuator, window } => ("actuator", actuator, None, window),
             Fault::Structural(change) => return write_structural(f, change),
+            Fault::SensorBias {
+                sensor,
+                bias,
+                window,
+            } => {
+                let w = window_text(&window);
+                return write!(f, "sensor:{}:bias={bias}{w}", sensor + 1);
+            }
+            Fault::SensorDrift {
+                sensor,
+                rate,
+                window,
+            } => {
+                let w = window_text(&window);
+                return write!(f, "sensor:{}:drift={rate}{w}", sensor + 1);
+            }
         };
         // Sensors and actuators share one form: KIND:N:gain=G or KIND:N:dead, then any window.
         let window = window_text(&window);
@@ -180,6 +234,7 @@ fn write_structural(f: &mut fmt::Formatter<'_>, change: StructuralChange) -> fmt
         StructuralChange::StiffnessEntry { row, col, scale } => {
             write!(f, "stiffness:{},{}:scale={scale}", row + 1, col + 1)
         }
+        StructuralChange::AllStiffness { scale } => write!(f, "stiffness:all:scale={scale}"),
     }
 }
 
@@ -200,10 +255,11 @@ impl TryFrom<String> for Fault {
 impl FromStr for Fault {
     type Err = StructureError;
 
-    /// Parses `sensor:I:gain=G`, `sensor:I:dead`, `actuator:J:gain=G`, `actuator:J:dead` (each
-    /// optionally followed by `@START-END`, a window in seconds), `mass:I:scale=F`,
-    /// `spring:I:scale=F`, `element:I:scale=F`, `mass:I,J:scale=F` or `stiffness:I,J:scale=F`
-    /// (1-based indices).
+    /// Parses `sensor:I:gain=G`, `sensor:I:dead`, `sensor:I:bias=B`, `sensor:I:drift=R`,
+    /// `actuator:J:gain=G`, `actuator:J:dead` (each optionally followed by `@START-END`, a window
+    /// in seconds), `mass:I:scale=F`, `spring:I:scale=F`, `element:I:scale=F`,
+    /// `mass:I,J:scale=F`, `stiffness:I,J:scale=F` or `stiffness:all:scale=F` (1-based
+    /// indices).
     fn from_str(spec: &str) -> Result<Self, Self::Err> {
         let parts: Vec<&str> = spec.trim().split(':').collect();
         let [kind, index, action] = parts[..] else {
@@ -312,7 +368,24 @@ impl FaultParts<'_> {
         window: Option<Window>,
     ) -> Result<Fault, StructureError> {
         let i = self.one_based(index)?;
-        let gain = match self.action.trim() {
+        let action = self.action.trim();
+        if sensor && action.starts_with("bias=") {
+            let bias = self.value("bias")?;
+            return Ok(Fault::SensorBias {
+                sensor: i,
+                bias,
+                window,
+            });
+        }
+        if sensor && action.starts_with("drift=") {
+            let rate = self.value("drift")?;
+            return Ok(Fault::SensorDrift {
+                sensor: i,
+                rate,
+                window,
+            });
+        }
+        let gain = match action {
             "dead" => None,
             _ => Some(self.value("gain")?),
         };
@@ -334,8 +407,11 @@ impl FaultParts<'_> {
     /// A stiffness-matrix entry, which has no single-index form.
     fn stiffness_entry(&self, index: &str) -> Result<Fault, StructureError> {
         let scale = self.value("scale")?;
+        if index.trim() == "all" {
+            return Ok(Fault::Structural(StructuralChange::AllStiffness { scale }));
+        }
         let Some((row, col)) = self.pair(index)? else {
-            return Err(self.fail("a stiffness entry needs ROW,COL"));
+            return Err(self.fail("a stiffness entry needs ROW,COL, or 'all'"));
         };
         Ok(Fault::Structural(StructuralChange::StiffnessEntry {
             row,
@@ -363,6 +439,9 @@ mod tests {
             "element:12:scale=0.6",
             "actuator:2:dead@10-12.5",
             "sensor:20:gain=0.6@0-1",
+            "sensor:2:bias=0.5",
+            "sensor:1:drift=-0.02@3-9",
+            "stiffness:all:scale=0.99",
         ] {
             let fault: Fault = spec.parse().unwrap();
             assert_eq!(fault.to_string(), spec);
@@ -391,6 +470,10 @@ mod tests {
             "actuator:1:dead@5",
             "actuator:1:dead@5-3",
             "mass:1:scale=0.5@1-2",
+            "actuator:1:bias=0.5",
+            "sensor:1:bias=inf",
+            "stiffness:every:scale=0.9",
+            "stiffness:all:scale=0.9@1-2",
             "",
         ] {
             let err = spec.parse::<Fault>().unwrap_err();

@@ -73,6 +73,23 @@ fn factor(schedule: &Schedule, j: usize, k: usize) -> f64 {
         .product()
 }
 
+/// Per sensor, the offset faults on it: (sample window or always, bias, drift per second), both
+/// as fractions of the channel's noise-free healthy RMS.
+type Offsets = Vec<Vec<(Option<(usize, usize)>, f64, f64)>>;
+
+/// The offset of sensor `i` at sample `k` (interval `dt`), in units of its healthy RMS: each
+/// fault's bias plus its drift since the start of its window.
+fn offset(offsets: &Offsets, i: usize, k: usize, dt: f64) -> f64 {
+    offsets[i]
+        .iter()
+        .filter_map(|&(w, bias, rate)| match w {
+            None => Some(bias + rate * k as f64 * dt),
+            Some((a, b)) if k >= a && k < b => Some(bias + rate * (k - a) as f64 * dt),
+            Some(_) => None,
+        })
+        .sum()
+}
+
 /// A validated, ready-to-run simulation of a (possibly faulty) model.
 #[derive(Debug, Clone)]
 pub struct Simulator {
@@ -82,11 +99,14 @@ pub struct Simulator {
     changed: Option<Dynamics>,
     sensors: Schedule,
     actuators: Schedule,
+    offsets: Offsets,
     /// Noise-free healthy response and faulty response (before sensor faults) when the
     /// excitation is deterministic: the same for every test, so computed once.
     cache: Option<(Mat<f64>, Mat<f64>, Mat<f64>)>,
     /// Input measurement noise as a fraction of each command's RMS.
     input_noise: f64,
+    /// Factor on the command (1: as the excitation gives it).
+    amplitude: f64,
 }
 
 impl Simulator {
@@ -121,6 +141,7 @@ impl Simulator {
         }
         params.excitation.check(params.dt, params.samples, r)?;
         let (sensors, actuators, changes) = schedules(faults, m, r, params.dt)?;
+        let offsets = offsets(faults, m, params.dt)?;
         let healthy_dynamics = Dynamics::of(model, params.dt)?;
         let changed = if changes.is_empty() {
             None
@@ -133,8 +154,10 @@ impl Simulator {
             changed,
             sensors,
             actuators,
+            offsets,
             cache: None,
             input_noise: 0.0,
+            amplitude: 1.0,
         };
         if sim.params.excitation.is_deterministic() {
             // A deterministic command draws nothing, so any generator will do.
@@ -166,6 +189,21 @@ impl Simulator {
             input_noise: level,
             ..self
         })
+    }
+
+    /// The same simulation with the command `amplitude` times larger, while the measurement
+    /// noise on outputs and inputs keeps the level it has at the excitation's own amplitude:
+    /// sensors and their electronics do not get quieter when the shaker is turned down, so
+    /// 0.5 halves the signal-to-noise ratio. `amplitude` must be finite and positive.
+    pub fn with_amplitude(self, amplitude: f64) -> Result<Self> {
+        if !(amplitude.is_finite() && amplitude > 0.0) {
+            return Err(StructureError::SettingOutOfRange {
+                what: "the excitation amplitude",
+                value: amplitude,
+                expected: "finite and positive",
+            });
+        }
+        Ok(Self { amplitude, ..self })
     }
 
     /// The settings in force.
@@ -212,11 +250,14 @@ impl Simulator {
                 (u, h, f)
             }
         };
+        // The system is linear: the response to a scaled command is the scaled response. An
+        // offset is the sensor's own, whatever the shaker does.
+        let a = self.amplitude;
         for i in 0..m {
-            if !self.sensors[i].is_empty() {
-                for k in 0..samples {
-                    outputs[(k, i)] *= factor(&self.sensors, i, k);
-                }
+            let healthy_rms = rms(healthy.as_ref(), i);
+            for k in 0..samples {
+                outputs[(k, i)] = a * outputs[(k, i)] * factor(&self.sensors, i, k)
+                    + healthy_rms * offset(&self.offsets, i, k, p.dt);
             }
         }
         if p.noise_level > 0.0 {
@@ -225,10 +266,11 @@ impl Simulator {
                 .collect();
             add_noise(&mut outputs, &sigma, &mut rng);
         }
+        let sigma: Vec<f64> = (0..r)
+            .map(|j| self.input_noise * rms(commands.as_ref(), j))
+            .collect();
+        commands *= faer::Scale(a);
         if self.input_noise > 0.0 {
-            let sigma: Vec<f64> = (0..r)
-                .map(|j| self.input_noise * rms(commands.as_ref(), j))
-                .collect();
             add_noise(&mut commands, &sigma, &mut rng);
         }
         TestRecord {
@@ -310,9 +352,33 @@ fn schedules(
                 actuators[actuator].push((to_samples(window), 0.0))
             }
             Fault::Structural(change) => changes.push(change),
+            // Added to the reading after the gains ([`offsets`]).
+            Fault::SensorBias { .. } | Fault::SensorDrift { .. } => {}
         }
     }
     Ok((sensors, actuators, changes))
+}
+
+/// The offset faults of `faults` per sensor, checked against `m` sensors.
+fn offsets(faults: &[Fault], m: usize, dt: f64) -> Result<Offsets> {
+    let mut out: Offsets = vec![Vec::new(); m];
+    for fault in faults {
+        let Some((sensor, bias, rate, window)) = fault.offset() else {
+            continue;
+        };
+        if sensor >= m {
+            return Err(StructureError::IndexOutOfRange {
+                what: "sensor",
+                index: sensor + 1,
+                count: m,
+            });
+        }
+        if !(bias.is_finite() && rate.is_finite()) {
+            return Err(StructureError::NonFiniteGain { fault: *fault });
+        }
+        out[sensor].push((window.map(|w| w.samples(dt)), bias, rate));
+    }
+    Ok(out)
 }
 
 /// Root mean square of column `col`.

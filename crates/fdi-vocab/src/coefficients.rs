@@ -178,6 +178,11 @@ pub struct Evidence {
     /// Per input, the same for its gain: the coordinate-free sign of an actuator fault.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub input_deviations: Vec<f64>,
+    /// Per output, how far its zero (the record's mean, or its drift over the record, in
+    /// units of its dynamic RMS, whichever lies farther) is from the healthy tests' in standard
+    /// errors: a bias or a drift, which the Markov parameters do not show.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub output_offsets: Vec<f64>,
     /// The part of the current Markov parameters that no output and input gains explain, over
     /// the same for the healthy tests (1 = as healthy): a change of the dynamics themselves.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -196,18 +201,34 @@ impl Evidence {
         }
     }
 
-    /// The largest |deviation| of any output or input gain, when deviations are known.
+    /// The largest |deviation| of any output or input gain or output zero, when deviations
+    /// are known.
     pub fn largest_deviation(&self) -> Option<f64> {
         self.output_deviations
             .iter()
             .chain(&self.input_deviations)
+            .chain(&self.output_offsets)
             .map(|d| d.abs())
             .reduce(f64::max)
     }
 
-    /// Outputs (0-based) whose gain deviates by more than `limit`.
+    /// Outputs (0-based) whose gain or zero deviates by more than `limit`.
     pub fn deviating_outputs(&self, limit: f64) -> Vec<usize> {
-        beyond(&self.output_deviations, limit)
+        let offset = |i: usize| self.output_offsets.get(i).is_some_and(|o| o.abs() > limit);
+        (0..self.output_deviations.len().max(self.output_offsets.len()))
+            .filter(|&i| {
+                self.output_deviations
+                    .get(i)
+                    .is_some_and(|d| d.abs() > limit)
+                    || offset(i)
+            })
+            .collect()
+    }
+
+    /// True when output `i`'s zero, rather than its gain, deviates the more.
+    pub fn offset_dominates(&self, i: usize) -> bool {
+        let abs = |v: &[f64]| v.get(i).map_or(0.0, |x| x.abs());
+        abs(&self.output_offsets) > abs(&self.output_deviations)
     }
 
     /// Inputs (0-based) whose gain deviates by more than `limit`.
@@ -227,6 +248,7 @@ impl Evidence {
             .chain(&self.input_gains)
             .chain(&self.output_deviations)
             .chain(&self.input_deviations)
+            .chain(&self.output_offsets)
             .chain(&self.misfit_chg);
         for &value in values {
             if !value.is_finite() {

@@ -74,7 +74,13 @@ fn bad_inputs_give_one_clear_error() {
         ),
         (
             "old.json",
-            text.replace("\"format_version\":3", "\"format_version\":7"),
+            text.replace(
+                &format!(
+                    "\"format_version\":{}",
+                    fdi_pipeline::BASELINE_FORMAT_VERSION
+                ),
+                "\"format_version\":7",
+            ),
             "format version 7",
         ),
         (

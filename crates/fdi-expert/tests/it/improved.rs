@@ -175,3 +175,37 @@ fn several_deviating_channels_with_unmoved_dynamics_go_to_the_papers_branches() 
     c.c_disrow_peak = BELOW;
     assert_eq!(improved(&c, &e).class, Class::Actuator);
 }
+
+#[test]
+fn one_output_whose_zero_moved_is_an_offset_sensor() {
+    // Sensor 3 reads a bias: its gain and the dynamics are as healthy, its zero is not.
+    let c = healthy();
+    let mut e = evidence(2);
+    e.output_offsets = vec![0.4, -1.0, ABOVE, 0.2];
+    let d = improved(&c, &e);
+    assert_eq!((d.class, d.sensor), (Class::Sensor, Some(2)));
+    let detail = d.detail.as_deref().unwrap();
+    assert!(detail.starts_with("offset (its zero"), "{detail}");
+    assert!(
+        d.trace.iter().any(|l| l.starts_with("zero test: output 3")),
+        "{:?}",
+        d.trace
+    );
+    // At the limit it is healthy again.
+    e.output_offsets[2] = BELOW;
+    assert_eq!(improved(&c, &e).class, Class::Healthy);
+    // A gain beyond the limit on the same output names the gain when it is the larger.
+    e.output_offsets[2] = ABOVE;
+    e.output_deviations[2] = 2.0 * ABOVE;
+    let d = improved(&c, &e);
+    assert_eq!((d.class, d.sensor), (Class::Sensor, Some(2)));
+    assert!(
+        d.detail.as_deref().unwrap().starts_with("damaged"),
+        "{:?}",
+        d.detail
+    );
+    // Zeros of two outputs off: no single channel stands out.
+    e.output_deviations[2] = 0.2;
+    e.output_offsets[0] = -ABOVE;
+    assert_ne!(improved(&c, &e).class, Class::Sensor);
+}

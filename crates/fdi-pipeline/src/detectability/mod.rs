@@ -8,6 +8,7 @@
 //! second set of thresholds re-reads the same coefficients and evidence, so the two operating
 //! points compare the same data.
 
+mod conditions;
 mod run;
 mod stats;
 
@@ -16,6 +17,7 @@ use std::path::{Path, PathBuf};
 use fdi_structure::{Excitation, Fault, Model, SimulationParams, StructuralChange};
 use serde::{Deserialize, Serialize};
 
+pub use conditions::{Condition, ConditionResult, ConditionSweep, ConditionValue, run_conditions};
 pub use run::{StructureResult, run_structure};
 pub use stats::{clopper_pearson, clopper_pearson_lower, clopper_pearson_upper, crossing};
 
@@ -51,6 +53,23 @@ pub struct DetectabilityConfig {
     pub losses: Vec<f64>,
     /// Sensor and actuator gains swept, descending (0 is a dead channel).
     pub gains: Vec<f64>,
+    /// Offsets of the first sensor swept, ascending, in units of its healthy RMS: a constant
+    /// bias of that size, and a drift that reaches that size at the end of the record.
+    #[serde(default)]
+    pub offsets: Vec<f64>,
+    /// Half-width of the temperature-like stiffness spread of a second baseline (0.01: its
+    /// healthy tests are recorded with every stiffness scaled by 0.99 to 1.01). Current sets
+    /// with a drift inside and outside it are then diagnosed against that baseline.
+    #[serde(default)]
+    pub temperature_spread: Option<f64>,
+    /// The factor F over which the same baseline's excitation amplitude is spread (2: from
+    /// half to twice the amplitude, at a fixed noise level), with a current set at
+    /// F^-0.75 times the amplitude diagnosed against it.
+    #[serde(default)]
+    pub amplitude_spread: Option<f64>,
+    /// The sweeps over recording conditions (noise, healthy tests, record length).
+    #[serde(default)]
+    pub conditions: Option<ConditionSweep>,
 }
 
 impl DetectabilityConfig {
@@ -89,6 +108,40 @@ impl DetectabilityConfig {
                     hint: "write losses as fractions, 0.05 for 5 %",
                 },
             );
+        }
+        if !ascending(&self.offsets) || self.offsets.iter().any(|o| !(*o > 0.0 && o.is_finite())) {
+            return setting(
+                "offsets",
+                SettingProblem::Needs {
+                    other: "ascending positive offsets",
+                    hint: "offsets are in units of the sensor's healthy RMS, 0.5 for half of it",
+                },
+            );
+        }
+        if let Some(spread) = self.temperature_spread
+            && !(spread > 0.0 && spread < 0.2)
+        {
+            return setting(
+                "temperature_spread",
+                SettingProblem::Needs {
+                    other: "a fraction in (0, 0.2)",
+                    hint: "0.01 spreads the baseline's stiffness over +-1 %",
+                },
+            );
+        }
+        if let Some(f) = self.amplitude_spread
+            && !(f > 1.0 && f <= 10.0)
+        {
+            return setting(
+                "amplitude_spread",
+                SettingProblem::Needs {
+                    other: "a factor in (1, 10]",
+                    hint: "2 spreads the baseline's amplitude from half to twice",
+                },
+            );
+        }
+        if let Some(c) = &self.conditions {
+            c.check()?;
         }
         let severities: Vec<f64> = self.gains.iter().map(|g| 1.0 - g).collect();
         if !ascending(&severities) || self.gains.iter().any(|g| !(0.0..1.0).contains(g)) {
@@ -147,8 +200,22 @@ pub enum Family {
     SensorGain,
     /// One actuator's gain.
     ActuatorGain,
+    /// A constant offset on one sensor.
+    SensorBias,
+    /// A zero drift on one sensor.
+    SensorDrift,
     /// Healthy data recorded otherwise than the baseline.
     Operational,
+    /// Healthy data, or a stiffness drift, against a baseline recorded over a spread of
+    /// stiffnesses and amplitudes.
+    Spread,
+}
+
+impl Family {
+    /// True for the families swept over severity, which have POD curves.
+    pub fn is_fault_sweep(self) -> bool {
+        !matches!(self, Family::Operational | Family::Spread)
+    }
 }
 
 /// One point: a fault (or an operational change) of given severity.
@@ -220,10 +287,7 @@ pub struct Curve {
 pub fn curves(results: &[PointResult], labels: &[String]) -> Vec<Curve> {
     let mut out = Vec::new();
     let mut keys: Vec<(String, Family, String)> = Vec::new();
-    for r in results
-        .iter()
-        .filter(|r| r.point.family != Family::Operational)
-    {
+    for r in results.iter().filter(|r| r.point.family.is_fault_sweep()) {
         let key = (r.structure.clone(), r.point.family, r.point.place.clone());
         if !keys.contains(&key) {
             keys.push(key);
@@ -315,6 +379,19 @@ pub fn points(config: &DetectabilityConfig, s: &StructureSettings, model: &Model
             });
         }
     }
+    for (family, name) in [
+        (Family::SensorBias, "sensor 1 bias"),
+        (Family::SensorDrift, "sensor 1 drift"),
+    ] {
+        for &severity in &config.offsets {
+            out.push(Point {
+                family,
+                place: name.to_string(),
+                severity,
+                truth: Truth::Sensor(0),
+            });
+        }
+    }
     for change in OPERATIONAL {
         out.push(Point {
             family: Family::Operational,
@@ -323,17 +400,63 @@ pub fn points(config: &DetectabilityConfig, s: &StructureSettings, model: &Model
             truth: Truth::Healthy,
         });
     }
+    let mut spread = Vec::new();
+    if let Some(s) = config.temperature_spread {
+        spread.push((SPREAD[0], 0.6 * s, Truth::Healthy));
+        spread.push((SPREAD[1], 3.0 * s, Truth::Structural));
+    }
+    if let Some(f) = config.amplitude_spread {
+        spread.push((SPREAD[2], f.powf(-0.75), Truth::Healthy));
+    }
+    for (place, severity, truth) in spread {
+        out.push(Point {
+            family: Family::Spread,
+            place: place.to_string(),
+            severity,
+            truth,
+        });
+    }
     out
 }
 
 /// The operational changes: healthy current sets recorded otherwise than the baseline (the
 /// healthy sets recorded as the baseline are counted apart).
-pub const OPERATIONAL: [&str; 4] = [
+pub const OPERATIONAL: [&str; 6] = [
     "another excitation band",
     "3x the output noise",
     "half the record length",
     "3 current tests",
+    "half the excitation amplitude",
+    "twice the excitation amplitude",
 ];
+
+/// The points against the baseline recorded over a spread: every stiffness raised by 0.6 of
+/// the stiffness spread (inside it) and by three times it (outside it, a change of the
+/// structure the baseline has never seen; the severity is the drift), and the amplitude at
+/// F^-0.75 (inside; the severity is that factor).
+pub const SPREAD: [&str; 3] = [
+    "stiffness drift inside the spread",
+    "stiffness drift outside",
+    "amplitude inside the spread",
+];
+
+/// The (stiffness scale, amplitude) of the spread baseline's tests, which test k takes in
+/// turn (k modulo their number): stiffnesses evenly over [1 - s, 1 + s] (5 levels) and
+/// amplitudes geometrically over [1/F, F] (4 levels), each only when spread.
+pub(crate) fn spread_conditions(config: &DetectabilityConfig) -> Vec<(f64, f64)> {
+    let stiffness: Vec<f64> = match config.temperature_spread {
+        Some(s) => (0..5).map(|k| 1.0 + s * (k as f64 / 2.0 - 1.0)).collect(),
+        None => vec![1.0],
+    };
+    let amplitude: Vec<f64> = match config.amplitude_spread {
+        Some(f) => (0..4).map(|k| f.powf(2.0 * k as f64 / 3.0 - 1.0)).collect(),
+        None => vec![1.0],
+    };
+    amplitude
+        .iter()
+        .flat_map(|&a| stiffness.iter().map(move |&s| (s, a)))
+        .collect()
+}
 
 /// "spring 2", "element 9".
 fn place_of(change: &StructuralChange) -> String {
@@ -354,7 +477,20 @@ fn rescaled(change: &StructuralChange, scale: f64) -> StructuralChange {
         S::MassEntry { row, col, .. } => S::MassEntry { row, col, scale },
         S::Element { index, .. } => S::Element { index, scale },
         S::StiffnessEntry { row, col, .. } => S::StiffnessEntry { row, col, scale },
+        S::AllStiffness { .. } => S::AllStiffness { scale },
     }
+}
+
+/// How a point's current sets are simulated.
+pub(crate) struct Case {
+    /// The faults injected.
+    pub faults: Vec<Fault>,
+    /// The simulation.
+    pub params: SimulationParams,
+    /// Tests per current set.
+    pub tests: usize,
+    /// Factor on the command (the noise keeps its level).
+    pub amplitude: f64,
 }
 
 /// The faults and simulation of a point's current sets.
@@ -364,9 +500,11 @@ pub(crate) fn current_case(
     params: &SimulationParams,
     band_top: f64,
     tests: usize,
-) -> (Vec<Fault>, SimulationParams, usize) {
+) -> Case {
     let mut params = params.clone();
     let mut tests = tests;
+    let mut amplitude = 1.0;
+    let record_seconds = params.samples as f64 * params.dt;
     let faults = match point.family {
         Family::Stiffness => s
             .losses
@@ -393,8 +531,25 @@ pub(crate) fn current_case(
                 None,
             )]
         }
+        Family::SensorBias => vec![Fault::SensorBias {
+            sensor: 0,
+            bias: point.severity,
+            window: None,
+        }],
+        Family::SensorDrift => vec![Fault::SensorDrift {
+            sensor: 0,
+            rate: point.severity / record_seconds,
+            window: None,
+        }],
+        Family::Spread if point.place == SPREAD[2] => {
+            amplitude = point.severity;
+            Vec::new()
+        }
+        Family::Spread => vec![Fault::Structural(StructuralChange::AllStiffness {
+            scale: 1.0 + point.severity,
+        })],
         Family::Operational => {
-            let [band, noise, short, few] = OPERATIONAL;
+            let [band, noise, short, few, half, twice] = OPERATIONAL;
             match point.place.as_str() {
                 p if p == band => {
                     params.excitation = other_band(&params.excitation, band_top, params.dt)
@@ -402,12 +557,19 @@ pub(crate) fn current_case(
                 p if p == noise => params.noise_level *= 3.0,
                 p if p == short => params.samples /= 2,
                 p if p == few => tests = tests.min(3),
+                p if p == half => amplitude = 0.5,
+                p if p == twice => amplitude = 2.0,
                 _ => {}
             }
             Vec::new()
         }
     };
-    (faults, params, tests)
+    Case {
+        faults,
+        params,
+        tests,
+        amplitude,
+    }
 }
 
 /// Another excitation: white noise for band-limited noise, and for white noise or a sweep

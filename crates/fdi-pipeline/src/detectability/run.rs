@@ -1,12 +1,15 @@
 //! Running a structure's sweep: baselines, current sets in parallel, each judged under every
 //! set of thresholds.
 
+use fdi_data::{RecordSource, TestRecord};
 use fdi_expert::{Class, Rules, Thresholds};
-use fdi_structure::{Fault, Model, SimulationParams, Simulator};
+use fdi_structure::{Fault, Model, SimulationParams, Simulator, StructuralChange};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::{DetectabilityConfig, Point, PointResult, Tally, current_case, points};
+use super::{
+    DetectabilityConfig, Family, Point, PointResult, Tally, current_case, points, spread_conditions,
+};
 use crate::calibration::NullDraw;
 use crate::error::{PipelineError, Result, SettingProblem};
 use crate::robustness::{RobustnessConfig, StructureSettings, Truth};
@@ -52,6 +55,19 @@ pub fn run_structure(
     s: &StructureSettings,
     progress: &dyn Progress,
 ) -> Result<StructureResult> {
+    sweep_structure(config, matrix, s, progress, &|_| {}, &|_| true)
+}
+
+/// The sweep of one structure with its simulation changed by `adjust`, on the points `keep`
+/// accepts.
+pub(crate) fn sweep_structure(
+    config: &DetectabilityConfig,
+    matrix: &RobustnessConfig,
+    s: &StructureSettings,
+    progress: &dyn Progress,
+    adjust: &dyn Fn(&mut SimulationParams),
+    keep: &dyn Fn(&Point) -> bool,
+) -> Result<StructureResult> {
     let model = Model::from_file(&s.model)?;
     let Some(condition) = s.conditions.first() else {
         return Err(PipelineError::Setting {
@@ -65,11 +81,15 @@ pub fn run_structure(
     pipeline_config.calibration.current_tests = Some(config.current_tests);
     let mut params = crate::robustness::simulation(&model, s, condition, matrix)?;
     params.seed = config.seed;
+    adjust(&mut params);
     let sweep = Sweep {
         config,
         s,
         band_top: super::band_top(&model, s),
-        points: points(config, s, &model),
+        points: points(config, s, &model)
+            .into_iter()
+            .filter(|p| keep(p))
+            .collect(),
         model,
         input_noise: condition.input_noise,
         params,
@@ -101,8 +121,38 @@ pub fn run_structure(
 }
 
 impl Sweep<'_> {
-    fn simulator(&self, faults: &[Fault], p: &SimulationParams) -> Result<Simulator> {
-        Ok(Simulator::new(&self.model, faults, p.clone())?.with_input_noise(self.input_noise)?)
+    fn simulator(
+        &self,
+        faults: &[Fault],
+        p: &SimulationParams,
+        amplitude: f64,
+    ) -> Result<Simulator> {
+        Ok(Simulator::new(&self.model, faults, p.clone())?
+            .with_input_noise(self.input_noise)?
+            .with_amplitude(amplitude)?)
+    }
+
+    /// The baseline of healthy tests recorded over the spread of stiffnesses and amplitudes,
+    /// with its threshold sets (streams from `first` on), when a point needs it.
+    fn spread_baseline(&self, first: u64) -> Result<Option<(Baseline, Vec<Thresholds>)>> {
+        if !self.points.iter().any(|p| p.family == Family::Spread) {
+            return Ok(None);
+        }
+        let simulators = spread_conditions(self.config)
+            .into_iter()
+            .map(|(scale, amplitude)| {
+                let change = StructuralChange::AllStiffness { scale };
+                self.simulator(&[Fault::Structural(change)], &self.params, amplitude)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let source = Cycled {
+            simulators: &simulators,
+            first,
+            count: self.config.healthy_tests,
+        };
+        let baseline = self.pipeline.baseline(&source, self.progress)?;
+        let (sets, _, _) = self.threshold_sets(&baseline);
+        Ok(Some((baseline, sets)))
     }
 
     /// The paper's thresholds and those calibrated on `baseline` to each rate (the paper's
@@ -135,7 +185,7 @@ impl Sweep<'_> {
     fn run_baseline(&self, b: usize, out: &mut StructureResult) -> Result<()> {
         let config = self.config;
         let base = 10_000_000 * (b as u64 + 1);
-        let healthy = self.simulator(&[], &self.params)?;
+        let healthy = self.simulator(&[], &self.params, 1.0)?;
         let baseline = self.pipeline.baseline(
             &SimulatedSource::new(&healthy, base, config.healthy_tests),
             self.progress,
@@ -143,27 +193,33 @@ impl Sweep<'_> {
         let (sets, record, rates) = self.threshold_sets(&baseline);
         out.thresholds.push(record);
         out.estimated_rate.push(rates);
+        // The spread baseline's streams lie past any this baseline's points could take.
+        let spread = self.spread_baseline(base + SPREAD_STREAMS)?;
         let per_baseline = config.repeats.div_ceil(config.baselines);
         let mut stream = base + config.healthy_tests as u64;
         for (point, result) in self.points.iter().zip(out.points.iter_mut()) {
-            let (faults, p, tests) = current_case(
+            let case = current_case(
                 point,
                 self.s,
                 &self.params,
                 self.band_top,
                 config.current_tests,
             );
-            let sim = self.simulator(&faults, &p)?;
+            let sim = self.simulator(&case.faults, &case.params, case.amplitude)?;
+            let (against, against_sets) = match (&spread, point.family) {
+                (Some((w, w_sets)), Family::Spread) => (w, w_sets.as_slice()),
+                _ => (&baseline, sets.as_slice()),
+            };
             let judged = self.judge_all(
                 &sim,
-                &baseline,
-                &sets,
+                against,
+                against_sets,
                 stream,
-                tests,
+                case.tests,
                 per_baseline,
                 point.truth,
             );
-            stream += (per_baseline * tests) as u64;
+            stream += (per_baseline * case.tests) as u64;
             for j in &judged {
                 add_all(&mut result.tallies, j.as_deref());
             }
@@ -211,6 +267,27 @@ impl Sweep<'_> {
                 )
             })
             .collect()
+    }
+}
+
+/// Offset of the spread baseline's streams from its baseline's first.
+const SPREAD_STREAMS: u64 = 5_000_000;
+
+/// Test `k` of `first..first + count`, from simulator `k` modulo their number: healthy tests
+/// recorded in turn under each of several conditions.
+struct Cycled<'a> {
+    simulators: &'a [Simulator],
+    first: u64,
+    count: usize,
+}
+
+impl RecordSource for Cycled<'_> {
+    fn len(&self) -> usize {
+        self.count
+    }
+    fn load(&self, index: usize) -> fdi_data::Result<TestRecord> {
+        let sim = &self.simulators[index % self.simulators.len()];
+        Ok(sim.simulate(self.first + index as u64))
     }
 }
 

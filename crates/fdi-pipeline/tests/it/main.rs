@@ -8,3 +8,5 @@ mod inputs;
 mod properties;
 mod robustness;
 mod study;
+mod variability;
+mod zeros;

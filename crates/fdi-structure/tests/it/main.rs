@@ -8,6 +8,7 @@ mod faults;
 mod frames;
 mod modal;
 mod models;
+mod offsets;
 mod properties;
 mod response;
 mod robustness;

@@ -191,7 +191,7 @@ fn simulation_errors_keep_their_messages() {
                     window: None,
                 },
             },
-            "invalid simulation settings: fault gains must be finite, got sensor:2:gain=NaN",
+            "invalid simulation settings: fault gains, biases and drifts must be finite, got sensor:2:gain=NaN",
         ),
         (
             StructureError::EmptyWindow {

@@ -115,4 +115,12 @@ fn deviations_single_out_the_channels_beyond_a_limit() {
     assert!(e.deviating_inputs(20.0).is_empty());
     e.misfit_chg = Some(0.0);
     assert!(e.check().is_ok());
+    // An output's zero counts as its gain does: output 1 by its offset, output 2 by both
+    // (output 3, at exactly 10, is not beyond).
+    e.output_offsets = vec![-15.0, 11.0, 0.0, 0.0];
+    assert_eq!(e.largest_deviation(), Some(15.0));
+    assert_eq!(e.deviating_outputs(10.0), [0, 1]);
+    assert!(e.offset_dominates(0) && !e.offset_dominates(1) && !e.offset_dominates(3));
+    e.output_offsets[3] = f64::NAN;
+    assert!(e.check().is_err());
 }
