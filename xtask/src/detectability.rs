@@ -180,7 +180,7 @@ fn render(r: &StructureResult, curves: &[Curve]) -> String {
             .zip(&pr.tallies)
             .map(|(l, t)| format!("{l} {}", percent(t.detected, t.trials)))
             .collect();
-        let _ = writeln!(s, "  {:<26} {}", pr.point.place, each.join(", "));
+        let _ = writeln!(s, "  {:<34} {}", pr.point.place, each.join(", "));
     }
     let _ = writeln!(
         s,
@@ -299,38 +299,40 @@ fn run_conditions(
     Ok(r)
 }
 
-/// The condition sweeps as a table: per value, the false-alarm rate and each fault's POD
-/// under every set of thresholds.
+/// The condition sweeps as a table: per value and set of thresholds, the false-alarm rate and
+/// each fault's POD ("*": the rate was not supported, the paper's thresholds stood in).
 fn render_conditions(c: &ConditionResult) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "\n== recording conditions on {} ==", c.structure);
     let _ = writeln!(
         s,
-        "(false-alarm rate; then POD of the stiffness loss, sensor gain and actuator gain)"
+        "{:<14} {:>6}  {:<16} {:>8} {:>8} {:>8} {:>8}",
+        "condition", "value", "thresholds", "FAR", "loss", "sensor", "actuator"
     );
     for v in &c.values {
-        let _ = write!(s, "{:<14} {:>7}", v.condition.to_string(), v.value);
+        let head = format!("{:<14} {:>6}", v.condition.to_string(), v.value);
         if let Some(e) = &v.error {
-            let _ = writeln!(s, "  not run: {e}");
+            let _ = writeln!(s, "{head}  not run: {e}");
             continue;
         }
         for (k, label) in c.labels.iter().enumerate() {
             let supported = k == 0 || v.calibrated.get(k - 1).copied().unwrap_or(false);
-            let mark = if supported { "" } else { " (paper's)" };
+            let mark = if supported { "" } else { "*" };
             let far = &v.healthy[k];
             let pods: Vec<String> = v
                 .points
                 .iter()
-                .map(|p| percent(p.tallies[k].detected, p.tallies[k].trials))
+                .map(|p| format!("{:>8}", percent(p.tallies[k].detected, p.tallies[k].trials)))
                 .collect();
-            let _ = write!(
+            let first = if k == 0 { head.as_str() } else { "" };
+            let _ = writeln!(
                 s,
-                "  {label}{mark}: FAR {} POD {}",
+                "{first:<21}  {:<16} {:>8} {}",
+                format!("{label}{mark}"),
                 percent(far.detected, far.trials),
                 pods.join(" ")
             );
         }
-        let _ = writeln!(s);
     }
     s
 }

@@ -8,5 +8,6 @@ mod inputs;
 mod properties;
 mod robustness;
 mod study;
+mod sweep_config;
 mod variability;
 mod zeros;
