@@ -18,13 +18,14 @@ pub(crate) fn sensor_detail(
     })
 }
 
-/// "actuator J dead/damaged": input `chosen` when the rules singled it out, else the input
-/// whose gain is farthest from 1 on a log scale when that is more than a factor 2^(1/4).
+/// "actuator J dead/damaged" with J (0-based): input `chosen` when the rules singled it out,
+/// else the input whose gain is farthest from 1 on a log scale when that is more than a factor
+/// 2^(1/4).
 pub(crate) fn actuator_detail(
     evidence: &Evidence,
     chosen: Option<usize>,
     t: &Thresholds,
-) -> Option<String> {
+) -> Option<(usize, String)> {
     let gains = &evidence.input_gains;
     let (j, g) = match chosen {
         Some(j) => (j, *gains.get(j)?),
@@ -46,14 +47,15 @@ pub(crate) fn actuator_detail(
     } else {
         "the actuator".to_string()
     };
-    Some(if g < t.dead_gain {
+    let detail = if g < t.dead_gain {
         format!(
             "{which} dead (response {:.1} % of healthy)",
             100.0 * g.max(0.0)
         )
     } else {
         format!("{which} damaged (gain {})", gain_text(g))
-    })
+    };
+    Some((j, detail))
 }
 
 /// Two decimals for ordinary gains, scientific notation once they stop being readable.

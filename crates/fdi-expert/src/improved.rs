@@ -188,8 +188,7 @@ fn changed_channel(e: &Evidence, t: &Thresholds, tests: &RuleTests, channel: Cha
     }
 }
 
-/// The diagnosis of a failed lone channel: a sensor names its output, an actuator is named in
-/// the detail only (the class has no actuator index).
+/// The diagnosis of a failed lone channel: a sensor names its output, an actuator its input.
 fn channel_failed(e: &Evidence, t: &Thresholds, channel: Channel, trace: Vec<String>) -> Diagnosis {
     match channel {
         Channel::Output(i) => {
@@ -197,8 +196,8 @@ fn channel_failed(e: &Evidence, t: &Thresholds, channel: Channel, trace: Vec<Str
             Diagnosis::new(Class::Sensor, Some(i), detail, trace)
         }
         Channel::Input(j) => {
-            let detail = actuator_detail(e, Some(j), t);
-            Diagnosis::new(Class::Actuator, None, detail, trace)
+            let detail = actuator_detail(e, Some(j), t).map(|(_, d)| d);
+            Diagnosis::actuator(Some(j), detail, trace)
         }
     }
 }

@@ -162,6 +162,10 @@ pub struct Diagnosis {
     /// The failed sensor (0-based; 1-based in JSON) for a sensor failure.
     #[serde(with = "one_based")]
     pub sensor: Option<usize>,
+    /// The failed actuator (0-based; 1-based in JSON) for an actuator failure, when the
+    /// evidence singles one out (the only one of a single-input system always is).
+    #[serde(default, with = "one_based")]
+    pub actuator: Option<usize>,
     /// `dead` or `damaged` with what is known (gain, which actuator), when known.
     pub detail: Option<String>,
     /// Each rule that was evaluated, with its values and limits, in order.
@@ -178,8 +182,21 @@ impl Diagnosis {
         Self {
             class,
             sensor,
+            actuator: None,
             detail,
             trace,
+        }
+    }
+
+    /// An actuator failure of input `actuator` (0-based, when known).
+    pub(crate) fn actuator(
+        actuator: Option<usize>,
+        detail: Option<String>,
+        trace: Vec<String>,
+    ) -> Self {
+        Self {
+            actuator,
+            ..Self::new(Class::Actuator, None, detail, trace)
         }
     }
 }

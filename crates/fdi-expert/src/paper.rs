@@ -63,7 +63,8 @@ pub(crate) fn after_failure(
         trace.push(format!(
             "actuator test: {tf}: the identified frequencies are those of the healthy structure"
         ));
-        return Diagnosis::new(Class::Actuator, None, actuator_detail(e, None, t), trace);
+        let (actuator, detail) = actuator_detail(e, None, t).unzip();
+        return Diagnosis::actuator(actuator, detail, trace);
     }
     trace.push(format!(
         "actuator test: {tf}: the identified frequencies moved"
@@ -89,7 +90,7 @@ pub(crate) fn dead_only_actuator_or_structural(
                 "single-input test: {tn}{why}: the output carries no response to the only input"
             ));
             let detail = Some("dead (the only actuator applies no force)".to_string());
-            return Diagnosis::new(Class::Actuator, None, detail, trace);
+            return Diagnosis::actuator(Some(0), detail, trace);
         }
         trace.push(format!(
             "single-input test: {tn}: the actuator still drives the structure"

@@ -260,3 +260,31 @@ fn thresholds_are_read_from_a_file_and_its_errors_name_it() {
     assert!(e.to_string().contains("absent.toml"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_actuator_failure_names_its_input_in_a_field() {
+    // The paper's branch: input 2 singled out by its gain; none when no gain stands out.
+    let mut c = healthy();
+    c.b_dis_chg = 1e3;
+    let mut e = Evidence::inputs(3);
+    e.input_gains = vec![1.0, 0.01, 1.0];
+    let d = run(Rules::Paper, &c, &e);
+    assert_eq!(
+        (d.class, d.actuator, d.sensor),
+        (Class::Actuator, Some(1), None)
+    );
+    e.input_gains = vec![1.0, 1.0, 1.0];
+    assert_eq!(run(Rules::Paper, &c, &e).actuator, None);
+    // JSON numbers it from 1, as it does the sensor; a diagnosis without the field reads back.
+    let d = Diagnosis {
+        actuator: Some(1),
+        ..run(Rules::Paper, &c, &e)
+    };
+    let json = serde_json::to_value(&d).unwrap();
+    assert_eq!(json["actuator"], 2);
+    let mut old = json.clone();
+    old.as_object_mut().unwrap().remove("actuator");
+    let back: Diagnosis = serde_json::from_value(old).unwrap();
+    assert_eq!(back.actuator, None);
+    assert_eq!(serde_json::from_value::<Diagnosis>(json).unwrap(), d);
+}
