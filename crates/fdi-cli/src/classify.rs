@@ -8,7 +8,7 @@ use clap::Args;
 use fdi_expert::{Coefficients, Diagnosis, Evidence, Rules, Thresholds};
 use serde_json::{Value, json};
 
-use crate::output::{Inputs, write_atomic};
+use crate::output::{Inputs, any_std, read_text, report, write_atomic};
 
 /// Arguments of `fdi classify`.
 #[derive(Debug, Args)]
@@ -16,18 +16,19 @@ pub struct ClassifyArgs {
     /// JSON with a_dis_chg, b_dis_chg, c_dis_chg, n_cc, c_disrow_peak, f_chg (optionally
     /// c_disrow_peak_row, 1-based, n_cc_healthy and f_chg_median), or a `fdi diagnose` JSON
     /// report, which is classified with its own evidence, rules and thresholds and so gets
-    /// the verdict `diagnose` gave.
-    #[arg(long)]
+    /// the verdict `diagnose` gave. - reads standard input.
+    #[arg(long, value_name = "FILE.json")]
     coefficients: PathBuf,
-    /// Number of inputs (actuators) of the system (default: the report's).
-    #[arg(long)]
-    inputs: Option<usize>,
+    /// Number of inputs (actuators) of the system (default: the report's). `--inputs` is an
+    /// old name: elsewhere `--inputs` lists channels.
+    #[arg(long = "input-count", alias = "inputs", value_name = "N")]
+    input_count: Option<usize>,
     /// Decision thresholds (TOML; missing keys keep the paper's Table 3 values). Default: the
     /// report's, or Table 3.
-    #[arg(long)]
+    #[arg(long, value_name = "FILE.toml")]
     thresholds: Option<PathBuf>,
-    /// Write the diagnosis as JSON.
-    #[arg(long)]
+    /// Write the diagnosis as JSON (- for standard output).
+    #[arg(long, value_name = "FILE.json")]
     json: Option<PathBuf>,
 }
 
@@ -40,8 +41,8 @@ struct Case {
 }
 
 pub fn run(args: ClassifyArgs) -> Result<ExitCode> {
-    if args.inputs == Some(0) {
-        bail!("--inputs must be at least 1");
+    if args.input_count == Some(0) {
+        bail!("--input-count must be at least 1");
     }
     let path = &args.coefficients;
     if let Some(out) = &args.json {
@@ -52,11 +53,10 @@ pub fn run(args: ClassifyArgs) -> Result<ExitCode> {
         };
         inputs.check(&[("--json", out)])?;
     }
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text = read_text(path)?;
     let value: Value = serde_json::from_str(&text)
         .with_context(|| format!("{}: not valid JSON", path.display()))?;
-    let mut case = read_case(value, args.inputs)
+    let mut case = read_case(value, args.input_count)
         .with_context(|| format!("{}: not a coefficients object", path.display()))?;
     if let Some(p) = &args.thresholds {
         case.thresholds = Thresholds::from_file(p)?;
@@ -64,11 +64,11 @@ pub fn run(args: ClassifyArgs) -> Result<ExitCode> {
     let diagnosis = case
         .rules
         .diagnose(&case.coefficients, &case.evidence, &case.thresholds)?;
-    out!("{}", render(&diagnosis));
     if let Some(out) = &args.json {
         let value = json!({ "diagnosis": diagnosis });
         write_atomic(out, serde_json::to_string_pretty(&value)?.as_bytes())?;
     }
+    report(&render(&diagnosis), any_std([&args.json]));
     Ok(ExitCode::SUCCESS)
 }
 
@@ -78,7 +78,7 @@ pub fn run(args: ClassifyArgs) -> Result<ExitCode> {
 fn read_case(value: Value, inputs: Option<usize>) -> Result<Case> {
     let Some(object) = value.get("coefficients").cloned() else {
         let coefficients: Coefficients = serde_json::from_value(value)?;
-        let inputs = inputs.context("give --inputs (the file holds no report settings)")?;
+        let inputs = inputs.context("give --input-count (the file holds no report settings)")?;
         return Ok(Case {
             coefficients,
             evidence: Evidence::inputs(inputs),
@@ -99,7 +99,7 @@ fn read_case(value: Value, inputs: Option<usize>) -> Result<Case> {
     let inputs = match (inputs, settings.and_then(|s| s.get("inputs"))) {
         (Some(n), _) => n,
         (None, Some(n)) => serde_json::from_value(n.clone()).context("settings.inputs")?,
-        (None, None) => bail!("give --inputs (the report has no settings.inputs)"),
+        (None, None) => bail!("give --input-count (the report has no settings.inputs)"),
     };
     let mut evidence = match value.get("evidence") {
         Some(e) => {

@@ -6,18 +6,21 @@ use std::process::ExitCode;
 
 use anyhow::{Result, bail};
 use clap::Args;
-use fdi_data::{read_file, to_csv, to_npz};
+use fdi_data::{to_csv, to_npz};
+use fdi_report::count;
 
-use crate::data::ReadArgs;
-use crate::output::{Inputs, check_parent, write_atomic};
+use crate::data::{ReadArgs, read_record};
+use crate::output::{Inputs, check_parent, is_std, report, write_atomic};
 
 /// Arguments of `fdi convert`.
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
-    /// The test file to read (text, UFF, .npy/.npz or .mat).
+    /// The test file to read (text, UFF, .npy/.npz or .mat; - for standard input).
+    #[arg(value_name = "FILE")]
     input: PathBuf,
     /// Where to write it: `.csv` (a `time` column, then u1..ur and y1..ym, every value as it
-    /// reads back exactly) or `.npz` (arrays u, y and dt).
+    /// reads back exactly), `.npz` (arrays u, y and dt), or - (CSV on standard output).
+    #[arg(value_name = "OUTPUT")]
     output: PathBuf,
     #[command(flatten)]
     reading: ReadArgs,
@@ -36,10 +39,11 @@ pub fn run(args: ConvertArgs) -> Result<ExitCode> {
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     let target = match ext.as_deref() {
+        _ if is_std(&args.output) => Target::Csv,
         Some("csv") => Target::Csv,
         Some("npz") => Target::Npz,
         _ => bail!(
-            "{}: the output must end in .csv or .npz",
+            "{}: the output must end in .csv or .npz, or be - (CSV on standard output)",
             args.output.display()
         ),
     };
@@ -47,20 +51,28 @@ pub fn run(args: ConvertArgs) -> Result<ExitCode> {
     Inputs::default()
         .file(&args.input)
         .check(&[("OUTPUT", &args.output)])?;
-    let record = read_file(&args.input, &args.reading.options()?, 0)?;
+    let record = read_record(&args.input, &args.reading.options()?)?;
     let bytes = match target {
         Target::Csv => to_csv(&record, None).into_bytes(),
         Target::Npz => to_npz(&record)?,
     };
     write_atomic(&args.output, &bytes)?;
-    outln!(
-        "{} -> {}: {} samples, {} inputs, {} outputs, dt {} s",
-        args.input.display(),
-        args.output.display(),
-        record.samples(),
-        record.inputs.ncols(),
-        record.outputs.ncols(),
+    let name = |p: &std::path::Path, stream: &str| {
+        if is_std(p) {
+            format!("standard {stream}")
+        } else {
+            p.display().to_string()
+        }
+    };
+    let line = format!(
+        "{} -> {}: {}, {}, {}, dt {} s\n",
+        name(&args.input, "input"),
+        name(&args.output, "output"),
+        count(record.samples(), "sample"),
+        count(record.inputs.ncols(), "input"),
+        count(record.outputs.ncols(), "output"),
         record.dt
     );
+    report(&line, is_std(&args.output));
     Ok(ExitCode::SUCCESS)
 }

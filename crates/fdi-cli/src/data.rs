@@ -1,11 +1,12 @@
 //! Where the commands' test data come from: the options that say how to read test files of
 //! any format, a directory of them, and the baseline file that remembers how they were read.
 
+use std::io::{Read as _, Write as _};
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_data::{DataDirectory, Delimiter, Format, ReadOptions, RecordSource};
+use fdi_data::{DataDirectory, Delimiter, Format, ReadOptions, RecordSource, TestRecord};
 use fdi_pipeline::Baseline;
 use serde::{Deserialize, Serialize};
 
@@ -15,11 +16,11 @@ pub struct ReadArgs {
     /// Input channels, comma-separated, in input order: column names in text files (default
     /// u1, u2, ...), node and direction such as 1+Z in Universal Files (default: the
     /// excitation forces), array names in .npz/.mat (default: u), column numbers from 1 in .npy.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
     inputs: Option<Vec<String>>,
     /// Output channels, in the same words (defaults y1, y2, ...; the other time responses; y;
     /// the other columns). Sensor numbers in every result are positions in this list.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
     outputs: Option<Vec<String>>,
     /// Sample rate (Hz) of files without a time column or interval (text without `time`,
     /// .npy, .npz/.mat without `dt` or `t`); where a file has one, the two must agree.
@@ -103,6 +104,59 @@ fn describe_uff_channels(source: &DataDirectory) -> Result<()> {
     Ok(())
 }
 
+/// Reads one test record from `path`, or from standard input for `-` (its format told by its
+/// first bytes: a binary signature, a Universal File's `-1` line, else delimited text).
+pub fn read_record(path: &Path, options: &ReadOptions) -> Result<TestRecord> {
+    if !crate::output::is_std(path) {
+        return Ok(fdi_data::read_file(path, options, 0)?);
+    }
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .read_to_end(&mut bytes)
+        .context("cannot read standard input")?;
+    let uff = bytes
+        .split(|b| *b == b'\n')
+        .map(|l| l.trim_ascii())
+        .find(|l| !l.is_empty())
+        .is_some_and(|l| l == b"-1");
+    let staged = Staged::new(if uff { "uff" } else { "csv" }, &bytes)?;
+    fdi_data::read_file(&staged.path, options, 0).map_err(|e| {
+        // The staging file is an implementation detail: errors name standard input.
+        let text = e.to_string();
+        anyhow::anyhow!(text.replace(&staged.path.display().to_string(), "standard input"))
+    })
+}
+
+/// Standard input staged in a private temporary file for the format readers, removed when
+/// dropped.
+struct Staged {
+    path: std::path::PathBuf,
+}
+
+impl Staged {
+    fn new(extension: &str, bytes: &[u8]) -> Result<Self> {
+        let path =
+            std::env::temp_dir().join(format!("fdi-stdin-{}.{extension}", std::process::id()));
+        let failed = |path: &Path| format!("cannot stage standard input in {}", path.display());
+        let mut file = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+            .with_context(|| failed(&path))?;
+        // From here the file is ours, and removed however the rest goes.
+        let staged = Self { path };
+        file.write_all(bytes)
+            .with_context(|| failed(&staged.path))?;
+        Ok(staged)
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
 /// The files of a directory, as the baseline file lists them.
 pub fn file_names(dir: &DataDirectory) -> Vec<String> {
     dir.files().map(|p| p.display().to_string()).collect()
@@ -128,8 +182,7 @@ pub struct BaselineFile {
 
 /// Reads and checks a baseline file.
 pub fn load_baseline(path: &Path) -> Result<BaselineFile> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text = crate::output::read_text(path)?;
     let file: BaselineFile = serde_json::from_str(&text)
         .with_context(|| format!("{}: not a valid baseline file", path.display()))?;
     file.baseline

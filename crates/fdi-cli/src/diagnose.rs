@@ -11,7 +11,9 @@ use fdi_outlier::StatsPreset;
 use fdi_pipeline::{Baseline, PipelineConfig, Report};
 
 use crate::data::{BaselineFile, ReadArgs, check_same_reading, file_names, load_baseline, open};
-use crate::output::{Inputs, check_parent, ensure_dir, write_all_atomic, write_atomic};
+use crate::output::{
+    Inputs, any_std, check_parent, ensure_dir, is_std, report, write_all_atomic, write_atomic,
+};
 use crate::progress::Bar;
 
 /// Exit code of `fdi diagnose --fail-on-fault` when a failure is diagnosed.
@@ -23,7 +25,7 @@ pub struct AnalysisArgs {
     /// Model order (states). Default: the Hankel singular directions of the reference (the ERA
     /// of the averaged healthy Markov parameters) that stand 3 times above a single healthy
     /// test's noise, rounded down to even.
-    #[arg(long)]
+    #[arg(long, value_name = "N")]
     order: Option<usize>,
     /// Cut every test into K consecutive blocks, each its own realization.
     #[arg(long, value_name = "K")]
@@ -102,7 +104,7 @@ impl AnalysisArgs {
 #[derive(Debug, Args)]
 pub struct BaselineArgs {
     /// Directory of healthy tests, one file each (text, UFF, .npy/.npz or .mat).
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     healthy: PathBuf,
     #[command(flatten)]
     reading: ReadArgs,
@@ -116,11 +118,14 @@ pub struct BaselineArgs {
     #[arg(long, allow_negative_numbers = true, value_name = "LEVEL")]
     noise: Option<f64>,
     /// Seed of that noise.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_name = "S")]
     seed: u64,
-    /// Where to write the baseline (JSON).
+    /// Where to write the baseline (JSON; - for standard output). `--out` is an old name.
+    #[arg(long = "json", alias = "out", value_name = "FILE.json")]
+    json: PathBuf,
+    /// Lines as long as their content (default: wrapped at 100 columns).
     #[arg(long)]
-    out: PathBuf,
+    wide: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -128,19 +133,16 @@ pub struct BaselineArgs {
 
 /// Arguments of `fdi diagnose`.
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("healthy-side").args(["healthy", "baseline"]).required(true)))]
 pub struct DiagnoseArgs {
     /// Directory of healthy tests (the baseline is computed on the fly).
-    #[arg(
-        long,
-        conflicts_with = "baseline",
-        required_unless_present = "baseline"
-    )]
+    #[arg(long, value_name = "DIR")]
     healthy: Option<PathBuf>,
-    /// A baseline written by `fdi baseline`.
-    #[arg(long)]
+    /// A baseline written by `fdi baseline` (- for standard input).
+    #[arg(long, value_name = "FILE.json")]
     baseline: Option<PathBuf>,
     /// Directory of current tests, one file each (text, UFF, .npy/.npz or .mat).
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     current: PathBuf,
     #[command(flatten)]
     reading: ReadArgs,
@@ -153,11 +155,11 @@ pub struct DiagnoseArgs {
     /// gains first) or paper (the published Fig. 6 exactly).
     #[arg(long, value_name = "improved|paper")]
     rules: Option<Rules>,
-    /// Write the result as JSON.
-    #[arg(long, value_name = "OUT.json")]
+    /// Write the result as JSON (- for standard output).
+    #[arg(long, value_name = "FILE.json")]
     json: Option<PathBuf>,
-    /// Write a self-contained HTML report.
-    #[arg(long, value_name = "OUT.html")]
+    /// Write a self-contained HTML report (- for standard output).
+    #[arg(long, value_name = "FILE.html")]
     report: Option<PathBuf>,
     /// Write SVG plots into this directory.
     #[arg(long, value_name = "DIR")]
@@ -165,6 +167,9 @@ pub struct DiagnoseArgs {
     /// Exit with code 3 when a failure is diagnosed.
     #[arg(long)]
     fail_on_fault: bool,
+    /// Lines as long as their content (default: wrapped at 100 columns).
+    #[arg(long)]
+    wide: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -182,10 +187,10 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
         _ => bail!("--augment N and --noise LEVEL go together"),
     }
     let pipeline = fdi_pipeline::Pipeline::new(config)?;
-    check_parent(&args.out)?;
+    check_parent(&args.json)?;
     args.analysis
         .inputs(Inputs::default().dir(&args.healthy))
-        .check(&[("--out", &args.out)])?;
+        .check(&[("--json", &args.json)])?;
     let reading = args.reading.options()?;
     let healthy = open(&args.healthy, &reading)?;
     let bar = Bar::new(args.quiet);
@@ -197,36 +202,22 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
         reading,
         baseline,
     };
-    write_atomic(&args.out, serde_json::to_string(&file)?.as_bytes())?;
-    let b = &file.baseline;
-    outln!(
-        "baseline of {} healthy realizations from {} files in {}: {} inputs, {} outputs, dt {} s",
-        b.tests,
+    write_atomic(&args.json, serde_json::to_string(&file)?.as_bytes())?;
+    let width = fdi_report::Width::wide_if(args.wide);
+    let mut text = fdi_report::render_baseline(
+        &file.baseline,
         file.healthy_files.len(),
-        file.healthy_directory,
-        b.inputs,
-        b.outputs,
-        b.dt
+        &file.healthy_directory,
+        width,
     );
-    if let Some(d) = b.sizes.describe_decimation(b.dt) {
-        outln!("records {d}");
-    }
-    outln!("{}", b.sizes.describe_observer());
-    outln!("{}", b.sizes.describe_hankel(b.reference.dt));
-    outln!("order {} ({})", b.order, b.order_rule);
-    let freqs: Vec<String> = b
-        .reference_frequencies_hz
-        .iter()
-        .map(|f| format!("{f:.4}"))
-        .collect();
-    outln!("reference frequencies (Hz): {}", freqs.join(", "));
-    for line in fdi_report::describe_calibration(b) {
-        outln!("{line}");
-    }
-    for w in &b.warnings {
-        outln!("warning: {w}");
-    }
-    outln!("written to {}", args.out.display());
+    let to_stdout = is_std(&args.json);
+    let place = if to_stdout {
+        "standard output".to_string()
+    } else {
+        args.json.display().to_string()
+    };
+    text.push_str(&width.paragraph(&format!("written to {place}"), "  "));
+    report(&text, to_stdout);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -265,6 +256,9 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         None => None,
     };
     // Check every output location before any computation.
+    if args.plots.as_deref().is_some_and(is_std) {
+        bail!("--plots takes a directory; - (standard output) holds one file only");
+    }
     for path in [&args.json, &args.report].into_iter().flatten() {
         check_parent(path)?;
     }
@@ -283,7 +277,8 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     let current = open(&args.current, &reading)?;
     let report = pipeline.diagnose(baseline, &current, &bar)?;
     let data = fdi_report::DataSet {
-        healthy: healthy.label.clone(),
+        healthy: healthy.directory.clone(),
+        baseline: healthy.file.clone(),
         healthy_files: healthy.files,
         current: args.current.display().to_string(),
         current_files: current.len(),
@@ -295,7 +290,8 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         ensure_dir(dir)?;
     }
     write_all_atomic(&outputs)?;
-    out!("{}", fdi_report::render_text(&report, baseline));
+    let text = fdi_report::render_text(&report, baseline, fdi_report::Width::wide_if(args.wide));
+    crate::output::report(&text, any_std([&args.json, &args.report]));
     if args.fail_on_fault && report.diagnosis.class != Class::Healthy {
         return Ok(ExitCode::from(EXIT_FAULT));
     }
@@ -305,8 +301,10 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
 /// The healthy side of a diagnosis: its baseline and how the reports name where it came from.
 struct HealthySide {
     baseline: Baseline,
-    /// The healthy directory, or "baseline FILE".
-    label: String,
+    /// The healthy directory (for a stored baseline, the one it was built from).
+    directory: String,
+    /// The stored baseline file, if one was read.
+    file: Option<String>,
     /// Healthy files the baseline was built from.
     files: usize,
 }
@@ -329,7 +327,8 @@ fn healthy_side(args: &DiagnoseArgs, reading: &ReadOptions, bar: &Bar) -> Result
             let files = file.healthy_files.len();
             Ok(HealthySide {
                 baseline: file.baseline,
-                label: format!("baseline {}", path.display()),
+                directory: file.healthy_directory,
+                file: Some(path.display().to_string()),
                 files,
             })
         }
@@ -348,11 +347,12 @@ fn healthy_side(args: &DiagnoseArgs, reading: &ReadOptions, bar: &Bar) -> Result
             let files = healthy.len();
             Ok(HealthySide {
                 baseline: pipeline.baseline(&healthy, bar)?,
-                label: dir.display().to_string(),
+                directory: dir.display().to_string(),
+                file: None,
                 files,
             })
         }
-        (None, None) => bail!("give --healthy DIR or --baseline FILE"),
+        (None, None) => bail!("give --healthy DIR or --baseline FILE.json"),
     }
 }
 

@@ -5,36 +5,39 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_data::read_file;
 use fdi_pipeline::{MarkovMethod, Pipeline, PipelineConfig};
 
-use crate::output::{Inputs, check_parent, write_atomic};
+use crate::data::read_record;
+use crate::output::{Inputs, any_std, check_parent, is_std, report, write_atomic};
 
 /// Arguments of `fdi identify`.
 #[derive(Debug, Args)]
 pub struct IdentifyArgs {
     /// Test record: text with `time`, `u1..ur`, `y1..ym` columns, a Universal File, .npy/.npz
-    /// or .mat (see --inputs).
-    #[arg(long)]
+    /// or .mat (see --inputs); - reads standard input.
+    #[arg(long, value_name = "FILE")]
     data: PathBuf,
     #[command(flatten)]
     reading: crate::data::ReadArgs,
     /// Model order (number of states). Default: as `fdi baseline` chooses it, the Hankel
     /// singular directions that stand 3 times above the record's noise (measured on 4 blocks of
     /// it); for an impulse record, the even order at the largest drop of the singular values.
-    #[arg(long)]
+    #[arg(long, value_name = "N")]
     order: Option<usize>,
     /// OKID observer order. Default: the minimum of the information criterion (BIC) of the
     /// one-step prediction residual, as `fdi baseline` chooses it.
-    #[arg(long = "observer-order")]
+    #[arg(long = "observer-order", value_name = "P")]
     observer_order: Option<usize>,
     /// Hankel block rows and columns, ALPHA,BETA. Default: chosen from the data, as `fdi
     /// baseline` chooses it (several periods of the slowest mode).
     #[arg(long, value_name = "ALPHA,BETA")]
     hankel: Option<String>,
-    /// Write the realization and modes as JSON.
-    #[arg(long)]
+    /// Write the realization and modes as JSON (- for standard output).
+    #[arg(long, value_name = "FILE.json")]
     json: Option<PathBuf>,
+    /// Lines as long as their content (default: wrapped at 100 columns).
+    #[arg(long)]
+    wide: bool,
 }
 
 pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
@@ -44,8 +47,13 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
             .file(&args.data)
             .check(&[("--json", out)])?;
     }
-    let data = read_file(&args.data, &args.reading.options()?, 0)?;
+    let data = read_record(&args.data, &args.reading.options()?)?;
     let path = args.data.clone();
+    let label = if is_std(&path) {
+        "standard input".to_string()
+    } else {
+        path.display().to_string()
+    };
     let mut config = PipelineConfig::default();
     config.identification.order = args.order;
     config.identification.observer_order = args.observer_order;
@@ -59,15 +67,14 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
     }
     let id = Pipeline::new(config)?
         .identify(&data)
-        .with_context(|| path.display().to_string())?;
-    out!(
-        "{}",
-        fdi_report::render_identification(&path.display().to_string(), &data, &id)
-    );
+        .with_context(|| label.clone())?;
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&fdi_report::identification_json(&id))?;
         write_atomic(path, text.as_bytes())?;
     }
+    let width = fdi_report::Width::wide_if(args.wide);
+    let text = fdi_report::render_identification(&label, &data, &id, width);
+    report(&text, any_std([&args.json]));
     Ok(ExitCode::SUCCESS)
 }
 

@@ -7,15 +7,10 @@
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 
-/// `print!` that ends the program quietly when stdout is closed (`fdi ... | head`) instead of
+/// `println!` that ends the program quietly when stdout is closed (`fdi ... | head`) instead of
 /// panicking.
-macro_rules! out {
-    ($($t:tt)*) => { $crate::output::emit(&format!($($t)*)) };
-}
-
-/// `println!` with the same behaviour.
 macro_rules! outln {
     ($($t:tt)*) => { $crate::output::emit(&format!("{}\n", format_args!($($t)*))) };
 }
@@ -31,9 +26,10 @@ mod output;
 mod progress;
 mod simulate;
 
-/// Fault detection and classification for vibrating structures.
+/// Fault detection and classification for vibrating structures. Wherever a command reads or
+/// writes one file, `-` is standard input or standard output.
 #[derive(Debug, Parser)]
-#[command(name = "fdi", version, about, long_about = None, args_override_self = true)]
+#[command(name = "fdi", version, args_override_self = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -55,6 +51,12 @@ enum Command {
     Classify(classify::ClassifyArgs),
     /// Write one test file of any supported format as CSV or .npz.
     Convert(convert::ConvertArgs),
+    /// Print a shell completion script for fdi (e.g. `fdi completions bash > fdi.bash`).
+    Completions {
+        /// The shell: bash, elvish, fish, powershell or zsh.
+        #[arg(value_name = "SHELL")]
+        shell: clap_complete::Shell,
+    },
 }
 
 /// More worker threads than this many per core only add start-up time and memory: the work
@@ -83,6 +85,14 @@ fn clamp_threads() {
     }
 }
 
+/// Writes the completion script of `shell` to standard output.
+fn completions(shell: clap_complete::Shell) -> anyhow::Result<ExitCode> {
+    let mut script = Vec::new();
+    clap_complete::generate(shell, &mut Cli::command(), "fdi", &mut script);
+    output::emit(&String::from_utf8_lossy(&script));
+    Ok(ExitCode::SUCCESS)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     clamp_threads();
@@ -94,6 +104,7 @@ fn main() -> ExitCode {
         Command::Convert(args) => convert::run(args),
         Command::Baseline(args) => diagnose::run_baseline(args),
         Command::Diagnose(args) => diagnose::run_diagnose(args),
+        Command::Completions { shell } => completions(shell),
     };
     match result {
         Ok(code) => code,
@@ -104,3 +115,6 @@ fn main() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -11,7 +11,7 @@ use fdi_structure::{Fault, Model};
 #[derive(Debug, Args)]
 pub struct ModalArgs {
     /// Model file (TOML).
-    #[arg(long)]
+    #[arg(long, value_name = "FILE.toml")]
     model: PathBuf,
     /// A structural change to apply first (repeatable), in `fdi simulate` syntax: the
     /// frequencies of the damaged structure, and how far each mode moved.
@@ -35,12 +35,12 @@ pub fn run(args: ModalArgs) -> Result<ExitCode> {
     let modal = model.modal()?;
     let before = healthy.modal()?;
     outln!(
-        "{}: {} degrees of freedom ({} states), {} actuators, {} sensors",
+        "{}: {} ({}), {}, {}",
         model.name(),
-        model.n_dof(),
-        2 * model.n_dof(),
-        model.actuators().len(),
-        model.sensors().len()
+        fdi_report::count_as(model.n_dof(), "degree of freedom", "degrees of freedom"),
+        fdi_report::count(2 * model.n_dof(), "state"),
+        fdi_report::count(model.actuators().len(), "actuator"),
+        fdi_report::count(model.sensors().len(), "sensor")
     );
     let shifted = !changes.is_empty();
     outln!(

@@ -9,6 +9,8 @@
 //!   place. A symbolic link is followed: its target is replaced the same way and the link
 //!   stays. An existing file that is not regular (a character device such as `/dev/null`, a
 //!   FIFO) is written in place, never renamed over.
+//! - `-` is standard output: at most one output of a run may be `-`, and it is written after
+//!   every file is in place. Its text report then goes to standard error ([`report`]).
 
 use std::fs;
 use std::io::Write;
@@ -57,6 +59,17 @@ fn resolved(path: &Path) -> PathBuf {
     }
 }
 
+/// Whether `path` is `-`: standard input where a file is read, standard output where one is
+/// written.
+pub fn is_std(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Whether any of `paths` is `-`.
+pub fn any_std<'a>(paths: impl IntoIterator<Item = &'a Option<PathBuf>>) -> bool {
+    paths.into_iter().flatten().any(|p| is_std(p))
+}
+
 impl Inputs {
     /// Adds a file the command reads (a missing file is left to the reader to report).
     pub fn file(mut self, path: &Path) -> Self {
@@ -84,7 +97,18 @@ impl Inputs {
     /// directory exists (or, for a directory output `dir`, can be created).
     pub fn check(&self, outputs: &[(&str, &Path)]) -> Result<()> {
         let mut seen: Vec<(&str, PathBuf, Option<FileId>)> = Vec::new();
+        let mut stdout: Option<&str> = None;
         for &(option, path) in outputs {
+            if is_std(path) {
+                if let Some(other) = stdout {
+                    bail!(
+                        "{other} and {option} both name standard output (-); give at most one \
+                         output as -"
+                    );
+                }
+                stdout = Some(option);
+                continue;
+            }
             let target = resolved(path);
             let id = file_id(path);
             for (input, input_id) in &self.files {
@@ -120,6 +144,9 @@ impl Inputs {
 
 /// Fails unless the directory that `path` is to be written in exists.
 pub fn check_parent(path: &Path) -> Result<()> {
+    if is_std(path) {
+        return Ok(());
+    }
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
         && !parent.is_dir()
     {
@@ -164,7 +191,12 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
 pub fn write_all_atomic<P: AsRef<Path>, C: AsRef<[u8]>>(files: &[(P, C)]) -> Result<()> {
     let mut regular: Vec<(PathBuf, &[u8])> = Vec::with_capacity(files.len());
     let mut in_place: Vec<(PathBuf, &[u8])> = Vec::new();
+    let mut stdout: Vec<&[u8]> = Vec::new();
     for (path, contents) in files {
+        if is_std(path.as_ref()) {
+            stdout.push(contents.as_ref());
+            continue;
+        }
         match destination(path.as_ref())? {
             Destination::Replace(p) => regular.push((p, contents.as_ref())),
             Destination::InPlace(p) => in_place.push((p, contents.as_ref())),
@@ -183,6 +215,9 @@ pub fn write_all_atomic<P: AsRef<Path>, C: AsRef<[u8]>>(files: &[(P, C)]) -> Res
             .open(path)
             .and_then(|mut f| f.write_all(contents))
             .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    for contents in stdout {
+        emit_bytes(contents);
     }
     Ok(())
 }
@@ -227,8 +262,13 @@ fn temporary_path(path: &Path) -> PathBuf {
 /// Writes to stdout; a closed pipe ends the program with success (the reader has what it
 /// wanted), any other failure is ignored like `print!` would not be able to report it either.
 pub fn emit(text: &str) {
+    emit_bytes(text.as_bytes());
+}
+
+/// [`emit`] of bytes.
+fn emit_bytes(bytes: &[u8]) {
     let mut out = std::io::stdout().lock();
-    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush())
+    if let Err(e) = out.write_all(bytes).and_then(|()| out.flush())
         && e.kind() == std::io::ErrorKind::BrokenPipe
     {
         std::process::exit(0);
@@ -238,4 +278,22 @@ pub fn emit(text: &str) {
 /// Creates `dir` (and parents) if needed.
 pub fn ensure_dir(dir: &Path) -> Result<()> {
     fs::create_dir_all(dir).with_context(|| format!("cannot create directory {}", dir.display()))
+}
+
+/// Prints a command's text report: on standard output, or on standard error when `stdout_taken`
+/// (an output such as `--json -` is written there).
+pub fn report(text: &str, stdout_taken: bool) {
+    if stdout_taken {
+        eprint!("{text}");
+    } else {
+        emit(text);
+    }
+}
+
+/// The text of `path`, or of standard input for `-`.
+pub fn read_text(path: &Path) -> Result<String> {
+    if is_std(path) {
+        return std::io::read_to_string(std::io::stdin()).context("cannot read standard input");
+    }
+    fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
 }

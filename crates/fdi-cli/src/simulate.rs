@@ -8,29 +8,36 @@ use clap::Args;
 use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
 use rayon::prelude::*;
 
+use fdi_report::count;
+
 use crate::output::{Inputs, ensure_dir, write_atomic};
 
 /// Arguments of `fdi simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// Model file (TOML), e.g. fixtures/models/five-dof.toml.
-    #[arg(long)]
+    #[arg(long, value_name = "FILE.toml")]
     model: PathBuf,
     /// Commanded input: white (unit-variance Gaussian on every actuator), `lowpass:F[:N]`
     /// (white noise through an order-N Butterworth low-pass at F Hz, N = 4 by default),
     /// sweep:F0-F1 (unit-RMS linear sine sweeps from F0 to F1 Hz on actuators 1, 3, ... and from
     /// F1 to F0 on actuators 2, 4, ..., random start phases), impulse (unit pulse at t = 0 on
     /// every actuator) or impulse:J (on actuator J only).
-    #[arg(long, default_value = "white")]
+    #[arg(long, default_value = "white", value_name = "KIND")]
     excitation: String,
     /// Length of each test (s).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_name = "SECONDS")]
     duration: f64,
     /// Sample interval (s).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
     dt: f64,
     /// Measurement noise as a fraction of each channel's healthy RMS (0.05 = 5 %).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        default_value_t = 0.0,
+        value_name = "LEVEL"
+    )]
     noise: f64,
     /// Measurement noise on the recorded inputs as a fraction of each command's RMS; the
     /// structure still feels the command itself.
@@ -42,10 +49,10 @@ pub struct SimulateArgs {
     )]
     input_noise: f64,
     /// Number of tests to write.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_name = "N")]
     tests: usize,
     /// Random seed; test k uses stream k of this seed.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_name = "S")]
     seed: u64,
     /// Fault to inject (repeatable): sensor:I:gain=G, sensor:I:dead, actuator:J:gain=G,
     /// actuator:J:dead, mass:I:scale=F, spring:I:scale=F, element:I:scale=F (1-based).
@@ -55,7 +62,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "DIGITS")]
     precision: Option<usize>,
     /// Output directory (created if missing; an existing one must be empty).
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Write into a non-empty output directory, replacing its `test-NNN.csv` files.
     #[arg(long)]
@@ -119,12 +126,11 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         .into_iter()
         .collect::<Result<()>>()?;
     outln!(
-        "wrote {} test{} of {} samples ({} inputs, {} outputs, dt {} s) to {}",
-        args.tests,
-        if args.tests == 1 { "" } else { "s" },
-        samples,
-        model.actuators().len(),
-        model.sensors().len(),
+        "wrote {} of {} ({}, {}, dt {} s) to {}",
+        count(args.tests, "test"),
+        count(samples as usize, "sample"),
+        count(model.actuators().len(), "input"),
+        count(model.sensors().len(), "output"),
         args.dt,
         args.out.display()
     );

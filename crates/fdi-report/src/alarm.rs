@@ -5,13 +5,11 @@ use fdi_expert::Thresholds;
 use fdi_pipeline::{Baseline, Report, ThresholdSource};
 use serde_json::json;
 
+use crate::layout::limit;
+
 /// "1 realization", "5 realizations".
 fn realizations(k: usize) -> String {
-    if k == 1 {
-        "1 realization".into()
-    } else {
-        format!("{k} realizations")
-    }
+    crate::layout::count(k, "realization")
 }
 
 fn percent(v: f64) -> String {
@@ -40,7 +38,7 @@ pub(crate) fn rate_line(report: &Report) -> String {
     }
 }
 
-/// "thresholds calibrated to a false-alarm rate of 5.0 %: f_chg 3.21 (paper 10), ..." or
+/// "thresholds calibrated to a false-alarm rate of 5.0 %: f_chg 3.21e0 (paper 1e1), ..." or
 /// "thresholds as configured".
 pub(crate) fn thresholds_line(report: &Report, baseline: &Baseline) -> String {
     let c = &baseline.calibration;
@@ -61,7 +59,8 @@ pub(crate) fn thresholds_line(report: &Report, baseline: &Baseline) -> String {
     }
 }
 
-/// "f_chg 3.210 (paper 10), gain_deviation 4.050 (paper 10)".
+/// "f_chg 3.21e0 (paper 1e1), gain_deviation 4.05e0 (paper 1e1)", in the form the tables of
+/// every report give limits.
 fn calibrated_limits(cal: &fdi_pipeline::Calibrated) -> String {
     let paper = Thresholds::default();
     let each: Vec<String> = cal
@@ -69,9 +68,9 @@ fn calibrated_limits(cal: &fdi_pipeline::Calibrated) -> String {
         .iter()
         .map(|k| {
             format!(
-                "{k} {:.3} (paper {})",
-                cal.thresholds.get(k).unwrap_or(f64::NAN),
-                paper.get(k).unwrap_or(f64::NAN)
+                "{k} {} (paper {})",
+                limit(cal.thresholds.get(k).unwrap_or(f64::NAN)),
+                limit(paper.get(k).unwrap_or(f64::NAN))
             )
         })
         .collect();

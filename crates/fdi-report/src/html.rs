@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use fdi_expert::{Class, RuleTests};
+use fdi_expert::Class;
 use fdi_pipeline::{Baseline, Report};
 
 use crate::DataSet;
@@ -109,20 +109,18 @@ fn verdict(h: &mut String, title: &str, r: &Report) {
 /// Each rule test with its value and limit, and n_cc with the peak row.
 fn coefficients(h: &mut String, r: &Report) {
     let k = &r.comparison.coefficients;
-    let t = &r.config.thresholds;
     let _ = writeln!(
         h,
         "<h2>Coefficients</h2><table><tr><th class=\"l\">coefficient</th><th>value</th><th>rule</th><th class=\"l\">used for</th></tr>"
     );
-    for test in RuleTests::new(k, &r.evidence, t, r.config.rules).all() {
+    for test in crate::text::shown_tests(r) {
         let _ = writeln!(
             h,
-            "<tr><td class=\"l\">{}</td><td{}>{}</td><td>{} {}</td><td class=\"l\">{}</td></tr>",
+            "<tr><td class=\"l\">{}</td><td{}>{}</td><td>{}</td><td class=\"l\">{}</td></tr>",
             escape(test.name),
             if test.exceeded { " class=\"hit\"" } else { "" },
             sci(test.value),
-            if test.above { "&gt;" } else { "&lt;" },
-            sci(test.limit),
+            escape(&crate::text::rule_text(&test)),
             escape(test.role)
         );
     }

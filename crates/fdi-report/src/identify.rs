@@ -7,12 +7,20 @@ use fdi_era::{Mode, serde_mat};
 use fdi_pipeline::{Identification, MarkovSource};
 use serde_json::json;
 
+use crate::layout::{Width, count};
+
 /// The terminal report of one identification: the record, how its Markov parameters, Hankel
 /// size and order were chosen, the modes, and the leading Hankel singular values (relative to
 /// the first, the order marked). `path_label` names the record in the first line.
-pub fn render_identification(path_label: &str, record: &TestRecord, id: &Identification) -> String {
+/// `Width::Narrow` keeps every line within [`crate::COLUMNS`].
+pub fn render_identification(
+    path_label: &str,
+    record: &TestRecord,
+    id: &Identification,
+    width: Width,
+) -> String {
     let mut s = String::new();
-    write_header(&mut s, path_label, record, id);
+    write_header(&mut s, path_label, record, id, width);
     let _ = writeln!(s);
     write_modes(&mut s, &id.modes);
     let _ = writeln!(s);
@@ -21,17 +29,23 @@ pub fn render_identification(path_label: &str, record: &TestRecord, id: &Identif
 }
 
 /// The record, the source of the Markov parameters, decimation, Hankel size and order.
-fn write_header(s: &mut String, path_label: &str, record: &TestRecord, id: &Identification) {
+fn write_header(
+    s: &mut String,
+    path_label: &str,
+    record: &TestRecord,
+    id: &Identification,
+    width: Width,
+) {
     let (sizes, realization) = (&id.sizes, &id.realization);
-    let _ = writeln!(
-        s,
-        "{}: {} samples, {} inputs, {} outputs, dt {} s",
-        path_label,
-        record.inputs.nrows(),
-        record.inputs.ncols(),
-        record.outputs.ncols(),
+    let head = format!(
+        "{path_label}: {}, {}, {}, dt {} s",
+        count(record.inputs.nrows(), "sample"),
+        count(record.inputs.ncols(), "input"),
+        count(record.outputs.ncols(), "output"),
         record.dt
     );
+    s.push_str(&width.paragraph(&head, "  "));
+    let mut warnings = Vec::new();
     match id.source {
         MarkovSource::Impulse => {
             let _ = writeln!(s, "Markov parameters: read from the impulse response");
@@ -40,28 +54,32 @@ fn write_header(s: &mut String, path_label: &str, record: &TestRecord, id: &Iden
             condition,
             deficient,
         } => {
-            let _ = writeln!(
-                s,
+            let okid = format!(
                 "Markov parameters: OKID, {} (condition {condition:.1e})",
                 sizes.describe_observer()
             );
+            s.push_str(&width.paragraph(&okid, "  "));
             if let Some((rank, unknowns)) = deficient {
-                let _ = writeln!(
-                    s,
-                    "warning: the regression has no unique solution (rank {rank} of {unknowns} \
+                warnings.push(format!(
+                    "the regression has no unique solution (rank {rank} of {unknowns} \
                      unknowns: noise-free data, or more lags than the data support); the \
                      minimum-norm solution was used"
-                );
+                ));
             }
         }
     }
-    if let Some(d) = sizes.describe_decimation(record.dt) {
-        let _ = writeln!(s, "records {d}");
+    for w in &warnings {
+        let _ = writeln!(s, "{}", width.wrap("warning: ", w, "  "));
     }
-    let _ = writeln!(s, "ERA: {}", sizes.describe_hankel(realization.dt));
-    let _ = writeln!(s, "order {} ({})", realization.order(), id.order_rule);
+    if let Some(d) = sizes.describe_decimation(record.dt) {
+        s.push_str(&width.paragraph(&format!("records {d}"), "  "));
+    }
+    let era = format!("ERA: {}", sizes.describe_hankel(realization.dt));
+    s.push_str(&width.paragraph(&era, "  "));
+    let order = format!("order {} ({})", realization.order(), id.order_rule);
+    s.push_str(&width.paragraph(&order, "  "));
     for w in &id.warnings {
-        let _ = writeln!(s, "warning: {w}");
+        let _ = writeln!(s, "{}", width.wrap("warning: ", w, "  "));
     }
 }
 

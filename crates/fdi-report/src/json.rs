@@ -5,12 +5,19 @@ use fdi_outlier::ModeStatus;
 use fdi_pipeline::{Baseline, Report};
 use serde_json::json;
 
+/// The version of the JSON report's layout ([`report_json`], `docs/report.schema.json`): it
+/// changes whenever a key is renamed, moved or removed, or a value changes meaning. Reports
+/// without `format_version` were written before it existed.
+pub const REPORT_FORMAT_VERSION: u32 = 1;
+
 /// The data sets a diagnosis compared, as the reports describe them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DataSet {
-    /// The healthy side: a directory, or "baseline FILE".
+    /// The healthy data directory (for a stored baseline, the one it was built from).
     pub healthy: String,
-    /// Healthy files read (0 when a stored baseline was used).
+    /// The stored baseline file the healthy side was read from, if it was.
+    pub baseline: Option<String>,
+    /// Healthy files the baseline was built from.
     pub healthy_files: usize,
     /// The current data directory.
     pub current: String,
@@ -22,8 +29,11 @@ impl DataSet {
     /// Label/value rows for the HTML report's data-set table.
     pub fn rows(&self, report: &Report, baseline: &Baseline) -> Vec<(String, String)> {
         let row = |k: &str, v: String| (k.to_string(), v);
-        vec![
-            row("healthy data", self.healthy.clone()),
+        let mut rows = vec![row("healthy data", self.healthy.clone())];
+        if let Some(file) = &self.baseline {
+            rows.push(row("baseline file", file.clone()));
+        }
+        rows.extend([
             row("healthy files", self.healthy_files.to_string()),
             row("healthy realizations", baseline.tests.to_string()),
             row("current data", self.current.clone()),
@@ -38,11 +48,13 @@ impl DataSet {
                 "model order",
                 format!("{} ({})", baseline.order, baseline.order_rule),
             ),
-        ]
+        ]);
+        rows
     }
 }
 
-/// The JSON report.
+/// The JSON report. Its keys come in the order `docs/data-format.md` documents (and
+/// `docs/report.schema.json` lists), `format_version` first.
 pub fn report_json(report: &Report, baseline: &Baseline, data: &DataSet) -> serde_json::Value {
     let d = &report.diagnosis;
     let k = &report.comparison.coefficients;
@@ -66,9 +78,11 @@ pub fn report_json(report: &Report, baseline: &Baseline, data: &DataSet) -> serd
     let mut warnings = report.warnings.clone();
     warnings.extend(report.comparison.notes.iter().cloned());
     json!({
+        "format_version": REPORT_FORMAT_VERSION,
         "diagnosis": {
             "class": d.class,
             "sensor": d.sensor.map(|s| s + 1),
+            "actuator": d.actuator.map(|j| j + 1),
             "detail": d.detail,
             "trace": d.trace,
         },
@@ -88,6 +102,8 @@ pub fn report_json(report: &Report, baseline: &Baseline, data: &DataSet) -> serd
         "order": baseline.order,
         "settings": {
             "healthy": data.healthy,
+            "baseline": data.baseline,
+            "healthy_files": data.healthy_files,
             "healthy_realizations": baseline.tests,
             "current": data.current,
             "current_files": data.current_files,

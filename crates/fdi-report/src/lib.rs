@@ -31,6 +31,7 @@ mod figures;
 mod html;
 mod identify;
 mod json;
+mod layout;
 mod plots;
 mod text;
 
@@ -39,9 +40,10 @@ pub use detectability::{pod_figure, roc_figure, roc_points};
 pub use figures::{FIGURE_FILES, Figure, figures};
 pub use html::{HtmlReport, escape, render_html};
 pub use identify::{identification_json, render_identification};
-pub use json::{DataSet, report_json};
+pub use json::{DataSet, REPORT_FORMAT_VERSION, report_json};
+pub use layout::{COLUMNS, Width, count, count_as, limit};
 pub use plots::{discordance_figure, frequency_figure, hankel_figure};
-pub use text::render_text;
+pub use text::{render_baseline, render_text};
 
 /// The settings of a diagnosis as the TOML a user could give back with `--config` (the Debug
 /// form if a setting has no TOML form).

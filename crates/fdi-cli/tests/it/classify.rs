@@ -87,7 +87,7 @@ fn bad_inputs_are_one_line_errors() {
             "no inputs",
             &negative,
             &["--inputs", "0"],
-            "--inputs must be at least 1",
+            "--input-count must be at least 1",
         ),
     ];
     for (case, coeffs, extra, needle) in cases {

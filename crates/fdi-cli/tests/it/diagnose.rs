@@ -271,6 +271,7 @@ fn every_report_states_the_false_alarm_rate_of_its_thresholds() {
                 "--report",
                 arg(&html),
                 "--quiet",
+                "--wide",
             ],
             extra,
         ]
@@ -306,9 +307,12 @@ fn every_report_states_the_false_alarm_rate_of_its_thresholds() {
         text.contains("thresholds calibrated to a false-alarm rate of 5.0 %"),
         "{text}"
     );
+    // Both reports give the limits in one form: the calibrated one and the paper's 1e1.
+    let calibrated = format!("f_chg {} (paper 1e1)", fdi_report::limit(f_chg));
     assert!(
-        page.contains("(paper 10)"),
+        page.contains(&calibrated),
         "the HTML report shows the paper's limits"
     );
+    assert!(text.contains(&calibrated), "{text}");
     assert!(!text.contains("warning: these thresholds alarm"), "{text}");
 }

@@ -87,9 +87,10 @@ fn a_baseline_remembers_how_its_files_were_read() {
     assert_one_line_error(&out, "give the same --inputs and --outputs");
 }
 
-/// `fdi identify` of `data` with `extra`, the record's name line left out.
+/// `fdi identify` of `data` with `extra`, the record's name line left out (`--wide`, so that
+/// it is one line however long the name).
 fn identify(data: &Path, extra: &[&str]) -> String {
-    let text = fdi_ok(&[&["identify", "--data", arg(data)], extra].concat());
+    let text = fdi_ok(&[&["identify", "--wide", "--data", arg(data)], extra].concat());
     text.lines()
         .filter(|l| !l.contains(arg(data)))
         .collect::<Vec<_>>()

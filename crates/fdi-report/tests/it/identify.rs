@@ -2,6 +2,7 @@
 //! in full as a snapshot, the JSON as its shape, and the identified frequencies against the
 //! model's own, checked independently of any snapshot.
 
+use fdi_report::Width;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
@@ -37,11 +38,28 @@ fn identified() -> &'static (Model, TestRecord, Identification) {
 #[test]
 fn identify_text_report() {
     let (_, record, id) = identified();
-    insta::assert_snapshot!(fdi_report::render_identification(
-        "five-dof test 1",
-        record,
-        id
-    ));
+    let text = fdi_report::render_identification("five-dof test 1", record, id, Width::Narrow);
+    assert!(
+        text.lines()
+            .all(|l| l.chars().count() <= fdi_report::COLUMNS),
+        "{text}"
+    );
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn identify_wide_report_keeps_each_item_on_one_line() {
+    let (_, record, id) = identified();
+    let wide = fdi_report::render_identification("five-dof test 1", record, id, Width::Wide);
+    let narrow = fdi_report::render_identification("five-dof test 1", record, id, Width::Narrow);
+    assert!(wide.lines().count() < narrow.lines().count());
+    let observer = wide
+        .lines()
+        .find(|l| l.starts_with("Markov parameters"))
+        .unwrap();
+    assert!(observer.chars().count() > fdi_report::COLUMNS, "{observer}");
+    let words = |t: &str| t.split_whitespace().map(str::to_owned).collect::<Vec<_>>();
+    assert_eq!(words(&wide), words(&narrow));
 }
 
 #[test]

@@ -8,7 +8,7 @@ use std::sync::OnceLock;
 
 use fdi_data::{DataDirectory, ReadOptions};
 use fdi_pipeline::{Baseline, Pipeline, PipelineConfig, Report, Silent};
-use fdi_report::{DataSet, HtmlReport};
+use fdi_report::{DataSet, HtmlReport, Width};
 
 use crate::shape::shape;
 
@@ -27,6 +27,7 @@ fn diagnosis() -> &'static (Baseline, Report, DataSet) {
         let report = pipeline.diagnose(&baseline, &current, &Silent).unwrap();
         let data = DataSet {
             healthy: "healthy".into(),
+            baseline: Some("out/baseline.json".into()),
             healthy_files: fdi_data::RecordSource::len(&healthy),
             current: "sensor-2-damaged".into(),
             current_files: fdi_data::RecordSource::len(&current),
@@ -38,7 +39,49 @@ fn diagnosis() -> &'static (Baseline, Report, DataSet) {
 #[test]
 fn terminal_report() {
     let (baseline, report, _) = diagnosis();
-    insta::assert_snapshot!(fdi_report::render_text(report, baseline));
+    let text = fdi_report::render_text(report, baseline, Width::Narrow);
+    assert!(
+        text.lines()
+            .all(|l| l.chars().count() <= fdi_report::COLUMNS),
+        "{text}"
+    );
+    // Three inputs: the single-input n_cc test does not apply, and is not shown.
+    assert!(!text.contains("n_cc / n_cc_healthy"), "{text}");
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn terminal_report_wide() {
+    let (baseline, report, _) = diagnosis();
+    let text = fdi_report::render_text(report, baseline, Width::Wide);
+    assert!(
+        text.lines()
+            .any(|l| l.chars().count() > fdi_report::COLUMNS)
+    );
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn thresholds_read_the_same_in_the_terminal_and_in_html() {
+    let (baseline, report, data) = diagnosis();
+    let text = fdi_report::render_text(report, baseline, Width::Narrow);
+    let html = fdi_report::render_html(&HtmlReport {
+        title: "fdi diagnosis",
+        report,
+        baseline,
+        data,
+        figures: Vec::new(),
+    });
+    let limit = fdi_report::limit(report.config.thresholds.a_dis_chg);
+    assert_eq!(limit, "1e1");
+    let text_row = text.lines().find(|l| l.starts_with("A_dis_chg")).unwrap();
+    assert!(text_row.contains(&format!("> {limit}")), "{text_row}");
+    let html_row = html.lines().find(|l| l.contains(">A_dis_chg<")).unwrap();
+    assert!(
+        html_row.contains(&format!("<td>&gt; {limit}</td>")),
+        "{html_row}"
+    );
+    assert!(!html.contains("n_cc / n_cc_healthy"));
 }
 
 #[test]
@@ -99,4 +142,52 @@ fn html_report_skeleton() {
     let verdict = between(&html, "<p class=\"verdict ", "\">");
     out.push_str(&format!("verdict class: {}\n", verdict.join(",")));
     insta::assert_snapshot!(out);
+}
+
+#[test]
+fn json_report_keys_come_in_the_documented_order() {
+    let (baseline, report, data) = diagnosis();
+    let value = fdi_report::report_json(report, baseline, data);
+    let keys: Vec<&str> = value
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(
+        keys,
+        [
+            "format_version",
+            "diagnosis",
+            "coefficients",
+            "false_alarm",
+            "f_chg_median",
+            "evidence",
+            "rules",
+            "c_disrow_peak_row",
+            "n_cc_healthy",
+            "c_disrow",
+            "frequencies_hz",
+            "missing_modes",
+            "order",
+            "settings",
+            "warnings",
+        ]
+    );
+    assert_eq!(value["format_version"], fdi_report::REPORT_FORMAT_VERSION);
+    let diagnosis: Vec<&str> = value["diagnosis"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(
+        diagnosis,
+        ["class", "sensor", "actuator", "detail", "trace"]
+    );
+    // A sensor failure: the sensor numbered from 1, no actuator.
+    assert_eq!(value["diagnosis"]["sensor"], 2);
+    assert!(value["diagnosis"]["actuator"].is_null());
+    assert_eq!(value["settings"]["healthy"], "healthy");
+    assert_eq!(value["settings"]["baseline"], "out/baseline.json");
 }
