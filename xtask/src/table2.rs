@@ -8,6 +8,7 @@ use anyhow::{Context, Result, bail};
 use fdi_expert::{Class, Coefficient};
 use fdi_pipeline::Silent;
 use fdi_pipeline::study::{self, StudyConfig, StudyResult};
+use fdi_report::{Width, count};
 use serde_json::{Value, json};
 
 use crate::workspace_root;
@@ -30,6 +31,10 @@ pub(crate) struct StudyOptions {
     /// Decision rules: improved or paper (default: the study file's).
     #[arg(long, value_name = "improved|paper")]
     pub rules: Option<fdi_expert::Rules>,
+    /// One line per case, each cell "measured / paper" (about 200 columns; default: three
+    /// lines per case within 100 columns).
+    #[arg(long)]
+    pub wide: bool,
 }
 
 impl StudyOptions {
@@ -46,6 +51,11 @@ impl StudyOptions {
         }
         let seed = self.seed.unwrap_or(config.seed);
         Ok((config, seed))
+    }
+
+    /// The layout `--wide` asks for.
+    pub(crate) fn width(&self) -> Width {
+        Width::wide_if(self.wide)
     }
 
     /// Writes the figures of `result` where `--figures` says, if it says.
@@ -124,7 +134,7 @@ pub fn run(o: &Options) -> Result<()> {
     }
     let result = study::run(&config, seed, &Silent)?;
     let table = paper_table()?;
-    print!("{}", render(&result, &table, &config));
+    print!("{}", render(&result, &table, &config, o.common.width()));
     let disagree = result
         .cases
         .iter()
@@ -210,23 +220,38 @@ fn coefficient_header(case_width: usize, width: usize, n_cc_label: &str) -> Stri
     s
 }
 
+/// The statistics in words: "sample covariance, in-sample healthy discordances".
+fn describe_statistics(p: &fdi_outlier::StatsParams) -> String {
+    use fdi_outlier::{CovarianceEstimator, HealthyScoring};
+    let covariance = match p.covariance {
+        CovarianceEstimator::Sample => "sample covariance",
+        CovarianceEstimator::LedoitWolf => "Ledoit-Wolf shrinkage covariance",
+    };
+    let healthy = match p.healthy {
+        HealthyScoring::InSample => "in-sample healthy discordances",
+        HealthyScoring::LeaveOneOut => "leave-one-out healthy discordances",
+    };
+    format!("{covariance}, {healthy}")
+}
+
 fn render(
     result: &StudyResult,
     table: &BTreeMap<(String, String), PaperRow>,
     config: &StudyConfig,
+    width: Width,
 ) -> String {
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "Table 2 reproduction: {} healthy + {} current realizations per scenario, seed {}, statistics {:?}/{:?}",
-        config.realizations,
-        config.realizations,
+    let head = format!(
+        "Table 2 reproduction: {} + {} per scenario, seed {}, statistics: {}",
+        count(config.realizations, "healthy realization"),
+        count(config.realizations, "current realization"),
         result.seed,
-        config.pipeline.statistics.covariance,
-        config.pipeline.statistics.healthy
+        describe_statistics(&config.pipeline.statistics)
     );
+    s.push_str(&width.paragraph(&head, "  "));
     let agree = write_cases(
         &mut s,
+        width,
         result,
         "n_cc is relative to the healthy baseline (paper: n_cc / 11.8)",
         (17, 19, "n_cc (rel.)"),
@@ -255,21 +280,48 @@ fn render(
 }
 
 /// The table of every case after a line on its cells that ends in `n_cc_note` and a blank
-/// line, its columns as [`coefficient_header`]'s `(case_width, width, n_cc_label)`: the six
-/// coefficients, each over the paper's value where `paper` has the case, and the diagnosis
-/// marked by `agrees`; then the notes and a blank line. Returns how many cases agree.
+/// line, then the notes and a blank line; returns how many cases agree. Each case gives the six
+/// coefficients over the paper's values where `paper` has the case, and the diagnosis marked by
+/// `agrees`. `Width::Wide`: one line per case, columns as [`coefficient_header`]'s
+/// `(case_width, width, n_cc_label)`; `Width::Narrow`: the diagnosis, the measured values and
+/// the paper's on three lines.
 pub(crate) fn write_cases(
     s: &mut String,
+    layout: Width,
     result: &StudyResult,
     n_cc_note: &str,
     (case_width, width, n_cc_label): (usize, usize, &str),
     paper: impl Fn(&study::CaseResult) -> Option<[f64; 6]>,
     agrees: impl Fn(&study::CaseResult) -> bool,
 ) -> usize {
+    let mut agree = 0;
+    if layout == Width::Narrow {
+        let note =
+            format!("each case: its diagnosis, the measured values, the paper's; {n_cc_note}");
+        s.push_str(&layout.paragraph(&note, "  "));
+        let _ = writeln!(s);
+        let _ = writeln!(s, "{}", narrow_header(n_cc_label));
+        for c in &result.cases {
+            let ok = agrees(c);
+            agree += usize::from(ok);
+            let verdict = format!("{} {}: {}", c.system, c.case, verdict(c, ok));
+            s.push_str(&layout.paragraph(&verdict, "    "));
+            let row = |label: &str, values: &[f64; 6]| {
+                let cells: String = values.iter().map(|v| format!(" {:>13}", sci(*v))).collect();
+                format!("  {label:<10}{cells}")
+            };
+            let _ = writeln!(s, "{}", row("measured", &coefficient_values(&c.report)));
+            if let Some(p) = paper(c) {
+                let _ = writeln!(s, "{}", row("paper", &p));
+            }
+        }
+        write_notes(s, result, layout);
+        let _ = writeln!(s);
+        return agree;
+    }
     let _ = writeln!(s, "each cell: measured / paper; {n_cc_note}");
     let _ = writeln!(s);
     let _ = writeln!(s, "{}", coefficient_header(case_width, width, n_cc_label));
-    let mut agree = 0;
     for c in &result.cases {
         let measured = coefficient_values(&c.report);
         let paper = paper(c);
@@ -281,30 +333,46 @@ pub(crate) fn write_cases(
             };
             let _ = write!(s, " {cell:>width$}");
         }
-        let d = &c.report.diagnosis;
-        let class = match d.class {
-            Class::Sensor => format!(
-                "sensor {}",
-                d.sensor.map_or("?".into(), |s| (s + 1).to_string())
-            ),
-            other => other.to_string(),
-        };
         let ok = agrees(c);
-        if ok {
-            agree += 1;
-        }
-        let _ = writeln!(
-            s,
-            "  {} {class}{}",
-            if ok { "ok " } else { "XX " },
-            d.detail
-                .as_ref()
-                .map_or(String::new(), |x| format!(" ({x})"))
-        );
+        agree += usize::from(ok);
+        let _ = writeln!(s, "  {}", verdict(c, ok));
     }
-    write_notes(s, result);
+    write_notes(s, result, layout);
     let _ = writeln!(s);
     agree
+}
+
+/// The narrow table's header: the six symbols over 13-column cells.
+fn narrow_header(n_cc_label: &str) -> String {
+    let mut s = format!("  {:<10}", "");
+    for c in Coefficient::ALL {
+        let name = if c == Coefficient::NCc {
+            n_cc_label
+        } else {
+            c.symbol()
+        };
+        let _ = write!(s, " {name:>13}");
+    }
+    s
+}
+
+/// "ok  sensor 1 (damaged (gain 0.20))": whether the case `agrees`, its class and detail.
+fn verdict(c: &study::CaseResult, agrees: bool) -> String {
+    let d = &c.report.diagnosis;
+    let class = match d.class {
+        Class::Sensor => format!(
+            "sensor {}",
+            d.sensor.map_or("?".into(), |s| (s + 1).to_string())
+        ),
+        other => other.to_string(),
+    };
+    format!(
+        "{} {class}{}",
+        if agrees { "ok " } else { "XX " },
+        d.detail
+            .as_ref()
+            .map_or(String::new(), |x| format!(" ({x})"))
+    )
 }
 
 pub(crate) fn sci(v: f64) -> String {
@@ -312,7 +380,7 @@ pub(crate) fn sci(v: f64) -> String {
 }
 
 /// The statistics' remarks and the pipeline's warnings of every case, under "notes:".
-fn write_notes(s: &mut String, result: &StudyResult) {
+fn write_notes(s: &mut String, result: &StudyResult, layout: Width) {
     let notes: Vec<String> = result
         .cases
         .iter()
@@ -322,14 +390,14 @@ fn write_notes(s: &mut String, result: &StudyResult) {
                 .notes
                 .iter()
                 .chain(&c.report.warnings)
-                .map(move |n| format!("  {} {}: {n}", c.system, c.case))
+                .map(move |n| format!("{} {}: {n}", c.system, c.case))
         })
         .collect();
     if !notes.is_empty() {
         let _ = writeln!(s);
         let _ = writeln!(s, "notes:");
         for n in notes {
-            let _ = writeln!(s, "{n}");
+            let _ = writeln!(s, "{}", layout.wrap("  ", &n, "    "));
         }
     }
 }

@@ -8,6 +8,7 @@ use fdi_expert::Class;
 use fdi_outlier::{CovarianceEstimator, HealthyScoring, StatsParams};
 use fdi_pipeline::Silent;
 use fdi_pipeline::study::{self, StudyConfig, StudyResult};
+use fdi_report::Width;
 use serde_json::json;
 
 use crate::table2::{
@@ -56,7 +57,7 @@ pub fn run(o: &Options) -> Result<()> {
     let (config, seed) = o.common.load("fixtures/table4.toml")?;
     let result = study::run(&config, seed, &Silent)?;
     let table = paper()?;
-    print!("{}", render(&result, &table));
+    print!("{}", render(&result, &table, o.common.width()));
     let disagree = result.cases.iter().filter(|c| !agrees(c, &table)).count();
     if o.verbose {
         let mut seen = std::collections::BTreeSet::new();
@@ -110,7 +111,7 @@ pub fn run(o: &Options) -> Result<()> {
     Ok(())
 }
 
-fn render(result: &StudyResult, table: &BTreeMap<String, PaperRow>) -> String {
+fn render(result: &StudyResult, table: &BTreeMap<String, PaperRow>, width: Width) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -124,6 +125,7 @@ fn render(result: &StudyResult, table: &BTreeMap<String, PaperRow>) -> String {
     );
     let agree = write_cases(
         &mut s,
+        width,
         result,
         "n_cc here relative to the healthy baseline, the paper's absolute",
         (21, 21, "n_cc"),
@@ -155,7 +157,7 @@ fn modes(result: &StudyResult) -> String {
         for (i, m) in c.report.comparison.modes.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "  {:>3} {:>11.4} {:>9.2e} {:>11.4} {:>9.2e} {:>5.0}% {:>10} {:?}",
+                "  {:>3} {:>11.4} {:>9.2e} {:>11.4} {:>9.2e} {:>5.0}% {:>10} {}",
                 i + 1,
                 m.healthy_mean_hz,
                 m.healthy_std_hz,
@@ -163,7 +165,7 @@ fn modes(result: &StudyResult) -> String {
                 m.current_std_hz.unwrap_or(0.0),
                 100.0 * m.present_fraction,
                 m.discordance_ratio.map_or("-".into(), sci),
-                m.status
+                m.status.label()
             );
         }
     }
