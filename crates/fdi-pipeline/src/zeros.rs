@@ -8,13 +8,20 @@
 //! the record itself: per output, the least-squares line through the samples gives the mean
 //! (at the record's middle) and the drift (the line's rise over the record); the spread of the
 //! samples about the line is the unit. The healthy tests give each output's mean zero and its
-//! test-to-test scatter; the current set's mean zero is compared in standard errors of
-//! [`crate::gains::set_mean_variance`], as the gains are.
+//! test-to-test scatter.
+//!
+//! A zero belongs to a session rather than to a test: amplifiers are re-zeroed and sensors
+//! remounted between sessions, while the tests of one session share them. So the current set's
+//! mean zero is compared with the spread of single healthy tests, in units of
+//! sqrt(v_h (1 + 1 / N_h)), not with the standard error of a mean: a set of five tests is one
+//! session's zero, not five independent ones. A mean-against-mean test would also let the
+//! false-alarm calibration see too little of the zero's tail: with it, thresholds calibrated to
+//! 5 % alarmed on 10 % of fresh healthy sets of the shear frame.
 
 use faer::MatRef;
 use serde::{Deserialize, Serialize};
 
-use crate::gains::{mean_sd, set_mean_variance};
+use crate::gains::mean_sd;
 
 /// The zero of one output of one test: [mean, drift over the record], in dynamic RMS.
 pub type Zero = [f64; 2];
@@ -90,17 +97,17 @@ impl ZeroBaseline {
         }
     }
 
-    /// Per output, how far the current tests' mean zero lies from the healthy one in standard
-    /// errors: the mean's or the drift's deviation, whichever is larger in size (with its sign).
+    /// Per output, how far the current tests' mean zero lies from the healthy one, in units of
+    /// one healthy test's scatter (and the healthy mean's): the mean's or the drift's deviation,
+    /// whichever is larger in size (with its sign).
     pub(crate) fn compare<Z: AsRef<[Zero]>>(&self, current: &[Z]) -> Vec<f64> {
-        let (nh, nc) = (self.tests as f64, current.len().max(1) as f64);
+        let nh = self.tests.max(1) as f64;
         (0..self.mean.len())
             .map(|i| {
                 let deviation = |c: usize| {
-                    let (cm, cs) = mean_sd(current.iter().map(|z| z.as_ref()[i][c]));
-                    let own = (current.len() > 1).then(|| cs.max(ZERO_SCATTER_FLOOR).powi(2));
+                    let (cm, _) = mean_sd(current.iter().map(|z| z.as_ref()[i][c]));
                     let healthy = self.sd[i][c].max(ZERO_SCATTER_FLOOR).powi(2);
-                    (cm - self.mean[i][c]) / set_mean_variance(healthy, nh, own, nc).sqrt()
+                    (cm - self.mean[i][c]) / (healthy * (1.0 + 1.0 / nh)).sqrt()
                 };
                 let (bias, drift) = (deviation(0), deviation(1));
                 if drift.abs() > bias.abs() {

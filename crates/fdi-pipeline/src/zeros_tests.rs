@@ -31,19 +31,22 @@ fn the_zero_of_a_line_plus_a_pattern_is_its_mean_and_rise_over_the_spread() {
 }
 
 #[test]
-fn a_current_zero_is_measured_in_standard_errors_of_the_set_means() {
+fn a_current_zero_is_measured_against_the_spread_of_single_healthy_tests() {
     // Healthy means 0, 1, 2, 3 of output 1 (mean 1.5, variance 5/3); drifts all 0 (floor).
     let healthy: Vec<Vec<Zero>> = (0..4).map(|k| vec![[k as f64, 0.0]]).collect();
     let b = ZeroBaseline::fit(&healthy);
     assert_eq!(b.mean, [[1.5, 0.0]]);
     assert!((b.sd[0][0] - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
-    // One current test at 11.5: 10 over sqrt(5/3 / 4 + 5/3).
-    let se = (5.0 / 3.0 / 4.0 + 5.0 / 3.0f64).sqrt();
+    // One current test at 11.5: 10 over sqrt(5/3 (1 + 1/4)).
+    let unit = (5.0 / 3.0 * 1.25f64).sqrt();
     let d = b.compare(&[vec![[11.5, 0.0]]]);
-    assert!((d[0] - 10.0 / se).abs() < 1e-12, "{d:?}");
-    // A drift of 0.2 against the 1 % floor on both sides beats a mean deviation of 0.
-    let d = b.compare(&[vec![[1.5, 0.2]], vec![[1.5, 0.2]]]);
-    let se = set_mean_variance(1e-4, 4.0, Some(1e-4), 2.0).sqrt();
-    assert!((d[0] - 0.2 / se).abs() < 1e-9, "{d:?}");
+    assert!((d[0] - 10.0 / unit).abs() < 1e-12, "{d:?}");
+    // Two current tests at 10.5 and 12.5, one session: their mean, in the same unit (their
+    // own scatter does not enter).
+    let d = b.compare(&[vec![[10.5, 0.0]], vec![[12.5, 0.0]]]);
+    assert!((d[0] - 10.0 / unit).abs() < 1e-12, "{d:?}");
+    // A drift of 0.2 against the 1 % floor beats a mean deviation of 0, with its sign.
+    let d = b.compare(&[vec![[1.5, -0.2]], vec![[1.5, -0.2]]]);
+    assert!((d[0] + 0.2 / (1e-4 * 1.25f64).sqrt()).abs() < 1e-9, "{d:?}");
     assert!(b.check(1).is_ok() && b.check(2).is_err());
 }
