@@ -29,8 +29,8 @@ gain = 0.9
 
 fn read(text: &str) -> Result<DetectabilityConfig, String> {
     let dir = tempfile::tempdir().unwrap();
-    let robustness = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/robustness.toml");
+    let robustness =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/robustness.toml");
     let text = text.replace("ROBUSTNESS", &robustness.display().to_string());
     let path = dir.path().join("sweep.toml");
     std::fs::write(&path, text).unwrap();
@@ -48,10 +48,26 @@ fn a_good_sweep_reads_and_each_bad_value_is_named() {
     for (from, to, key) in [
         ("offsets = [0.3, 10.0]", "offsets = [10.0, 0.3]", "offsets"),
         ("offsets = [0.3, 10.0]", "offsets = [0.0, 1.0]", "offsets"),
-        ("temperature_spread = 0.01", "temperature_spread = 0.5", "temperature_spread"),
-        ("amplitude_spread = 2.0", "amplitude_spread = 1.0", "amplitude_spread"),
-        ("healthy_tests = [5, 50]", "healthy_tests = [1, 50]", "healthy_tests"),
-        ("noise_levels = [0.15]", "noise_levels = [-0.1]", "noise_levels"),
+        (
+            "temperature_spread = 0.01",
+            "temperature_spread = 0.5",
+            "temperature_spread",
+        ),
+        (
+            "amplitude_spread = 2.0",
+            "amplitude_spread = 1.0",
+            "amplitude_spread",
+        ),
+        (
+            "healthy_tests = [5, 50]",
+            "healthy_tests = [1, 50]",
+            "healthy_tests",
+        ),
+        (
+            "noise_levels = [0.15]",
+            "noise_levels = [-0.1]",
+            "noise_levels",
+        ),
         ("loss = 0.05", "loss = 1.5", "loss"),
         ("repeats = 4", "repeats = 0", "repeats"),
     ] {

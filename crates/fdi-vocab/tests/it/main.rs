@@ -121,6 +121,13 @@ fn deviations_single_out_the_channels_beyond_a_limit() {
     assert_eq!(e.largest_deviation(), Some(15.0));
     assert_eq!(e.deviating_outputs(10.0), [0, 1]);
     assert!(e.offset_dominates(0) && !e.offset_dominates(1) && !e.offset_dominates(3));
+    // At exactly the limit an offset, like an input gain, is not beyond it; and where an
+    // output's gain and zero deviate equally, the gain is named.
+    e.output_offsets[2] = 10.0;
+    assert_eq!(e.deviating_outputs(10.0), [0, 1]);
+    assert_eq!(e.deviating_inputs(11.0), Vec::<usize>::new());
+    e.output_offsets[1] = -12.0;
+    assert!(!e.offset_dominates(1));
     e.output_offsets[3] = f64::NAN;
     assert!(e.check().is_err());
 }
