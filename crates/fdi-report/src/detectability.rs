@@ -78,6 +78,7 @@ pub fn pod_figure(structure: &str, curves: &[Curve]) -> Result<String> {
                 .configure_mesh()
                 .x_desc(axis)
                 .y_desc("probability of detection")
+                .x_labels(4)
                 .x_label_formatter(&|v| format!("{v} %"))
                 .label_style(("sans-serif", LABEL))
                 .axis_desc_style(("sans-serif", LABEL))

@@ -5,11 +5,21 @@ use fdi_structure::{Excitation, Fault, Model, Simulator, TestRecord, rms};
 use crate::common::*;
 
 fn run(model: &Model, faults: &[&str], noise: f64, amplitude: f64) -> TestRecord {
+    run_with_input_noise(model, faults, noise, amplitude, 0.02)
+}
+
+fn run_with_input_noise(
+    model: &Model,
+    faults: &[&str],
+    noise: f64,
+    amplitude: f64,
+    input_noise: f64,
+) -> TestRecord {
     let faults: Vec<Fault> = faults.iter().map(|s| s.parse().unwrap()).collect();
     let params = sim_params(Excitation::WhiteNoise, 0.02, 2000, noise, 42);
     Simulator::new(model, &faults, params)
         .unwrap()
-        .with_input_noise(0.02)
+        .with_input_noise(input_noise)
         .unwrap()
         .with_amplitude(amplitude)
         .unwrap()
@@ -123,13 +133,19 @@ fn the_amplitude_scales_the_signal_but_not_the_noise() {
             assert!((noise - noise_half).abs() < 1e-12 * scale);
         }
     }
-    // The recorded command: half the command plus the same input noise.
-    let command_rms = rms(clean.inputs.as_ref(), 0);
-    for k in 0..2000 {
-        let input_noise = clean.inputs[(k, 0)] - clean_half.inputs[(k, 0)] * 2.0;
-        let input_noise_half = clean_half.inputs[(k, 0)] - 0.5 * clean.inputs[(k, 0)];
-        // u1 = c + e and u_half = c/2 + e: u1 - 2 u_half = -e and u_half - u1/2 = e/2.
-        assert!((input_noise + 2.0 * input_noise_half).abs() < 1e-12 * command_rms);
+    // The recorded command: half the command plus the same input noise, whose level is that
+    // of the command at its own amplitude.
+    let command = run_with_input_noise(&model, &[], 0.0, 1.0, 0.0).inputs;
+    let command_rms = rms(command.as_ref(), 0);
+    for j in 0..command.ncols() {
+        for k in 0..2000 {
+            let e = clean.inputs[(k, j)] - command[(k, j)];
+            let e_half = clean_half.inputs[(k, j)] - 0.5 * command[(k, j)];
+            assert!(
+                (e - e_half).abs() < 1e-12 * command_rms,
+                "input {j} sample {k}"
+            );
+        }
     }
     for bad in [0.0, -1.0, f64::INFINITY] {
         let params = sim_params(Excitation::WhiteNoise, 0.02, 200, 0.0, 1);
@@ -139,6 +155,32 @@ fn the_amplitude_scales_the_signal_but_not_the_noise() {
             .unwrap_err();
         assert!(err.to_string().contains("amplitude"), "{err}");
     }
+}
+
+#[test]
+fn matrix_entries_of_a_matrix_model_scale_with_their_mirror() {
+    let model = Model::from_file(fixture("models/foundation-chain-8.toml")).unwrap();
+    let changed = model
+        .with_changes(&[
+            structural("stiffness:1,2:scale=0.5"),
+            structural("mass:3:scale=2"),
+        ])
+        .unwrap();
+    let (k0, k1) = (model.stiffness_matrix(), changed.stiffness_matrix());
+    let (m0, m1) = (model.mass_matrix(), changed.mass_matrix());
+    for r in 0..k0.nrows() {
+        for c in 0..k0.ncols() {
+            let k_scale = if (r, c) == (0, 1) || (r, c) == (1, 0) {
+                0.5
+            } else {
+                1.0
+            };
+            let m_scale = if (r, c) == (2, 2) { 2.0 } else { 1.0 };
+            assert_eq!(k1[(r, c)], k_scale * k0[(r, c)], "K ({r},{c})");
+            assert_eq!(m1[(r, c)], m_scale * m0[(r, c)], "M ({r},{c})");
+        }
+    }
+    assert!(k0[(0, 1)] != 0.0 && m0[(2, 2)] != 0.0);
 }
 
 #[test]
