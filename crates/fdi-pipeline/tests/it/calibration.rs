@@ -2,20 +2,10 @@
 
 use fdi_expert::{Class, Thresholds};
 use fdi_pipeline::{Baseline, Pipeline, PipelineConfig, Silent, SimulatedSource, ThresholdSource};
-use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
+use fdi_structure::{Excitation, Model, SimulationParams, Simulator};
 
 fn simulator(faults: &[&str]) -> Simulator {
-    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/models/five-dof.toml");
-    let params = SimulationParams {
-        dt: 0.02,
-        samples: 2000,
-        excitation: Excitation::WhiteNoise,
-        noise_level: 0.05,
-        seed: 11,
-    };
-    let faults: Vec<Fault> = faults.iter().map(|s| s.parse().unwrap()).collect();
-    Simulator::new(&Model::from_file(path).unwrap(), &faults, params).unwrap()
+    crate::common::five_dof_with(faults, 11)
 }
 
 fn calibrated_pipeline(rate: Option<f64>) -> Pipeline {

@@ -3,6 +3,7 @@
 
 mod baseline;
 mod calibration;
+mod common;
 mod identify;
 mod inputs;
 mod properties;

@@ -3,20 +3,11 @@
 use fdi_data::TestRecord;
 use fdi_expert::Class;
 use fdi_pipeline::{Pipeline, PipelineConfig, Silent};
-use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator, StructuralChange};
+use fdi_structure::{Fault, Simulator, StructuralChange};
 
 fn simulator(scale: f64) -> Simulator {
-    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/models/five-dof.toml");
-    let params = SimulationParams {
-        dt: 0.02,
-        samples: 2000,
-        excitation: Excitation::WhiteNoise,
-        noise_level: 0.05,
-        seed: 23,
-    };
     let change = Fault::Structural(StructuralChange::AllStiffness { scale });
-    Simulator::new(&Model::from_file(path).unwrap(), &[change], params).unwrap()
+    crate::common::five_dof(&[change], 23)
 }
 
 /// Tests `first..first + count`, test k at the stiffness scale `scales[k % len]`.

@@ -2,20 +2,10 @@
 
 use fdi_expert::Class;
 use fdi_pipeline::{Pipeline, PipelineConfig, Silent, SimulatedSource};
-use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
+use fdi_structure::Simulator;
 
 fn simulator(faults: &[&str]) -> Simulator {
-    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/models/five-dof.toml");
-    let params = SimulationParams {
-        dt: 0.02,
-        samples: 2000,
-        excitation: Excitation::WhiteNoise,
-        noise_level: 0.05,
-        seed: 31,
-    };
-    let faults: Vec<Fault> = faults.iter().map(|s| s.parse().unwrap()).collect();
-    Simulator::new(&Model::from_file(path).unwrap(), &faults, params).unwrap()
+    crate::common::five_dof_with(faults, 31)
 }
 
 #[test]
