@@ -30,8 +30,8 @@ pub struct Thresholds {
     pub n_cc_relative: f64,
     /// A sensor or actuator whose response gain is below this is called dead, else damaged.
     pub dead_gain: f64,
-    /// Improved rules: a gain deviating from the healthy one by more than this many standard
-    /// errors singles out its sensor or actuator (not in the paper).
+    /// Improved rules: a gain (or an output's zero) deviating from the healthy one by more than
+    /// this many standard errors singles out its sensor or actuator (not in the paper).
     pub gain_deviation: f64,
     /// Improved rules: a misfit change above this means the dynamics changed (not in the
     /// paper).
