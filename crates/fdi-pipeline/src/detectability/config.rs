@@ -70,7 +70,7 @@ impl DetectabilityConfig {
         Ok((config, matrix))
     }
 
-    pub(super) fn check(&self) -> Result<()> {
+    fn check(&self) -> Result<()> {
         let setting = |key, problem| Err(PipelineError::Setting { key, problem });
         for (key, min, found) in [
             ("healthy_tests", 4, self.healthy_tests),
