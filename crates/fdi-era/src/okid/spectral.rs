@@ -20,6 +20,27 @@ use faer::{Mat, MatRef};
 /// errors from zero.
 pub(super) const SIGNIFICANCE: f64 = 3.0;
 
+/// The input lags are solved direction by direction only when their own (Jacobi-scaled)
+/// normal equations are at least this ill-conditioned. The whole regression is often as
+/// ill-conditioned without any input to blame: oversampled, lightly damped outputs make their
+/// lags nearly collinear. A white input decimated with its anti-alias filter leaves its
+/// weakest lag combination at about 1e-4 to 1e-5 of the strongest in these terms (1.4e4 to
+/// 6e4 measured), and the data still determine every coefficient (hundreds of standard errors
+/// clear); setting some aside there moved the first Markov parameters of a 6-storey frame by
+/// 14 % on most records and by 10 to 50 % on 1 in 40 (`tests/it/conditioning.rs`): the
+/// heavy tail of the healthy scatter that made calibrated false-alarm rates miss. Band-limited
+/// and swept inputs put theirs at 2e7 to 1e16.
+pub(super) const INPUT_CONDITION: f64 = 1e6;
+
+/// lambda_max / lambda_min of normal equations whose singular values (non-increasing) are
+/// `sigma`.
+fn input_condition(sigma: &[f64]) -> f64 {
+    match (sigma.first(), sigma.last()) {
+        (Some(&largest), Some(&smallest)) if smallest > 0.0 => (largest / smallest).powi(2),
+        _ => f64::INFINITY,
+    }
+}
+
 /// The solution and what was set aside.
 pub(super) struct Spectral {
     /// Coefficients in the coordinates of the regressor given (q x m).
@@ -101,9 +122,12 @@ pub(super) fn solve(d: &Directions<'_>) -> Spectral {
 /// regressors after the first `r`) solved again in their own singular directions, given the
 /// output-lag coefficients of `full`. An input spectrum that leaves some lag combinations
 /// unexcited makes the input block ill-conditioned and fills those combinations with noise:
-/// only they are set aside. The output-lag coefficients, which alone set the poles of the
-/// system Markov parameters' recursion, stay those of least squares (setting directions of
-/// theirs aside can leave that recursion unstable, and its Markov parameters growing).
+/// only they are set aside, and only when the input block is ill-conditioned beyond
+/// [`INPUT_CONDITION`] (otherwise `full` is returned as it is). The output-lag coefficients,
+/// which alone set the poles of the system Markov parameters' recursion, stay those of least
+/// squares (setting directions of theirs aside can leave that recursion unstable, and its
+/// Markov parameters growing; refitting them with the input directions set aside lost 5 of
+/// the robustness matrix's 408 cases, on swept and band-limited inputs).
 pub(super) fn resolve_inputs(
     gs: &Mat<f64>,
     rhs: &Mat<f64>,
@@ -131,6 +155,14 @@ pub(super) fn resolve_inputs(
     let eig = g_uu.self_adjoint_eigen(faer::Side::Lower).ok()?;
     let order: Vec<usize> = (0..qu).rev().collect();
     let sigma: Vec<f64> = order.iter().map(|&i| eig.S()[i].max(0.0).sqrt()).collect();
+    if input_condition(&sigma) < INPUT_CONDITION {
+        return Some(Spectral {
+            x: full.clone(),
+            rank: qu,
+            insignificant: 0,
+            condition: input_condition(&sigma).sqrt(),
+        });
+    }
     let vecs = Mat::from_fn(qu, qu, |i, k| eig.U()[(i, order[k])]);
     let mut projection = vecs.transpose() * &remaining;
     for (k, s) in sigma.iter().enumerate() {

@@ -1,0 +1,97 @@
+//! OKID on regressions that are ill-conditioned without any input to blame: oversampled,
+//! lightly damped outputs make the output lags nearly collinear, while the input (white noise
+//! through a decimation-like low-pass) excites every lag combination. The normal-equation
+//! solver must then give what least squares gives, as the QR solver does.
+
+use std::path::PathBuf;
+
+use faer::Mat;
+use fdi_era::{Okid, OkidParams, OkidSolver, Record};
+use fdi_structure::{Butterworth, Excitation, Model, SimulationParams, Simulator};
+
+/// The 6-storey shear frame of the robustness matrix (1.26-9.20 Hz, 2 % damping, two shakers,
+/// six accelerometers).
+fn shear_frame() -> Model {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/models/shear-frame-6.toml");
+    Model::from_file(path).unwrap()
+}
+
+/// Sampled at 20 times the top mode with white noise on both shakers and 5 % output noise, then
+/// decimated by 3 as the pipeline does: both channels through an 8th-order Butterworth
+/// low-pass at half the new Nyquist frequency, every third sample kept.
+const RAW_DT: f64 = 1.0 / (20.0 * 9.2);
+const FACTOR: usize = 3;
+
+fn simulator(model: &Model) -> Simulator {
+    let params = SimulationParams {
+        dt: RAW_DT,
+        samples: 14_700,
+        excitation: Excitation::WhiteNoise,
+        noise_level: 0.05,
+        seed: 1,
+    };
+    Simulator::new(model, &[], params).unwrap()
+}
+
+fn decimated(channels: &Mat<f64>) -> Mat<f64> {
+    let dt = RAW_DT * FACTOR as f64;
+    let filter = Butterworth::low_pass(0.25 / dt, 8, RAW_DT);
+    let n = channels.nrows() / FACTOR;
+    let mut out = Mat::<f64>::zeros(n, channels.ncols());
+    for j in 0..channels.ncols() {
+        let column: Vec<f64> = channels.col(j).iter().copied().collect();
+        let filtered = filter.apply(&column);
+        for k in 0..n {
+            out[(k, j)] = filtered[k * FACTOR];
+        }
+    }
+    out
+}
+
+fn okid(solver: OkidSolver) -> Okid {
+    OkidParams {
+        observer_order: Some(17),
+        markov_count: 60,
+        regularization: 0.0,
+        solver,
+        target_order: None,
+    }
+    .check()
+    .unwrap()
+}
+
+/// The largest difference between the normal-equation and the QR solvers' Markov parameters
+/// over `records` records, relative to the largest QR block.
+fn worst_difference(records: u64) -> f64 {
+    let model = shear_frame();
+    let sim = simulator(&model);
+    let dt = RAW_DT * FACTOR as f64;
+    let (normal, qr) = (okid(OkidSolver::NormalEquations), okid(OkidSolver::Qr));
+    let mut worst = 0.0f64;
+    for index in 0..records {
+        let test = sim.simulate(index);
+        let (u, y) = (decimated(&test.inputs), decimated(&test.outputs));
+        let record = Record::new(dt, u.as_ref(), y.as_ref()).unwrap();
+        let n = normal.estimate(&record).unwrap();
+        let q = qr.estimate(&record).unwrap();
+        // The case this file is about: the squared condition beyond the 1e8 at which the
+        // solver looks at the input lags' own.
+        assert!(
+            n.condition > 1e8,
+            "record {index}: condition {:.2e}",
+            n.condition
+        );
+        worst = worst.max(n.markov.relative_difference(&q.markov));
+    }
+    worst
+}
+
+#[test]
+fn normal_equations_match_qr_when_only_the_outputs_are_collinear() {
+    // Measured over 60 records: at most 4.6e-11 of the largest block apart. Setting the input
+    // lag combinations near the Nyquist frequency aside (what the solver did before it asked
+    // the input lags' own condition) put them 0.14 apart on most records and 0.23 on the worst.
+    let worst = worst_difference(60);
+    assert!(worst < 1e-9, "the solvers differ by {worst:.3e}");
+}
