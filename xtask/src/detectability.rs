@@ -1,8 +1,9 @@
 //! `cargo xtask detectability`: probability-of-detection curves, a90 and a90/95 per fault
 //! type, false-alarm rates with the paper's and with calibrated thresholds, and operational
 //! variability, on the structures of the robustness matrix (`fixtures/detectability.toml`).
-//! Exits with an error when detection does not rise with severity, or the calibrated
-//! false-alarm rate on fresh healthy sets lies outside the 95 % interval of the rate asked for.
+//! Exits with an error when detection does not rise with severity, or the 95 % interval of the
+//! calibrated false-alarm rate on fresh healthy sets lies above the rate asked for or below
+//! half of it (a miss of the rate itself warns).
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -224,8 +225,8 @@ pub(crate) fn family_name(f: Family) -> &'static str {
 
 /// What the sweep asserts: with every calibrated set of thresholds, detection rising with
 /// severity to 90 % at the largest, healthy sets inside the spread baseline's spread alarming
-/// no more than asked and a drift outside it found, and the false-alarm rate on fresh healthy
-/// sets inside the 95 % interval of the rate asked for.
+/// no more than asked and a drift outside it found, and the interval of the false-alarm rate on
+/// fresh healthy sets neither above the rate asked for nor below [`CONSERVATIVE_FLOOR`] of it.
 fn check(r: &StructureResult, curves: &[Curve], rates: &[f64]) -> Vec<String> {
     let mut out = Vec::new();
     for c in curves.iter().filter(|c| c.thresholds != "paper") {
@@ -266,24 +267,26 @@ fn check(r: &StructureResult, curves: &[Curve], rates: &[f64]) -> Vec<String> {
              interval [{lo:.3}, {hi:.3}]",
             r.name, t.detected, t.trials
         );
-        if !(lo <= *p && *p <= hi) {
-            eprintln!("warning: {line}, which does not hold the rate asked for");
-        }
-        if lo > CALIBRATION_FACTOR * p || hi < p / CALIBRATION_FACTOR {
+        if lo > *p {
+            out.push(format!("{line}: above the rate asked for"));
+        } else if hi < CONSERVATIVE_FLOOR * p {
             out.push(format!(
-                "{line}: not within a factor {CALIBRATION_FACTOR} of the rate asked for"
+                "{line}: below {CONSERVATIVE_FLOOR} of the rate asked for"
             ));
+        } else if *p > hi {
+            eprintln!("warning: {line}, which lies below the rate asked for");
         }
     }
     out
 }
 
-/// How far the false-alarm rate of calibrated thresholds may lie from the rate asked for
-/// before the task fails: its 95 % interval must reach into [P / 3, 3 P]. Resampling 20 healthy
-/// tests does not pin a tail rate more closely: on fresh healthy sets the rates measured are
-/// 3-9 % for 5 % and 0.5-5.5 % for 1 % (docs/detectability.md). A miss of the interval itself
-/// is printed as a warning.
-const CALIBRATION_FACTOR: f64 = 3.0;
+/// A calibrated false-alarm rate fails the task when its 95 % interval lies above the rate
+/// asked for (more alarms than promised), or below this fraction of it. The calibration errs
+/// low by design (its pseudo-healthy sets are smaller than the baseline), and the full sweep's
+/// 200 sets on 5 baselines hold every rate asked for within their interval
+/// (docs/detectability.md); CI's 100 sets on 4 baselines can miss it low by chance, which
+/// warns.
+const CONSERVATIVE_FLOOR: f64 = 0.5;
 
 /// The condition sweeps on their structure (the first swept unless named).
 fn run_conditions(

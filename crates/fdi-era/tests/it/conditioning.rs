@@ -95,3 +95,38 @@ fn normal_equations_match_qr_when_only_the_outputs_are_collinear() {
     let worst = worst_difference(60);
     assert!(worst < 1e-9, "the solvers differ by {worst:.3e}");
 }
+
+/// A sweep from 0.63 to 11.5 Hz at 46 Hz (5 times the top mode, as the robustness matrix's
+/// swept condition), 5 % output noise: the input lags above the sweep carry nothing.
+fn swept_record(model: &Model, index: u64) -> fdi_structure::TestRecord {
+    let params = SimulationParams {
+        dt: 1.0 / (5.0 * 9.2),
+        samples: 3650,
+        excitation: Excitation::Sweep {
+            f0_hz: 0.63,
+            f1_hz: 11.5,
+        },
+        noise_level: 0.05,
+        seed: 1,
+    };
+    Simulator::new(model, &[], params).unwrap().simulate(index)
+}
+
+#[test]
+fn input_lags_are_set_aside_for_a_sweep_and_not_for_a_decimated_white_input() {
+    let model = shear_frame();
+    let normal = okid(OkidSolver::NormalEquations);
+    let sim = simulator(&model);
+    let dt = RAW_DT * FACTOR as f64;
+    for index in 0..4 {
+        let test = swept_record(&model, index);
+        let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap();
+        let e = normal.estimate(&record).unwrap();
+        assert!(e.insignificant > 0, "sweep {index}: nothing set aside");
+        let test = sim.simulate(index);
+        let (u, y) = (decimated(&test.inputs), decimated(&test.outputs));
+        let record = Record::new(dt, u.as_ref(), y.as_ref()).unwrap();
+        let e = normal.estimate(&record).unwrap();
+        assert_eq!(e.insignificant, 0, "white {index}: directions set aside");
+    }
+}
