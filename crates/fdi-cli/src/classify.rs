@@ -23,8 +23,8 @@ pub struct ClassifyArgs {
     /// old name: elsewhere `--inputs` lists channels.
     #[arg(long = "input-count", alias = "inputs", value_name = "N")]
     input_count: Option<usize>,
-    /// Decision thresholds (TOML; missing keys keep the paper's Table 3 values). Default: the
-    /// report's, or Table 3.
+    /// Decision thresholds (TOML; missing keys keep the paper's Table 3 values; - reads
+    /// standard input). Default: the report's, or Table 3.
     #[arg(long, value_name = "FILE.toml")]
     thresholds: Option<PathBuf>,
     /// Write the diagnosis as JSON (- for standard output).
@@ -45,6 +45,10 @@ pub fn run(args: ClassifyArgs) -> Result<ExitCode> {
         bail!("--input-count must be at least 1");
     }
     let path = &args.coefficients;
+    crate::settings::one_stdin(&[
+        ("--coefficients", Some(path.as_path())),
+        ("--thresholds", args.thresholds.as_deref()),
+    ])?;
     if let Some(out) = &args.json {
         let inputs = Inputs::default().file(path);
         let inputs = match &args.thresholds {
@@ -59,7 +63,7 @@ pub fn run(args: ClassifyArgs) -> Result<ExitCode> {
     let mut case = read_case(value, args.input_count)
         .with_context(|| format!("{}: not a coefficients object", path.display()))?;
     if let Some(p) = &args.thresholds {
-        case.thresholds = Thresholds::from_file(p)?;
+        case.thresholds = crate::settings::thresholds(p)?;
     }
     let diagnosis = case
         .rules

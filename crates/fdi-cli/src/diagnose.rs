@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use fdi_data::{ReadOptions, RecordSource};
-use fdi_expert::{Class, Rules, Thresholds};
+use fdi_expert::{Class, Rules};
 use fdi_outlier::StatsPreset;
 use fdi_pipeline::{Baseline, PipelineConfig, Report};
 
@@ -47,7 +47,7 @@ pub struct AnalysisArgs {
     /// Default: keep the paper's thresholds (their rate is still estimated and reported).
     #[arg(long = "false-alarm-rate", value_name = "P")]
     false_alarm_rate: Option<f64>,
-    /// Full pipeline settings (TOML); the options above override it.
+    /// Full pipeline settings (TOML; - reads standard input); the options above override it.
     #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
 }
@@ -73,7 +73,7 @@ impl AnalysisArgs {
 
     fn apply(&self, mut config: PipelineConfig) -> Result<PipelineConfig> {
         if let Some(path) = &self.config {
-            config = PipelineConfig::from_file(path)?;
+            config = crate::settings::pipeline(path)?;
         }
         if let Some(n) = self.order {
             config.identification.order = Some(n);
@@ -148,7 +148,8 @@ pub struct DiagnoseArgs {
     reading: ReadArgs,
     #[command(flatten)]
     analysis: AnalysisArgs,
-    /// Decision thresholds (TOML; missing keys keep the paper's Table 3 values).
+    /// Decision thresholds (TOML; missing keys keep the paper's Table 3 values; - reads
+    /// standard input).
     #[arg(long, value_name = "FILE.toml")]
     thresholds: Option<PathBuf>,
     /// Decision rules: improved (default: frequencies in the failure test, coordinate-free
@@ -250,9 +251,14 @@ fn check_diagnose_outputs(args: &DiagnoseArgs) -> Result<()> {
 }
 
 pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
+    crate::settings::one_stdin(&[
+        ("--baseline", args.baseline.as_deref()),
+        ("--config", args.analysis.config.as_deref()),
+        ("--thresholds", args.thresholds.as_deref()),
+    ])?;
     let reading = args.reading.options()?;
     let thresholds = match &args.thresholds {
-        Some(p) => Some(Thresholds::from_file(p)?),
+        Some(p) => Some(crate::settings::thresholds(p)?),
         None => None,
     };
     // Check every output location before any computation.

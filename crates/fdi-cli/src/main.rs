@@ -24,6 +24,7 @@ mod lock;
 mod modal;
 mod output;
 mod progress;
+mod settings;
 mod simulate;
 
 /// Fault detection and classification for vibrating structures. Wherever a command reads or

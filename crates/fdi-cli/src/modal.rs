@@ -5,12 +5,12 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_structure::{Fault, Model};
+use fdi_structure::Fault;
 
 /// Arguments of `fdi modal`.
 #[derive(Debug, Args)]
 pub struct ModalArgs {
-    /// Model file (TOML).
+    /// Model file (TOML); - reads standard input.
     #[arg(long, value_name = "FILE.toml")]
     model: PathBuf,
     /// A structural change to apply first (repeatable), in `fdi simulate` syntax: the
@@ -20,7 +20,7 @@ pub struct ModalArgs {
 }
 
 pub fn run(args: ModalArgs) -> Result<ExitCode> {
-    let healthy = Model::from_file(&args.model)?;
+    let healthy = crate::settings::model(&args.model)?;
     let mut changes = Vec::new();
     for spec in &args.faults {
         match spec

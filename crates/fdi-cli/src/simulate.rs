@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_structure::{Excitation, Fault, Model, SimulationParams, Simulator};
+use fdi_structure::{Excitation, Fault, SimulationParams, Simulator};
 use rayon::prelude::*;
 
 use fdi_report::count;
@@ -15,7 +15,7 @@ use crate::output::{Inputs, ensure_dir, write_atomic};
 /// Arguments of `fdi simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// Model file (TOML), e.g. fixtures/models/five-dof.toml.
+    /// Model file (TOML), e.g. fixtures/models/five-dof.toml; - reads standard input.
     #[arg(long, value_name = "FILE.toml")]
     model: PathBuf,
     /// Commanded input: white (unit-variance Gaussian on every actuator), `lowpass:F[:N]`
@@ -96,7 +96,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         );
     }
     check_out_dir(&args)?;
-    let model = Model::from_file(&args.model)?;
+    let model = crate::settings::model(&args.model)?;
     let excitation: Excitation = args.excitation.parse().context("--excitation")?;
     let faults = args
         .faults

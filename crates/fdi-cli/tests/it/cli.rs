@@ -210,3 +210,91 @@ fn lines_fit_in_100_columns_unless_wide() {
     // Multi-input: the single-input n_cc test is not shown.
     assert!(!narrow.contains("n_cc / n_cc_healthy"));
 }
+
+/// Single-input "actuator dead" of Table 2: f_chg 52.9, so a limit of 100 changes the verdict.
+const ACTUATOR_DEAD: &str = r#"{"a_dis_chg": 118, "b_dis_chg": 6.71, "c_dis_chg": 4180, "n_cc": 4.31e-3, "c_disrow_peak": 1.52, "f_chg": 52.9}"#;
+
+#[test]
+fn settings_read_from_standard_input_act_as_their_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = fixture("models/five-dof.toml");
+    let from_file = fdi_ok(&["modal", "--model", arg(&model)]);
+    let piped = fdi_with_stdin(
+        &["modal", "--model", "-"],
+        &std::fs::read(&model).unwrap(),
+        dir.path(),
+    );
+    assert_eq!(succeeded(piped), from_file);
+
+    let coeffs = write_file(dir.path(), "c.json", ACTUATOR_DEAD);
+    let limits = write_file(dir.path(), "t.toml", "f_chg = 100.0\n");
+    let classify = [
+        "classify",
+        "--coefficients",
+        arg(&coeffs),
+        "--input-count",
+        "1",
+    ];
+    let with_file = fdi_ok(&[&classify[..], &["--thresholds", arg(&limits)]].concat());
+    let piped = fdi_with_stdin(
+        &[&classify[..], &["--thresholds", "-"]].concat(),
+        b"f_chg = 100.0\n",
+        dir.path(),
+    );
+    let piped = succeeded(piped);
+    assert_eq!(piped, with_file);
+    assert_ne!(
+        piped,
+        fdi_ok(&classify),
+        "the piped thresholds were not applied"
+    );
+}
+
+#[test]
+fn bad_settings_on_standard_input_are_named_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = fdi_with_stdin(&["modal", "--model", "-"], b"name = 3\n", dir.path());
+    assert_one_line_error(&model, "invalid model file standard input");
+    let limits = write_file(dir.path(), "c.json", ACTUATOR_DEAD);
+    let thresholds = fdi_with_stdin(
+        &[
+            "classify",
+            "--coefficients",
+            arg(&limits),
+            "--input-count",
+            "1",
+            "--thresholds",
+            "-",
+        ],
+        b"f_chg = \"high\"\n",
+        dir.path(),
+    );
+    assert_one_line_error(&thresholds, "standard input");
+    let healthy = examples("healthy");
+    let json = dir.path().join("b.json");
+    let config = fdi_with_stdin(
+        &[
+            "baseline",
+            "--healthy",
+            &healthy,
+            "--config",
+            "-",
+            "--json",
+            arg(&json),
+        ],
+        b"no_such_key = 1\n",
+        dir.path(),
+    );
+    assert_one_line_error(&config, "invalid settings in standard input");
+    assert!(!json.exists());
+    // Standard input is read once.
+    let twice = fdi_with_stdin(
+        &["classify", "--coefficients", "-", "--thresholds", "-"],
+        b"",
+        dir.path(),
+    );
+    assert_one_line_error(
+        &twice,
+        "--coefficients and --thresholds both read standard input",
+    );
+}

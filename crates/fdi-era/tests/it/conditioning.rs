@@ -49,9 +49,9 @@ fn decimated(channels: &Mat<f64>) -> Mat<f64> {
     out
 }
 
-fn okid(solver: OkidSolver) -> Okid {
+fn okid(solver: OkidSolver, observer_order: usize) -> Okid {
     OkidParams {
-        observer_order: Some(17),
+        observer_order: Some(observer_order),
         markov_count: 60,
         regularization: 0.0,
         solver,
@@ -67,7 +67,11 @@ fn worst_difference(records: u64) -> f64 {
     let model = shear_frame();
     let sim = simulator(&model);
     let dt = RAW_DT * FACTOR as f64;
-    let (normal, qr) = (okid(OkidSolver::NormalEquations), okid(OkidSolver::Qr));
+    // The observer order the pipeline chooses for these records.
+    let (normal, qr) = (
+        okid(OkidSolver::NormalEquations, 17),
+        okid(OkidSolver::Qr, 17),
+    );
     let mut worst = 0.0f64;
     for index in 0..records {
         let test = sim.simulate(index);
@@ -115,18 +119,25 @@ fn swept_record(model: &Model, index: u64) -> fdi_structure::TestRecord {
 #[test]
 fn input_lags_are_set_aside_for_a_sweep_and_not_for_a_decimated_white_input() {
     let model = shear_frame();
-    let normal = okid(OkidSolver::NormalEquations);
+    // The observer orders the pipeline chooses for these records.
+    let (swept, white) = (
+        okid(OkidSolver::NormalEquations, 15),
+        okid(OkidSolver::NormalEquations, 17),
+    );
     let sim = simulator(&model);
     let dt = RAW_DT * FACTOR as f64;
     for index in 0..4 {
         let test = swept_record(&model, index);
         let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap();
-        let e = normal.estimate(&record).unwrap();
+        let e = swept.estimate(&record).unwrap();
+        // The path under test: the normal equations beyond 1e8 (4.2e11 measured), not the
+        // truncated solve of a regression without a unique solution.
+        assert!(e.deficient_rank.is_none() && (1e8..1e12).contains(&e.condition));
         assert!(e.insignificant > 0, "sweep {index}: nothing set aside");
         let test = sim.simulate(index);
         let (u, y) = (decimated(&test.inputs), decimated(&test.outputs));
         let record = Record::new(dt, u.as_ref(), y.as_ref()).unwrap();
-        let e = normal.estimate(&record).unwrap();
+        let e = white.estimate(&record).unwrap();
         assert_eq!(e.insignificant, 0, "white {index}: directions set aside");
     }
 }
