@@ -90,7 +90,7 @@ fn verdict(h: &mut String, title: &str, r: &Report) {
     let d = &r.diagnosis;
     let _ = write!(
         h,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title><style>{STYLE}</style></head><body>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{}</title><style>{STYLE}</style></head><body>\n",
         escape(title)
     );
     let _ = writeln!(h, "<h1>{}</h1>", escape(title));

@@ -4,6 +4,7 @@ use fdi_outlier::Discordances;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::{ReportError, Result};
 
@@ -26,6 +27,17 @@ const PALETTE: [RGBColor; 12] = [
 /// Series beyond this many get no legend entry.
 const LEGEND_LIMIT: usize = 12;
 
+/// Font sizes as plotters takes them: it writes `font-size` at the size over 1.24, so 15 gives
+/// 12.1 px, the smallest text a figure has (ticks, axis titles, legends, the divider's labels).
+const TEXT: u32 = 15;
+/// A panel's caption (14.5 px).
+const CAPTION: u32 = 18;
+/// A figure's title (17.7 px).
+const TITLE: u32 = 22;
+
+/// The words either side of the line between the healthy trials and the current ones.
+const DIVIDER: [&str; 2] = ["healthy", "current"];
+
 fn plot_error<E: std::fmt::Display>(figure: &str) -> impl Fn(E) -> ReportError + '_ {
     move |e| ReportError::Plot {
         figure: figure.to_string(),
@@ -38,30 +50,33 @@ type LogChart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, LogCoord<f64>>>;
 
 /// One panel: `series[s][k]` is the value of series s at trial k + 1 (`None` leaves a gap), on
-/// a log axis, with a vertical line after trial `boundary`.
-fn log_panel(
-    area: &DrawingArea<SVGBackend<'_>, Shift>,
-    title: &str,
-    labels: &[String],
-    series: &[Vec<Option<f64>>],
-    boundary: usize,
-    x_desc: &str,
-    y_desc: &str,
-) -> Result<()> {
+/// a log axis, with a vertical line after trial `p.mark`, labelled when it divides two sets.
+fn log_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, p: &LogPanel<'_>) -> Result<()> {
+    let LogPanel {
+        title,
+        labels,
+        series,
+        mark: boundary,
+        x_label: x_desc,
+        y_label: y_desc,
+        divides_sets,
+    } = *p;
     let err = plot_error(title);
     let trials = series.iter().map(Vec::len).max().unwrap_or(0).max(1);
     let (lo, hi) = log_range(series);
     let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 16))
+        .caption(title, ("sans-serif", CAPTION))
         .margin(10)
-        .x_label_area_size(32)
-        .y_label_area_size(58)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
         .build_cartesian_2d(0.5f64..trials as f64 + 0.5, (lo..hi).log_scale())
         .map_err(&err)?;
     chart
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .label_style(("sans-serif", TEXT))
+        .axis_desc_style(("sans-serif", TEXT))
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .x_label_formatter(&|v| format!("{v:.0}"))
         .light_line_style(WHITE.mix(0.0))
@@ -72,13 +87,16 @@ fn log_panel(
     }
     if boundary > 0 && boundary < trials {
         draw_boundary(&mut chart, title, boundary as f64 + 0.5, lo, hi)?;
+        if divides_sets {
+            label_divider(&mut chart, title, boundary as f64 + 0.5, hi)?;
+        }
     }
     if !labels.is_empty() {
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 10))
+            .label_font(("sans-serif", TEXT))
             .position(SeriesLabelPosition::UpperLeft)
             .draw()
             .map_err(&err)?;
@@ -177,6 +195,23 @@ fn draw_boundary(
     Ok(())
 }
 
+/// "healthy" and "current" at the top of the line at `x`, each on its side.
+fn label_divider(chart: &mut LogChart<'_, '_>, title: &str, x: f64, hi: f64) -> Result<()> {
+    let grey = BLACK.mix(0.7);
+    let style = |h| {
+        TextStyle::from(("sans-serif", TEXT).into_font())
+            .color(&grey)
+            .pos(Pos::new(h, VPos::Top))
+    };
+    let [left, right] = DIVIDER;
+    for (text, at, h) in [(left, x - 0.3, HPos::Right), (right, x + 0.3, HPos::Left)] {
+        chart
+            .draw_series(std::iter::once(Text::new(text, (at, hi), style(h))))
+            .map_err(plot_error(title))?;
+    }
+    Ok(())
+}
+
 /// A panel's title, series labels and series.
 type Panel<'a> = (&'a str, Vec<String>, Vec<Vec<Option<f64>>>);
 
@@ -198,11 +233,11 @@ pub fn discordance_figure(
     let boundary = healthy.len();
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1100, 820)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1100, 860)).into_drawing_area();
         let err = plot_error(title);
         root.fill(&WHITE).map_err(&err)?;
-        let (top, body) = root.split_vertically(28);
-        top.titled(title, ("sans-serif", 18)).map_err(&err)?;
+        let (top, body) = root.split_vertically(34);
+        top.titled(title, ("sans-serif", TITLE)).map_err(&err)?;
         let panels = body.split_evenly((2, 2));
         let names = |prefix: &str, count: usize| -> Vec<String> {
             (1..=count).map(|i| format!("{prefix} {i}")).collect()
@@ -234,12 +269,15 @@ pub fn discordance_figure(
         for (panel, (name, labels, series)) in panels.iter().zip(specs.iter()) {
             log_panel(
                 panel,
-                name,
-                labels,
-                series,
-                boundary,
-                "trial",
-                "discordance",
+                &LogPanel {
+                    title: name,
+                    labels,
+                    series,
+                    mark: boundary,
+                    x_label: "trial",
+                    y_label: "discordance",
+                    divides_sets: true,
+                },
             )?;
         }
         root.present().map_err(&err)?;
@@ -265,11 +303,13 @@ pub fn hankel_figure(singular_values: &[f64], order: usize) -> Result<String> {
             mark: order,
             x_label: "index k",
             y_label: "normalised singular value",
+            divides_sets: false,
         },
     )
 }
 
 /// What one log panel shows.
+#[derive(Clone, Copy)]
 struct LogPanel<'a> {
     title: &'a str,
     labels: &'a [String],
@@ -278,6 +318,8 @@ struct LogPanel<'a> {
     mark: usize,
     x_label: &'a str,
     y_label: &'a str,
+    /// The line divides the healthy trials from the current ones (not an order).
+    divides_sets: bool,
 }
 
 /// A figure of one log panel, `size` pixels.
@@ -286,9 +328,7 @@ fn single_panel(size: (u32, u32), p: LogPanel<'_>) -> Result<String> {
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error(p.title))?;
-        log_panel(
-            &root, p.title, p.labels, p.series, p.mark, p.x_label, p.y_label,
-        )?;
+        log_panel(&root, &p)?;
         root.present().map_err(plot_error(p.title))?;
     }
     Ok(svg)
@@ -316,6 +356,7 @@ pub fn frequency_figure(
             mark: boundary,
             x_label: "trial",
             y_label: "frequency (Hz)",
+            divides_sets: true,
         },
     )
 }

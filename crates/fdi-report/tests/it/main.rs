@@ -65,3 +65,51 @@ fn zeros_and_empty_sets_do_not_break_the_log_axes() {
 mod identify;
 mod shape;
 mod snapshots;
+
+/// The content of every text element of an SVG, trimmed.
+fn texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|rest| {
+            let body = rest.split_once('>')?.1;
+            Some(body.split("</text>").next()?.trim().to_string())
+        })
+        .collect()
+}
+
+/// Every `font-size` an SVG sets, in px.
+fn font_sizes(svg: &str) -> Vec<f64> {
+    svg.split("font-size=\"")
+        .skip(1)
+        .filter_map(|rest| rest.split('"').next())
+        .map(|v| v.trim_end_matches("px").parse::<f64>().unwrap())
+        .collect()
+}
+
+#[test]
+fn figure_text_is_at_least_12_px_and_the_divider_is_labelled() {
+    let healthy = discordances(1.0, 10);
+    let figures = [
+        fdi_report::discordance_figure("case", &healthy, &discordances(3.0, 5)).unwrap(),
+        fdi_report::hankel_figure(&[3.0, 2.0, 1e-3, 1e-6], 2).unwrap(),
+        fdi_report::frequency_figure(&[vec![Some(2.5), Some(2.51)]], &[vec![Some(2.6)]]).unwrap(),
+    ];
+    for svg in &figures {
+        let sizes = font_sizes(svg);
+        assert!(!sizes.is_empty());
+        let smallest = sizes.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(smallest >= 12.0, "text of {smallest} px");
+    }
+    // The healthy trials and the current ones, either side of the line between them: in each
+    // of the four discordance panels and in the frequency figure.
+    let count = |svg: &str, word: &str| texts(svg).iter().filter(|t| *t == word).count();
+    for (svg, panels) in [(&figures[0], 4), (&figures[2], 1)] {
+        assert_eq!(count(svg, "healthy"), panels);
+        assert_eq!(count(svg, "current"), panels);
+    }
+    assert_eq!(
+        count(&figures[1], "healthy"),
+        0,
+        "the Hankel figure has no sets"
+    );
+}

@@ -112,6 +112,11 @@ fn html_report_skeleton() {
         figures: fdi_report::figures(report).unwrap(),
     });
     assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
+    // Phones lay the page out at their own width, not a desktop's shrunk.
+    let head = html.split("</head>").next().unwrap();
+    assert!(
+        head.contains(r#"<meta name="viewport" content="width=device-width, initial-scale=1">"#)
+    );
     let mut out = String::new();
     for section in html.split("<h2>").skip(1) {
         let (title, body) = section.split_once("</h2>").unwrap();
