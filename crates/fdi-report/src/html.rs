@@ -39,9 +39,9 @@ pub fn escape(text: &str) -> String {
 }
 
 const STYLE: &str = "body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;\
-margin:2em auto;max-width:1150px;color:#222;line-height:1.4}\
+margin:2em auto;padding:0 1em;max-width:1150px;color:#222;line-height:1.4}\
 h1{font-size:1.6em}h2{font-size:1.2em;margin-top:1.8em;border-bottom:1px solid #ddd}\
-table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:3px 9px;text-align:right}\
+table{border-collapse:collapse;margin:0.5em 0;display:block;overflow-x:auto;max-width:100%}td,th{border:1px solid #ccc;padding:3px 9px;text-align:right}\
 th{background:#f4f4f4}td.l,th.l{text-align:left}.verdict{font-size:1.3em;padding:0.6em 1em;border-radius:6px}\
 .healthy{background:#e6f4ea;border:1px solid #8c8}.fault{background:#fdecea;border:1px solid #e99}\
 .hit{font-weight:bold;color:#b00}pre{background:#f7f7f7;padding:0.8em;overflow:auto;font-size:0.85em}\
