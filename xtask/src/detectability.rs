@@ -208,7 +208,46 @@ fn render(r: &StructureResult, curves: &[Curve]) -> String {
             pods.join(" ")
         );
     }
+    render_sites(&mut s, r);
     s
+}
+
+/// Each place's detection at each severity under the first calibrated thresholds: the POD
+/// curves pool the places, and this shows which of them holds the curve back.
+fn render_sites(s: &mut String, r: &StructureResult) {
+    let Some(label) = r.labels.get(1) else {
+        return;
+    };
+    let _ = writeln!(s, "detection by place ({label}), at each severity (%):");
+    let mut families: Vec<Family> = Vec::new();
+    for pr in r.points.iter().filter(|p| p.point.family.is_fault_sweep()) {
+        if !families.contains(&pr.point.family) {
+            families.push(pr.point.family);
+        }
+    }
+    for family in families {
+        let points: Vec<_> = r
+            .points
+            .iter()
+            .filter(|p| p.point.family == family)
+            .collect();
+        for (k, site) in points[0].point.sites.iter().enumerate() {
+            let each: Vec<String> = points
+                .iter()
+                .map(|pr| {
+                    let t = pr.tallies[1].by_site.get(k).copied().unwrap_or_default();
+                    format!("{}:{}/{}", 100.0 * pr.point.severity, t.detected, t.trials)
+                })
+                .collect();
+            let _ = writeln!(
+                s,
+                "  {:<14} {:<14} {}",
+                family_name(family),
+                site.name,
+                each.join(" ")
+            );
+        }
+    }
 }
 
 pub(crate) fn family_name(f: Family) -> &'static str {
@@ -248,7 +287,7 @@ fn check(r: &StructureResult, curves: &[Curve], rates: &[f64]) -> Vec<String> {
     for pr in r.points.iter().filter(|p| p.point.family == Family::Spread) {
         for (p, t) in rates.iter().zip(&pr.tallies[1..]) {
             let [lo, _] = clopper_pearson(t.detected, t.trials);
-            let fails = match pr.point.truth {
+            let fails = match pr.point.sites[0].truth {
                 fdi_pipeline::robustness::Truth::Healthy => lo > *p,
                 _ => (t.detected as f64) < 0.9 * t.trials as f64,
             };

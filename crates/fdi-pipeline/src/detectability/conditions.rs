@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{DetectabilityConfig, Family, PointResult, Tally};
+use super::{DetectabilityConfig, PointResult, Tally};
 use crate::Progress;
 use crate::error::{PipelineError, Result, SettingProblem};
 use crate::robustness::{RobustnessConfig, StructureSettings};
@@ -174,14 +174,7 @@ pub fn run_conditions(
             Condition::RecordLength => p.samples = (p.samples as f64 * value).round() as usize,
             Condition::HealthyTests => {}
         };
-        let first_place = std::cell::OnceCell::new();
-        let keep = |p: &super::Point| {
-            p.family.is_fault_sweep()
-                && match p.family {
-                    Family::Stiffness => first_place.get_or_init(|| p.place.clone()) == &p.place,
-                    _ => p.place.ends_with(" 1"),
-                }
-        };
+        let keep = |p: &super::Point| p.family.is_fault_sweep();
         let run = super::run::sweep_structure(&one, matrix, s, progress, &adjust, &keep);
         values.push(match run {
             Ok(r) => ConditionValue {

@@ -37,7 +37,7 @@ pub struct DetectabilityConfig {
     pub losses: Vec<f64>,
     /// Sensor and actuator gains swept, descending (0 is a dead channel).
     pub gains: Vec<f64>,
-    /// Offsets of the first sensor swept, ascending, in units of its healthy RMS: a constant
+    /// Offsets of each sensor swept (every sensor in turn), ascending, in units of its healthy RMS: a constant
     /// bias of that size, and a drift that reaches that size at the end of the record.
     #[serde(default)]
     pub offsets: Vec<f64>,

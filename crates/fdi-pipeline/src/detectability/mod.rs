@@ -51,17 +51,75 @@ impl Family {
     }
 }
 
-/// One point: a fault (or an operational change) of given severity.
+/// One point: a fault (or an operational change) of given severity, at each of its sites in
+/// turn. A POD over the places a fault can take, as MIL-HDBK-1823A pools flaws: one curve per
+/// fault type at a fraction of the cost of one per place, whose 90 % level is held by the
+/// places together; each place's own count is kept beside it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Point {
     /// What it varies.
     pub family: Family,
-    /// Where: "spring 2", "sensor 1", or the operational change.
+    /// Where: "springs 2, 4, 6", "sensors 1-6", or the operational change.
     pub place: String,
     /// Loss of stiffness or of gain (fraction); 0 for an operational change.
     pub severity: f64,
+    /// The places current set k takes in turn (site k modulo their number, k counted over
+    /// every baseline), at least one.
+    pub sites: Vec<Site>,
+}
+
+/// One place of a point's fault, and the diagnosis it calls for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Site {
+    /// "spring 2", "sensor 1", or the operational change.
+    pub name: String,
     /// The truth.
     pub truth: Truth,
+}
+
+impl Point {
+    /// The site current set `k` (counted over every baseline) takes.
+    pub fn site(&self, k: usize) -> &Site {
+        &self.sites[k % self.sites.len()]
+    }
+
+    /// A point at every one of `sites`, named after them.
+    fn at(family: Family, severity: f64, sites: Vec<Site>) -> Self {
+        let names: Vec<&str> = sites.iter().map(|s| s.name.as_str()).collect();
+        Point {
+            family,
+            place: describe_sites(&names),
+            severity,
+            sites,
+        }
+    }
+}
+
+/// "spring 2" for one site; "springs 2, 4, 6" or "sensors 1-6" for sites of one kind
+/// numbered as given; the names joined otherwise.
+pub fn describe_sites(names: &[&str]) -> String {
+    if let [one] = names {
+        return one.to_string();
+    }
+    let split: Option<Vec<(&str, usize)>> = names
+        .iter()
+        .map(|n| {
+            let (kind, number) = n.rsplit_once(' ')?;
+            Some((kind, number.parse().ok()?))
+        })
+        .collect();
+    let Some(split) = split.filter(|v| !v.is_empty() && v.iter().all(|(k, _)| *k == v[0].0)) else {
+        return names.join(", ");
+    };
+    let numbers: Vec<usize> = split.iter().map(|(_, n)| *n).collect();
+    let consecutive = numbers.windows(2).all(|w| w[1] == w[0] + 1);
+    let listed = if consecutive && numbers.len() > 2 {
+        format!("{}-{}", numbers[0], numbers[numbers.len() - 1])
+    } else {
+        let each: Vec<String> = numbers.iter().map(usize::to_string).collect();
+        each.join(", ")
+    };
+    format!("{}s {listed}", split[0].0)
 }
 
 /// The outcome of one point under one set of thresholds.
@@ -77,6 +135,20 @@ pub struct Tally {
     pub scores: Vec<f64>,
     /// Runs that ended in an error.
     pub errors: usize,
+    /// The same counts at each of the point's sites, in their order.
+    #[serde(default)]
+    pub by_site: Vec<SiteTally>,
+}
+
+/// A point's counts at one of its sites.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SiteTally {
+    /// Current sets diagnosed.
+    pub trials: usize,
+    /// Any failure diagnosed.
+    pub detected: usize,
+    /// The right class (and sensor).
+    pub right: usize,
 }
 
 /// One point's results.
@@ -115,8 +187,8 @@ pub struct Curve {
     pub a90_95: Option<f64>,
 }
 
-/// Builds the curves of a structure's severity sweeps from its point results, one per place
-/// and set of thresholds (named by `labels`).
+/// Builds the curves of a structure's severity sweeps from its point results, one per fault
+/// type (its places pooled) and set of thresholds (named by `labels`).
 pub fn curves(results: &[PointResult], labels: &[String]) -> Vec<Curve> {
     let mut out = Vec::new();
     let mut keys: Vec<(String, Family, String)> = Vec::new();
@@ -165,89 +237,84 @@ pub fn curves(results: &[PointResult], labels: &[String]) -> Vec<Curve> {
     out
 }
 
-/// The points of a structure: each loss place and its severities, the first and last sensor
-/// and the first actuator at each gain, and the operational changes.
+/// The points of a structure: the stiffness losses at each of its loss places in turn, every
+/// sensor's and every actuator's gain in turn, a bias and a drift on every sensor in turn, each
+/// at each severity; then the operational changes and the spread baseline's cases.
 pub fn points(config: &DetectabilityConfig, s: &StructureSettings, model: &Model) -> Vec<Point> {
     let mut out = Vec::new();
-    for loss in &s.losses {
-        let Fault::Structural(change) = loss else {
-            continue;
-        };
-        let place = place_of(change);
-        for &severity in &config.losses {
-            out.push(Point {
-                family: Family::Stiffness,
-                place: place.clone(),
-                severity,
+    let losses: Vec<Site> = s
+        .losses
+        .iter()
+        .filter_map(|loss| match loss {
+            Fault::Structural(change) => Some(Site {
+                name: place_of(change),
                 truth: Truth::Structural,
-            });
+            }),
+            _ => None,
+        })
+        .collect();
+    if !losses.is_empty() {
+        for &severity in &config.losses {
+            out.push(Point::at(Family::Stiffness, severity, losses.clone()));
         }
     }
-    let sensors = model.sensors().len();
-    let mut channels = vec![(true, 0)];
-    if sensors > 1 {
-        channels.push((true, sensors - 1));
-    }
-    channels.push((false, 0));
-    for (sensor, index) in channels {
-        for &gain in &config.gains {
-            out.push(Point {
-                family: if sensor {
-                    Family::SensorGain
-                } else {
-                    Family::ActuatorGain
-                },
-                place: format!(
+    let channel = |sensor: bool, count: usize| -> Vec<Site> {
+        (0..count)
+            .map(|index| Site {
+                name: format!(
                     "{} {}",
                     if sensor { "sensor" } else { "actuator" },
                     index + 1
                 ),
-                // Rounded so that 1 - 0.99 reads 0.01.
-                severity: ((1.0 - gain) * 1e9).round() / 1e9,
                 truth: if sensor {
                     Truth::Sensor(index)
                 } else {
                     Truth::Actuator(index)
                 },
-            });
-        }
-    }
-    for (family, name) in [
-        (Family::SensorBias, "sensor 1 bias"),
-        (Family::SensorDrift, "sensor 1 drift"),
+            })
+            .collect()
+    };
+    let sensors = channel(true, model.sensors().len());
+    let actuators = channel(false, model.actuators().len());
+    for (family, sites) in [
+        (Family::SensorGain, &sensors),
+        (Family::ActuatorGain, &actuators),
     ] {
-        for &severity in &config.offsets {
-            out.push(Point {
-                family,
-                place: name.to_string(),
-                severity,
-                truth: Truth::Sensor(0),
-            });
+        for &gain in config.gains.iter().filter(|_| !sites.is_empty()) {
+            // Rounded so that 1 - 0.99 reads 0.01.
+            let severity = ((1.0 - gain) * 1e9).round() / 1e9;
+            out.push(Point::at(family, severity, sites.clone()));
         }
     }
-    for change in OPERATIONAL {
-        out.push(Point {
-            family: Family::Operational,
-            place: change.to_string(),
-            severity: 0.0,
-            truth: Truth::Healthy,
-        });
+    for family in [Family::SensorBias, Family::SensorDrift] {
+        for &severity in config.offsets.iter().filter(|_| !sensors.is_empty()) {
+            out.push(Point::at(family, severity, sensors.clone()));
+        }
     }
-    let mut spread = Vec::new();
+    let alone = |family, place: &str, severity, truth| {
+        Point::at(
+            family,
+            severity,
+            vec![Site {
+                name: place.to_string(),
+                truth,
+            }],
+        )
+    };
+    for change in OPERATIONAL {
+        out.push(alone(Family::Operational, change, 0.0, Truth::Healthy));
+    }
     if let Some(s) = config.temperature_spread {
-        spread.push((SPREAD[0], 0.6 * s, Truth::Healthy));
-        spread.push((SPREAD[1], 3.0 * s, Truth::Structural));
+        out.push(alone(Family::Spread, SPREAD[0], 0.6 * s, Truth::Healthy));
+        out.push(alone(Family::Spread, SPREAD[1], 3.0 * s, Truth::Structural));
     }
     if let Some(f) = config.amplitude_spread {
-        spread.push((SPREAD[2], f.powf(-0.75), Truth::Healthy));
-    }
-    for (place, severity, truth) in spread {
-        out.push(Point {
-            family: Family::Spread,
-            place: place.to_string(),
-            severity,
-            truth,
-        });
+        out.push(alone(
+            Family::Spread,
+            SPREAD[2],
+            f.powf(-0.75),
+            Truth::Healthy,
+        ));
     }
     out
 }
@@ -326,9 +393,10 @@ pub(crate) struct Case {
     pub amplitude: f64,
 }
 
-/// The faults and simulation of a point's current sets.
+/// The faults and simulation of a point's current sets at its site `site`.
 pub(crate) fn current_case(
     point: &Point,
+    site: &Site,
     s: &StructureSettings,
     params: &SimulationParams,
     band_top: f64,
@@ -343,7 +411,7 @@ pub(crate) fn current_case(
             .losses
             .iter()
             .filter_map(|f| match f {
-                Fault::Structural(c) if place_of(c) == point.place => {
+                Fault::Structural(c) if place_of(c) == site.name => {
                     Some(Fault::Structural(rescaled(c, 1.0 - point.severity)))
                 }
                 _ => None,
@@ -351,7 +419,7 @@ pub(crate) fn current_case(
             .take(1)
             .collect(),
         Family::SensorGain | Family::ActuatorGain => {
-            let (sensor, index) = match point.truth {
+            let (sensor, index) = match site.truth {
                 Truth::Sensor(i) => (true, i),
                 Truth::Actuator(j) => (false, j),
                 _ => (true, 0),
@@ -365,16 +433,16 @@ pub(crate) fn current_case(
             )]
         }
         Family::SensorBias => vec![Fault::SensorBias {
-            sensor: 0,
+            sensor: site_sensor(site),
             bias: point.severity,
             window: None,
         }],
         Family::SensorDrift => vec![Fault::SensorDrift {
-            sensor: 0,
+            sensor: site_sensor(site),
             rate: point.severity / record_seconds,
             window: None,
         }],
-        Family::Spread if point.place == SPREAD[2] => {
+        Family::Spread if site.name == SPREAD[2] => {
             amplitude = point.severity;
             Vec::new()
         }
@@ -383,7 +451,7 @@ pub(crate) fn current_case(
         })],
         Family::Operational => {
             let [band, noise, short, few, half, twice] = OPERATIONAL;
-            match point.place.as_str() {
+            match site.name.as_str() {
                 p if p == band => {
                     params.excitation = other_band(&params.excitation, band_top, params.dt)
                 }
@@ -402,6 +470,14 @@ pub(crate) fn current_case(
         params,
         tests,
         amplitude,
+    }
+}
+
+/// The sensor a sensor site's fault is on.
+fn site_sensor(site: &Site) -> usize {
+    match site.truth {
+        Truth::Sensor(i) => i,
+        _ => 0,
     }
 }
 
@@ -428,3 +504,6 @@ pub(crate) fn band_top(model: &Model, s: &StructureSettings) -> f64 {
             .unwrap_or(1.0),
     }
 }
+
+#[cfg(test)]
+mod tests;

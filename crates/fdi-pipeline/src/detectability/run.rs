@@ -8,7 +8,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    DetectabilityConfig, Family, Point, PointResult, Tally, current_case, points, spread_conditions,
+    DetectabilityConfig, Family, Point, PointResult, SiteTally, Tally, current_case, points,
+    spread_conditions,
 };
 use crate::calibration::NullDraw;
 use crate::error::{PipelineError, Result, SettingProblem};
@@ -198,73 +199,84 @@ impl Sweep<'_> {
         let per_baseline = config.repeats.div_ceil(config.baselines);
         let mut stream = base + config.healthy_tests as u64;
         for (point, result) in self.points.iter().zip(out.points.iter_mut()) {
-            let case = current_case(
-                point,
-                self.s,
-                &self.params,
-                self.band_top,
-                config.current_tests,
-            );
-            let sim = self.simulator(&case.faults, &case.params, case.amplitude)?;
+            let mut tests = config.current_tests;
+            let sites = point
+                .sites
+                .iter()
+                .map(|site| {
+                    let case = current_case(
+                        point,
+                        site,
+                        self.s,
+                        &self.params,
+                        self.band_top,
+                        config.current_tests,
+                    );
+                    tests = case.tests;
+                    let sim = self.simulator(&case.faults, &case.params, case.amplitude)?;
+                    Ok((sim, site.truth))
+                })
+                .collect::<Result<Vec<_>>>()?;
             let (against, against_sets) = match (&spread, point.family) {
                 (Some((w, w_sets)), Family::Spread) => (w, w_sets.as_slice()),
                 _ => (&baseline, sets.as_slice()),
             };
             let judged = self.judge_all(
-                &sim,
-                against,
-                against_sets,
+                &sites,
+                (against, against_sets),
                 stream,
-                case.tests,
-                per_baseline,
-                point.truth,
+                tests,
+                b * per_baseline..(b + 1) * per_baseline,
             );
-            stream += (per_baseline * case.tests) as u64;
-            for j in &judged {
-                add_all(&mut result.tallies, j.as_deref());
+            stream += (per_baseline * tests) as u64;
+            for (site, j) in &judged {
+                add_all(&mut result.tallies, j.as_deref(), *site, sites.len());
             }
         }
         let sets_per_baseline = config.healthy_sets.div_ceil(config.baselines);
         let tests = config.current_tests;
         let judged = self.judge_all(
-            &healthy,
-            &baseline,
-            &sets,
+            &[(healthy, Truth::Healthy)],
+            (&baseline, &sets),
             stream,
             tests,
-            sets_per_baseline,
-            Truth::Healthy,
+            b * sets_per_baseline..(b + 1) * sets_per_baseline,
         );
-        for j in &judged {
-            add_all(&mut out.healthy, j.as_deref());
+        for (site, j) in &judged {
+            add_all(&mut out.healthy, j.as_deref(), *site, 1);
         }
         Ok(())
     }
 
-    /// `count` current sets of `tests` tests from stream `first` on, in parallel and in order.
-    #[allow(clippy::too_many_arguments)]
+    /// The current sets numbered `numbers` (over every baseline) of `tests` tests each, from
+    /// stream `first` on, in parallel and in order: set k from the simulator of site k modulo
+    /// their number, judged against `against` under each of its thresholds. Each comes with its
+    /// site.
     fn judge_all(
         &self,
-        sim: &Simulator,
-        baseline: &Baseline,
-        sets: &[Thresholds],
+        sites: &[(Simulator, Truth)],
+        against: (&Baseline, &[Thresholds]),
         first: u64,
         tests: usize,
-        count: usize,
-        truth: Truth,
-    ) -> Vec<Option<Vec<Verdict>>> {
-        (0..count)
+        numbers: std::ops::Range<usize>,
+    ) -> Vec<(usize, Option<Vec<Verdict>>)> {
+        let start = numbers.start;
+        numbers
             .into_par_iter()
-            .map(|r| {
-                let source = SimulatedSource::new(sim, first + (r * tests) as u64, tests);
-                judge(
+            .map(|k| {
+                let site = k % sites.len();
+                let (sim, truth) = &sites[site];
+                let stream = first + ((k - start) * tests) as u64;
+                let source = SimulatedSource::new(sim, stream, tests);
+                let verdicts = judge(
                     &self.pipeline,
-                    baseline,
+                    against.0,
                     &source,
-                    sets,
-                    truth,
+                    against.1,
+                    *truth,
                     self.progress,
-                )
+                );
+                (site, verdicts)
             })
             .collect()
     }
@@ -291,9 +303,10 @@ impl RecordSource for Cycled<'_> {
     }
 }
 
-fn add_all(tallies: &mut [Tally], verdicts: Option<&[Verdict]>) {
+/// Counts one set's verdicts, from site `site` of `sites`, under every set of thresholds.
+fn add_all(tallies: &mut [Tally], verdicts: Option<&[Verdict]>, site: usize, sites: usize) {
     for (k, t) in tallies.iter_mut().enumerate() {
-        t.add(verdicts.map(|v| &v[k]));
+        t.add(verdicts.map(|v| &v[k]), site, sites);
     }
 }
 
@@ -306,13 +319,20 @@ pub(crate) struct Verdict {
 }
 
 impl Tally {
-    /// Counts one verdict (`None`: the run ended in an error).
-    fn add(&mut self, v: Option<&Verdict>) {
+    /// Counts one verdict (`None`: the run ended in an error) from site `site` of `sites`.
+    fn add(&mut self, v: Option<&Verdict>, site: usize, sites: usize) {
+        if self.by_site.len() < sites {
+            self.by_site.resize(sites, SiteTally::default());
+        }
+        let at = &mut self.by_site[site];
         self.trials += 1;
+        at.trials += 1;
         match v {
             Some(v) => {
                 self.detected += usize::from(v.detected);
                 self.right += usize::from(v.right);
+                at.detected += usize::from(v.detected);
+                at.right += usize::from(v.right);
                 self.scores.push(v.score);
             }
             None => self.errors += 1,

@@ -1,0 +1,100 @@
+//! The pooled points: every site of a fault type is taken in turn, and each current set's
+//! fault is injected at its own site.
+
+use fdi_structure::{Fault, Model, StructuralChange};
+
+use super::{DetectabilityConfig, Family, current_case, describe_sites, points};
+use crate::robustness::Truth;
+
+fn fixtures() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
+}
+
+#[test]
+fn sites_are_named_by_kind_and_number() {
+    assert_eq!(describe_sites(&["sensor 3"]), "sensor 3");
+    assert_eq!(
+        describe_sites(&["sensor 1", "sensor 2", "sensor 3"]),
+        "sensors 1-3"
+    );
+    assert_eq!(
+        describe_sites(&["actuator 1", "actuator 2"]),
+        "actuators 1, 2"
+    );
+    assert_eq!(
+        describe_sites(&["spring 2", "spring 4", "spring 6"]),
+        "springs 2, 4, 6"
+    );
+    assert_eq!(
+        describe_sites(&["element 1", "spring 4"]),
+        "element 1, spring 4"
+    );
+    assert_eq!(describe_sites(&["3x noise", "half"]), "3x noise, half");
+}
+
+#[test]
+fn every_channel_and_loss_place_is_a_site_and_each_set_is_faulted_at_its_own() {
+    let (config, matrix) =
+        DetectabilityConfig::from_file(&fixtures().join("detectability.toml")).unwrap();
+    for s in &matrix.structures {
+        let model = Model::from_file(&s.model).unwrap();
+        let all = points(&config, s, &model);
+        let of = |family| all.iter().filter(move |p| p.family == family);
+        // One point per severity, each holding every site of its kind.
+        assert_eq!(of(Family::Stiffness).count(), config.losses.len());
+        assert_eq!(of(Family::SensorGain).count(), config.gains.len());
+        assert_eq!(of(Family::SensorBias).count(), config.offsets.len());
+        let sensors = model.sensors().len();
+        for p in of(Family::SensorGain).chain(of(Family::SensorDrift)) {
+            let truths: Vec<Truth> = p.sites.iter().map(|s| s.truth).collect();
+            assert_eq!(truths, (0..sensors).map(Truth::Sensor).collect::<Vec<_>>());
+        }
+        for p in of(Family::ActuatorGain) {
+            assert_eq!(p.sites.len(), model.actuators().len());
+            assert!(
+                p.sites
+                    .iter()
+                    .all(|s| matches!(s.truth, Truth::Actuator(_)))
+            );
+        }
+        let params = crate::robustness::simulation(&model, s, &s.conditions[0], &matrix).unwrap();
+        for p in of(Family::Stiffness) {
+            assert_eq!(p.sites.len(), s.losses.len());
+            for (k, site) in p.sites.iter().enumerate() {
+                // Set k (and k + sites) takes site k.
+                assert_eq!(p.site(k + p.sites.len()), site);
+                let case = current_case(p, site, s, &params, 1.0, 5);
+                let (Fault::Structural(wanted), [Fault::Structural(got)]) =
+                    (s.losses[k], case.faults.as_slice())
+                else {
+                    unreachable!("{:?} for the loss {:?}", case.faults, s.losses[k])
+                };
+                assert_eq!(super::place_of(got), super::place_of(&wanted));
+                assert!((scale_of(got) - (1.0 - p.severity)).abs() < 1e-15);
+            }
+        }
+        for p in of(Family::SensorBias).chain(of(Family::SensorGain)) {
+            for (k, site) in p.sites.iter().enumerate() {
+                let case = current_case(p, site, s, &params, 1.0, 5);
+                let sensor = match case.faults.as_slice() {
+                    [Fault::SensorBias { sensor, .. }]
+                    | [Fault::SensorGain { sensor, .. }]
+                    | [Fault::SensorDead { sensor, .. }] => *sensor,
+                    other => unreachable!("{other:?}"),
+                };
+                assert_eq!(sensor, k);
+            }
+        }
+    }
+}
+
+fn scale_of(c: &StructuralChange) -> f64 {
+    match *c {
+        StructuralChange::Spring { scale, .. }
+        | StructuralChange::Element { scale, .. }
+        | StructuralChange::Mass { scale, .. }
+        | StructuralChange::MassEntry { scale, .. }
+        | StructuralChange::StiffnessEntry { scale, .. }
+        | StructuralChange::AllStiffness { scale } => scale,
+    }
+}
