@@ -27,7 +27,7 @@ pub(crate) struct Options {
     config: Option<PathBuf>,
     /// The reduced sweep CI runs.
     #[arg(long)]
-    quick: bool,
+    pub(crate) quick: bool,
     /// Only this structure (repeatable).
     #[arg(long = "structure", value_name = "NAME")]
     structures: Vec<String>,

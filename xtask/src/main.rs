@@ -11,6 +11,7 @@ mod bench_io;
 mod bench_numpy;
 mod detectability;
 mod examples;
+mod features;
 mod figures;
 mod large_csv;
 mod robustness;
@@ -62,26 +63,30 @@ enum Task {
     },
     /// Regenerate fixtures/examples/ with fdi simulate.
     Examples,
+    /// Check that the main command, the tests and `cargo run -p fdi-cli` build every shared
+    /// dependency with the same features (nothing is built twice).
+    Features,
     /// Run what CI runs: cargo fmt --check, clippy -D warnings, the test suite, a build of the
     /// benchmarks, the reduced detectability sweep.
     Ci,
 }
 
 impl Task {
-    /// Tasks that time or reproduce numerical runs: they run in an optimised build, like a
-    /// user's.
+    /// Tasks whose timings are results (the benchmarks) or that run for many minutes (the
+    /// robustness matrix, the full detectability sweep) run in the release build, like a
+    /// user's `fdi`. The rest run in the build `cargo xtask` made, which is the one the tests
+    /// and the README's walk-through use: the Table 2 and 4 studies take seconds there, and
+    /// nothing is built twice.
     fn is_optimised(&self) -> bool {
-        matches!(
-            self,
-            Task::ReproduceTable2(_)
-                | Task::ReproduceTable4(_)
-                | Task::Robustness(_)
-                | Task::Detectability(_)
-                | Task::BenchNumpy
-                | Task::BenchScaling
-                | Task::BenchIo
-                | Task::BenchLargeCsv { .. }
-        )
+        match self {
+            Task::Detectability(o) => !o.quick,
+            Task::Robustness(_)
+            | Task::BenchNumpy
+            | Task::BenchScaling
+            | Task::BenchIo
+            | Task::BenchLargeCsv { .. } => true,
+            _ => false,
+        }
     }
 }
 
@@ -105,6 +110,7 @@ fn main() -> ExitCode {
         Task::Robustness(o) => robustness::run(&o),
         Task::Detectability(o) => detectability::run(&o),
         Task::Examples => examples::run(),
+        Task::Features => features::run(),
         Task::BenchNumpy => bench_numpy::run(),
         Task::BenchScaling => scaling::run(),
         Task::BenchScalingPoint { sizes } => scaling::point(&sizes),
@@ -124,8 +130,10 @@ fn main() -> ExitCode {
 /// Runs this task again from a release build of xtask and passes its exit status on.
 fn rerun_optimised(args: &[String]) -> ExitCode {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    // Cargo's own progress shows: the first release build takes minutes.
+    eprintln!("this task runs optimised code: building xtask in the release profile");
     let status = Command::new(cargo)
-        .args(["run", "--release", "--quiet", "--package", "xtask", "--"])
+        .args(["run", "--release", "--package", "xtask", "--"])
         .args(args)
         .current_dir(workspace_root())
         .status();
@@ -171,6 +179,7 @@ fn ci() -> Result<()> {
         "-D",
         "warnings",
     ])?;
+    cargo(&["xtask", "features"])?;
     cargo(&["test", "--workspace"])?;
     cargo(&["bench", "--workspace", "--no-run"])?;
     cargo(&["xtask", "detectability", "--quick"])
