@@ -19,6 +19,10 @@ pub fn write_all(result: &StudyResult, dir: &Path) -> Result<()> {
             &title,
             &case.report.healthy,
             &case.report.comparison.current,
+            {
+                let t = &case.report.config.thresholds;
+                Some([t.a_dis_chg, t.b_dis_chg, t.c_dis_chg])
+            },
         )?;
         let path = dir.join(format!("{}-{}.svg", case.system, case.case));
         std::fs::write(&path, svg).with_context(|| format!("cannot write {}", path.display()))?;

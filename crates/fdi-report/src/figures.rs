@@ -33,6 +33,10 @@ pub fn figures(report: &Report) -> Result<Vec<Figure>> {
                 "discordance patterns",
                 &report.healthy,
                 &report.comparison.current,
+                {
+                    let t = &report.config.thresholds;
+                    Some([t.a_dis_chg, t.b_dis_chg, t.c_dis_chg])
+                },
             )?,
         },
         Figure {
@@ -42,7 +46,7 @@ pub fn figures(report: &Report) -> Result<Vec<Figure>> {
         },
         Figure {
             file: FIGURE_FILES[2],
-            caption: "Identified frequency of each reference mode, healthy realizations then current ones",
+            caption: "Identified frequency of each reference mode, healthy against current (mean and one standard deviation), and the current shift",
             svg: frequency_figure(&report.healthy_frequencies, &report.current_frequencies)?,
         },
     ])

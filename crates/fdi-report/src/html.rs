@@ -57,6 +57,7 @@ pub fn render_html(input: &HtmlReport<'_>) -> String {
     let r = input.report;
     let mut h = String::new();
     verdict(&mut h, input.title, r);
+    header(&mut h, input);
     // Next to the verdict: how far a failure verdict can be trusted.
     let _ = writeln!(
         h,
@@ -103,6 +104,25 @@ fn verdict(h: &mut String, title: &str, r: &Report) {
         h,
         "<p class=\"verdict {class}\">Diagnosis: <b>{}</b></p>",
         escape(&d.to_string())
+    );
+}
+
+/// What was diagnosed against what, under the verdict. No date: a report is byte-for-byte the
+/// same whenever and on however many threads it is made (the file's time stamps say when).
+fn header(h: &mut String, input: &HtmlReport<'_>) {
+    let (b, data) = (input.baseline, &input.data);
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    let _ = writeln!(
+        h,
+        "<p class=\"data\">Current data <b>{}</b> ({}) against the healthy <b>{}</b> ({}): \
+         {}, {}, sample interval {} s.</p>",
+        escape(&data.current),
+        plural(input.report.conditions.len(), "realization"),
+        escape(&data.healthy),
+        plural(b.tests, "realization"),
+        plural(b.inputs, "input"),
+        plural(b.outputs, "output"),
+        b.dt
     );
 }
 
@@ -183,7 +203,7 @@ fn inputs(h: &mut String, r: &Report) {
     if !r.evidence.input_gains.is_empty() {
         let _ = writeln!(
             h,
-            "<table><tr><th>input</th><th>response gain</th><th>gain deviation</th></tr>"
+            "<h2>Actuators: response gain of each input</h2><table><tr><th>input</th><th>response gain</th><th>gain deviation</th></tr>"
         );
         for (j, g) in r.evidence.input_gains.iter().enumerate() {
             let deviation = sci_or_dash(&r.evidence.input_deviations, j);

@@ -3,8 +3,9 @@
 //! [`discordance_figure`] draws the discordance patterns of the paper's Figs. 2-5: one panel
 //! each for the rows of A, the columns of B, the rows of C and the modal frequencies, discordance
 //! on a log scale against trial number (healthy trials first, then current ones, the boundary
-//! marked), one series per row, column or mode. [`hankel_figure`] and [`frequency_figure`] show
-//! the Hankel singular values and the identified frequencies, healthy against current.
+//! marked), one series per row, column or mode, and the level at which a set's mean would trip
+//! its threshold. [`hankel_figure`] and [`frequency_figure`] show the Hankel singular values and
+//! the identified frequencies (mean and standard deviation per mode), healthy against current.
 //!
 //! [`render_html`] assembles one self-contained HTML file (inline CSS and SVG, no scripts, no
 //! external assets) with the diagnosis, the coefficients against their thresholds, the rule
@@ -20,8 +21,8 @@
 //!
 //! let healthy = Discordances { a: vec![vec![1.0, 2.0]], b: vec![vec![1.0, 1.5]], c: vec![vec![0.5, 1.0]], f: vec![vec![Some(1.0), None]] };
 //! let current = Discordances { a: vec![vec![30.0, 40.0]], ..healthy.clone() };
-//! let svg = fdi_report::discordance_figure("example", &healthy, &current)?;
-//! assert!(svg.starts_with("<svg") && svg.contains("rows of A"));
+//! let svg = fdi_report::discordance_figure("example", &healthy, &current, Some([10.0; 3]))?;
+//! assert!(svg.starts_with("<svg") && svg.contains("rows of A") && svg.contains("limit (10 x"));
 //! # Ok::<(), fdi_report::ReportError>(())
 //! ```
 

@@ -50,7 +50,8 @@ type LogChart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, LogCoord<f64>>>;
 
 /// One panel: `series[s][k]` is the value of series s at trial k + 1 (`None` leaves a gap), on
-/// a log axis, with a vertical line after trial `p.mark`, labelled when it divides two sets.
+/// a log axis, with a vertical line after trial `p.mark`, labelled when it divides two sets, and
+/// the horizontal line of `p.limit` when given.
 fn log_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, p: &LogPanel<'_>) -> Result<()> {
     let LogPanel {
         title,
@@ -60,10 +61,12 @@ fn log_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, p: &LogPanel<'_>) -> Res
         x_label: x_desc,
         y_label: y_desc,
         divides_sets,
+        limit,
+        legend_right,
     } = *p;
     let err = plot_error(title);
     let trials = series.iter().map(Vec::len).max().unwrap_or(0).max(1);
-    let (lo, hi) = log_range(series);
+    let (lo, hi) = log_range(series, limit.map(|l| l.value));
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", CAPTION))
         .margin(10)
@@ -91,27 +94,54 @@ fn log_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, p: &LogPanel<'_>) -> Res
             label_divider(&mut chart, title, boundary as f64 + 0.5, hi)?;
         }
     }
+    if let Some(Limit { value, label }) = limit {
+        let red = LIMIT_COLOUR;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(0.5, value), (trials as f64 + 0.5, value)],
+                red.stroke_width(2),
+            )))
+            .map_err(&err)?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], red.stroke_width(2)));
+    }
     if !labels.is_empty() {
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.3))
             .label_font(("sans-serif", TEXT))
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(if legend_right {
+                SeriesLabelPosition::UpperRight
+            } else {
+                SeriesLabelPosition::UpperLeft
+            })
             .draw()
             .map_err(&err)?;
     }
     Ok(())
 }
 
-/// The log axis's range: a factor 2 beyond the smallest and largest positive finite values, and
-/// at least a decade, so every point sits inside the frame; 1e-2..1e2 when there is none.
-fn log_range(series: &[Vec<Option<f64>>]) -> (f64, f64) {
+/// The limit line's colour, outside the palette so that it is never taken for a series.
+const LIMIT_COLOUR: RGBColor = RGBColor(220, 0, 0);
+
+/// A horizontal line across a log panel, with its legend entry.
+#[derive(Clone, Copy)]
+struct Limit<'a> {
+    value: f64,
+    label: &'a str,
+}
+
+/// The log axis's range: a factor 2 beyond the smallest and largest positive finite values (and
+/// `also`), and at least a decade, so every point sits inside the frame; 1e-2..1e2 when there
+/// is none.
+fn log_range(series: &[Vec<Option<f64>>], also: Option<f64>) -> (f64, f64) {
     let positive: Vec<f64> = series
         .iter()
         .flatten()
         .flatten()
         .copied()
+        .chain(also)
         .filter(|v| v.is_finite() && *v > 0.0)
         .collect();
     let (lo, hi) = positive
@@ -224,11 +254,14 @@ fn join(healthy: &[Vec<f64>], current: &[Vec<f64>]) -> Vec<Vec<Option<f64>>> {
 }
 
 /// The four discordance panels (rows of A, columns of B, rows of C, modes) of a healthy and a
-/// current set: trials 1..N healthy, N+1.. current.
+/// current set: trials 1..N healthy, N+1.. current. With `limits` (the A_dis_chg, B_dis_chg
+/// and C_dis_chg thresholds), the panels of A, B and C draw the level where the mean current
+/// discordance of a row (or column) would reach its limit: the limit times the healthy mean.
 pub fn discordance_figure(
     title: &str,
     healthy: &Discordances,
     current: &Discordances,
+    limits: Option<[f64; 3]>,
 ) -> Result<String> {
     let boundary = healthy.len();
     let mut svg = String::new();
@@ -266,7 +299,15 @@ pub fn discordance_figure(
             ),
             ("modal frequencies", names("mode", healthy.f.len()), f),
         ];
-        for (panel, (name, labels, series)) in panels.iter().zip(specs.iter()) {
+        let groups = [&healthy.a, &healthy.b, &healthy.c];
+        let lines: Vec<Option<(f64, String)>> = (0..4)
+            .map(|g| {
+                let limit = limits?.get(g).copied()?;
+                let level = limit * mean_of(groups.get(g)?)?;
+                Some((level, format!("limit ({limit} x healthy mean)")))
+            })
+            .collect();
+        for ((panel, (name, labels, series)), line) in panels.iter().zip(specs.iter()).zip(&lines) {
             log_panel(
                 panel,
                 &LogPanel {
@@ -277,12 +318,30 @@ pub fn discordance_figure(
                     x_label: "trial",
                     y_label: "discordance",
                     divides_sets: true,
+                    limit: line.as_ref().map(|(value, label)| Limit {
+                        value: *value,
+                        label,
+                    }),
+                    legend_right: false,
                 },
             )?;
         }
         root.present().map_err(&err)?;
     }
     Ok(svg)
+}
+
+/// The mean of every finite value of a group's series; `None` when there is none or it is not
+/// positive (no line can be drawn on a log axis).
+fn mean_of(series: &[Vec<f64>]) -> Option<f64> {
+    let values: Vec<f64> = series
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
+    (!values.is_empty() && mean > 0.0).then_some(mean)
 }
 
 /// The Hankel singular values normalised to the first, the chosen order marked.
@@ -304,6 +363,9 @@ pub fn hankel_figure(singular_values: &[f64], order: usize) -> Result<String> {
             x_label: "index k",
             y_label: "normalised singular value",
             divides_sets: false,
+            limit: None,
+            // The values fall from the upper left: the legend would cover the first.
+            legend_right: true,
         },
     )
 }
@@ -320,6 +382,10 @@ struct LogPanel<'a> {
     y_label: &'a str,
     /// The line divides the healthy trials from the current ones (not an order).
     divides_sets: bool,
+    /// A horizontal line to draw.
+    limit: Option<Limit<'a>>,
+    /// The legend in the upper right corner (else the upper left).
+    legend_right: bool,
 }
 
 /// A figure of one log panel, `size` pixels.
@@ -334,29 +400,212 @@ fn single_panel(size: (u32, u32), p: LogPanel<'_>) -> Result<String> {
     Ok(svg)
 }
 
-/// The identified frequency of each reference mode per trial, healthy then current (Hz).
+/// The identified frequency of each reference mode, healthy against current: the mean of each
+/// set with a bar of one standard deviation either way, on a linear axis in Hz, and beside it
+/// the current mean's shift in healthy standard deviations. `healthy[m][k]` is mode m's
+/// frequency in trial k (`None`: not found).
 pub fn frequency_figure(
     healthy: &[Vec<Option<f64>>],
     current: &[Vec<Option<f64>>],
 ) -> Result<String> {
     let title = "identified frequencies (Hz)";
-    let boundary = healthy.first().map_or(0, Vec::len);
-    let series: Vec<Vec<Option<f64>>> = healthy
+    let err = plot_error(title);
+    let h: Vec<Option<(f64, f64)>> = healthy.iter().map(|m| mean_sd(m)).collect();
+    let c: Vec<Option<(f64, f64)>> = current.iter().map(|m| mean_sd(m)).collect();
+    let modes = h.len().max(c.len()).max(1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (980, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(&err)?;
+        let (left, right) = root.split_horizontally(600);
+        let span = frequency_span(h.iter().chain(&c));
+        let mut chart = ChartBuilder::on(&left)
+            .caption(title, ("sans-serif", CAPTION))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.5f64..modes as f64 + 0.5, span.0..span.1)
+            .map_err(&err)?;
+        mode_mesh(&mut chart, modes, ("frequency (Hz)", 2), title)?;
+        for (k, (set, offset)) in [(&h, -0.12), (&c, 0.12)].into_iter().enumerate() {
+            let colour = PALETTE[k];
+            let points: Vec<(f64, f64, f64)> = set
+                .iter()
+                .enumerate()
+                .filter_map(|(m, v)| v.map(|(mean, sd)| (m as f64 + 1.0 + offset, mean, sd)))
+                .collect();
+            draw_bars(&mut chart, &points, colour, title)?
+                .label(format!("{} mean +- 1 sd", DIVIDER[k]))
+                .legend(move |(x, y)| Circle::new((x + 7, y), 4, colour.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font(("sans-serif", TEXT))
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(&err)?;
+        shift_panel(&right, &h, &c, modes)?;
+        root.present().map_err(&err)?;
+    }
+    Ok(svg)
+}
+
+/// The mean and sample standard deviation (0 for one value) of the values present.
+fn mean_sd(values: &[Option<f64>]) -> Option<(f64, f64)> {
+    let present: Vec<f64> = values
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    let n = present.len();
+    if n == 0 {
+        return None;
+    }
+    let mean = present.iter().sum::<f64>() / n as f64;
+    let var = present.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n.max(2) - 1) as f64;
+    Some((mean, var.sqrt()))
+}
+
+/// The frequency axis: every mean and its bar inside, with a tenth of the span to spare (1 Hz
+/// around a single frequency).
+fn frequency_span<'a>(sets: impl Iterator<Item = &'a Option<(f64, f64)>>) -> (f64, f64) {
+    let (lo, hi) = sets
+        .flatten()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (m, sd)| {
+            (lo.min(m - sd), hi.max(m + sd))
+        });
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    let pad = if hi > lo { 0.1 * (hi - lo) } else { 0.5 };
+    (lo - pad, hi + pad)
+}
+
+/// A linear chart's coordinates: the modes across, a linear axis up.
+type ModeChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The mesh of a per-mode chart: one tick per mode, numbered from 1, and values with `digits`
+/// decimals up.
+fn mode_mesh(
+    chart: &mut ModeChart<'_, '_>,
+    modes: usize,
+    (y, digits): (&str, usize),
+    title: &str,
+) -> Result<()> {
+    chart
+        .configure_mesh()
+        .x_desc("mode")
+        .y_desc(y)
+        .y_label_formatter(&|v| format!("{v:.digits$}"))
+        .x_labels(modes + 2)
+        .x_label_formatter(&|v| {
+            let k = v.round();
+            if (v - k).abs() < 1e-6 && k >= 1.0 {
+                format!("{k:.0}")
+            } else {
+                String::new()
+            }
+        })
+        .label_style(("sans-serif", TEXT))
+        .axis_desc_style(("sans-serif", TEXT))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(plot_error(title))?;
+    Ok(())
+}
+
+/// Points (x, mean, sd) as filled circles with a vertical bar of one sd either way; returns the
+/// circles' series for its legend entry.
+fn draw_bars<'c, 'a, 'b>(
+    chart: &'c mut ModeChart<'a, 'b>,
+    points: &[(f64, f64, f64)],
+    colour: RGBColor,
+    title: &str,
+) -> Result<&'c mut plotters::chart::SeriesAnno<'a, SVGBackend<'b>>> {
+    chart
+        .draw_series(points.iter().map(|&(x, m, sd)| {
+            PathElement::new(vec![(x, m - sd), (x, m + sd)], colour.stroke_width(2))
+        }))
+        .map_err(plot_error(title))?;
+    chart
+        .draw_series(
+            points
+                .iter()
+                .map(|&(x, m, _)| Circle::new((x, m), 4, colour.filled())),
+        )
+        .map_err(plot_error(title))
+}
+
+/// Each mode's current mean minus its healthy mean, in healthy standard deviations (modes with
+/// no spread or not found in one of the sets are left out), with the zero line.
+fn shift_panel(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    healthy: &[Option<(f64, f64)>],
+    current: &[Option<(f64, f64)>],
+    modes: usize,
+) -> Result<()> {
+    let title = "current shift (healthy sd)";
+    let err = plot_error(title);
+    let shifts: Vec<(f64, f64)> = healthy
         .iter()
         .zip(current)
-        .map(|(h, c)| h.iter().chain(c).copied().collect())
+        .enumerate()
+        .filter_map(|(m, (h, c))| match (h, c) {
+            (Some((hm, hs)), Some((cm, _))) if *hs > 0.0 => Some((m as f64 + 1.0, (cm - hm) / hs)),
+            _ => None,
+        })
         .collect();
-    let labels: Vec<String> = (1..=series.len()).map(|i| format!("mode {i}")).collect();
-    single_panel(
-        (760, 480),
-        LogPanel {
-            title,
-            labels: &labels,
-            series: &series,
-            mark: boundary,
-            x_label: "trial",
-            y_label: "frequency (Hz)",
-            divides_sets: true,
-        },
-    )
+    let reach = shifts.iter().map(|(_, z)| z.abs()).fold(3.0f64, f64::max) * 1.15;
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", CAPTION))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.5f64..modes as f64 + 0.5, -reach..reach)
+        .map_err(&err)?;
+    mode_mesh(&mut chart, modes, ("shift (sd)", 0), title)?;
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(0.5, 0.0), (modes as f64 + 0.5, 0.0)],
+            BLACK.stroke_width(1),
+        )))
+        .map_err(&err)?;
+    chart
+        .draw_series(
+            shifts.iter().map(|&(x, z)| {
+                PathElement::new(vec![(x, 0.0), (x, z)], PALETTE[1].stroke_width(8))
+            }),
+        )
+        .map_err(&err)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{log_range, mean_of, mean_sd};
+
+    #[test]
+    fn the_log_axis_takes_the_limit_line_in() {
+        let values = [vec![Some(1.0), Some(5.0)]];
+        assert_eq!(log_range(&values, None), (0.5, 10.0));
+        // A limit of 10 x a healthy mean of 3 stretches the axis to twice it.
+        assert_eq!(log_range(&values, Some(30.0)), (0.5, 60.0));
+        assert_eq!(log_range(&values, Some(0.1)), (0.05, 10.0));
+    }
+
+    #[test]
+    fn set_means_and_spreads_are_the_sample_ones() {
+        let (mean, sd) = mean_sd(&[Some(2.5), None, Some(2.51)]).unwrap_or_default();
+        assert!((mean - 2.505).abs() < 1e-15);
+        // Two values 0.01 apart: sd = 0.01 / sqrt(2).
+        assert!((sd - 0.01 / 2f64.sqrt()).abs() < 1e-15);
+        assert_eq!(mean_sd(&[Some(4.0)]), Some((4.0, 0.0)));
+        assert_eq!(mean_sd(&[None, Some(f64::NAN)]), None);
+        assert_eq!(mean_of(&[vec![1.0, 2.0], vec![6.0]]), Some(3.0));
+        assert_eq!(mean_of(&[vec![0.0]]), None);
+    }
 }

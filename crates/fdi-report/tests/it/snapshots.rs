@@ -146,6 +146,9 @@ fn html_report_skeleton() {
     }
     let verdict = between(&html, "<p class=\"verdict ", "\">");
     out.push_str(&format!("verdict class: {}\n", verdict.join(",")));
+    // The header names the data, the realizations and the channels.
+    let header = between(&html, "<p class=\"data\">", "</p>");
+    out.push_str(&format!("header: {}\n", header.join(",")));
     insta::assert_snapshot!(out);
 }
 
