@@ -365,3 +365,40 @@ fn judge(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Tally, Verdict, add_all};
+
+    #[test]
+    fn each_set_is_counted_at_its_site_and_in_the_whole() {
+        let hit = Verdict {
+            detected: true,
+            right: true,
+            score: 2.0,
+        };
+        let miss = Verdict {
+            detected: false,
+            right: false,
+            score: 0.5,
+        };
+        // Two threshold sets; sets from sites 0, 2, 2 and an error at site 1, of 3 sites.
+        let mut tallies = vec![Tally::default(); 2];
+        add_all(&mut tallies, Some(&[hit, miss]), 0, 3);
+        add_all(&mut tallies, Some(&[hit, hit]), 2, 3);
+        add_all(&mut tallies, Some(&[miss, miss]), 2, 3);
+        add_all(&mut tallies, None, 1, 3);
+        let first = &tallies[0];
+        assert_eq!((first.trials, first.detected, first.right), (4, 2, 2));
+        assert_eq!((first.errors, first.scores.len()), (1, 3));
+        let sites: Vec<(usize, usize, usize)> = first
+            .by_site
+            .iter()
+            .map(|s| (s.trials, s.detected, s.right))
+            .collect();
+        assert_eq!(sites, [(1, 1, 1), (1, 0, 0), (2, 1, 1)]);
+        let second: Vec<usize> = tallies[1].by_site.iter().map(|s| s.detected).collect();
+        assert_eq!(second, [0, 0, 1]);
+        assert_eq!(tallies[1].detected, 1);
+    }
+}
