@@ -29,6 +29,7 @@
 mod alarm;
 mod detectability;
 mod figures;
+mod frequency_plot;
 mod html;
 mod identify;
 mod json;
@@ -39,11 +40,12 @@ mod text;
 pub use alarm::describe_calibration;
 pub use detectability::{pod_figure, roc_figure, roc_points};
 pub use figures::{FIGURE_FILES, Figure, figures};
+pub use frequency_plot::frequency_figure;
 pub use html::{HtmlReport, escape, render_html};
 pub use identify::{identification_json, render_identification};
 pub use json::{DataSet, REPORT_FORMAT_VERSION, report_json};
 pub use layout::{COLUMNS, Width, count, count_as, limit};
-pub use plots::{discordance_figure, frequency_figure, hankel_figure};
+pub use plots::{discordance_figure, hankel_figure};
 pub use text::{render_baseline, render_text};
 
 /// The settings of a diagnosis as the TOML a user could give back with `--config` (the Debug
