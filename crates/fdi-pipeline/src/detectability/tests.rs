@@ -3,7 +3,7 @@
 
 use fdi_structure::{Fault, Model, StructuralChange};
 
-use super::{DetectabilityConfig, Family, current_case, describe_sites, points};
+use super::{DetectabilityConfig, Family, SPREAD, current_case, describe_sites, points};
 use crate::robustness::Truth;
 
 fn fixtures() -> std::path::PathBuf {
@@ -97,4 +97,48 @@ fn scale_of(c: &StructuralChange) -> f64 {
         | StructuralChange::StiffnessEntry { scale, .. }
         | StructuralChange::AllStiffness { scale } => scale,
     }
+}
+
+#[test]
+fn severities_are_the_losses_of_gain_and_the_spread_cases_their_drifts_and_amplitude() {
+    let (config, matrix) =
+        DetectabilityConfig::from_file(&fixtures().join("detectability.toml")).unwrap();
+    let s = &matrix.structures[0];
+    let model = Model::from_file(&s.model).unwrap();
+    let params = crate::robustness::simulation(&model, s, &s.conditions[0], &matrix).unwrap();
+    let all = points(&config, s, &model);
+    // Gains 0.995 ... 0 are losses of 0.5 % ... 100 %, exact to the digits written.
+    let gains: Vec<f64> = all
+        .iter()
+        .filter(|p| p.family == Family::SensorGain)
+        .map(|p| p.severity)
+        .collect();
+    let wanted: Vec<f64> = config.gains.iter().map(|g| 1.0 - g).collect();
+    assert_eq!(gains.len(), wanted.len());
+    for (got, want) in gains.iter().zip(&wanted) {
+        assert!((got - want).abs() < 1e-9, "{gains:?}");
+    }
+    assert_eq!(gains[0], 0.005);
+    // Against the spread baseline: every stiffness 0.6 of the spread up (inside), 3 times it
+    // (outside), and the amplitude at F^-0.75.
+    let spread = config.temperature_spread.unwrap();
+    let factor = config.amplitude_spread.unwrap();
+    let case = |name: &str| {
+        let p = all.iter().find(|p| p.place == name).unwrap();
+        (p.severity, current_case(p, &p.sites[0], s, &params, 1.0, 5))
+    };
+    for (name, drift) in [(SPREAD[0], 0.6 * spread), (SPREAD[1], 3.0 * spread)] {
+        let (severity, c) = case(name);
+        assert!((severity - drift).abs() < 1e-15);
+        assert_eq!(c.amplitude, 1.0);
+        let [Fault::Structural(StructuralChange::AllStiffness { scale })] = c.faults.as_slice()
+        else {
+            unreachable!("{:?}", c.faults)
+        };
+        assert!((scale - (1.0 + drift)).abs() < 1e-15);
+    }
+    let (severity, c) = case(SPREAD[2]);
+    assert!((severity - 1.0 / factor.powf(0.75)).abs() < 1e-15);
+    assert!(c.faults.is_empty());
+    assert!((c.amplitude - severity).abs() < 1e-15);
 }
