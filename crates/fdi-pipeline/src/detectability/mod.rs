@@ -80,7 +80,7 @@ pub struct Site {
 impl Point {
     /// The site current set `k` (counted over every baseline) takes.
     pub fn site(&self, k: usize) -> &Site {
-        &self.sites[k % self.sites.len()]
+        &self.sites[site_index(k, self.sites.len())]
     }
 
     /// A point at every one of `sites`, named after them.
@@ -93,6 +93,11 @@ impl Point {
             sites,
         }
     }
+}
+
+/// The site (of `sites`) that current set `k`, counted over every baseline, takes.
+pub(crate) fn site_index(k: usize, sites: usize) -> usize {
+    k % sites
 }
 
 /// "spring 2" for one site; "springs 2, 4, 6" or "sensors 1-6" for sites of one kind

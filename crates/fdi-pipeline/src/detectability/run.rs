@@ -264,7 +264,7 @@ impl Sweep<'_> {
         numbers
             .into_par_iter()
             .map(|k| {
-                let site = k % sites.len();
+                let site = super::site_index(k, sites.len());
                 let (sim, truth) = &sites[site];
                 let stream = first + ((k - start) * tests) as u64;
                 let source = SimulatedSource::new(sim, stream, tests);
