@@ -9,11 +9,13 @@ use clap::Parser;
 
 mod bench_io;
 mod bench_numpy;
+mod claims;
 mod detectability;
 mod examples;
 mod features;
 mod figures;
 mod large_csv;
+mod mutants;
 mod robustness;
 mod scaling;
 mod table2;
@@ -31,6 +33,9 @@ enum Task {
     ReproduceTable2(table2::Options),
     /// Analogues of the paper's experiments (Table 4).
     ReproduceTable4(table4::Options),
+    /// Every claim of docs/reproduction.md on the studies' decisions: Table 2 on seeds 1-20
+    /// and Table 4 on seeds 1-8, with each statistics option and rule set; fails on any miss.
+    VerifyClaims,
     /// The robustness matrix: every sensor and actuator failed, stiffness losses and healthy
     /// sets on four structures under several conditions.
     Robustness(robustness::Options),
@@ -61,26 +66,31 @@ enum Task {
         /// The file (or `-`) and the number of reads.
         args: Vec<String>,
     },
+    /// Mutation testing (cargo-mutants) of the analysis crates, each against its own tests,
+    /// within a time budget per crate; CI does not run it (docs/testing.md).
+    Mutants(mutants::Options),
     /// Regenerate fixtures/examples/ with fdi simulate.
     Examples,
     /// Check that the main command, the tests and `cargo run -p fdi-cli` build every shared
     /// dependency with the same features (nothing is built twice).
     Features,
-    /// Run what CI runs: cargo fmt --check, clippy -D warnings, the test suite, a build of the
-    /// benchmarks, the reduced detectability sweep.
+    /// Run what CI runs (.ci/run): cargo fmt --check, clippy -D warnings, the test suite, a
+    /// build of the benchmarks, the reduced detectability sweep, the reduced studies with
+    /// --check.
     Ci,
 }
 
 impl Task {
     /// Tasks whose timings are results (the benchmarks) or that run for many minutes (the
-    /// robustness matrix, the full detectability sweep) run in the release build, like a
-    /// user's `fdi`. The rest run in the build `cargo xtask` made, which is the one the tests
-    /// and the README's walk-through use: the Table 2 and 4 studies take seconds there, and
-    /// nothing is built twice.
+    /// robustness matrix, the full detectability sweep, every claimed seed of the studies) run
+    /// in the release build, like a user's `fdi`. The rest run in the build `cargo xtask` made,
+    /// which is the one the tests and the README's walk-through use: one run of the Table 2 or
+    /// 4 study takes seconds to minutes there, and nothing is built twice.
     fn is_optimised(&self) -> bool {
         match self {
             Task::Detectability(o) => !o.quick,
             Task::Robustness(_)
+            | Task::VerifyClaims
             | Task::BenchNumpy
             | Task::BenchScaling
             | Task::BenchIo
@@ -107,8 +117,10 @@ fn main() -> ExitCode {
         Task::Ci => ci(),
         Task::ReproduceTable2(o) => table2::run(&o),
         Task::ReproduceTable4(o) => table4::run(&o),
+        Task::VerifyClaims => claims::verify(),
         Task::Robustness(o) => robustness::run(&o),
         Task::Detectability(o) => detectability::run(&o),
+        Task::Mutants(o) => mutants::run(&o),
         Task::Examples => examples::run(),
         Task::Features => features::run(),
         Task::BenchNumpy => bench_numpy::run(),
@@ -169,18 +181,17 @@ pub(crate) fn cargo(args: &[&str]) -> Result<()> {
     Ok(())
 }
 
+/// Runs `.ci/run`, the one list of what CI runs.
 fn ci() -> Result<()> {
-    cargo(&["fmt", "--all", "--", "--check"])?;
-    cargo(&[
-        "clippy",
-        "--workspace",
-        "--all-targets",
-        "--",
-        "-D",
-        "warnings",
-    ])?;
-    cargo(&["xtask", "features"])?;
-    cargo(&["test", "--workspace"])?;
-    cargo(&["bench", "--workspace", "--no-run"])?;
-    cargo(&["xtask", "detectability", "--quick"])
+    let script = workspace_root().join(".ci/run");
+    println!("$ bash {}", script.display());
+    let status = Command::new("bash")
+        .arg(&script)
+        .current_dir(workspace_root())
+        .status()
+        .with_context(|| format!("cannot run {}", script.display()))?;
+    if !status.success() {
+        bail!("{} failed ({status})", script.display());
+    }
+    Ok(())
 }

@@ -11,6 +11,7 @@ use fdi_pipeline::study::{self, StudyConfig, StudyResult};
 use fdi_report::{Width, count};
 use serde_json::{Value, json};
 
+use crate::claims::{self, Expected, Miss};
 use crate::workspace_root;
 
 /// The options of both study tasks (reproduce-table2 and reproduce-table4).
@@ -35,11 +36,27 @@ pub(crate) struct StudyOptions {
     /// lines per case within 100 columns).
     #[arg(long)]
     pub wide: bool,
+    /// Realizations of each healthy and current set (default: the study file's).
+    #[arg(long, value_name = "N")]
+    pub realizations: Option<usize>,
+    /// Exit with an error naming every scenario not classified as in the paper's table (and
+    /// say so when all are).
+    #[arg(long)]
+    pub check: bool,
 }
 
 impl StudyOptions {
-    /// The study file (`--config`, or `default` in the workspace) with `--rules` applied, and
-    /// the seed (`--seed`, or the file's).
+    /// The task's own study file run with `seed` and `rules`, nothing written.
+    pub(crate) fn fixed(seed: u64, rules: fdi_expert::Rules) -> Self {
+        StudyOptions {
+            seed: Some(seed),
+            rules: Some(rules),
+            ..StudyOptions::default()
+        }
+    }
+
+    /// The study file (`--config`, or `default` in the workspace) with `--rules` and
+    /// `--realizations` applied, and the seed (`--seed`, or the file's).
     pub(crate) fn load(&self, default: &str) -> Result<(StudyConfig, u64)> {
         let path = self
             .config
@@ -48,6 +65,9 @@ impl StudyOptions {
         let mut config = StudyConfig::from_file(&path)?;
         if let Some(rules) = self.rules {
             config.set_rules(rules);
+        }
+        if let Some(n) = self.realizations {
+            config.realizations = n;
         }
         let seed = self.seed.unwrap_or(config.seed);
         Ok((config, seed))
@@ -71,13 +91,10 @@ impl StudyOptions {
 #[derive(Debug, clap::Args)]
 pub(crate) struct Options {
     #[command(flatten)]
-    common: StudyOptions,
+    pub common: StudyOptions,
     /// Statistics: robust or paper (default: the study file's).
     #[arg(long, value_name = "robust|paper")]
-    stats: Option<fdi_outlier::StatsPreset>,
-    /// Realizations of each healthy and current set (default: the study file's).
-    #[arg(long, value_name = "N")]
-    realizations: Option<usize>,
+    pub stats: Option<fdi_outlier::StatsPreset>,
 }
 
 /// A row of a paper table (Table 2 or 4): the six coefficients and the diagnosis.
@@ -87,7 +104,10 @@ pub(crate) struct PaperRow {
     pub diagnosis: String,
 }
 
-fn paper_table() -> Result<BTreeMap<(String, String), PaperRow>> {
+/// Table 2 by system and case (the healthy row under "none").
+type Table = BTreeMap<(String, String), PaperRow>;
+
+fn paper_table() -> Result<Table> {
     Ok(paper_rows("table2.csv", 2)?
         .into_iter()
         .map(|(key, row)| ((key[0].clone(), key[1].clone()), row))
@@ -112,11 +132,7 @@ pub(crate) fn paper_rows(file: &str, keys: usize) -> Result<Vec<(Vec<String>, Pa
     Ok(out)
 }
 
-fn paper_row<'a>(
-    table: &'a BTreeMap<(String, String), PaperRow>,
-    system: &str,
-    case: &str,
-) -> Option<&'a PaperRow> {
+fn paper_row<'a>(table: &'a Table, system: &str, case: &str) -> Option<&'a PaperRow> {
     if case == "healthy" {
         table.get(&("none".to_string(), "healthy".to_string()))
     } else {
@@ -124,29 +140,60 @@ fn paper_row<'a>(
     }
 }
 
-pub fn run(o: &Options) -> Result<()> {
-    let (mut config, seed) = o.common.load("fixtures/table2.toml")?;
-    if let Some(n) = o.realizations {
-        config.realizations = n;
+/// A run of the study as the options set it, with the paper's table to judge it by.
+pub(crate) struct Run {
+    pub config: StudyConfig,
+    pub seed: u64,
+    pub result: StudyResult,
+    table: Table,
+}
+
+impl Run {
+    /// The scenarios not classified as in the paper.
+    pub(crate) fn misses(&self) -> Vec<Miss> {
+        claims::misses(&self.result, |c| expected(&self.table, c))
     }
+
+    /// "Table 2, seed 1, sample covariance, ..., improved rules, 100 + 100 realizations".
+    fn describe(&self) -> String {
+        format!(
+            "Table 2, seed {}, {}, {} rules, {n} + {n} realizations",
+            self.seed,
+            describe_statistics(&self.config.pipeline.statistics),
+            self.config.pipeline.rules,
+            n = self.config.realizations
+        )
+    }
+}
+
+/// Runs the study of `fixtures/table2.toml` (or `--config`) as the options set it.
+pub(crate) fn evaluate(o: &Options) -> Result<Run> {
+    let (mut config, seed) = o.common.load("fixtures/table2.toml")?;
     if let Some(preset) = o.stats {
         config.pipeline.statistics = preset.params();
     }
     let result = study::run(&config, seed, &Silent)?;
     let table = paper_table()?;
-    print!("{}", render(&result, &table, &config, o.common.width()));
-    let disagree = result
-        .cases
-        .iter()
-        .filter(|c| !agrees(c, paper_row(&table, &c.system, &c.case)))
-        .count();
+    Ok(Run {
+        config,
+        seed,
+        result,
+        table,
+    })
+}
+
+pub fn run(o: &Options) -> Result<()> {
+    let run = evaluate(o)?;
+    let (config, seed, result, table) = (&run.config, run.seed, &run.result, &run.table);
+    print!("{}", render(result, table, config, o.common.width()));
+    let disagree = result.cases.iter().filter(|c| !agrees(c, table)).count();
     if let Some(json_path) = &o.common.json {
         let rows: Vec<_> = result
             .cases
             .iter()
             .map(|c| {
                 let k = &c.report.comparison.coefficients;
-                let paper = paper_row(&table, &c.system, &c.case);
+                let paper = paper_row(table, &c.system, &c.case);
                 json!({
                     "system": c.system,
                     "case": c.case,
@@ -163,7 +210,10 @@ pub fn run(o: &Options) -> Result<()> {
         std::fs::write(json_path, serde_json::to_string_pretty(&value)?)
             .with_context(|| format!("cannot write {}", json_path.display()))?;
     }
-    o.common.write_figures(&result)?;
+    o.common.write_figures(result)?;
+    if o.common.check {
+        return claims::enforce(&run.describe(), result.cases.len(), &run.misses());
+    }
     if disagree > 0 {
         bail!(
             "{disagree} of {} scenarios are not classified as in the paper",
@@ -188,11 +238,17 @@ pub(crate) fn paper_json(values: &[f64; 6], diagnosis: &str) -> serde_json::Map<
     m
 }
 
+/// What the paper's table says of the case: its diagnosis, a sensor fault at sensor 1.
+fn expected(table: &Table, c: &study::CaseResult) -> Option<Expected> {
+    paper_row(table, &c.system, &c.case).map(|p| Expected {
+        class: p.diagnosis.clone(),
+        sensor: (p.diagnosis == Class::Sensor.to_string()).then_some(1),
+    })
+}
+
 /// The case is classified as the paper classifies it, a sensor fault at sensor 1.
-fn agrees(c: &study::CaseResult, paper: Option<&PaperRow>) -> bool {
-    let d = &c.report.diagnosis;
-    let located = d.class != Class::Sensor || d.sensor == Some(0);
-    paper.map(|p| p.diagnosis.as_str()) == Some(d.class.to_string().as_str()) && located
+fn agrees(c: &study::CaseResult, table: &Table) -> bool {
+    expected(table, c).is_some_and(|e| e.matches(&c.report.diagnosis))
 }
 
 /// The six coefficients of a report, n_cc relative to the healthy baseline.
@@ -234,12 +290,7 @@ fn describe_statistics(p: &fdi_outlier::StatsParams) -> String {
     format!("{covariance}, {healthy}")
 }
 
-fn render(
-    result: &StudyResult,
-    table: &BTreeMap<(String, String), PaperRow>,
-    config: &StudyConfig,
-    width: Width,
-) -> String {
+fn render(result: &StudyResult, table: &Table, config: &StudyConfig, width: Width) -> String {
     let mut s = String::new();
     let head = format!(
         "Table 2 reproduction: {} + {} per scenario, seed {}, statistics: {}",
@@ -262,7 +313,7 @@ fn render(
                 v
             })
         },
-        |c| agrees(c, paper_row(table, &c.system, &c.case)),
+        |c| agrees(c, table),
     );
     let _ = writeln!(
         s,
@@ -359,16 +410,10 @@ fn narrow_header(n_cc_label: &str) -> String {
 /// "ok  sensor 1 (damaged (gain 0.20))": whether the case `agrees`, its class and detail.
 fn verdict(c: &study::CaseResult, agrees: bool) -> String {
     let d = &c.report.diagnosis;
-    let class = match d.class {
-        Class::Sensor => format!(
-            "sensor {}",
-            d.sensor.map_or("?".into(), |s| (s + 1).to_string())
-        ),
-        other => other.to_string(),
-    };
     format!(
-        "{} {class}{}",
+        "{} {}{}",
         if agrees { "ok " } else { "XX " },
+        claims::class_label(d),
         d.detail
             .as_ref()
             .map_or(String::new(), |x| format!(" ({x})"))

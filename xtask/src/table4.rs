@@ -11,6 +11,7 @@ use fdi_pipeline::study::{self, StudyConfig, StudyResult};
 use fdi_report::Width;
 use serde_json::json;
 
+use crate::claims::{self, Expected, Miss};
 use crate::table2::{
     PaperRow, StudyOptions, coefficient_values, diagnosis_json, paper_json, paper_rows, sci,
     write_cases,
@@ -29,23 +30,32 @@ pub(crate) struct Options {
     verbose: bool,
 }
 
+/// Table 4 by case.
+type Table = BTreeMap<String, PaperRow>;
+
 /// Paper values of Table 4 by case: six coefficients and the diagnosis.
-fn paper() -> Result<BTreeMap<String, PaperRow>> {
+fn paper() -> Result<Table> {
     Ok(paper_rows("table4.csv", 1)?
         .into_iter()
         .map(|(key, row)| (key[0].clone(), row))
         .collect())
 }
 
-/// The case is classified as expected: as the paper says, healthy for the healthy checks, a
+/// What is expected of the case: the paper's diagnosis, healthy for the healthy checks, a
 /// sensor fault at the sensor it is on.
-fn agrees(c: &study::CaseResult, table: &BTreeMap<String, PaperRow>) -> bool {
-    let d = &c.report.diagnosis;
-    let expected = table
+fn expected(table: &Table, c: &study::CaseResult) -> Expected {
+    let class = table
         .get(&c.case)
-        .map_or("healthy", |p| p.diagnosis.as_str());
-    let located = d.class != Class::Sensor || d.sensor.map(|x| x + 1) == expected_sensor(&c.case);
-    d.class.to_string() == expected && located
+        .map_or(Class::Healthy.to_string(), |p| p.diagnosis.clone());
+    Expected {
+        class,
+        sensor: expected_sensor(&c.case),
+    }
+}
+
+/// The case is classified as expected.
+fn agrees(c: &study::CaseResult, table: &Table) -> bool {
+    expected(table, c).matches(&c.report.diagnosis)
 }
 
 /// The sensor each case's fault is on (1-based), for the agreement check.
@@ -53,12 +63,49 @@ fn expected_sensor(case: &str) -> Option<usize> {
     (case == "sensor_damaged").then_some(20)
 }
 
-pub fn run(o: &Options) -> Result<()> {
-    let (config, seed) = o.common.load("fixtures/table4.toml")?;
+/// A run of the study as the options set it, with the paper's table to judge it by.
+pub(crate) struct Run {
+    pub config: StudyConfig,
+    pub seed: u64,
+    pub result: StudyResult,
+    table: Table,
+}
+
+impl Run {
+    /// The cases not classified as expected.
+    pub(crate) fn misses(&self) -> Vec<Miss> {
+        claims::misses(&self.result, |c| Some(expected(&self.table, c)))
+    }
+
+    /// "Table 4, seed 1, improved rules, 50 + 50 realizations".
+    fn describe(&self) -> String {
+        format!(
+            "Table 4, seed {}, {} rules, {n} + {n} realizations",
+            self.seed,
+            self.config.pipeline.rules,
+            n = self.config.realizations
+        )
+    }
+}
+
+/// Runs the study of `fixtures/table4.toml` (or `--config`) as the options set it.
+pub(crate) fn evaluate(o: &StudyOptions) -> Result<Run> {
+    let (config, seed) = o.load("fixtures/table4.toml")?;
     let result = study::run(&config, seed, &Silent)?;
     let table = paper()?;
-    print!("{}", render(&result, &table, o.common.width()));
-    let disagree = result.cases.iter().filter(|c| !agrees(c, &table)).count();
+    Ok(Run {
+        config,
+        seed,
+        result,
+        table,
+    })
+}
+
+pub fn run(o: &Options) -> Result<()> {
+    let run = evaluate(&o.common)?;
+    let (config, seed, result, table) = (&run.config, run.seed, &run.result, &run.table);
+    print!("{}", render(result, table, o.common.width()));
+    let disagree = result.cases.iter().filter(|c| !agrees(c, table)).count();
     if o.verbose {
         let mut seen = std::collections::BTreeSet::new();
         for c in &result.cases {
@@ -71,7 +118,7 @@ pub fn run(o: &Options) -> Result<()> {
                 );
             }
         }
-        print!("{}", modes(&result));
+        print!("{}", modes(result));
     }
     if let Some(path) = &o.common.json {
         let rows: Vec<_> = result
@@ -98,9 +145,12 @@ pub fn run(o: &Options) -> Result<()> {
         std::fs::write(path, serde_json::to_string_pretty(&value)?)
             .with_context(|| path.display().to_string())?;
     }
-    o.common.write_figures(&result)?;
+    o.common.write_figures(result)?;
     if o.compare_stats {
-        print!("{}", compare_stats(&config, seed)?);
+        print!("{}", compare_stats(config, seed)?);
+    }
+    if o.common.check {
+        return claims::enforce(&run.describe(), result.cases.len(), &run.misses());
     }
     if disagree > 0 {
         bail!(
@@ -111,7 +161,7 @@ pub fn run(o: &Options) -> Result<()> {
     Ok(())
 }
 
-fn render(result: &StudyResult, table: &BTreeMap<String, PaperRow>, width: Width) -> String {
+fn render(result: &StudyResult, table: &Table, width: Width) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -213,13 +263,7 @@ fn compare_stats(config: &StudyConfig, seed: u64) -> Result<String> {
                             let d = &k.report.diagnosis;
                             let v = coefficient_values(&k.report);
                             let worst = [v[0], v[1], v[2]].into_iter().fold(0.0f64, f64::max);
-                            let class = match d.class {
-                                Class::Sensor => {
-                                    format!("sensor {}", d.sensor.map_or(0, |x| x + 1))
-                                }
-                                other => other.to_string(),
-                            };
-                            format!("{class} (max ABC {worst:.1e})")
+                            format!("{} (max ABC {worst:.1e})", claims::class_label(d))
                         })
                         .collect(),
                     Err(e) => {

@@ -7,8 +7,6 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use fdi_data::{DataDirectory, Delimiter, Format, ReadOptions, RecordSource, TestRecord};
-use fdi_pipeline::Baseline;
-use serde::{Deserialize, Serialize};
 
 /// How test files are read, shared by every command that reads them.
 #[derive(Debug, Args)]
@@ -157,38 +155,12 @@ impl Drop for Staged {
     }
 }
 
-/// The files of a directory, as the baseline file lists them.
-pub fn file_names(dir: &DataDirectory) -> Vec<String> {
-    dir.files().map(|p| p.display().to_string()).collect()
-}
+pub use fdi_pipeline::BaselineFile;
 
-/// A baseline as stored on disk: the pipeline's baseline and where its data came from.
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BaselineFile {
-    /// Program that wrote it.
-    pub created_by: String,
-    /// Healthy data directory.
-    pub healthy_directory: String,
-    /// Healthy files, in test order.
-    pub healthy_files: Vec<String>,
-    /// How the files were read (`columns` in files written before other formats were read,
-    /// which held the channels alone).
-    #[serde(alias = "columns")]
-    pub reading: ReadOptions,
-    /// The baseline itself.
-    pub baseline: Baseline,
-}
-
-/// Reads and checks a baseline file.
+/// Reads and checks a baseline file (`-`: standard input).
 pub fn load_baseline(path: &Path) -> Result<BaselineFile> {
     let text = crate::output::read_text(path)?;
-    let file: BaselineFile = serde_json::from_str(&text)
-        .with_context(|| format!("{}: not a valid baseline file", path.display()))?;
-    file.baseline
-        .check()
-        .with_context(|| format!("{}", path.display()))?;
-    Ok(file)
+    Ok(BaselineFile::from_json(&text, &path.display().to_string())?)
 }
 
 /// Refuses current tests read otherwise than the baseline's healthy ones were.

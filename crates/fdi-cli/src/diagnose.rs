@@ -8,9 +8,9 @@ use clap::Args;
 use fdi_data::{ReadOptions, RecordSource};
 use fdi_expert::{Class, Rules};
 use fdi_outlier::StatsPreset;
-use fdi_pipeline::{Baseline, PipelineConfig, Report};
+use fdi_pipeline::{AnalysisSettings, Baseline, Copies, PipelineConfig, Report};
 
-use crate::data::{BaselineFile, ReadArgs, check_same_reading, file_names, load_baseline, open};
+use crate::data::{BaselineFile, ReadArgs, check_same_reading, load_baseline, open};
 use crate::output::{
     Inputs, any_std, check_parent, ensure_dir, is_std, report, write_all_atomic, write_atomic,
 };
@@ -71,32 +71,30 @@ impl AnalysisArgs {
         }
     }
 
-    fn apply(&self, mut config: PipelineConfig) -> Result<PipelineConfig> {
-        if let Some(path) = &self.config {
-            config = crate::settings::pipeline(path)?;
-        }
-        if let Some(n) = self.order {
-            config.identification.order = Some(n);
-        }
-        if let Some(k) = self.segments {
-            config.preparation.segments = k;
-        }
-        if let Some(p) = self.observer_order {
-            config.identification.observer_order = Some(p);
-        }
-        if let Some(text) = &self.hankel {
-            let (alpha, beta) = crate::identify::parse_pair(text).context("--hankel")?;
-            config.identification.alpha = Some(alpha);
-            config.identification.beta = Some(beta);
-            config.identification.stride = None;
-        }
-        if let Some(preset) = self.stats {
-            config.statistics = preset.params();
-        }
-        if let Some(p) = self.false_alarm_rate {
-            config.calibration.false_alarm_rate = Some(p);
-        }
-        Ok(config)
+    /// The options as settings, `copies` (`fdi baseline --augment N --noise LEVEL`) beside.
+    fn settings(&self, copies: Option<Copies>) -> Result<AnalysisSettings> {
+        let hankel = match &self.hankel {
+            Some(text) => Some(crate::identify::parse_pair(text).context("--hankel")?),
+            None => None,
+        };
+        Ok(AnalysisSettings {
+            order: self.order,
+            segments: self.segments,
+            observer_order: self.observer_order,
+            hankel,
+            stats: self.stats,
+            false_alarm_rate: self.false_alarm_rate,
+            copies,
+        })
+    }
+
+    /// The settings file's configuration (or the defaults) with the options on top.
+    fn apply(&self, copies: Option<Copies>) -> Result<PipelineConfig> {
+        let config = match &self.config {
+            Some(path) => crate::settings::pipeline(path)?,
+            None => PipelineConfig::default(),
+        };
+        Ok(self.settings(copies)?.apply(config))
     }
 }
 
@@ -177,16 +175,16 @@ pub struct DiagnoseArgs {
 }
 
 pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
-    let mut config = args.analysis.apply(PipelineConfig::default())?;
-    match (args.augment, args.noise) {
-        (Some(n), Some(level)) => {
-            config.preparation.augment = n;
-            config.preparation.augment_noise = level;
-            config.preparation.seed = args.seed;
-        }
-        (None, None) => {}
+    let copies = match (args.augment, args.noise) {
+        (Some(count), Some(noise)) => Some(Copies {
+            count,
+            noise,
+            seed: args.seed,
+        }),
+        (None, None) => None,
         _ => bail!("--augment N and --noise LEVEL go together"),
-    }
+    };
+    let config = args.analysis.apply(copies)?;
     let pipeline = fdi_pipeline::Pipeline::new(config)?;
     check_parent(&args.json)?;
     args.analysis
@@ -196,14 +194,14 @@ pub fn run_baseline(args: BaselineArgs) -> Result<ExitCode> {
     let healthy = open(&args.healthy, &reading)?;
     let bar = Bar::new(args.quiet);
     let baseline = pipeline.baseline(&healthy, &bar)?;
-    let file = BaselineFile {
-        created_by: format!("fdi {}", env!("CARGO_PKG_VERSION")),
-        healthy_directory: args.healthy.display().to_string(),
-        healthy_files: file_names(&healthy),
-        reading,
+    let file = BaselineFile::new(
+        &format!("fdi {}", env!("CARGO_PKG_VERSION")),
+        &args.healthy.display().to_string(),
+        &healthy,
+        &reading,
         baseline,
-    };
-    write_atomic(&args.json, serde_json::to_string(&file)?.as_bytes())?;
+    );
+    write_atomic(&args.json, file.to_json()?.as_bytes())?;
     let width = fdi_report::Width::wide_if(args.wide);
     let mut text = fdi_report::render_baseline(
         &file.baseline,
@@ -272,14 +270,7 @@ pub fn run_diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     let bar = Bar::new(args.quiet);
     let healthy = healthy_side(&args, &reading, &bar)?;
     let baseline = &healthy.baseline;
-    let mut config = baseline.config.clone();
-    if let Some(t) = thresholds {
-        config.thresholds = t;
-    }
-    if let Some(rules) = args.rules {
-        config.rules = rules;
-    }
-    let pipeline = fdi_pipeline::Pipeline::new(config.clone())?;
+    let pipeline = baseline.diagnosis_pipeline(thresholds, args.rules)?;
     let current = open(&args.current, &reading)?;
     let report = pipeline.diagnose(baseline, &current, &bar)?;
     let data = fdi_report::DataSet {
@@ -339,7 +330,7 @@ fn healthy_side(args: &DiagnoseArgs, reading: &ReadOptions, bar: &Bar) -> Result
             })
         }
         (None, Some(dir)) => {
-            let mut config = args.analysis.apply(PipelineConfig::default())?;
+            let mut config = args.analysis.apply(None)?;
             // The current set's size is known: calibrate for it, unless the settings say.
             if config.calibration.current_tests.is_none() {
                 let current = fdi_data::DataDirectory::open(&args.current, reading.clone())
@@ -372,11 +363,8 @@ fn render_outputs(
 ) -> Result<Vec<(PathBuf, Vec<u8>)>> {
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     if let Some(path) = &args.json {
-        let value = fdi_report::report_json(report, baseline, data);
-        outputs.push((
-            path.clone(),
-            serde_json::to_string_pretty(&value)?.into_bytes(),
-        ));
+        let text = fdi_report::report_json_text(report, baseline, data);
+        outputs.push((path.clone(), text.into_bytes()));
     }
     let figures = if args.plots.is_some() || args.report.is_some() {
         fdi_report::figures(report)?
@@ -389,13 +377,7 @@ fn render_outputs(
         }
     }
     if let Some(path) = &args.report {
-        let html = fdi_report::render_html(&fdi_report::HtmlReport {
-            title: "fdi diagnosis",
-            report,
-            baseline,
-            data,
-            figures,
-        });
+        let html = fdi_report::diagnosis_html(report, baseline, data, figures);
         outputs.push((path.clone(), html.into_bytes()));
     }
     Ok(outputs)

@@ -5,10 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_pipeline::{MarkovMethod, Pipeline, PipelineConfig};
+use fdi_pipeline::{MarkovMethod, Pipeline, PipelineConfig, StabilisationParams};
 
 use crate::data::read_record;
-use crate::output::{Inputs, any_std, check_parent, is_std, report, write_atomic};
+use crate::output::{Inputs, any_std, check_parent, ensure_dir, is_std, report, write_all_atomic};
 
 /// Arguments of `fdi identify`.
 #[derive(Debug, Args)]
@@ -35,18 +35,21 @@ pub struct IdentifyArgs {
     /// Write the realization and modes as JSON (- for standard output).
     #[arg(long, value_name = "FILE.json")]
     json: Option<PathBuf>,
+    /// Write the Hankel singular values and the stabilisation diagram as SVG files into this
+    /// directory (created if missing).
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
+    /// Highest order of the stabilisation diagram. Default: twice the order, or the order plus
+    /// 20 if that is more, within what the Hankel matrix supports.
+    #[arg(long = "max-order", value_name = "N")]
+    max_order: Option<usize>,
     /// Lines as long as their content (default: wrapped at 100 columns).
     #[arg(long)]
     wide: bool,
 }
 
 pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
-    if let Some(out) = &args.json {
-        check_parent(out)?;
-        Inputs::default()
-            .file(&args.data)
-            .check(&[("--json", out)])?;
-    }
+    check_outputs(&args)?;
     let data = read_record(&args.data, &args.reading.options()?)?;
     let path = args.data.clone();
     let label = if is_std(&path) {
@@ -65,17 +68,53 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
     if data.is_impulse() {
         config.identification.markov = MarkovMethod::Impulse;
     }
+    let stabilisation = StabilisationParams {
+        max_order: args.max_order,
+        ..StabilisationParams::default()
+    };
     let id = Pipeline::new(config)?
+        .with_stabilisation(stabilisation)
+        .context("--max-order")?
         .identify(&data)
         .with_context(|| label.clone())?;
+    // Every output is rendered before any is written.
+    let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&fdi_report::identification_json(&id))?;
-        write_atomic(path, text.as_bytes())?;
+        outputs.push((path.clone(), text.into_bytes()));
     }
+    if let Some(dir) = &args.plots {
+        for figure in fdi_report::identification_figures(&id)? {
+            outputs.push((dir.join(figure.file), figure.svg.into_bytes()));
+        }
+        ensure_dir(dir)?;
+    }
+    write_all_atomic(&outputs)?;
     let width = fdi_report::Width::wide_if(args.wide);
     let text = fdi_report::render_identification(&label, &data, &id, width);
     report(&text, any_std([&args.json]));
     Ok(ExitCode::SUCCESS)
+}
+
+/// Fails before any computation if an output would land on the record, or two on one file.
+fn check_outputs(args: &IdentifyArgs) -> Result<()> {
+    if args.plots.as_deref().is_some_and(is_std) {
+        bail!("--plots takes a directory; - (standard output) holds one file only");
+    }
+    if let Some(out) = &args.json {
+        check_parent(out)?;
+    }
+    let plots: Vec<PathBuf> = args
+        .plots
+        .iter()
+        .flat_map(|dir| fdi_report::IDENTIFICATION_FIGURE_FILES.map(|f| dir.join(f)))
+        .collect();
+    let mut outputs: Vec<(&str, &std::path::Path)> = Vec::new();
+    if let Some(p) = &args.json {
+        outputs.push(("--json", p));
+    }
+    outputs.extend(plots.iter().map(|p| ("--plots", p.as_path())));
+    Inputs::default().file(&args.data).check(&outputs)
 }
 
 pub(crate) fn parse_pair(text: &str) -> Result<(usize, usize)> {

@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::Args;
-use fdi_structure::{Excitation, Fault, SimulationParams, Simulator};
+use fdi_pipeline::SimulationRequest;
 use rayon::prelude::*;
 
 use fdi_report::count;
@@ -71,48 +71,29 @@ pub struct SimulateArgs {
     force: bool,
 }
 
+/// How `fdi simulate` names a setting in messages: its option.
+fn option_name(key: &str) -> String {
+    format!("--{}", key.replace('_', "-"))
+}
+
 pub fn run(args: SimulateArgs) -> Result<ExitCode> {
-    if !(args.duration.is_finite() && args.duration > 0.0) {
-        bail!(
-            "--duration must be a positive number of seconds, got {}",
-            args.duration
-        );
-    }
-    if !(args.dt.is_finite() && args.dt > 0.0) {
-        bail!("--dt must be a positive number of seconds, got {}", args.dt);
-    }
-    if args.tests == 0 {
-        bail!("--tests must be at least 1");
-    }
+    let request = SimulationRequest {
+        excitation: args.excitation.clone(),
+        duration: args.duration,
+        dt: args.dt,
+        noise: args.noise,
+        input_noise: args.input_noise,
+        tests: args.tests,
+        seed: args.seed,
+        faults: args.faults.clone(),
+    };
+    let samples = request.samples(&option_name)?;
     if args.precision.is_some_and(|p| !(1..=17).contains(&p)) {
         bail!("--precision must be 1 to 17 significant digits");
     }
-    let samples = (args.duration / args.dt).round();
-    if !(2.0..=1e9).contains(&samples) {
-        bail!(
-            "--duration {} / --dt {} gives {samples} samples; need 2 to 1e9",
-            args.duration,
-            args.dt
-        );
-    }
     check_out_dir(&args)?;
     let model = crate::settings::model(&args.model)?;
-    let excitation: Excitation = args.excitation.parse().context("--excitation")?;
-    let faults = args
-        .faults
-        .iter()
-        .map(|s| s.parse::<Fault>())
-        .collect::<Result<Vec<_>, _>>()?;
-    let params = SimulationParams {
-        dt: args.dt,
-        samples: samples as usize,
-        excitation,
-        noise_level: args.noise,
-        seed: args.seed,
-    };
-    let simulator = Simulator::new(&model, &faults, params)?
-        .with_input_noise(args.input_noise)
-        .context("--input-noise")?;
+    let simulator = request.simulator(&model, &option_name)?;
     ensure_dir(&args.out)?;
     let width = args.tests.to_string().len().max(3);
     // Every test is attempted, and the first failure in test order is reported, whichever
@@ -130,7 +111,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     outln!(
         "wrote {} of {} ({}, {}, dt {} s) to {}",
         count(args.tests, "test"),
-        count(samples as usize, "sample"),
+        count(samples, "sample"),
         count(model.actuators().len(), "input"),
         count(model.sensors().len(), "output"),
         args.dt,

@@ -196,8 +196,19 @@ impl Era {
     /// A = S^-1/2 U' H(1) V S^-1/2, B = first r columns of S^1/2 V', C = first m rows of
     /// U S^1/2, D = Y0.
     pub fn realize(&self, markov: &MarkovParameters) -> Result<Realization> {
+        let hankel = self.decompose(markov)?;
+        hankel.realize(self.order(&hankel)?)
+    }
+
+    /// The order these settings choose from a decomposition's singular values.
+    pub fn order(&self, hankel: &HankelDecomposition) -> Result<usize> {
+        select_order(&hankel.sigma, hankel.rank, self.params.order)
+    }
+
+    /// The thin SVD of H(0) and the shifted H(1) of `markov`, from which a realization of any
+    /// order up to [`HankelDecomposition::max_order`] is read without another SVD.
+    pub fn decompose(&self, markov: &MarkovParameters) -> Result<HankelDecomposition> {
         let (alpha, beta) = self.hankel_size(markov)?;
-        let (m, r) = (markov.n_outputs(), markov.n_inputs());
         let stride = self.params.stride;
         let mut h0 = hankel_strided(markov, alpha, beta, stride, 0);
         if !h0.is_all_finite() {
@@ -211,27 +222,79 @@ impl Era {
             .thin_svd()
             .map_err(|_| EraError::Decomposition("the Hankel singular value decomposition"))?;
         let sigma: Vec<f64> = svd.S().column_vector().iter().map(|s| s * scale).collect();
-        let rank = numerical_rank(&sigma, alpha * m, beta * r);
-        let n = select_order(&sigma, rank, self.params.order)?;
-        if n > alpha * m || n > beta * r {
+        let rank = numerical_rank(&sigma, h0.nrows(), h0.ncols());
+        Ok(HankelDecomposition {
+            u: svd.U().to_owned(),
+            v: svd.V().to_owned(),
+            sigma,
+            rank,
+            h1: hankel_strided(markov, alpha, beta, stride, 1),
+            blocks: (alpha, beta, stride),
+            d: markov.get(0).to_owned(),
+            dt: markov.dt(),
+        })
+    }
+}
+
+/// H(0) = U S V' and H(1) of one set of Markov parameters (see [`Era::decompose`]).
+#[derive(Debug, Clone)]
+pub struct HankelDecomposition {
+    u: Mat<f64>,
+    v: Mat<f64>,
+    sigma: Vec<f64>,
+    rank: usize,
+    h1: Mat<f64>,
+    /// alpha, beta and the stride.
+    blocks: (usize, usize, usize),
+    d: Mat<f64>,
+    dt: f64,
+}
+
+impl HankelDecomposition {
+    /// All singular values of H(0), non-increasing.
+    pub fn singular_values(&self) -> &[f64] {
+        &self.sigma
+    }
+
+    /// The largest order a realization can have: the numerical rank of H(0), and no more than
+    /// its rows or columns.
+    pub fn max_order(&self) -> usize {
+        self.rank.min(self.u.ncols())
+    }
+
+    /// The realization of order `n`.
+    pub fn realize(&self, n: usize) -> Result<Realization> {
+        self.truncate(&self.core(n)?, n)
+    }
+
+    /// U_n' H(1) V_n, whose leading k x k block is the core of every order k <= n.
+    pub(crate) fn core(&self, n: usize) -> Result<Mat<f64>> {
+        let (rows, columns) = (self.u.nrows(), self.v.nrows());
+        if n > rows || n > columns {
             return Err(EraError::OrderExceedsHankel {
                 order: n,
-                rows: alpha * m,
-                columns: beta * r,
+                rows,
+                columns,
             });
         }
-        if n > rank {
-            return Err(EraError::OrderTooHigh { requested: n, rank });
+        if n > self.rank {
+            return Err(EraError::OrderTooHigh {
+                requested: n,
+                rank: self.rank,
+            });
         }
-        let h1 = hankel_strided(markov, alpha, beta, stride, 1);
-        let u = svd.U().subcols(0, n);
-        let v = svd.V().subcols(0, n);
-        let sqrt_s: Vec<f64> = sigma[..n].iter().map(|s| s.sqrt()).collect();
-        let core = u.transpose() * &h1 * v;
+        Ok(self.u.subcols(0, n).transpose() * &self.h1 * self.v.subcols(0, n))
+    }
+
+    /// The realization of order `n` from a core of order at least `n`.
+    pub(crate) fn truncate(&self, core: &Mat<f64>, n: usize) -> Result<Realization> {
+        let (alpha, beta, stride) = self.blocks;
+        let (m, r) = (self.d.nrows(), self.d.ncols());
+        let (u, v) = (self.u.subcols(0, n), self.v.subcols(0, n));
+        let sqrt_s: Vec<f64> = self.sigma[..n].iter().map(|s| s.sqrt()).collect();
         let a = Mat::from_fn(n, n, |i, j| core[(i, j)] / (sqrt_s[i] * sqrt_s[j]));
         let b = Mat::from_fn(n, r, |i, j| sqrt_s[i] * v[(j, i)]);
         let c = Mat::from_fn(m, n, |i, j| u[(i, j)] * sqrt_s[j]);
-        let d = markov.get(0).to_owned();
         let emac_blocks = EmacBlocks {
             alpha,
             beta,
@@ -243,9 +306,9 @@ impl Era {
             a,
             b,
             c,
-            d,
-            dt: markov.dt(),
-            hankel_singular_values: sigma,
+            d: self.d.clone(),
+            dt: self.dt,
+            hankel_singular_values: self.sigma.clone(),
             emac_blocks: Some(emac_blocks),
         };
         realization.check_finite()?;

@@ -13,6 +13,9 @@
 //! 3. **Modes** ([`Realization::modes`]): frequencies, damping, shapes at the sensors and
 //!    participation of the inputs, with MPC and EMAC to tell physical modes from computational
 //!    ones, and [`mac`] to compare shapes.
+//! 4. **Stabilisation diagram** ([`StabilisationParams`], [`Stabilisation::diagram`]): the poles
+//!    of every order up to well above the chosen one, from the one SVD
+//!    ([`Era::decompose`]), marked stable where frequency, damping and shape have settled.
 //!
 //! `fdi-align` then brings realizations into common coordinates; nothing here depends on how the
 //! records were produced.
@@ -49,10 +52,11 @@ mod record;
 pub mod serde_mat;
 mod sizing;
 mod spectrum;
+mod stabilisation;
 
 pub use era::{
-    DEFAULT_HANKEL_BLOCKS, Era, EraParams, OrderSelection, hankel_markov_count, numerical_rank,
-    select_order,
+    DEFAULT_HANKEL_BLOCKS, Era, EraParams, HankelDecomposition, OrderSelection,
+    hankel_markov_count, numerical_rank, select_order,
 };
 pub use error::{EraError, Result};
 pub use hankel::{hankel, hankel_strided};
@@ -71,6 +75,10 @@ pub use sizing::{
     resonances, sizing_markov_count,
 };
 pub use spectrum::{band_top, input_autocorrelation, input_psd, parzen};
+pub use stabilisation::{
+    DEFAULT_ORDER_STEP, DEFAULT_ORDERS_ABOVE, OrderPoles, Pole, PoleStatus, Stabilisation,
+    StabilisationDiagram, StabilisationParams, StabilityCriteria,
+};
 
 #[doc(hidden)]
 pub mod internals {

@@ -55,6 +55,10 @@ pub struct Baseline {
     pub tests: usize,
     /// The false-alarm draws of resampled healthy sets, and the calibrated thresholds.
     pub calibration: crate::Calibration,
+    /// The stabilisation diagram of the reference's Markov parameters (`None` in a baseline
+    /// written before it was kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stabilisation: Option<fdi_era::StabilisationDiagram>,
 }
 
 impl Baseline {
@@ -95,7 +99,23 @@ impl Baseline {
             .map_err(|d| (BaselinePart::Zeros, d.to_string()))?;
         self.check_summaries_finite()
             .map_err(at(BaselinePart::Values))?;
-        self.check_ranges().map_err(at(BaselinePart::Ranges))
+        self.check_ranges().map_err(at(BaselinePart::Ranges))?;
+        self.check_stabilisation()
+            .map_err(at(BaselinePart::Stabilisation))
+    }
+
+    /// The stabilisation diagram, if kept, marks the baseline's order and holds real poles.
+    fn check_stabilisation(&self) -> std::result::Result<(), String> {
+        let Some(diagram) = &self.stabilisation else {
+            return Ok(());
+        };
+        if diagram.chosen_order != self.order {
+            return Err(format!(
+                "the stabilisation diagram marks order {}, the baseline's order is {}",
+                diagram.chosen_order, self.order
+            ));
+        }
+        diagram.check()
     }
 
     /// Values that are finite but impossible: fewer than 3 realizations, a frequency that is

@@ -248,7 +248,15 @@ impl crate::Pipeline {
     pub fn new(config: PipelineConfig) -> Result<Self> {
         Ok(Self {
             config: config.checked()?,
+            stabilisation: fdi_era::StabilisationParams::default().check()?,
         })
+    }
+
+    /// The same pipeline drawing its stabilisation diagrams (of a single test's identification
+    /// and of a baseline's reference) with `params`.
+    pub fn with_stabilisation(mut self, params: fdi_era::StabilisationParams) -> Result<Self> {
+        self.stabilisation = params.check()?;
+        Ok(self)
     }
 }
 

@@ -245,6 +245,33 @@ pub enum PipelineError {
         /// What is wrong, with the numbers.
         detail: String,
     },
+    /// A file that does not parse as a baseline file.
+    #[error("{name}: not a valid baseline file: {reason}")]
+    NotABaselineFile {
+        /// The file.
+        name: String,
+        /// What the JSON reader reported.
+        reason: String,
+    },
+    /// A file that cannot be read (a baseline file).
+    #[error("cannot read {}: {reason}", path.display())]
+    CannotRead {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The system's words.
+        reason: String,
+    },
+    /// A result that cannot be written as JSON.
+    #[error("cannot write {what} as JSON: {reason}")]
+    CannotSerialize {
+        /// What was written.
+        what: &'static str,
+        /// What the JSON writer reported.
+        reason: String,
+    },
+    /// A simulation setting out of its range.
+    #[error(transparent)]
+    Simulation(#[from] crate::simulation::SimulationProblem),
     /// Identification failed.
     #[error(transparent)]
     Era(#[from] fdi_era::EraError),
@@ -390,6 +417,8 @@ pub enum BaselinePart {
     Values,
     /// Values that are finite but impossible (counts, frequencies, shrinkage, caps).
     Ranges,
+    /// The stabilisation diagram of the reference.
+    Stabilisation,
 }
 
 /// Result alias of this crate.

@@ -41,6 +41,7 @@
 //! ```
 
 mod baseline;
+mod baseline_file;
 pub mod calibration;
 mod config;
 mod decimation;
@@ -51,11 +52,13 @@ mod false_alarm;
 pub mod gains;
 mod noise;
 mod observe;
+mod overrides;
 mod prepare;
 mod reduce;
 mod report;
 pub mod robustness;
 mod run;
+pub mod simulation;
 mod single;
 mod sizes;
 mod source;
@@ -63,6 +66,7 @@ pub mod study;
 pub mod zeros;
 
 pub use baseline::Baseline;
+pub use baseline_file::BaselineFile;
 pub use calibration::CalibrationSettings;
 pub use config::{
     IdentificationConfig, MarkovMethod, PipelineConfig, Preparation, ReferenceChoice,
@@ -71,9 +75,13 @@ pub use decimation::decimation;
 pub use error::{BaselinePart, PipelineError, RecordProblem, Result, SettingProblem};
 pub use false_alarm::{Calibrated, Calibration, FalseAlarm, ThresholdSource, wilson};
 pub use fdi_data::{Columns, DataDirectory, ReadOptions, RecordSource, TestRecord, read_file};
+// The stabilisation settings `Pipeline::with_stabilisation` takes, and the diagrams it returns.
+pub use fdi_era::{StabilisationDiagram, StabilisationParams};
 pub use noise::{NOISE_MARGIN, OrderRule};
+pub use overrides::{AnalysisSettings, Copies};
 pub use reduce::Side;
 pub use report::Report;
+pub use simulation::{SimulationProblem, SimulationRequest};
 pub use single::{Identification, MarkovSource, NOISE_SEGMENTS};
 pub use sizes::{SIZING_TESTS, Sizes};
 pub use source::{Progress, Silent, SimulatedSource};
@@ -87,6 +95,8 @@ pub use fdi_era::{SAME_INTERVAL, same_interval};
 #[derive(Debug, Clone)]
 pub struct Pipeline {
     pub(crate) config: PipelineConfig,
+    /// The orders and criteria of the stabilisation diagrams it draws.
+    pub(crate) stabilisation: fdi_era::Stabilisation,
 }
 
 /// Sets faer to sequential while any guard lives. The guards of pipelines running on several

@@ -208,3 +208,7 @@ mod tests {
         );
     }
 }
+
+#[cfg(test)]
+#[path = "noise_cap_tests.rs"]
+mod cap_tests;

@@ -19,6 +19,16 @@ pub fn expand(
     seed: u64,
 ) -> Result<Vec<TestRecord>, crate::RecordProblem> {
     let n = test.inputs.nrows();
+    // The first look at a loaded test: a record made in memory (not read from a file) may
+    // have inputs and outputs of different lengths.
+    if test.outputs.nrows() != n {
+        return Err(crate::RecordProblem::Era(
+            fdi_era::EraError::LengthMismatch {
+                inputs: n,
+                outputs: test.outputs.nrows(),
+            },
+        ));
+    }
     let length = n / segments.max(1);
     if length < 2 {
         return Err(crate::RecordProblem::TooShortToCut {
@@ -84,6 +94,17 @@ mod tests {
             assert_eq!(p.inputs[(0, 0)], (3 * s) as f64);
         }
         assert!(expand(&record(5), 0, 3, 0, 0.0, 0).is_err());
+    }
+
+    #[test]
+    fn inputs_and_outputs_of_different_lengths_are_an_error_not_a_panic() {
+        let mut test = record(10);
+        test.outputs = Mat::zeros(9, 2);
+        let error = expand(&test, 0, 2, 0, 0.0, 0).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "inputs have 10 samples but outputs have 9"
+        );
     }
 
     #[test]

@@ -37,6 +37,9 @@ pub struct Report {
     pub order: usize,
     /// Reference Hankel singular values.
     pub hankel_singular_values: Vec<f64>,
+    /// The baseline's stabilisation diagram of the reference, if it kept one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stabilisation: Option<fdi_era::StabilisationDiagram>,
 }
 
 impl Report {

@@ -20,6 +20,14 @@ use crate::{
     ReferenceChoice, Report, SequentialFaer,
 };
 
+/// The reference realization and how it was reached (see [`Pipeline::reference`]).
+struct Reference {
+    realization: fdi_era::Realization,
+    rule: OrderRule,
+    warnings: Vec<String>,
+    stabilisation: fdi_era::StabilisationDiagram,
+}
+
 /// Alignments above this condition number are reported.
 const CONDITION_WARNING: f64 = 1e8;
 
@@ -37,13 +45,14 @@ impl Pipeline {
     }
 
     /// The reference realization of `markov` (the averaged or chosen healthy Markov parameters),
-    /// how its order was chosen, and a warning when the order reached the observer's limit.
+    /// how its order was chosen, a warning when the order reached the observer's limit, and the
+    /// stabilisation diagram around that order.
     fn reference(
         &self,
         sizes: &Sizes,
         reduced: &[Reduced],
         markov: &MarkovParameters,
-    ) -> Result<(fdi_era::Realization, OrderRule, Vec<String>)> {
+    ) -> Result<Reference> {
         let outputs = markov.n_outputs();
         let (selection, rule) = match self.config.reference_order(sizes.observer_order, outputs) {
             OrderSelection::LargestGap { max, .. } => {
@@ -54,8 +63,11 @@ impl Pipeline {
             }
             other => (other, OrderRule::Configured),
         };
-        let reference = sizes.hankel.era(selection).check()?.realize(markov)?;
+        let era = sizes.hankel.era(selection).check()?;
+        let hankel = era.decompose(markov)?;
+        let reference = hankel.realize(era.order(&hankel)?)?;
         let order = reference.order();
+        let stabilisation = self.stabilisation.diagram(&hankel, order);
         let mut warnings = Vec::new();
         let limit = sizes
             .observer_order
@@ -71,7 +83,12 @@ impl Pipeline {
                  --observer-order or the --order"
             ));
         }
-        Ok((reference, rule, warnings))
+        Ok(Reference {
+            realization: reference,
+            rule,
+            warnings,
+            stabilisation,
+        })
     }
 
     /// The healthy Markov parameters the reference is realized from: the average of all tests,
@@ -153,8 +170,12 @@ impl Pipeline {
         let (inputs, outputs, step) = (first.n_inputs(), first.n_outputs(), first.dt());
         let dt = step / sizes.decimation as f64;
         let reference_markov = self.reference_markov(&reduced)?;
-        let (reference, order_rule, mut warnings) =
-            self.reference(&sizes, &reduced, &reference_markov)?;
+        let Reference {
+            realization: reference,
+            rule: order_rule,
+            mut warnings,
+            stabilisation,
+        } = self.reference(&sizes, &reduced, &reference_markov)?;
         let order = reference.order();
         warnings.extend(deficient_warning(&reduced, Side::Healthy));
         let aligner = Aligner::new(&reference, self.alignment(sizes.hankel.stride))?;
@@ -212,6 +233,7 @@ impl Pipeline {
             conditions,
             tests: reduced.len(),
             calibration,
+            stabilisation: Some(stabilisation),
         };
         // What a stored baseline is checked for on reading holds for a new one too: this
         // catches a non-finite statistic before it is written anywhere.
@@ -323,6 +345,7 @@ impl Pipeline {
             warnings,
             order: baseline.order,
             hankel_singular_values: baseline.reference.hankel_singular_values.clone(),
+            stabilisation: baseline.stabilisation.clone(),
         };
         match report.first_non_finite() {
             Some(field) => Err(PipelineError::NonFinite { field }),
@@ -505,3 +528,7 @@ fn current_warnings(
     warnings.extend(ill_conditioned_warning(conditions));
     warnings
 }
+
+#[cfg(test)]
+#[path = "run_tests.rs"]
+mod tests;

@@ -45,8 +45,35 @@ pub struct Identification {
     pub realization: Realization,
     /// Its modes.
     pub modes: Vec<Mode>,
+    /// The poles of every order around the chosen one, read from the same Hankel SVD.
+    pub stabilisation: fdi_era::StabilisationDiagram,
     /// What could make the result wrong: unstable modes, or negative damping.
     pub warnings: Vec<String>,
+}
+
+impl crate::PipelineConfig {
+    /// The settings one record is identified with on its own (`fdi identify`, `fdi.identify`
+    /// in Python): the defaults with the order, observer order and Hankel size given, and the
+    /// Markov parameters read from the response when the record is an impulse test.
+    pub fn for_record(
+        record: &TestRecord,
+        order: Option<usize>,
+        observer_order: Option<usize>,
+        hankel: Option<(usize, usize)>,
+    ) -> Self {
+        let mut config = Self::default();
+        let id = &mut config.identification;
+        id.order = order;
+        id.observer_order = observer_order;
+        if let Some((alpha, beta)) = hankel {
+            id.alpha = Some(alpha);
+            id.beta = Some(beta);
+        }
+        if record.is_impulse() {
+            id.markov = MarkovMethod::Impulse;
+        }
+        config
+    }
 }
 
 impl Pipeline {
@@ -111,7 +138,10 @@ impl Pipeline {
                 }
                 fixed => (fixed, OrderRule::Configured),
             };
-        let realization = sizes.hankel.era(selection).check()?.realize(&markov)?;
+        let era = sizes.hankel.era(selection).check()?;
+        let hankel = era.decompose(&markov)?;
+        let realization = hankel.realize(era.order(&hankel)?)?;
+        let stabilisation = self.stabilisation.diagram(&hankel, realization.order());
         let modes = realization.modes()?;
         let warnings = unphysical_modes(&modes);
         Ok(Identification {
@@ -120,6 +150,7 @@ impl Pipeline {
             order_rule,
             realization,
             modes,
+            stabilisation,
             warnings,
         })
     }

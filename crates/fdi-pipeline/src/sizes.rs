@@ -311,38 +311,52 @@ impl Pipeline {
             })
             .collect();
         indices.dedup();
-        let prep = &self.config.preparation;
         // Read in parallel: reading is most of what sizing costs a diagnosis from files.
         let tests = indices
-            .into_par_iter()
-            .map(|k| {
-                let fail = |problem: RecordProblem| PipelineError::Record {
-                    side: Side::Healthy,
-                    name: source.name(k),
-                    problem,
-                };
-                let test = source.load(k)?;
-                let pieces = prepare::expand(
-                    &test,
-                    k,
-                    prep.segments,
-                    prep.augment,
-                    prep.augment_noise,
-                    prep.seed,
-                )
-                .map_err(fail)?;
-                // `expand` gives a piece at least, or the error above.
-                let first = pieces.into_iter().next().ok_or_else(|| {
-                    fail(RecordProblem::TooShortToCut {
-                        samples: test.samples(),
-                        segments: prep.segments,
-                    })
-                })?;
-                Ok((source.name(k), first))
-            })
+            .par_iter()
+            .map(|&k| self.sizing_piece(source, k))
             .collect::<Vec<Result<_>>>();
-        // The first failing test in test order, whichever thread failed first.
+        // The first failing test in test order, whichever thread failed first. Only a few tests
+        // are read here, so an earlier one that fails too is named instead: the reduction,
+        // which reads every test in order, would have come to it first.
+        if let Some(&failed) = indices
+            .iter()
+            .zip(&tests)
+            .find_map(|(k, t)| t.is_err().then_some(k))
+        {
+            for k in (0..failed).filter(|k| !indices.contains(k)) {
+                self.sizing_piece(source, k)?;
+            }
+        }
         crate::reduce::in_order(tests)
+    }
+
+    /// Test `k` of `source` as the first piece the preparation makes of it, with its name.
+    fn sizing_piece(&self, source: &dyn RecordSource, k: usize) -> Result<(String, TestRecord)> {
+        let prep = &self.config.preparation;
+        let fail = |problem: RecordProblem| PipelineError::Record {
+            side: Side::Healthy,
+            name: source.name(k),
+            problem,
+        };
+        let test = source.load(k)?;
+        let pieces = prepare::expand(
+            &test,
+            k,
+            prep.segments,
+            prep.augment,
+            prep.augment_noise,
+            prep.seed,
+        )
+        .map_err(fail)?;
+        // `expand` gives a piece at least, or the error above.
+        let first = pieces.into_iter().next().ok_or_else(|| {
+            fail(RecordProblem::TooShortToCut {
+                samples: test.samples(),
+                segments: prep.segments,
+            })
+        })?;
+        Ok((source.name(k), first))
     }
 }
 

@@ -5,15 +5,11 @@ use fdi_expert::Thresholds;
 use fdi_pipeline::{Baseline, Report, ThresholdSource};
 use serde_json::json;
 
-use crate::layout::limit;
+use crate::layout::{limit, percent};
 
 /// "1 realization", "5 realizations".
 fn realizations(k: usize) -> String {
     crate::layout::count(k, "realization")
-}
-
-fn percent(v: f64) -> String {
-    format!("{:.1} %", 100.0 * v)
 }
 
 /// "false-alarm rate 2.0 % (95 % interval 0.8-4.9 %) over 200 resampled healthy sets of 10

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use fdi_data::TestRecord;
-use fdi_era::{Mode, serde_mat};
+use fdi_era::{Mode, PoleStatus, StabilisationDiagram, serde_mat};
 use fdi_pipeline::{Identification, MarkovSource};
 use serde_json::json;
 
@@ -78,6 +78,9 @@ fn write_header(
     s.push_str(&width.paragraph(&era, "  "));
     let order = format!("order {} ({})", realization.order(), id.order_rule);
     s.push_str(&width.paragraph(&order, "  "));
+    if let Some(line) = stabilisation_line(&id.stabilisation) {
+        s.push_str(&width.paragraph(&line, "  "));
+    }
     for w in &id.warnings {
         let _ = writeln!(s, "{}", width.wrap("warning: ", w, "  "));
     }
@@ -142,6 +145,31 @@ fn write_singular_values(s: &mut String, id: &Identification) {
     }
 }
 
+/// How many of the chosen order's physical poles are stable against the order below, and the
+/// orders the diagram spans; `None` when the chosen order is not one of its rows.
+fn stabilisation_line(diagram: &StabilisationDiagram) -> Option<String> {
+    let (first, last) = (diagram.rows.first()?, diagram.rows.last()?);
+    let row = diagram.row(diagram.chosen_order)?;
+    let physical = row
+        .poles
+        .iter()
+        .filter(|p| p.status != PoleStatus::Unphysical)
+        .count();
+    let stable = row
+        .poles
+        .iter()
+        .filter(|p| p.status == PoleStatus::Stable)
+        .count();
+    Some(format!(
+        "stabilisation (orders {}-{}): {stable} of the {} at order {} stable in frequency, damping \
+         and shape against the order below",
+        first.order,
+        last.order,
+        count(physical, "physical pole"),
+        row.order
+    ))
+}
+
 /// The JSON of one identification: sizes and how they were chosen, the modes, the Hankel
 /// singular values and the realization's matrices (as rows).
 pub fn identification_json(id: &Identification) -> serde_json::Value {
@@ -157,6 +185,7 @@ pub fn identification_json(id: &Identification) -> serde_json::Value {
         "warnings": id.warnings,
         "modes": id.modes.iter().map(mode_json).collect::<Vec<_>>(),
         "hankel_singular_values": realization.hankel_singular_values,
+        "stabilisation": id.stabilisation,
         "a": serde_mat::to_rows(&realization.a),
         "b": serde_mat::to_rows(&realization.b),
         "c": serde_mat::to_rows(&realization.c),

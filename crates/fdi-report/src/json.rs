@@ -118,6 +118,12 @@ pub fn report_json(report: &Report, baseline: &Baseline, data: &DataSet) -> serd
     })
 }
 
+/// The JSON report as text, as `fdi diagnose --json` writes it (pretty-printed, two spaces).
+pub fn report_json_text(report: &Report, baseline: &Baseline, data: &DataSet) -> String {
+    // The alternate form of a `Value` is serde_json's pretty printer, which cannot fail.
+    format!("{:#}", report_json(report, baseline, data))
+}
+
 /// The coordinate-free evidence the improved rules read: every output's and input's gain
 /// against healthy and its deviation in units of the healthy scatter (in channel order, so
 /// entry k is sensor or actuator k + 1), every output's zero deviation, and the misfit of the

@@ -71,6 +71,11 @@ pub fn count_as(n: usize, one: &str, many: &str) -> String {
     }
 }
 
+/// A fraction as a percentage with one decimal: 0.05 is `5.0 %`.
+pub(crate) fn percent(v: f64) -> String {
+    format!("{:.1} %", 100.0 * v)
+}
+
 /// A threshold as every report prints it: three significant digits at most, trailing zeros
 /// dropped (10 is `1e1`, 3.2104 is `3.21e0`, 0.01 is `1e-2`).
 pub fn limit(v: f64) -> String {

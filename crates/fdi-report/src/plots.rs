@@ -123,7 +123,7 @@ fn log_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, p: &LogPanel<'_>) -> Res
 }
 
 /// The limit line's colour, outside the palette so that it is never taken for a series.
-const LIMIT_COLOUR: RGBColor = RGBColor(220, 0, 0);
+pub(crate) const LIMIT_COLOUR: RGBColor = RGBColor(220, 0, 0);
 
 /// A horizontal line across a log panel, with its legend entry.
 #[derive(Clone, Copy)]
@@ -344,9 +344,10 @@ fn mean_of(series: &[Vec<f64>]) -> Option<f64> {
     (!values.is_empty() && mean > 0.0).then_some(mean)
 }
 
-/// The Hankel singular values normalised to the first, the chosen order marked.
-pub fn hankel_figure(singular_values: &[f64], order: usize) -> Result<String> {
-    let title = "Hankel singular values (reference)";
+/// The Hankel singular values normalised to the first, the chosen order marked; `of` names
+/// whose they are in the title ("reference", "record").
+pub fn hankel_figure(singular_values: &[f64], order: usize, of: &str) -> Result<String> {
+    let title = &format!("Hankel singular values ({of})");
     let first = singular_values
         .first()
         .copied()

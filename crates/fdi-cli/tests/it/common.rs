@@ -50,6 +50,24 @@ pub fn write_file(dir: &Path, name: &str, contents: impl AsRef<[u8]>) -> PathBuf
     path
 }
 
+/// `path` with field `field` (0-based) of line `line` (1-based) replaced by `value`.
+pub fn glitch(path: &Path, line: usize, field: usize, value: &str) {
+    let text = fs::read_to_string(path).unwrap();
+    let edited: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(k, l)| {
+            if k + 1 != line {
+                return l.to_string();
+            }
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells[field] = value;
+            cells.join(",")
+        })
+        .collect();
+    fs::write(path, edited.join("\n") + "\n").unwrap();
+}
+
 /// The JSON document in the file `path`.
 pub fn read_json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&fs::read_to_string(path).unwrap()).unwrap()

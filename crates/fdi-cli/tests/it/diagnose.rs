@@ -170,6 +170,12 @@ fn outputs_exit_codes_and_determinism() {
     assert!(
         page.starts_with("<!DOCTYPE html>") && page.contains("<svg") && page.contains("sensor 2")
     );
+    // The stabilisation diagram closes the report, after the settings.
+    let appendix = page
+        .find("<h2>Appendix: choosing the model order</h2>")
+        .unwrap();
+    assert!(page.find("<h2>Settings</h2>").unwrap() < appendix);
+    assert!(page[appendix..].contains("stabilisation diagram"));
     assert!(
         !page.contains("<script") && !page.contains("src=\"http") && !page.contains("href=\"http")
     );
@@ -177,6 +183,7 @@ fn outputs_exit_codes_and_determinism() {
         "discordances.svg",
         "hankel-singular-values.svg",
         "frequencies.svg",
+        "stabilisation.svg",
     ] {
         assert!(
             fs::read_to_string(plots.join(name))

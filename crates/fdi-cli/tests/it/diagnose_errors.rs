@@ -265,24 +265,6 @@ fn degenerate_channels_are_diagnosed_or_rejected() {
     assert_one_line_error(&out, "every input is constant over the record");
 }
 
-/// `path` with field `field` (0-based) of line `line` (1-based) replaced by `value`.
-fn glitch(path: &std::path::Path, line: usize, field: usize, value: &str) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let edited: Vec<String> = text
-        .lines()
-        .enumerate()
-        .map(|(k, l)| {
-            if k + 1 != line {
-                return l.to_string();
-            }
-            let mut cells: Vec<&str> = l.split(',').collect();
-            cells[field] = value;
-            cells.join(",")
-        })
-        .collect();
-    std::fs::write(path, edited.join("\n") + "\n").unwrap();
-}
-
 #[test]
 fn a_glitch_is_refused_in_healthy_data_and_flagged_in_current_data() {
     let (dir, h, c) = five_dof_sets(6, 2, "20");

@@ -4,8 +4,8 @@ use std::process::Output;
 
 use crate::common::*;
 
-/// Damped frequencies of the 5-DOF model (shared/reference/README.md).
-const F_D: [f64; 5] = [2.52947, 4.15850, 6.04170, 8.14713, 9.59481];
+/// Damped frequencies of the 5-DOF model (fixtures/reference/README.md).
+const F_D: [f64; 5] = include!("../../../../fixtures/reference/five-dof-damped-hz.json");
 
 /// Runs `fdi identify` on the record `data` with `extra`.
 fn identify(data: &Path, extra: &[&str]) -> Output {
@@ -98,20 +98,30 @@ fn impulse_records_are_read_directly() {
         out.join("test-001.csv")
     };
     let data = impulse(&single, "impulse", &dir.path().join("data"));
+    // Exact data: the table's five decimals, at the order given and at the order chosen.
+    let modes_match = |text: &str| {
+        let freqs: Vec<f64> = text
+            .lines()
+            .skip_while(|l| !l.starts_with("mode"))
+            .skip(1)
+            .take(5)
+            .map(|l| l.split_whitespace().nth(1).unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(freqs.len(), 5, "{text}");
+        for (got, want) in freqs.iter().zip(F_D) {
+            assert!((got - want).abs() < 1e-5, "{got} vs {want}");
+        }
+    };
     let text = succeeded(identify(&data, &["--order", "10"]));
     assert!(text.contains("read from the impulse response"), "{text}");
-    // Exact data: the table's five decimals.
-    let freqs: Vec<f64> = text
-        .lines()
-        .skip_while(|l| !l.starts_with("mode"))
-        .skip(1)
-        .take(5)
-        .map(|l| l.split_whitespace().nth(1).unwrap().parse().unwrap())
-        .collect();
-    for (got, want) in freqs.iter().zip(F_D) {
-        assert!((got - want).abs() < 1e-5, "{got} vs {want}");
-    }
-    succeeded(identify(&data, &[]));
+    modes_match(&text);
+    // An impulse record has no noise blocks to measure: the largest drop chooses the order.
+    let text = succeeded(identify(&data, &[]));
+    assert!(
+        text.contains("order 10 (") && text.contains("drop"),
+        "{text}"
+    );
+    modes_match(&text);
     let three = tempfile::tempdir().unwrap();
     let data = impulse(&model, "impulse:1", three.path());
     assert_one_line_error(&identify(&data, &[]), "input 2 is never pulsed");
@@ -308,4 +318,51 @@ fn noise_free_data_give_the_exact_modes_with_the_default_settings() {
         );
         assert!((z - zeta).abs() < 1e-5, "mode {}: damping {z}", j + 1);
     }
+}
+
+#[test]
+fn plots_draw_the_stabilisation_diagram_whose_stable_columns_are_the_modes() {
+    let dir = tempfile::tempdir().unwrap();
+    let plots = dir.path().join("plots");
+    let (text, v) = identify_five_dof(&["--plots", arg(&plots), "--max-order", "24"]);
+    for name in ["hankel-singular-values.svg", "stabilisation.svg"] {
+        let svg = fs::read_to_string(plots.join(name)).unwrap();
+        assert!(svg.starts_with("<svg"), "{name}");
+    }
+    assert!(text.contains("stabilisation (orders 2-24)"), "{text}");
+    let diagram = &v["stabilisation"];
+    assert_eq!(diagram["chosen_order"], 10);
+    let rows = diagram["rows"].as_array().unwrap();
+    let orders: Vec<u64> = rows.iter().map(|r| r["order"].as_u64().unwrap()).collect();
+    assert_eq!(orders, (1..=12).map(|k| 2 * k).collect::<Vec<_>>());
+    // Above the order that resolves them, every mode is a stable column.
+    for row in rows.iter().filter(|r| r["order"].as_u64().unwrap() >= 14) {
+        for f in F_D {
+            let nearest = row["poles"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|p| p["status"] == "stable")
+                .map(|p| (p["frequency_hz"].as_f64().unwrap() - f).abs() / f)
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 0.005, "order {}: {f} Hz, {nearest}", row["order"]);
+        }
+    }
+}
+
+#[test]
+fn bad_plot_settings_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    simulate_five_dof(dir.path(), 1, &[]);
+    let data = dir.path().join("test-001.csv");
+    let failed = identify(&data, &["--max-order", "1"]);
+    assert_eq!(failed.status.code(), Some(1));
+    let message = stderr(&failed);
+    assert!(
+        message.contains("--max-order") && message.contains("highest order"),
+        "{message}"
+    );
+    let failed = identify(&data, &["--plots", "-"]);
+    assert_eq!(failed.status.code(), Some(1));
+    assert!(stderr(&failed).contains("--plots takes a directory"));
 }

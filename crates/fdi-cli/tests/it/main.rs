@@ -4,6 +4,7 @@
 mod classify;
 mod cli;
 mod common;
+mod determinism;
 mod diagnose;
 mod diagnose_errors;
 mod formats;

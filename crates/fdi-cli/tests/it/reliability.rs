@@ -53,7 +53,7 @@ fn a_failed_run_leaves_the_previous_outputs_as_they_were() {
         None,
     ));
     let before = snapshot(&out);
-    assert_eq!(before.len(), 5, "JSON, HTML and three plots");
+    assert_eq!(before.len(), 6, "JSON, HTML and four plots");
     // A broken current file: the error comes before anything is written.
     let broken = dir.path().join("broken");
     simulate_five_dof(&broken, 3, &[]);

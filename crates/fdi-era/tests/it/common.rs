@@ -87,4 +87,4 @@ pub fn damped_frequencies(model: &Model) -> Vec<f64> {
     model.modal().unwrap().damped_frequencies_hz
 }
 
-pub const F_D_TABLE: [f64; 5] = [2.52947, 4.15850, 6.04170, 8.14713, 9.59481];
+pub const F_D_TABLE: [f64; 5] = include!("../../../../fixtures/reference/five-dof-damped-hz.json");

@@ -3,9 +3,13 @@
 
 mod common;
 mod conditioning;
+mod emac_known;
 mod errors;
 mod exact;
 mod impulse;
+mod matching_close;
 mod okid;
 mod order;
+mod order_rule;
 mod shapes;
+mod stabilisation;

@@ -149,8 +149,11 @@ fn five_percent_noise_keeps_frequencies_and_damping_close() {
         for (i, mode) in modes.iter().enumerate() {
             let f = exact.damped_frequencies_hz[i];
             let rel = (mode.frequency_hz - f).abs() / f;
+            // Measured over the 25 modes: frequency within 1.6e-4, damping within 8.6e-4
+            // (6.9 % of the lightest damping). The limits are 12x and 6x that: these are the
+            // scatter of estimates from noisy records, not a rounding error.
             assert!(
-                rel < 0.005,
+                rel < 2e-3,
                 "test {index} mode {}: {} vs {f} Hz",
                 i + 1,
                 mode.frequency_hz

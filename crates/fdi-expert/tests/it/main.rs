@@ -5,4 +5,5 @@ mod boundaries;
 mod common;
 mod edges;
 mod improved;
+mod naming;
 mod tables;

@@ -22,7 +22,7 @@ fn coefficients(row: &csv::StringRecord, first: usize) -> Coefficients {
         n_cc: v(3),
         c_disrow_peak: v(4),
         f_chg: v(5),
-        // The paper's sensor faults are at sensor 1 (Table 2) and sensor 20 (Table 4).
+        // The tables give no peak row; naming.rs checks the sensor named at every row.
         c_disrow_peak_row: None,
         n_cc_healthy: None,
         f_chg_median: None,
@@ -46,10 +46,9 @@ fn every_row_of_table2_is_classified_as_the_paper_says() {
     for row in &rows {
         // system,case,six coefficients,paper_diagnosis; the healthy row is the multi-input one.
         let inputs = if &row[0] == "single" { 1 } else { 3 };
-        let mut c = coefficients(row, 2);
-        c.c_disrow_peak_row = Some(0);
+        let c = coefficients(row, 2);
         let label = format!("{} {}", &row[0], &row[1]);
-        both_rules_agree(&c, inputs, class(&row[8]), Some(0), &label);
+        both_rules_agree(&c, inputs, class(&row[8]), &label);
     }
 }
 
@@ -58,31 +57,16 @@ fn every_row_of_table4_is_classified_as_the_paper_says() {
     for row in &table("table4.csv") {
         // The steel frame has one impulse input, the truss two shakers.
         let inputs = if &row[0] == "actuator_damaged" { 2 } else { 1 };
-        let mut c = coefficients(row, 1);
-        c.c_disrow_peak_row = Some(19);
-        // Sensor 20 (1-based) when a sensor is diagnosed.
-        both_rules_agree(&c, inputs, class(&row[7]), Some(19), &row[0]);
+        both_rules_agree(&coefficients(row, 1), inputs, class(&row[7]), &row[0]);
     }
 }
 
-/// Both rule sets give `expected`, and name `sensor` exactly when they diagnose a sensor.
-fn both_rules_agree(
-    c: &Coefficients,
-    inputs: usize,
-    expected: Class,
-    sensor: Option<usize>,
-    label: &str,
-) {
+/// Both rule sets give `expected` (which sensor and actuator they name is `naming.rs`'s).
+fn both_rules_agree(c: &Coefficients, inputs: usize, expected: Class, label: &str) {
     for rules in [Rules::Paper, Rules::Improved] {
         let d = rules
             .diagnose(c, &Evidence::inputs(inputs), &Thresholds::default())
             .unwrap();
         assert_eq!(d.class, expected, "{rules} {label}: {:?}", d.trace);
-        let named = if d.class == Class::Sensor {
-            sensor
-        } else {
-            None
-        };
-        assert_eq!(d.sensor, named, "{rules} {label}");
     }
 }

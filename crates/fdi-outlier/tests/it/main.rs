@@ -4,3 +4,4 @@
 mod coefficients;
 mod modes;
 mod properties;
+mod shrinkage;

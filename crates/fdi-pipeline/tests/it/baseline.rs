@@ -247,3 +247,51 @@ fn impossible_values_in_a_stored_baseline_are_refused_and_the_edges_kept() {
         assert!(edited.check().is_ok(), "{case}: {:?}", edited.check().err());
     }
 }
+
+#[test]
+fn the_baseline_keeps_the_stabilisation_diagram_of_its_reference() {
+    use fdi_pipeline::{BaselinePart, PipelineError};
+    let (pipeline, healthy) = default_pipeline(1000);
+    let base = baseline_of(&pipeline, &healthy, 8);
+    let diagram = base.stabilisation.as_ref().unwrap();
+    assert_eq!(diagram.chosen_order, base.order);
+    // At the chosen order, each reference mode is a pole of the diagram at its frequency.
+    let row = diagram.row(base.order).unwrap();
+    for f in &base.reference_frequencies_hz {
+        let nearest = row
+            .poles
+            .iter()
+            .map(|p| (p.frequency_hz - f).abs() / f)
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-9, "{f} Hz: {nearest:e}");
+    }
+    // The report carries it for the figures.
+    let current = SimulatedSource::new(&healthy, 8, 4);
+    let report = pipeline.diagnose(&base, &current, &Silent).unwrap();
+    assert_eq!(report.stabilisation.as_ref(), Some(diagram));
+    // A file without one (written before it was kept) still reads; a contradicting one not.
+    let mut old = base.clone();
+    old.stabilisation = None;
+    old.check().unwrap();
+    type Edit = fn(&mut fdi_pipeline::StabilisationDiagram);
+    let edits: [(&str, Edit); 3] = [
+        ("another order marked", |d| d.chosen_order += 2),
+        ("orders out of order", |d| d.rows.swap(0, 1)),
+        ("a pole at 0 Hz", |d| d.rows[0].poles[0].frequency_hz = 0.0),
+    ];
+    for (case, edit) in edits {
+        let mut edited = base.clone();
+        edit(edited.stabilisation.as_mut().unwrap());
+        let err = edited.check().unwrap_err();
+        assert!(
+            matches!(
+                err,
+                PipelineError::InconsistentBaseline {
+                    part: BaselinePart::Stabilisation,
+                    ..
+                }
+            ),
+            "{case}: {err}"
+        );
+    }
+}

@@ -337,7 +337,10 @@ fn mutated_current_data_give_an_error_or_a_finite_diagnosis() {
                             prop_assert!(v.is_finite(), "{edits:?}");
                         }
                         prop_assert_eq!(report.first_non_finite(), None);
-                        prop_assert!(serde_json::to_string(&report).is_ok());
+                        // Every number survives the JSON round trip (a NaN would come back null).
+                        let text = serde_json::to_string(&report).unwrap();
+                        let back: fdi_pipeline::Report = serde_json::from_str(&text).unwrap();
+                        prop_assert_eq!(serde_json::to_string(&back).unwrap(), text);
                     }
                     Err(e) => {
                         outcomes[1].fetch_add(1, Ordering::Relaxed);

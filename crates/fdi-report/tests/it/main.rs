@@ -58,7 +58,7 @@ fn zeros_and_empty_sets_do_not_break_the_log_axes() {
         fdi_report::discordance_figure("zeros", &healthy, &discordances(0.0, 5), Some([10.0; 3]))
             .unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-    let svg = fdi_report::hankel_figure(&[3.0, 2.0, 1e-3, 1e-12, 0.0], 2).unwrap();
+    let svg = fdi_report::hankel_figure(&[3.0, 2.0, 1e-3, 1e-12, 0.0], 2, "reference").unwrap();
     assert!(svg.contains("order 2"));
     let svg =
         fdi_report::frequency_figure(&[vec![Some(2.5), None]], &[vec![None, Some(2.6)]]).unwrap();
@@ -95,7 +95,7 @@ fn figure_text_is_at_least_12_px_and_the_divider_is_labelled() {
     let figures = [
         fdi_report::discordance_figure("case", &healthy, &discordances(3.0, 5), Some([10.0; 3]))
             .unwrap(),
-        fdi_report::hankel_figure(&[3.0, 2.0, 1e-3, 1e-6], 2).unwrap(),
+        fdi_report::hankel_figure(&[3.0, 2.0, 1e-3, 1e-6], 2, "reference").unwrap(),
         fdi_report::frequency_figure(&[vec![Some(2.5), Some(2.51)]], &[vec![Some(2.6)]]).unwrap(),
     ];
     for svg in &figures {

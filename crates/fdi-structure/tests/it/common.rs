@@ -17,11 +17,17 @@ pub fn five_dof() -> Model {
     Model::from_file(fixture("models/five-dof.toml")).unwrap()
 }
 
-/// Reference values of `shared/reference/README.md` (computed independently from Eq. 4).
-pub const F_N_HEALTHY: [f64; 5] = [2.53061, 4.15980, 6.04290, 8.14805, 9.59529];
-pub const F_D_HEALTHY: [f64; 5] = [2.52947, 4.15850, 6.04170, 8.14713, 9.59481];
-pub const F_N_DAMAGED: [f64; 5] = [2.77350, 4.14970, 5.98753, 6.44132, 11.81740];
-pub const F_D_DAMAGED: [f64; 5] = [2.77225, 4.14840, 5.98633, 6.44059, 11.81681];
+/// Natural and damped frequencies (Hz) of the 5-DOF model, healthy and with m4 and k2 halved:
+/// `fixtures/reference/five-dof-*.json`, derived with numpy/scipy from the model file by
+/// `fixtures/reference/five_dof_frequencies.py` (see `fixtures/reference/README.md`).
+pub const F_N_HEALTHY: [f64; 5] =
+    include!("../../../../fixtures/reference/five-dof-natural-hz.json");
+pub const F_D_HEALTHY: [f64; 5] =
+    include!("../../../../fixtures/reference/five-dof-damped-hz.json");
+pub const F_N_DAMAGED: [f64; 5] =
+    include!("../../../../fixtures/reference/five-dof-damaged-natural-hz.json");
+pub const F_D_DAMAGED: [f64; 5] =
+    include!("../../../../fixtures/reference/five-dof-damaged-damped-hz.json");
 
 /// The `[structure]` body of two masses (2 and 1 kg) between three springs (10, 20 and 30 N/m).
 pub const TWO_MASS_CHAIN: &str =

@@ -1,0 +1,84 @@
+//! EMAC on cases of known value. For a two-state damped rotation A = rho R(theta), any
+//! kappa R(phi) commutes with A and has its eigenvectors, with eigenvalues kappa e^(+-i phi).
+//! Setting the Hankel blocks EMAC reads to O_last = C A^q kappa R(phi) (and likewise the
+//! controllability block) makes every identified entry kappa e^(+-i phi) times its prediction,
+//! so the coherence is min(kappa, 1/kappa) (1 - |phi| / 45 degrees) by its definition, whatever
+//! C and B are.
+
+use faer::Mat;
+use fdi_era::{EmacBlocks, Realization};
+
+fn rotation(angle: f64, scale: f64) -> Mat<f64> {
+    let (s, c) = angle.sin_cos();
+    Mat::from_fn(2, 2, |i, j| scale * [[c, -s], [s, c]][i][j])
+}
+
+fn power(a: &Mat<f64>, k: usize) -> Mat<f64> {
+    let mut p = Mat::<f64>::identity(2, 2);
+    for _ in 0..k {
+        p = &p * a;
+    }
+    p
+}
+
+/// The realization with its EMAC blocks distorted by (kappa, phi) on the output side and on the
+/// input side.
+fn distorted(out: (f64, f64), inp: (f64, f64)) -> Realization {
+    let a = rotation(0.3, 0.97);
+    let b = Mat::from_fn(2, 2, |i, j| [[1.0, 0.4], [0.3, -0.8]][i][j]);
+    let c = Mat::from_fn(3, 2, |i, j| [[1.0, 0.5], [0.2, -1.0], [0.7, 0.1]][i][j]);
+    let mut r = Realization::new(a.clone(), b.clone(), c.clone(), Mat::zeros(3, 2), 0.01).unwrap();
+    let (alpha, beta, stride) = (4, 3, 2);
+    let obs = &c * power(&a, (alpha - 1) * stride) * rotation(out.1, out.0);
+    let ctrl = rotation(inp.1, inp.0) * power(&a, (beta - 1) * stride) * &b;
+    r.emac_blocks = Some(EmacBlocks {
+        alpha,
+        beta,
+        stride,
+        observability_last: obs,
+        controllability_last: ctrl,
+    });
+    r
+}
+
+#[test]
+fn emac_is_the_amplitude_and_phase_coherence_of_the_hankel_blocks() {
+    let eighth = std::f64::consts::FRAC_PI_8;
+    // (output kappa, phi), (input kappa, phi), expected output, input and product.
+    let cases = [
+        ((1.0, 0.0), (1.0, 0.0), 1.0, 1.0),
+        ((0.5, 0.0), (2.0, 0.0), 0.5, 0.5),
+        ((1.0, eighth), (1.0, -eighth / 2.0), 0.5, 0.75),
+        ((0.8, eighth / 2.0), (1.25, 0.0), 0.8 * 0.75, 0.8),
+        ((1.0, 2.0 * eighth), (1.0, 0.0), 0.0, 1.0),
+        ((1.0, 3.0 * eighth), (0.25, 0.0), 0.0, 0.25),
+    ];
+    for (out, inp, want_out, want_in) in cases {
+        let modes = distorted(out, inp).modes().unwrap();
+        assert_eq!(modes.len(), 1);
+        let m = &modes[0];
+        assert!(m.oscillatory && m.stable);
+        let (eo, ei, e) = (
+            m.emac_output.unwrap(),
+            m.emac_input.unwrap(),
+            m.emac.unwrap(),
+        );
+        // Measured errors are at most 1.7e-16.
+        assert!((eo - want_out).abs() < 1e-14, "{out:?}: output {eo}");
+        assert!((ei - want_in).abs() < 1e-14, "{inp:?}: input {ei}");
+        assert!((e - want_out * want_in).abs() < 1e-14, "{e}");
+        // The consistency test reads the product.
+        let limit = want_out * want_in;
+        assert!(m.is_consistent(limit - 1e-9, 0.0));
+        assert!(!m.is_consistent(limit + 1e-9, 0.0));
+    }
+}
+
+#[test]
+fn without_hankel_blocks_there_is_no_emac() {
+    let mut r = distorted((0.5, 0.0), (1.0, 0.0));
+    r.emac_blocks = None;
+    let m = &r.modes().unwrap()[0];
+    assert_eq!((m.emac_output, m.emac_input, m.emac), (None, None, None));
+    assert!(m.is_consistent(1.0, 0.0));
+}
