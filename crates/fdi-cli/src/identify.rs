@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use fdi_pipeline::{MarkovMethod, Pipeline, PipelineConfig, StabilisationParams};
+use fdi_pipeline::{Pipeline, PipelineConfig, StabilisationParams};
 
 use crate::data::read_record;
 use crate::output::{Inputs, any_std, check_parent, ensure_dir, is_std, report, write_all_atomic};
@@ -57,17 +57,11 @@ pub fn run(args: IdentifyArgs) -> Result<ExitCode> {
     } else {
         path.display().to_string()
     };
-    let mut config = PipelineConfig::default();
-    config.identification.order = args.order;
-    config.identification.observer_order = args.observer_order;
-    if let Some(text) = &args.hankel {
-        let (alpha, beta) = parse_pair(text).context("--hankel")?;
-        config.identification.alpha = Some(alpha);
-        config.identification.beta = Some(beta);
-    }
-    if data.is_impulse() {
-        config.identification.markov = MarkovMethod::Impulse;
-    }
+    let hankel = match &args.hankel {
+        Some(text) => Some(parse_pair(text).context("--hankel")?),
+        None => None,
+    };
+    let config = PipelineConfig::for_record(&data, args.order, args.observer_order, hankel);
     let stabilisation = StabilisationParams {
         max_order: args.max_order,
         ..StabilisationParams::default()
