@@ -2,7 +2,7 @@
 //! by that crate's own tests, within a time budget per crate (docs/testing.md).
 
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command};
+use std::process::{Child, Command, ExitStatus};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use anyhow::{Context, Result, bail};
@@ -130,11 +130,20 @@ pub fn run(options: &Options) -> Result<()> {
             continue;
         }
         eprintln!("{}: {}", planned.name, describe(shard, options.budget));
+        // cargo-mutants creates its output directory but not the parents.
+        std::fs::create_dir_all(&out)
+            .with_context(|| format!("cannot create {}", out.display()))?;
         let child = command
             .current_dir(&root)
             .spawn()
             .context("cannot start cargo mutants")?;
-        let finished = wait_within(child, Duration::from_secs(60 * options.budget))?;
+        let finished = match wait_within(child, Duration::from_secs(60 * options.budget))? {
+            // 0: every mutant caught; 2: some missed; 3: some timed out. Anything else is a
+            // failed run (a baseline that does not build or pass, a bad argument).
+            Some(status) if matches!(status.code(), Some(0 | 2 | 3)) => true,
+            Some(status) => bail!("cargo mutants failed on {} ({status})", planned.name),
+            None => false,
+        };
         rows.push((planned.name, shard, finished, counts(&out)?));
     }
     if !options.list {
@@ -180,17 +189,17 @@ fn describe(shard: Option<(usize, usize)>, budget: u64) -> String {
     format!("{part}, at most {budget} min")
 }
 
-/// Waits for `child`, killing it at `limit`; true if it finished on its own.
-fn wait_within(mut child: Child, limit: Duration) -> Result<bool> {
+/// Waits for `child`, killing it at `limit`; its exit status if it finished on its own.
+fn wait_within(mut child: Child, limit: Duration) -> Result<Option<ExitStatus>> {
     let start = Instant::now();
     loop {
-        if child.try_wait()?.is_some() {
-            return Ok(true);
+        if let Some(status) = child.try_wait()? {
+            return Ok(Some(status));
         }
         if start.elapsed() >= limit {
             child.kill()?;
             child.wait()?;
-            return Ok(false);
+            return Ok(None);
         }
         std::thread::sleep(Duration::from_secs(2));
     }
