@@ -44,8 +44,8 @@ pub(crate) fn actuator_detail(
                 .copied()
                 .enumerate()
                 .filter(|(_, g)| g.is_finite())
-                .max_by(|a, b| dev(a.1).total_cmp(&dev(b.1)))?;
-            if dev(g) < 2f64.ln() / 4.0 {
+                .max_by(|a, b| factor_off(a.1).total_cmp(&factor_off(b.1)))?;
+            if factor_off(g) < QUARTER_OCTAVE {
                 return None;
             }
             (j, g)
@@ -76,10 +76,23 @@ fn gain_text(g: f64) -> String {
     }
 }
 
-fn dev(g: f64) -> f64 {
+/// The factor 2^(1/4) a gain must be off 1 before the actuator is named from it.
+const QUARTER_OCTAVE: f64 = 1.189_207_115_002_721;
+
+/// How far a gain is off 1 as a factor: max(g, 1/g), infinite for a gain that is not positive.
+/// A factor rather than |ln g| so that the limit is a value a gain can take exactly.
+fn factor_off(g: f64) -> f64 {
     if g <= 0.0 {
         f64::INFINITY
     } else {
-        g.ln().abs()
+        g.max(1.0 / g)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_quarter_octave_is_the_fourth_root_of_two() {
+        assert_eq!(super::QUARTER_OCTAVE, 2f64.powf(0.25));
     }
 }

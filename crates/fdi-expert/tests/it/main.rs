@@ -6,4 +6,5 @@ mod common;
 mod edges;
 mod improved;
 mod naming;
+mod surface;
 mod tables;
