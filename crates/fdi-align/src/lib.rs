@@ -54,13 +54,15 @@
 //! ```
 
 mod error;
+mod solve;
 
-use faer::linalg::solvers::DenseSolveCore;
 use faer::{Mat, MatRef, c64};
 use fdi_era::{ModeMatching, Realization};
 use serde::{Deserialize, Serialize};
 
 pub use error::{AlignError, Result};
+pub use solve::condition;
+use solve::{invert, pinv, right_divide};
 
 /// How T is found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -256,7 +258,8 @@ impl Aligner {
         let refs = &self.reference_modes;
         let count =
             |ms: &[fdi_era::Mode], osc: bool| ms.iter().filter(|m| m.oscillatory == osc).count();
-        if count(refs, true) != count(modes, true) || count(refs, false) != count(modes, false) {
+        // Both have the same order (checked by `align`), so equal pairs mean equal real modes.
+        if count(refs, true) != count(modes, true) {
             return Err(AlignError::ModeCounts {
                 reference_oscillatory: count(refs, true),
                 reference_real: count(refs, false),
@@ -332,90 +335,65 @@ fn conditioned_pinv(m: MatRef<'_, f64>) -> Result<Mat<f64>> {
     Ok(p)
 }
 
-/// X = Y Q^+ for a wide Q of full row rank: the least-squares solution of X Q = Y, from the
-/// Householder QR factorisation of Q' (a few times cheaper than an SVD). When Q is numerically
-/// rank deficient (its R factor's diagonal spans more than 1e12) it falls back to the SVD
-/// pseudo-inverse, which the least-squares solution is not defined without.
-fn right_divide(y: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<Mat<f64>> {
-    let (n, cols) = (q.nrows(), q.ncols());
-    if cols >= n {
-        let qr = q.transpose().qr();
-        let r = qr.R();
-        let diag: Vec<f64> = (0..n).map(|i| r[(i, i)].abs()).collect();
-        let (big, small) = diag
+/// A mode's input participation |w B| below this fraction of |w| |B|_F is rounding, not
+/// excitation (a mode no input drives contributes nothing a test can measure), and likewise its
+/// output shape |C psi| against |C|_F |psi|.
+const NEGLIGIBLE_PARTICIPATION: f64 = 1e-10;
+
+/// The scale kappa of a mode with left eigenvector `w` and right eigenvector `psi`, chosen so
+/// that the mode's input participation w B / kappa has unit norm and a real, positive largest
+/// entry (a real mode: real kappa, of that entry's sign). A mode no input drives is scaled by
+/// its output shape instead: C psi kappa gets unit norm and a real, positive largest entry. Both
+/// are unchanged when w and psi are rescaled (w / alpha, psi alpha), so the aligned realization
+/// does not depend on the coordinates it came in. A mode neither driven nor seen has no scale a
+/// similarity could match.
+fn modal_scale(
+    realization: &Realization,
+    w: &[c64],
+    psi: &[c64],
+    oscillatory: bool,
+) -> Result<c64> {
+    let n = w.len();
+    let input: Vec<c64> = (0..realization.n_inputs())
+        .map(|col| (0..n).map(|j| w[j] * realization.b[(j, col)]).sum())
+        .collect();
+    let output: Vec<c64> = (0..realization.n_outputs())
+        .map(|i| (0..n).map(|j| realization.c[(i, j)] * psi[j]).sum())
+        .collect();
+    let driven = norm(&input) > NEGLIGIBLE_PARTICIPATION * norm(w) * realization.b.norm_l2();
+    let seen = norm(&output) > NEGLIGIBLE_PARTICIPATION * norm(psi) * realization.c.norm_l2();
+    // The phase of the largest entry (a sign for a real mode) times the norm: dividing by it
+    // normalises the vector.
+    let normaliser = |v: &[c64]| {
+        let big = v
             .iter()
-            .fold((0.0f64, f64::INFINITY), |(b, s), d| (b.max(*d), s.min(*d)));
-        if small > 0.0 && big / small < 1e12 {
-            let x = faer::linalg::solvers::SolveLstsq::solve_lstsq(&qr, y.transpose());
-            if x.is_all_finite() {
-                return Ok(x.transpose().to_owned());
-            }
+            .copied()
+            .max_by(|x, y| x.norm_sqr().total_cmp(&y.norm_sqr()))
+            .unwrap_or(c64::new(1.0, 0.0));
+        if oscillatory {
+            big / big.norm() * norm(v)
+        } else {
+            c64::new(big.re.signum() * norm(v), 0.0)
         }
-    }
-    let (q_pinv, _) = pinv(q)?;
-    Ok(y * &q_pinv)
-}
-
-/// Moore-Penrose pseudo-inverse from faer's thin SVD, and the condition number (largest over
-/// smallest singular value).
-fn pinv(m: MatRef<'_, f64>) -> Result<(Mat<f64>, f64)> {
-    let svd = m
-        .thin_svd()
-        .map_err(|_| AlignError::Decomposition("the SVD for a pseudo-inverse"))?;
-    let s: Vec<f64> = svd.S().column_vector().iter().copied().collect();
-    let largest = s.first().copied().unwrap_or(0.0);
-    let tol = largest * m.nrows().max(m.ncols()) as f64 * f64::EPSILON;
-    let k = s.len();
-    let u = svd.U();
-    let v = svd.V();
-    let scaled = Mat::from_fn(v.nrows(), k, |i, j| {
-        if s[j] > tol { v[(i, j)] / s[j] } else { 0.0 }
-    });
-    let p = &scaled * u.transpose();
-    let smallest = s.last().copied().unwrap_or(0.0);
-    let cond = if smallest > 0.0 {
-        largest / smallest
-    } else {
-        f64::INFINITY
     };
-    if !p.is_all_finite() {
-        return Err(AlignError::Singular { condition: cond });
-    }
-    Ok((p, cond))
-}
-
-/// The 2-norm condition number of a square matrix.
-pub fn condition(t: MatRef<'_, f64>) -> Result<f64> {
-    let s = t
-        .singular_values()
-        .map_err(|_| AlignError::Decomposition("the SVD of T"))?;
-    let (largest, smallest) = (
-        s.first().copied().unwrap_or(0.0),
-        s.last().copied().unwrap_or(0.0),
-    );
-    Ok(if smallest > 0.0 && largest.is_finite() {
-        largest / smallest
-    } else {
-        f64::INFINITY
-    })
-}
-
-fn invert(t: MatRef<'_, f64>) -> Result<Mat<f64>> {
-    let inv = t.partial_piv_lu().inverse();
-    if inv.is_all_finite() {
-        Ok(inv)
-    } else {
-        Err(AlignError::Singular {
+    match (driven, seen) {
+        (true, _) => Ok(normaliser(&input)),
+        (false, true) => Ok(normaliser(&output).inv()),
+        (false, false) => Err(AlignError::Singular {
             condition: f64::INFINITY,
-        })
+        }),
     }
+}
+
+/// The Euclidean norm of a complex vector.
+fn norm(v: &[c64]) -> f64 {
+    v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt()
 }
 
 /// T and T^-1 of the real modal form with the modes in `order` (indices into
 /// `decomposition.modes`): a pair contributes rows Re(w), Im(w) of T (w its scaled left
 /// eigenvector) and columns 2 Re(psi), -2 Im(psi) of T^-1; a real mode one row and one column.
-/// Each mode is scaled so that its input participation w B has unit norm and a real, positive
-/// largest entry (by C psi when it has no input participation).
+/// Each mode is scaled by [`modal_scale`].
 fn modal_transform(
     realization: &Realization,
     decomposition: &fdi_era::ModalDecomposition,
@@ -436,35 +414,7 @@ fn modal_transform(
         let mode = &decomposition.modes[k];
         let w: Vec<c64> = (0..n).map(|j| decomposition.left[(k, j)]).collect();
         let psi: Vec<c64> = (0..n).map(|i| decomposition.right[(i, k)]).collect();
-        let mut b: Vec<c64> = (0..realization.n_inputs())
-            .map(|col| (0..n).map(|j| w[j] * realization.b[(j, col)]).sum())
-            .collect();
-        if b.iter().map(|z| z.norm_sqr()).sum::<f64>() < 1e-300 {
-            b = (0..realization.n_outputs())
-                .map(|i| {
-                    (0..n)
-                        .map(|j| realization.c[(i, j)] * psi[j])
-                        .sum::<c64>()
-                        .conj()
-                })
-                .collect();
-        }
-        let norm = b.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        let big = b
-            .iter()
-            .copied()
-            .max_by(|x, y| x.norm_sqr().total_cmp(&y.norm_sqr()))
-            .unwrap_or(c64::new(1.0, 0.0));
-        let phase = if big.norm() > 0.0 {
-            big / big.norm()
-        } else {
-            c64::new(1.0, 0.0)
-        };
-        let kappa = if mode.oscillatory {
-            phase * norm.max(1e-300)
-        } else {
-            c64::new(phase.re.signum() * norm.max(1e-300), 0.0)
-        };
+        let kappa = modal_scale(realization, &w, &psi, mode.oscillatory)?;
         for j in 0..n {
             let wk = w[j] / kappa;
             let pk = psi[j] * kappa;

@@ -4,3 +4,4 @@
 mod ill_conditioned;
 mod output_norm;
 mod properties;
+mod surface;

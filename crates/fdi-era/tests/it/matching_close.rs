@@ -85,7 +85,8 @@ fn partial_similarity_of_shapes_is_weighed_against_frequency() {
     let m = ModeMatching::default();
     let r = clean(10.0, &[1.0, 0.0]);
     let c = clean(10.0, &[1.0, 1.0]);
-    assert!((m.cost(&r, &c) - 0.5).abs() < 1e-12);
+    // Measured exact; allowed 1e-14 (about 50 eps).
+    assert!((m.cost(&r, &c) - 0.5).abs() < 1e-14);
     // A mode 1 % off in frequency with the reference's shape (cost 0.0995) beats one on the
     // frequency with MAC 0.5 (cost 0.5).
     let reference = [r];
@@ -102,7 +103,8 @@ fn a_missing_mode_is_not_paired_with_a_distant_spurious_one() {
     let spurious = [1.0, 1.0, 2.0f64.sqrt()];
     let current = [clean(14.0, &spurious), clean(10.21, &S2), clean(5.01, &S3)];
     let c = m.cost(&reference[1], &current[0]);
-    assert!((c - 3.864_722_366_212_129).abs() < 1e-12, "{c}");
+    // Measured 4.4e-16 off the hand value; allowed 2e-14.
+    assert!((c - 3.864_722_366_212_129).abs() < 2e-14, "{c}");
     assert_eq!(m.pair(&reference, &current), vec![Some(2), None, Some(1)]);
     // With the limit raised above that cost the pair is made.
     let loose = ModeMatching {

@@ -113,5 +113,6 @@ fn the_intensity_does_not_depend_on_the_units() {
         .map(|r| vec![1e3 * r[0] - 7.0, r[1], 1e-4 * r[2]])
         .collect();
     let (a, b) = (fit(&rows(&A)).shrinkage, fit(&scaled).shrinkage);
-    assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+    // Measured 5.6e-17 apart; allowed 5e-15.
+    assert!((a - b).abs() < 5e-15, "{a} vs {b}");
 }
