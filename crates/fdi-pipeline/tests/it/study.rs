@@ -47,15 +47,58 @@ fn every_scenario_is_classified_as_in_the_paper() {
             );
         }
     }
+    // The study scores healthy realizations in-sample (the paper's statistics), so its healthy
+    // coefficients sit near the Gaussian in-sample bias (N + 1) / (N - p - 2) of a slot with p
+    // variables: 1.464 for the A and C rows and B columns (p = n = 10), 1.108 for a frequency
+    // (p = 1). Over 40 seeds at N = 40 they measured b 1.52 +- 0.13, c 1.51 +- 0.14, f 1.13 +-
+    // 0.18, and a 1.77 +- 0.21: the A rows are heavy-tailed (Mardia kurtosis 124-163 against 117
+    // for Gaussian rows), which random splits of the pooled realizations put at +0.22 above the
+    // model. The bands are 3 standard deviations of the seed-to-seed spread.
     let healthy = &result.cases[0].report.comparison.coefficients;
-    // In-sample bias at N = 40, p = 10: about (N + 1) / (N - p - 2) = 1.46.
-    for v in [
-        healthy.a_dis_chg,
-        healthy.b_dis_chg,
-        healthy.c_dis_chg,
-        healthy.f_chg,
+    let (a_model, f_model) = (in_sample_bias(40, 10), in_sample_bias(40, 1));
+    for (name, v, centre, band) in [
+        ("a_dis_chg", healthy.a_dis_chg, a_model + 0.22, 0.65),
+        ("b_dis_chg", healthy.b_dis_chg, a_model, 0.45),
+        ("c_dis_chg", healthy.c_dis_chg, a_model, 0.45),
+        ("f_chg", healthy.f_chg, f_model, 0.55),
     ] {
-        assert!((v - 1.0).abs() < 1.0, "healthy coefficient {v}");
+        assert!(
+            (v - centre).abs() < band,
+            "healthy {name} {v}, expected {centre:.3} +- {band}"
+        );
+    }
+}
+
+/// The mean in-sample discordance of a new Gaussian observation over that of the healthy ones,
+/// for a slot of `p` variables estimated from `n` realizations.
+fn in_sample_bias(n: usize, p: usize) -> f64 {
+    (n as f64 + 1.0) / (n as f64 - p as f64 - 2.0)
+}
+
+/// With the healthy realizations scored leave-one-out (the robust statistics) healthy and
+/// current realizations are on the same footing, and the healthy coefficients sit at 1: over
+/// 40 seeds at N = 40, a 1.02 +- 0.09, b 1.01-1.06 +- 0.08, c 1.02-1.07 +- 0.07, f 1.01 +- 0.16
+/// (all 40 within the bands below, which are 3.5-4 standard deviations).
+#[test]
+fn healthy_coefficients_are_near_one_with_the_robust_statistics() {
+    let mut config = config(40);
+    config.pipeline.statistics = fdi_outlier::StatsParams::robust();
+    config
+        .cases
+        .retain(|c| c.system == "multi" && c.name == "healthy");
+    for seed in [7, 11] {
+        let result = study::run(&config, seed, &Silent).unwrap();
+        let report = &result.cases[0].report;
+        assert_eq!(report.diagnosis.class, Class::Healthy, "seed {seed}");
+        let c = &report.comparison.coefficients;
+        for (name, v, band) in [
+            ("a_dis_chg", c.a_dis_chg, 0.3),
+            ("b_dis_chg", c.b_dis_chg, 0.3),
+            ("c_dis_chg", c.c_dis_chg, 0.3),
+            ("f_chg", c.f_chg, 0.5),
+        ] {
+            assert!((v - 1.0).abs() < band, "seed {seed}: healthy {name} {v}");
+        }
     }
 }
 
