@@ -1,7 +1,9 @@
-//! The warning about ill-conditioned current alignments: it counts the alignments above
-//! `CONDITION_WARNING` (1e8, strictly) and quotes the worst.
+//! The warning about ill-conditioned current alignments (it counts the alignments above
+//! `CONDITION_WARNING`, 1e8 strictly, and quotes the worst), and the evidence handed to the
+//! expert system (every channel in its place, the extremes capped).
 
-use super::ill_conditioned_warning;
+use super::{capped_evidence, ill_conditioned_warning};
+use crate::gains::GainComparison;
 
 #[test]
 fn ill_conditioned_alignments_are_counted_and_the_worst_quoted() {
@@ -23,4 +25,27 @@ fn ill_conditioned_alignments_are_counted_and_the_worst_quoted() {
 fn well_conditioned_alignments_do_not_warn() {
     assert_eq!(ill_conditioned_warning(&[]), None);
     assert_eq!(ill_conditioned_warning(&[1.0, 55.0, 1.0e8]), None);
+}
+
+#[test]
+fn the_evidence_keeps_every_channel_in_its_place_and_caps_the_extremes() {
+    let cap = fdi_outlier::DISCORDANCE_CAP;
+    let gains = GainComparison {
+        output_gains: vec![1.0, 0.02, 1.1],
+        input_gains: vec![0.9, 2.0, f64::INFINITY],
+        output_deviations: vec![-0.5, -1e120, 0.3],
+        input_deviations: vec![0.2, 40.0, 1e200],
+        misfit: 0.4,
+        misfit_noise: 0.01,
+        misfit_chg: 1e300,
+    };
+    let e = capped_evidence(3, &gains, vec![0.1, -2.0, 7.0], vec!["note".into()]);
+    assert_eq!(e.inputs, 3);
+    assert_eq!(e.output_gains, [1.0, 0.02, 1.1]);
+    assert_eq!(e.input_gains, [0.9, 2.0, cap]);
+    assert_eq!(e.output_deviations, [-0.5, -cap, 0.3]);
+    assert_eq!(e.input_deviations, [0.2, 40.0, cap]);
+    assert_eq!(e.output_offsets, [0.1, -2.0, 7.0]);
+    assert_eq!(e.misfit_chg, Some(cap));
+    assert_eq!(e.notes, ["note"]);
 }

@@ -3,6 +3,7 @@ use std::path::PathBuf;
 use fdi_expert::Class;
 use fdi_pipeline::Silent;
 use fdi_pipeline::study::{self, StudyConfig};
+use fdi_structure::Fault;
 
 pub fn config(realizations: usize) -> StudyConfig {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/table2.toml");
@@ -22,9 +23,48 @@ fn expected(case: &str) -> Class {
     }
 }
 
+/// The actuator (0-based) the case's fault is on, and its gain (`None`: dead).
+fn faulty_actuator(config: &StudyConfig, system: &str, name: &str) -> Option<(usize, Option<f64>)> {
+    let case = config
+        .cases
+        .iter()
+        .find(|c| c.system == system && c.name == name)?;
+    case.faults.iter().find_map(|f| match f {
+        Fault::ActuatorGain { actuator, gain, .. } => Some((*actuator, Some(*gain))),
+        Fault::ActuatorDead { actuator, .. } => Some((*actuator, None)),
+        _ => None,
+    })
+}
+
+/// Checks the actuator named and what the detail says of it against the fault: "dead" for a
+/// dead one, its gain within 10 % for a damaged one (both Table 2 gains of 2 read "2.00", to
+/// the detail's two decimals). The gains rotated among the inputs make the dead actuator read
+/// "damaged (gain 1.00)", which the name alone would not show.
+fn check_actuator(config: &StudyConfig, case: &study::CaseResult) {
+    let d = &case.report.diagnosis;
+    let label = format!("{} {}: {:?}", case.system, case.case, d.detail);
+    let Some((actuator, gain)) = faulty_actuator(config, &case.system, &case.case) else {
+        panic!("{label}: no actuator fault in the case");
+    };
+    assert_eq!(d.actuator, Some(actuator), "{label}");
+    let detail = d.detail.as_deref().unwrap_or_default();
+    match gain {
+        None => assert!(detail.contains(" dead "), "{label}"),
+        Some(g) => {
+            let reported: f64 = detail
+                .split("(gain ")
+                .nth(1)
+                .and_then(|t| t.trim_end_matches(')').parse().ok())
+                .unwrap_or(f64::NAN);
+            assert!((reported / g - 1.0).abs() < 0.1, "{label}: gain {g}");
+        }
+    }
+}
+
 #[test]
 fn every_scenario_is_classified_as_in_the_paper() {
-    let result = study::run(&config(40), 7, &Silent).unwrap();
+    let config = config(40);
+    let result = study::run(&config, 7, &Silent).unwrap();
     assert_eq!(result.cases.len(), 11);
     assert_eq!(result.realizations, 40 * 13);
     for case in &result.cases {
@@ -45,6 +85,9 @@ fn every_scenario_is_classified_as_in_the_paper() {
                 case.system,
                 case.case
             );
+        }
+        if d.class == Class::Actuator {
+            check_actuator(&config, case);
         }
     }
     // The study scores healthy realizations in-sample (the paper's statistics), so its healthy
