@@ -108,7 +108,7 @@ fn every_failure_type_on_an_eight_dof_accelerometer_model() {
 }
 
 #[test]
-fn outputs_exit_codes_and_determinism() {
+fn outputs_and_exit_codes() {
     let dir = tempfile::tempdir().unwrap();
     let (healthy, faulty) = (dir.path().join("h"), dir.path().join("f"));
     simulate_records(FIVE_DOF, &healthy, 12, 1, "40", &[]);
@@ -192,12 +192,7 @@ fn outputs_exit_codes_and_determinism() {
             "{name}"
         );
     }
-    // Same JSON with two threads.
-    assert!(args(Some(2), false).status.success());
-    assert!(
-        fs::read_to_string(&json).unwrap() == one,
-        "the JSON differs between 1 and 2 threads"
-    );
+    // Every output file under 1 and 2 threads: tests/it/determinism.rs.
     // --fail-on-fault: 3 for a fault, 0 for healthy data.
     assert_eq!(args(None, true).status.code(), Some(3));
     let h = arg(&healthy);
