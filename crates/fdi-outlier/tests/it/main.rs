@@ -4,4 +4,5 @@
 mod coefficients;
 mod modes;
 mod properties;
+mod settings;
 mod shrinkage;
