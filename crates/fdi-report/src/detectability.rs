@@ -5,6 +5,7 @@ use fdi_pipeline::detectability::{Curve, Family, PointResult, StructureResult};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
+use crate::plots::draw_legend;
 use crate::{ReportError, Result};
 
 /// Type sizes (px) of titles, axis labels and legends: readable at a glance.
@@ -102,14 +103,7 @@ pub fn pod_figure(structure: &str, curves: &[Curve]) -> Result<String> {
                     draw_pod(&mut chart, c, colour, c.thresholds == solid).map_err(&e)?;
                 }
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.3))
-                .label_font(("sans-serif", 12))
-                .position(SeriesLabelPosition::LowerRight)
-                .draw()
-                .map_err(&e)?;
+            draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 12).map_err(&e)?;
         }
         root.present().map_err(&e)?;
     }
@@ -252,14 +246,7 @@ pub fn roc_figure(structure: &str, r: &StructureResult) -> Result<String> {
                 )])
                 .map_err(&e)?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 12))
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(&e)?;
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 12).map_err(&e)?;
         root.present().map_err(&e)?;
     }
     Ok(svg)

@@ -6,7 +6,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::Result;
-use crate::plots::{CAPTION, DIVIDER, PALETTE, TEXT, plot_error};
+use crate::plots::{CAPTION, DIVIDER, PALETTE, TEXT, draw_legend, plot_error};
 
 /// The identified frequency of each reference mode, healthy against current: the mean of each
 /// set with a bar of one standard deviation either way, on a linear axis in Hz, and beside it
@@ -46,14 +46,7 @@ pub fn frequency_figure(
                 .label(format!("{} mean +- 1 sd", DIVIDER[k]))
                 .legend(move |(x, y)| Circle::new((x + 7, y), 4, colour.filled()));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", TEXT))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(&err)?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, TEXT).map_err(&err)?;
         shift_panel(&right, &h, &c, modes)?;
         root.present().map_err(&err)?;
     }

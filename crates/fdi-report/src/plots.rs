@@ -106,20 +106,34 @@ fn log_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, p: &LogPanel<'_>) -> Res
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], red.stroke_width(2)));
     }
     if !labels.is_empty() {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", TEXT))
-            .position(if legend_right {
-                SeriesLabelPosition::UpperRight
-            } else {
-                SeriesLabelPosition::UpperLeft
-            })
-            .draw()
-            .map_err(&err)?;
+        let corner = if legend_right {
+            SeriesLabelPosition::UpperRight
+        } else {
+            SeriesLabelPosition::UpperLeft
+        };
+        draw_legend(&mut chart, corner, TEXT).map_err(&err)?;
     }
     Ok(())
+}
+
+/// The legend of every figure: on a translucent white box with a light border, in `corner`,
+/// its text `size` (as plotters takes it, see [`TEXT`]).
+pub(crate) fn draw_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    corner: SeriesLabelPosition,
+    size: u32,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .label_font(("sans-serif", size))
+        .position(corner)
+        .draw()
 }
 
 /// The limit line's colour, outside the palette so that it is never taken for a series.

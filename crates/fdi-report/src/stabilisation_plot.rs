@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use crate::Result;
 use crate::layout::percent;
-use crate::plots::{CAPTION, LIMIT_COLOUR, PALETTE, TEXT, plot_error};
+use crate::plots::{CAPTION, LIMIT_COLOUR, PALETTE, TEXT, draw_legend, plot_error};
 
 /// The statuses drawn, most settled last so that it is drawn on top, with their legend text
 /// and colour. Unphysical poles (unstable, or negatively damped) are not drawn.
@@ -118,14 +118,7 @@ pub fn stabilisation_figure(diagram: &StabilisationDiagram) -> Result<String> {
                 })
                 .legend(move |(x, y)| Circle::new((x + 8, y), size, style));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", TEXT))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(&err)?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, TEXT).map_err(&err)?;
         root.present().map_err(&err)?;
     }
     Ok(svg)
