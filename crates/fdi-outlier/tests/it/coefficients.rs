@@ -256,3 +256,63 @@ fn the_shift_of_a_scattered_mode_is_read_at_its_median() {
     );
     assert_eq!(m.status, ModeStatus::PoorlyExcited);
 }
+
+#[test]
+fn an_observation_whose_matrices_disagree_on_the_states_is_refused() {
+    // Two states by A's rows, but a third column of A, a third row of B or a third column of C.
+    let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
+    let (a, b, c) = (Mat::zeros(2, 2), Mat::zeros(2, 1), Mat::zeros(3, 2));
+    let cases = [
+        (Mat::zeros(2, 3), b.clone(), c.clone()),
+        (a.clone(), Mat::zeros(3, 1), c.clone()),
+        (a.clone(), b.clone(), Mat::zeros(3, 3)),
+    ];
+    for (k, (a, b, c)) in cases.into_iter().enumerate() {
+        let bad = Observation::new(a, b, c, vec![Some(2.0), Some(5.0)], 3.0);
+        let err = base.compare(&[bad]).unwrap_err();
+        assert!(
+            matches!(err, OutlierError::ShapeMismatch { realization: 1, .. }),
+            "case {k}: {err}"
+        );
+    }
+}
+
+#[test]
+fn discordances_beyond_the_cap_are_capped_and_said_so() {
+    let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
+    let cmp = base
+        .compare(&current(|k| {
+            obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true; 2])
+        }))
+        .unwrap();
+    assert!(!noted(&cmp, &["capped"]), "{:?}", cmp.notes);
+    // One entry of A 1e60 off, against a healthy scatter of about 0.003: a discordance near
+    // 1e125, capped at 1e100.
+    let mut far = current(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true; 2]));
+    far[0].a[(0, 0)] = 1e60;
+    let cmp = base.compare(&far).unwrap();
+    assert!(
+        noted(&cmp, &["1 current discordances exceeded 1e100", "capped"]),
+        "{:?}",
+        cmp.notes
+    );
+    assert_eq!(cmp.current.a[0][0], fdi_outlier::DISCORDANCE_CAP);
+}
+
+#[test]
+fn a_healthy_output_map_of_zero_norm_gives_no_healthy_n_cc() {
+    let with_norm = |norm: f64| -> Vec<Observation> {
+        healthy()
+            .into_iter()
+            .map(|o| Observation::new(o.a, o.b, o.c, o.frequencies, norm))
+            .collect()
+    };
+    let now = current(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true; 2]));
+    let zero = Baseline::fit(&with_norm(0.0), &StatsParams::robust()).unwrap();
+    assert_eq!(zero.compare(&now).unwrap().coefficients.n_cc_healthy, None);
+    let some = Baseline::fit(&with_norm(2.5), &StatsParams::robust()).unwrap();
+    assert_eq!(
+        some.compare(&now).unwrap().coefficients.n_cc_healthy,
+        Some(2.5)
+    );
+}
