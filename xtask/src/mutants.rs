@@ -16,11 +16,13 @@ enum Coverage {
     Shards(usize),
 }
 
-/// A crate of the plan: its name, its coverage, and (empty: all) the files mutated.
+/// A crate of the plan: its name, its coverage, (empty: all) the files mutated, and (empty:
+/// every test of the crate) the arguments that choose the tests run on each mutant.
 struct Planned {
     name: &'static str,
     coverage: Coverage,
     files: &'static [&'static str],
+    tests: &'static [&'static str],
 }
 
 /// The crates mutation-tested, in the order they run. fdi-pipeline contributes its decision
@@ -30,21 +32,25 @@ const PLAN: [Planned; 5] = [
         name: "fdi-expert",
         coverage: Coverage::Full,
         files: &[],
+        tests: &[],
     },
     Planned {
         name: "fdi-align",
         coverage: Coverage::Full,
         files: &[],
+        tests: &[],
     },
     Planned {
         name: "fdi-outlier",
         coverage: Coverage::Full,
         files: &[],
+        tests: &[],
     },
     Planned {
         name: "fdi-era",
         coverage: Coverage::Shards(8),
         files: &[],
+        tests: &[],
     },
     Planned {
         name: "fdi-pipeline",
@@ -57,6 +63,9 @@ const PLAN: [Planned; 5] = [
             "crates/fdi-pipeline/src/false_alarm.rs",
             "crates/fdi-pipeline/src/calibration.rs",
         ],
+        // Its unit tests, which own these parts: the integration suite (studies, CLI-sized
+        // data sets) takes minutes per mutant.
+        tests: &["--lib"],
     },
 ];
 
@@ -177,6 +186,9 @@ fn mutants_command(planned: &Planned, shard: Option<(usize, usize)>, out: &Path)
     }
     for file in planned.files {
         command.args(["--file", file]);
+    }
+    if !planned.tests.is_empty() {
+        command.arg("--").args(planned.tests);
     }
     command
 }
