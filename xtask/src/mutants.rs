@@ -129,9 +129,11 @@ pub fn run(options: &Options) -> Result<()> {
             Coverage::Shards(n) => Some((options.shard.unwrap_or(day) % n, n)),
         };
         let out = root.join("target/mutants").join(planned.name);
-        let mut command = mutants_command(planned, shard, &out);
+        // cargo-mutants creates its output directory but not the parents, even to list.
+        std::fs::create_dir_all(&out)
+            .with_context(|| format!("cannot create {}", out.display()))?;
+        let mut command = mutants_command(planned, shard, &out, options.list);
         if options.list {
-            command.arg("--list");
             let status = command.current_dir(&root).status()?;
             if !status.success() {
                 bail!("cargo mutants --list failed for {}", planned.name);
@@ -139,9 +141,6 @@ pub fn run(options: &Options) -> Result<()> {
             continue;
         }
         eprintln!("{}: {}", planned.name, describe(shard, options.budget));
-        // cargo-mutants creates its output directory but not the parents.
-        std::fs::create_dir_all(&out)
-            .with_context(|| format!("cannot create {}", out.display()))?;
         let child = command
             .current_dir(&root)
             .spawn()
@@ -172,8 +171,14 @@ fn check_installed() -> Result<()> {
     Ok(())
 }
 
-/// cargo-mutants on one crate with that crate's tests, its results under `out`.
-fn mutants_command(planned: &Planned, shard: Option<(usize, usize)>, out: &Path) -> Command {
+/// cargo-mutants on one crate with that crate's tests, its results under `out` (with `list`,
+/// the mutants it would test).
+fn mutants_command(
+    planned: &Planned,
+    shard: Option<(usize, usize)>,
+    out: &Path,
+    list: bool,
+) -> Command {
     let mut command = Command::new("cargo");
     command
         .args(["mutants", "--package", planned.name])
@@ -187,6 +192,10 @@ fn mutants_command(planned: &Planned, shard: Option<(usize, usize)>, out: &Path)
     for file in planned.files {
         command.args(["--file", file]);
     }
+    if list {
+        command.arg("--list");
+    }
+    // After `--`, everything goes to the test runner.
     if !planned.tests.is_empty() {
         command.arg("--").args(planned.tests);
     }
@@ -280,6 +289,22 @@ mod tests {
         };
         assert_eq!(c.score(), Some(0.8));
         assert_eq!(Counts::default().score(), None);
+    }
+
+    #[test]
+    fn listing_comes_before_the_test_arguments() {
+        let Some(pipeline) = PLAN.iter().find(|p| p.name == "fdi-pipeline") else {
+            unreachable!("fdi-pipeline is planned");
+        };
+        let command = mutants_command(pipeline, Some((1, 4)), Path::new("out"), true);
+        let args: Vec<String> = command
+            .get_args()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect();
+        let at = |what: &str| args.iter().position(|a| a == what);
+        assert!(at("--list") < at("--"), "{args:?}");
+        assert_eq!(args.last().map(String::as_str), Some("--lib"), "{args:?}");
+        assert!(args.windows(2).any(|w| w == ["--shard", "1/4"]), "{args:?}");
     }
 
     #[test]

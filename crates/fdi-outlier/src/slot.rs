@@ -26,8 +26,10 @@ pub enum HealthyScoring {
     /// Against the statistics they helped estimate, as in the paper: biased low (on average
     /// p (N-1) / N against about p (N-1)(N+1) / (N (N-p-2)) for a new healthy observation).
     InSample,
-    /// Each against the statistics of the other N - 1 (exact rank-one downdate, no refit), so
-    /// healthy and current discordances are on the same footing.
+    /// Each against the statistics of the other N - 1, so healthy and current discordances are
+    /// on the same footing: an exact rank-one downdate for the sample covariance; for
+    /// Ledoit-Wolf a refit of the other N - 1 (their own mean, covariance, intensity and
+    /// target), one Cholesky per realization.
     LeaveOneOut,
 }
 
@@ -109,11 +111,7 @@ impl SlotModel {
             }
             CovarianceEstimator::LedoitWolf => {
                 let delta = ledoit_wolf_intensity(&xc, &s);
-                let mut sigma = (1.0 - delta) * &s;
-                for j in 0..p {
-                    sigma[(j, j)] = s[(j, j)];
-                }
-                (sigma, delta)
+                (shrunk(&s, delta), delta)
             }
         };
         let factor = cholesky(&sigma).ok_or_else(singular)?;
@@ -124,7 +122,12 @@ impl SlotModel {
             shrinkage,
             count: n,
         };
-        let loo = leave_one_out_factor(&s, shrinkage, n);
+        let loo = match estimator {
+            _ if n <= 3 => LeaveOneOut::InSample,
+            CovarianceEstimator::Sample => leave_one_out_factor(&s, n)
+                .map_or(LeaveOneOut::InSample, |(f, c)| LeaveOneOut::Downdate(f, c)),
+            CovarianceEstimator::LedoitWolf => LeaveOneOut::Refit,
+        };
         Ok((model, Fitted { centred: xc, loo }))
     }
 
@@ -143,7 +146,17 @@ impl SlotModel {
 /// What the fit keeps only long enough to score the healthy realizations themselves.
 pub struct Fitted {
     centred: Mat<f64>,
-    loo: Option<(Mat<f64>, f64)>,
+    loo: LeaveOneOut,
+}
+
+/// How [`Fitted::healthy`] scores leave-one-out.
+enum LeaveOneOut {
+    /// Three realizations or fewer (or a singular downdate): in-sample scores instead.
+    InSample,
+    /// Sample covariance: the factor of M and the scale c of the Sherman-Morrison downdate.
+    Downdate(Mat<f64>, f64),
+    /// Ledoit-Wolf: a refit of the other N - 1 for each realization.
+    Refit,
 }
 
 impl Fitted {
@@ -153,7 +166,7 @@ impl Fitted {
         let p = self.centred.ncols();
         let row = |k: usize| -> Vec<f64> { (0..p).map(|j| self.centred[(k, j)]).collect() };
         match (scoring, &self.loo) {
-            (HealthyScoring::LeaveOneOut, Some((m_factor, c))) => {
+            (HealthyScoring::LeaveOneOut, LeaveOneOut::Downdate(m_factor, c)) => {
                 // x_k - mean_(k) = N / (N - 1) u and Sigma_(k) = M - c u u', so by
                 // Sherman-Morrison D_(k) = (N / (N-1))^2 q / (1 - c q) with q = u' M^-1 u.
                 let lift = (n as f64 / (n - 1) as f64).powi(2);
@@ -164,6 +177,9 @@ impl Fitted {
                     })
                     .collect()
             }
+            (HealthyScoring::LeaveOneOut, LeaveOneOut::Refit) => (0..n)
+                .map(|k| refit_discordance(&self.centred, k))
+                .collect(),
             _ => (0..n)
                 .map(|k| forward_norm_sq(&model.factor, &row(k)))
                 .collect(),
@@ -187,19 +203,59 @@ fn forward_norm_sq(l: &Mat<f64>, u: &[f64]) -> f64 {
     total
 }
 
-/// What the leave-one-out downdate of `n` realizations with sample covariance `s` and
-/// shrinkage `shrinkage` needs: the factor of M = (1-d)(N-1)/(N-2) S + d diag(S), and its
-/// scale. `None` for three realizations or fewer, or when M is singular.
-fn leave_one_out_factor(s: &Mat<f64>, shrinkage: f64, n: usize) -> Option<(Mat<f64>, f64)> {
-    if n <= 3 {
-        return None;
-    }
-    let scale = (1.0 - shrinkage) * (n - 1) as f64 / (n - 2) as f64;
-    let mut m = scale * s;
+/// What the leave-one-out downdate of `n` realizations (more than three) with sample
+/// covariance `s` needs: the factor of M = (N-1)/(N-2) S, and the scale c = N / ((N-1)(N-2)).
+/// `None` when M is singular.
+fn leave_one_out_factor(s: &Mat<f64>, n: usize) -> Option<(Mat<f64>, f64)> {
+    let m = ((n - 1) as f64 / (n - 2) as f64) * s;
+    cholesky(&m).map(|f| (f, n as f64 / ((n - 1) * (n - 2)) as f64))
+}
+
+/// The Ledoit-Wolf estimate (1 - delta) S + delta diag(S).
+fn shrunk(s: &Mat<f64>, delta: f64) -> Mat<f64> {
+    let mut sigma = (1.0 - delta) * s;
     for j in 0..s.nrows() {
-        m[(j, j)] = scale * s[(j, j)] + shrinkage * s[(j, j)];
+        sigma[(j, j)] = s[(j, j)];
     }
-    cholesky(&m).map(|f| (f, (1.0 - shrinkage) * n as f64 / ((n - 1) * (n - 2)) as f64))
+    sigma
+}
+
+/// The discordance of realization `k` against a Ledoit-Wolf fit of the others, which is what
+/// fitting them alone would give: their own mean, sample covariance S_(k), intensity (by
+/// [`ledoit_wolf_intensity`], on the others standardised by their own variances) and target
+/// diag(S_(k)). Variables constant among the others are set aside, as in a fit. `xc` holds all
+/// N realizations centred on their mean (N > 3). NaN when the estimate is singular, which
+/// `Baseline::fit` reports as a non-finite discordance.
+fn refit_discordance(xc: &Mat<f64>, k: usize) -> f64 {
+    let (n, p) = (xc.nrows(), xc.ncols());
+    let others = n - 1;
+    // With u = x_k - mean, the others' mean is mean - u / (N - 1), so their centred rows are
+    // xc_i + u / (N - 1), and x_k - mean_(k) = N / (N - 1) u.
+    let shift: Vec<f64> = (0..p).map(|j| xc[(k, j)] / others as f64).collect();
+    let row = |i: usize| if i < k { i } else { i + 1 };
+    let var: Vec<f64> = (0..p)
+        .map(|j| {
+            (0..others)
+                .map(|i| (xc[(row(i), j)] + shift[j]).powi(2))
+                .sum::<f64>()
+                / (others - 1) as f64
+        })
+        .collect();
+    let largest = var.iter().fold(0.0f64, |a, b| a.max(*b));
+    let kept: Vec<usize> = (0..p)
+        .filter(|&j| var[j] > CONSTANT * largest && var[j] > 0.0)
+        .collect();
+    let rest = Mat::from_fn(others, kept.len(), |i, j| {
+        xc[(row(i), kept[j])] + shift[kept[j]]
+    });
+    let s = (1.0 / (others - 1) as f64) * (rest.transpose() * &rest);
+    let delta = ledoit_wolf_intensity(&rest, &s);
+    let Some(factor) = cholesky(&shrunk(&s, delta)) else {
+        return f64::NAN;
+    };
+    let lift = n as f64 / others as f64;
+    let u: Vec<f64> = kept.iter().map(|&j| lift * xc[(k, j)]).collect();
+    forward_norm_sq(&factor, &u)
 }
 
 /// The lower Cholesky factor, or `None` when the matrix is not numerically positive definite
@@ -240,13 +296,16 @@ fn ledoit_wolf_intensity(xc: &Mat<f64>, s: &Mat<f64>) -> f64 {
         return 0.0;
     }
     // sum_k |z_k z_k' - R|^2 = sum_k |z_k|^4 - N |R|^2 (off-diagonal parts only, as the
-    // target keeps the diagonal).
+    // target keeps the diagonal), summed term by term. On plain row-major copies: this loop
+    // dominates the leave-one-out refits.
+    let z_rows: Vec<f64> = (0..n * p).map(|t| z[(t / p, t % p)]).collect();
+    let r_rows: Vec<f64> = (0..p * p).map(|t| r[(t / p, t % p)]).collect();
     let mut b2 = 0.0;
-    for k in 0..n {
-        for i in 0..p {
-            for j in 0..p {
+    for zk in z_rows.chunks_exact(p) {
+        for ((i, zki), ri) in zk.iter().enumerate().zip(r_rows.chunks_exact(p)) {
+            for ((j, zkj), rij) in zk.iter().enumerate().zip(ri) {
                 if i != j {
-                    b2 += (z[(k, i)] * z[(k, j)] - r[(i, j)]).powi(2);
+                    b2 += (zki * zkj - rij).powi(2);
                 }
             }
         }
@@ -261,7 +320,9 @@ mod tests {
 
     #[test]
     fn leave_one_out_matches_a_refit() {
-        // Deterministic samples; the closed form must equal refitting without each point.
+        // Deterministic samples; leave-one-out must equal fitting the other points alone, with
+        // the same estimator (for Ledoit-Wolf: their own intensity and target). Measured
+        // 6.5e-16 relative at most; allowed 1e-14.
         let samples: Vec<Vec<f64>> = (0..12)
             .map(|k| {
                 let t = k as f64;
@@ -272,6 +333,7 @@ mod tests {
                 ]
             })
             .collect();
+        let mut worst = 0.0f64;
         for estimator in [CovarianceEstimator::Sample, CovarianceEstimator::LedoitWolf] {
             let (model, fitted) = SlotModel::fit(&samples, estimator, "A row", 0).unwrap();
             let loo = fitted.healthy(&model, HealthyScoring::LeaveOneOut);
@@ -282,37 +344,39 @@ mod tests {
                     .filter(|(i, _)| *i != k)
                     .map(|(_, s)| s.clone())
                     .collect();
-                let (mut refit, _) =
-                    SlotModel::fit(&rest, CovarianceEstimator::Sample, "A row", 0).unwrap();
+                let (refit, _) = SlotModel::fit(&rest, estimator, "A row", 0).unwrap();
                 if estimator == CovarianceEstimator::LedoitWolf {
-                    // Same intensity and target as the full fit, as the downdate assumes.
-                    let p = 3;
-                    let mean: Vec<f64> = (0..p)
-                        .map(|j| rest.iter().map(|s| s[j]).sum::<f64>() / 11.0)
-                        .collect();
-                    let xc = Mat::from_fn(11, p, |i, j| rest[i][j] - mean[j]);
-                    let s = (1.0 / 10.0) * (xc.transpose() * &xc);
-                    let full_mean: Vec<f64> = (0..p)
-                        .map(|j| samples.iter().map(|s| s[j]).sum::<f64>() / 12.0)
-                        .collect();
-                    let full_xc = Mat::from_fn(12, p, |i, j| samples[i][j] - full_mean[j]);
-                    let full_s = (1.0 / 11.0) * (full_xc.transpose() * &full_xc);
-                    let d = model.shrinkage;
-                    let mut sigma = (1.0 - d) * &s;
-                    for j in 0..p {
-                        sigma[(j, j)] = (1.0 - d) * s[(j, j)] + d * full_s[(j, j)];
-                    }
-                    refit.factor = cholesky(&sigma).unwrap();
-                    refit.mean = mean;
+                    assert!(refit.shrinkage > 0.0 && refit.shrinkage != model.shrinkage);
                 }
                 let want = refit.discordance(&samples[k]);
-                assert!(
-                    (loo[k] - want).abs() < 1e-9 * want.max(1.0),
-                    "{estimator:?} k={k}: {} vs {want}",
-                    loo[k]
-                );
+                let diff = (loo[k] - want).abs() / want.max(1.0);
+                worst = worst.max(diff);
+                assert!(diff < 1e-14, "{estimator:?} k={k}: {} vs {want}", loo[k]);
             }
         }
+        assert!(worst < 1e-14);
+    }
+
+    #[test]
+    fn leave_one_out_sets_aside_what_the_others_hold_constant() {
+        // The second variable varies only at the last point: without it, the refit keeps the
+        // first variable alone, as fitting the others would.
+        let samples: Vec<Vec<f64>> = (0..8)
+            .map(|k| vec![(k as f64 * 0.9).sin(), if k == 7 { 1.0 } else { 0.0 }])
+            .collect();
+        let (model, fitted) =
+            SlotModel::fit(&samples, CovarianceEstimator::LedoitWolf, "A row", 0).unwrap();
+        let loo = fitted.healthy(&model, HealthyScoring::LeaveOneOut);
+        let (refit, _) =
+            SlotModel::fit(&samples[..7], CovarianceEstimator::LedoitWolf, "A row", 0).unwrap();
+        assert_eq!(refit.kept, vec![0]);
+        let want = refit.discordance(&samples[7]);
+        assert!(
+            (loo[7] - want).abs() < 1e-12 * want.max(1.0),
+            "{} vs {want}",
+            loo[7]
+        );
+        assert!(loo.iter().all(|d| d.is_finite()));
     }
 
     #[test]

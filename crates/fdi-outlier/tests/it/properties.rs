@@ -25,13 +25,30 @@ fn gaussian_observations(
     stream: u64,
     shift: f64,
 ) -> Vec<Observation> {
+    mixed_observations(count, (n, r, m), seed, stream, shift, 0.3)
+}
+
+/// [`gaussian_observations`] with off-diagonal mixing weights `coupling` times a normal
+/// (0: independent variables of unequal scales).
+fn mixed_observations(
+    count: usize,
+    (n, r, m): (usize, usize, usize),
+    seed: u64,
+    stream: u64,
+    shift: f64,
+    coupling: f64,
+) -> Vec<Observation> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(stream);
     let mut mix_rng = ChaCha8Rng::seed_from_u64(999);
     let mut mixing = |p: usize| -> Mat<f64> {
         Mat::from_fn(p, p, |i, j| {
             let z: f64 = StandardNormal.sample(&mut mix_rng);
-            if i == j { 1.0 + 0.3 * z.abs() } else { 0.3 * z }
+            if i == j {
+                1.0 + 0.3 * z.abs()
+            } else {
+                coupling * z
+            }
         })
     };
     let (ma, mb, mc) = (mixing(n), mixing(n), mixing(n));
@@ -123,6 +140,66 @@ fn a_ratio(count: usize, params: &StatsParams, seed: u64) -> f64 {
     let current = gaussian_observations(count, 5, 1, 1, seed, 1, 0.0);
     let base = Baseline::fit(&healthy, params).unwrap();
     base.compare(&current).unwrap().coefficients.a_dis_chg
+}
+
+#[test]
+fn ledoit_wolf_leave_one_out_coefficients_are_unbiased() {
+    // Healthy vs healthy, N = 40 realizations, p = 10 independent variables per A row (where
+    // the shrinkage is strongest, intensity about 0.9), 100 seeds. Measured: mean A ratio
+    // 1.0001, spread 0.031 per seed, so 0.0031 for the mean; the band is 5 of those. Keeping
+    // the full set's intensity and target (the former closed form) gave 1.056.
+    let ratios: Vec<f64> = (1..=100)
+        .map(|seed| {
+            let draw = |stream| mixed_observations(40, (10, 1, 1), seed, stream, 0.0, 0.0);
+            let base = Baseline::fit(&draw(0), &StatsParams::robust()).unwrap();
+            base.compare(&draw(1)).unwrap().coefficients.a_dis_chg
+        })
+        .collect();
+    let count = ratios.len() as f64;
+    let mean = ratios.iter().sum::<f64>() / count;
+    let sd = (ratios.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (count - 1.0)).sqrt();
+    eprintln!("Ledoit-Wolf leave-one-out A ratio: mean {mean:.4}, spread {sd:.4}");
+    assert!(
+        (mean - 1.0).abs() < 0.015,
+        "mean ratio {mean} (spread {sd})"
+    );
+}
+
+/// Leave-one-out healthy discordances against fitting the other N - 1 realizations with
+/// [`Baseline::fit`] and scoring the one left out, for both estimators.
+#[test]
+fn leave_one_out_equals_a_refit_without_each_realization() {
+    let obs = gaussian_observations(15, 4, 2, 3, 11, 0, 0.0);
+    let mut worst = 0.0f64;
+    for covariance in [CovarianceEstimator::Sample, CovarianceEstimator::LedoitWolf] {
+        let params = StatsParams {
+            covariance,
+            healthy: HealthyScoring::LeaveOneOut,
+            ..StatsParams::paper()
+        };
+        let full = Baseline::fit(&obs, &params).unwrap();
+        for k in 0..obs.len() {
+            let mut rest = obs.clone();
+            let left_out = rest.remove(k);
+            let refit = Baseline::fit(&rest, &params).unwrap();
+            let scored = refit.score(std::slice::from_ref(&left_out)).unwrap();
+            let pairs = [
+                (&full.healthy.a, &scored.a),
+                (&full.healthy.b, &scored.b),
+                (&full.healthy.c, &scored.c),
+            ];
+            for (have, want) in pairs {
+                for (slot, want) in have.iter().zip(want) {
+                    let (d, w) = (slot[k], want[0]);
+                    let diff = (d - w).abs() / w.max(1.0);
+                    worst = worst.max(diff);
+                    // Measured 3.4e-15 relative at most; allowed 1e-13.
+                    assert!(diff < 1e-13, "{covariance:?} k={k}: {d} vs {w}");
+                }
+            }
+        }
+    }
+    eprintln!("leave-one-out against Baseline::fit refits: {worst:.1e} relative at most");
 }
 
 #[test]
