@@ -125,4 +125,64 @@ mod tests {
         }
         assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-13);
     }
+
+    #[test]
+    fn ln_gamma_matches_scipy_on_both_sides_of_the_reflection() {
+        // scipy.special.gammaln.
+        for (x, want) in [
+            (0.1, 2.252_712_651_734_206),
+            (0.25, 1.288_022_524_698_077_4),
+            (0.3, 1.095_797_994_818_075_6),
+            (0.45, 0.677_087_105_477_464_8),
+            (0.5, 0.572_364_942_924_7),
+            (7.3, 7.147_892_523_022_249),
+        ] {
+            let err = (ln_gamma(x) - want).abs() / want.abs();
+            assert!(
+                err < TOL_GAMMA,
+                "ln Gamma({x}) = {}, scipy {want}",
+                ln_gamma(x)
+            );
+        }
+    }
+
+    #[test]
+    fn the_incomplete_beta_matches_scipy_on_both_branches() {
+        // scipy.special.betainc; x below and above (a + 1) / (a + b + 2).
+        for (a, b, x, want) in [
+            (0.5, 0.5, 0.3, 0.369_010_119_565_545_36),
+            (2.5, 4.0, 0.2, 0.163_859_061_391_184_64),
+            (1.0, 10.0, 0.05, 0.401_263_060_761_621_1),
+            (5.0, 1.5, 0.9, 0.776_172_134_316_215_9),
+            (50.0, 50.0, 0.5, 0.5),
+        ] {
+            let got = incomplete_beta(a, b, x);
+            let err = (got - want).abs() / want;
+            assert!(err < TOL_BETA, "I_{x}({a}, {b}) = {got}, scipy {want}");
+        }
+    }
+
+    #[test]
+    fn quantiles_match_scipy_where_the_excitation_rule_uses_them() {
+        // scipy.stats.f.ppf: the 0.999 quantiles of the poorly-excited rule (2 against 5
+        // realizations gives (1, 4); 100 against 100 gives (99, 99)) and two others.
+        for (p, d1, d2, want) in [
+            (0.999, 1.0, 4.0, 74.137_293_322_302_4),
+            (0.999, 99.0, 99.0, 1.873_410_508_680_710_7),
+            (0.5, 3.0, 7.0, 0.870_944_253_187_285),
+            (0.999, 4.0, 39.0, 5.729_651_042_157_082),
+        ] {
+            let got = f_quantile(p, d1, d2);
+            let err = (got - want).abs() / want;
+            assert!(
+                err < TOL_QUANTILE,
+                "F({p}; {d1}, {d2}) = {got}, scipy {want}"
+            );
+        }
+    }
+
+    // Measured: 7.8e-16, 2.3e-14 and 1.5e-11 relative (the last the bisection's 1e-10 stop).
+    const TOL_GAMMA: f64 = 5e-14;
+    const TOL_BETA: f64 = 1e-12;
+    const TOL_QUANTILE: f64 = 1e-9;
 }

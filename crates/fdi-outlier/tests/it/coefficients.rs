@@ -316,3 +316,56 @@ fn a_healthy_output_map_of_zero_norm_gives_no_healthy_n_cc() {
         Some(2.5)
     );
 }
+
+/// Healthy observations whose C rows 2 and 3 (with `None`, every row) never vary, so that
+/// they score 0 whatever they read, and current ones with C row 1 scaled by `row1`.
+fn constant_rows(row1: Option<f64>) -> (Baseline, Comparison) {
+    let fixed = |o: Observation, gain: Option<f64>| {
+        let mut c = o.c.clone();
+        for j in 0..2 {
+            c[(0, j)] = gain.map_or(1.0, |g| g * c[(0, j)]);
+            c[(1, j)] = 1.0;
+            c[(2, j)] = 1.0;
+        }
+        Observation::new(o.a, o.b, c, o.frequencies, o.c_norm)
+    };
+    let unchanged = row1.map(|_| 1.0);
+    let healthy: Vec<Observation> = healthy().into_iter().map(|o| fixed(o, unchanged)).collect();
+    let base = Baseline::fit(&healthy, &StatsParams::robust()).unwrap();
+    let now: Vec<Observation> = current(|k| obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true; 2]))
+        .into_iter()
+        .map(|o| fixed(o, row1))
+        .collect();
+    let cmp = base.compare(&now).unwrap();
+    (base, cmp)
+}
+
+#[test]
+fn a_peak_over_rows_that_score_zero_is_the_largest_finite_ratio() {
+    // Row 1 moved, rows 2 and 3 score 0: the peak is as large as a ratio can be, not infinite.
+    let (_, cmp) = constant_rows(Some(5.0));
+    assert!(cmp.c_disrow[0] > 0.0 && cmp.c_disrow[1] == 0.0 && cmp.c_disrow[2] == 0.0);
+    assert_eq!(cmp.coefficients.c_disrow_peak, f64::MAX);
+    assert_eq!(cmp.coefficients.c_disrow_peak_row, Some(0));
+    // No row scores anything: none stands out.
+    let (_, cmp) = constant_rows(None);
+    assert_eq!(cmp.c_disrow, [0.0; 3]);
+    assert_eq!(cmp.coefficients.c_disrow_peak, 1.0);
+}
+
+#[test]
+fn a_single_current_realization_has_no_frequency_variance() {
+    let base = Baseline::fit(&healthy(), &StatsParams::robust()).unwrap();
+    let one = [obs(70, [1.0; 3], [0.0; 2], [1.0; 2], [true; 2])];
+    let cmp = base.compare(&one).unwrap();
+    for mode in &cmp.modes {
+        assert!(mode.current_mean_hz.is_some());
+        assert_eq!(mode.current_std_hz, None);
+    }
+    let two = [
+        one[0].clone(),
+        obs(71, [1.0; 3], [0.0; 2], [1.0; 2], [true; 2]),
+    ];
+    let cmp = base.compare(&two).unwrap();
+    assert!(cmp.modes.iter().all(|m| m.current_std_hz.is_some()));
+}
