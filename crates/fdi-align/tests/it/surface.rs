@@ -182,21 +182,30 @@ fn a_mode_no_input_drives_is_scaled_by_its_shape_in_any_coordinates() {
     let aligner = Aligner::new(&reference, modal()).unwrap();
     // The actuator no longer drives the 12 Hz mode: its input participation is zero exactly in
     // these coordinates and rounding in others. Either way its scale comes from C psi, so the
-    // aligned realization does not depend on the coordinates it was given in.
-    let undriven = two_pairs(5.0, 12.0, [1.0, 0.5, 0.0, 0.0], C);
+    // aligned realization does not depend on the coordinates it was given in; nor on the
+    // units of B, since negligible is relative to the sizes of w and B. With B a million times
+    // larger T's rows span a factor 1e6, and the agreement with it.
     let (t, t_inv) = coordinates(4);
-    let moved = undriven.similarity(t.as_ref(), t_inv.as_ref()).unwrap();
-    let first = aligner.align(&undriven).unwrap().realization;
-    let second = aligner.align(&moved).unwrap().realization;
-    for (name, x, y) in [("A", &first.a, &second.a), ("C", &first.c, &second.c)] {
-        // Measured 1.2e-15 (A) and 7.7e-16 (C); allowed 1e-13. Scaled by conj(C psi), as it
-        // once was, C differed by 1.55.
-        let err = (x - y).norm_max() / y.norm_max();
-        assert!(err < 1e-13, "{name}: {err:e}");
+    for (units, tol, tol_b) in [(1.0, 1e-13, 5e-15), (1e6, 1e-8, 5e-9)] {
+        let mut undriven = two_pairs(5.0, 12.0, [1.0, 0.5, 0.0, 0.0], C);
+        undriven.b = units * &undriven.b;
+        let moved = undriven.similarity(t.as_ref(), t_inv.as_ref()).unwrap();
+        let first = aligner.align(&undriven).unwrap().realization;
+        let second = aligner.align(&moved).unwrap().realization;
+        for (name, x, y) in [("A", &first.a, &second.a), ("C", &first.c, &second.c)] {
+            // Measured 1.2e-15 (A) and 7.7e-16 (C) in the first units, 7.7e-11 and 5.6e-16 in
+            // the second. Scaled by conj(C psi), as it once was, C differed by 1.55.
+            let err = (x - y).norm_max() / y.norm_max();
+            assert!(err < tol, "B x {units:e}, {name}: {err:e}");
+        }
+        // Its aligned input column is zero, to the rounding of the coordinates (measured 5e-17
+        // and 4.5e-11 of the largest entry).
+        let b = &second.b;
+        assert!(
+            (b[(2, 0)].abs() + b[(3, 0)].abs()) / b.norm_max() < tol_b,
+            "{b:?}"
+        );
     }
-    // Its aligned input column is zero, to the rounding of the coordinates (measured 5e-17).
-    let b = &second.b;
-    assert!(b[(2, 0)].abs() + b[(3, 0)].abs() < 5e-15, "{b:?}");
     // A mode neither driven nor seen has no scale: no similarity reaches the reference.
     let invisible = two_pairs(
         5.0,
@@ -205,6 +214,18 @@ fn a_mode_no_input_drives_is_scaled_by_its_shape_in_any_coordinates() {
         [[1.0, 0.5, 0.0, 0.0], [0.3, -1.0, 0.0, 0.0]],
     );
     let err = aligner.align(&invisible).unwrap_err();
+    assert!(
+        matches!(err, AlignError::Singular { condition } if condition.is_infinite()),
+        "{err}"
+    );
+    // So it is in other coordinates and units, where its shape is rounding (about 1e-11 of a
+    // C of size 1e6) rather than zero: negligible is relative to the sizes of C and psi.
+    let mut loud = invisible.similarity(t.as_ref(), t_inv.as_ref()).unwrap();
+    loud.c = 1e6 * &loud.c;
+    let mut loud_reference = two_pairs(5.0, 12.0, [1.0, 0.5, 0.3, 0.7], C);
+    loud_reference.c = 1e6 * &loud_reference.c;
+    let aligner = Aligner::new(&loud_reference, modal()).unwrap();
+    let err = aligner.align(&loud).unwrap_err();
     assert!(
         matches!(err, AlignError::Singular { condition } if condition.is_infinite()),
         "{err}"
