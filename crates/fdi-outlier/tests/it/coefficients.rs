@@ -369,3 +369,28 @@ fn a_single_current_realization_has_no_frequency_variance() {
     let cmp = base.compare(&two).unwrap();
     assert!(cmp.modes.iter().all(|m| m.current_std_hz.is_some()));
 }
+
+#[test]
+fn a_healthy_realization_whose_peers_are_degenerate_is_an_error_not_a_nan() {
+    // Row 1 of A: four realizations at (-1, -1) and (1, 1), one off their line. Left out, the
+    // fifth is scored against four points on a line whose Ledoit-Wolf intensity is 0 (every
+    // standardised product equals its mean), a singular covariance: its discordance is
+    // undefined, and the fit says so instead of carrying a NaN into the coefficients.
+    let row = [
+        [-1.0, -1.0],
+        [1.0, 1.0],
+        [-1.0, -1.0],
+        [1.0, 1.0],
+        [0.5, -0.3],
+    ];
+    let healthy: Vec<Observation> = (0..5)
+        .map(|k| {
+            let mut o = obs(k, [1.0; 3], [0.0; 2], [1.0; 2], [true; 2]);
+            o.a[(0, 0)] = row[k][0];
+            o.a[(0, 1)] = row[k][1];
+            o
+        })
+        .collect();
+    let err = Baseline::fit(&healthy, &StatsParams::robust()).unwrap_err();
+    assert!(matches!(err, OutlierError::NonFinite(_)), "{err}");
+}
