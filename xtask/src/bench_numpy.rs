@@ -91,6 +91,7 @@ pub fn run() -> Result<()> {
     config.identification.order = Some(24);
     let pipeline = Pipeline::new(config)?;
     let mut times = Vec::new();
+    let mut without_calibration = Vec::new();
     let mut stages = Vec::new();
     let mut verdict = String::new();
     for _ in 0..REPEATS {
@@ -100,7 +101,14 @@ pub fn run() -> Result<()> {
         let report = pipeline.diagnose(&baseline, &current, &record)?;
         let total = start.elapsed().as_secs_f64();
         times.push(total);
-        stages.push((total, record.done.into_inner().unwrap_or_default()));
+        let done = record.done.into_inner().unwrap_or_default();
+        let calibration: f64 = done
+            .iter()
+            .filter(|(stage, _)| stage == fdi_pipeline::calibration::STAGE)
+            .map(|(_, t)| t)
+            .sum();
+        without_calibration.push(total - calibration);
+        stages.push((total, done));
         let k = &report.comparison.coefficients;
         verdict = format!(
             "{}; a_dis_chg {:.4e} b_dis_chg {:.4e} c_dis_chg {:.4e} c_disrow_peak {:.4e} f_chg {:.4e} n_cc(rel) {:.4e}",
@@ -114,8 +122,13 @@ pub fn run() -> Result<()> {
         );
     }
     times.sort_by(f64::total_cmp);
-    let rust = times[REPEATS / 2];
+    without_calibration.sort_by(f64::total_cmp);
+    let (rust, like_for_like) = (times[REPEATS / 2], without_calibration[REPEATS / 2]);
     println!("fdi (Rust): median {rust:.4} s over {REPEATS} runs; diagnosis: {verdict}");
+    println!(
+        "fdi without the false-alarm calibration (which the reference does not do): median \
+         {like_for_like:.4} s"
+    );
     stages.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (total, median_stages) = &stages[REPEATS / 2];
     let staged: f64 = median_stages.iter().map(|(_, t)| t).sum();
@@ -143,6 +156,11 @@ pub fn run() -> Result<()> {
         "numpy/scipy: median {numpy:.4} s over 5 runs; {}",
         text.trim()
     );
-    println!("speed-up: {:.1}x (target: at least 10x)", numpy / rust);
+    println!(
+        "speed-up on the computation both do: {:.1}x (target: at least 10x); with fdi's \
+         false-alarm calibration too: {:.1}x",
+        numpy / like_for_like,
+        numpy / rust
+    );
     Ok(())
 }

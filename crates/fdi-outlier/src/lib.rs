@@ -51,6 +51,7 @@ mod error;
 mod fdist;
 mod modes;
 mod observation;
+mod refit;
 mod slot;
 
 use fdi_vocab::Coefficients;

@@ -1,10 +1,11 @@
 //! The statistics of one observation slot (one row of A, one column of B, ...): mean,
 //! covariance estimate, its Cholesky factor, and Mahalanobis discordances.
 
-use faer::{Mat, Side};
+use faer::Mat;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{OutlierError, Result};
+use crate::refit::Refit;
 
 /// Covariance estimator of a slot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -51,7 +52,7 @@ pub struct SlotModel {
 }
 
 /// Variances below this fraction of the largest one count as constant.
-const CONSTANT: f64 = 1e-24;
+pub(crate) const CONSTANT: f64 = 1e-24;
 /// Cholesky factors whose squared diagonal ratio falls below this are singular.
 const MIN_PIVOT_RATIO: f64 = 1e-14;
 
@@ -126,7 +127,12 @@ impl SlotModel {
             _ if n <= 3 => LeaveOneOut::InSample,
             CovarianceEstimator::Sample => leave_one_out_factor(&s, n)
                 .map_or(LeaveOneOut::InSample, |(f, c)| LeaveOneOut::Downdate(f, c)),
-            CovarianceEstimator::LedoitWolf => LeaveOneOut::Refit,
+            CovarianceEstimator::LedoitWolf => {
+                let rows = samples
+                    .iter()
+                    .flat_map(|r| model.kept.iter().map(|&j| r[j]));
+                LeaveOneOut::Refit(Refit::new(rows.collect(), model.mean.clone(), &s))
+            }
         };
         Ok((model, Fitted { centred: xc, loo }))
     }
@@ -139,7 +145,7 @@ impl SlotModel {
             .zip(&self.mean)
             .map(|(&j, m)| x[j] - m)
             .collect();
-        forward_norm_sq(&self.factor, &u)
+        forward_norm_sq(|i, j| self.factor[(i, j)], &u)
     }
 }
 
@@ -156,7 +162,7 @@ enum LeaveOneOut {
     /// Sample covariance: the factor of M and the scale c of the Sherman-Morrison downdate.
     Downdate(Mat<f64>, f64),
     /// Ledoit-Wolf: a refit of the other N - 1 for each realization.
-    Refit,
+    Refit(Refit),
 }
 
 impl Fitted {
@@ -172,32 +178,32 @@ impl Fitted {
                 let lift = (n as f64 / (n - 1) as f64).powi(2);
                 (0..n)
                     .map(|k| {
-                        let q = forward_norm_sq(m_factor, &row(k));
+                        let q = forward_norm_sq(|i, j| m_factor[(i, j)], &row(k));
                         lift * q / (1.0 - c * q).max(1e-12)
                     })
                     .collect()
             }
-            (HealthyScoring::LeaveOneOut, LeaveOneOut::Refit) => (0..n)
-                .map(|k| refit_discordance(&self.centred, k))
-                .collect(),
+            (HealthyScoring::LeaveOneOut, LeaveOneOut::Refit(refit)) => {
+                (0..n).map(|k| refit.discordance(k)).collect()
+            }
             _ => (0..n)
-                .map(|k| forward_norm_sq(&model.factor, &row(k)))
+                .map(|k| forward_norm_sq(|i, j| model.factor[(i, j)], &row(k)))
                 .collect(),
         }
     }
 }
 
-/// |L^-1 u|^2 for lower-triangular L.
-fn forward_norm_sq(l: &Mat<f64>, u: &[f64]) -> f64 {
+/// |L^-1 u|^2 for the lower-triangular L whose entries `l(i, j)` gives.
+pub(crate) fn forward_norm_sq(l: impl Fn(usize, usize) -> f64, u: &[f64]) -> f64 {
     let p = u.len();
     let mut z = vec![0.0; p];
     let mut total = 0.0;
     for i in 0..p {
         let mut acc = u[i];
-        for j in 0..i {
-            acc -= l[(i, j)] * z[j];
+        for (j, zj) in z.iter().enumerate().take(i) {
+            acc -= l(i, j) * zj;
         }
-        z[i] = acc / l[(i, i)];
+        z[i] = acc / l(i, i);
         total += z[i] * z[i];
     }
     total
@@ -220,97 +226,97 @@ fn shrunk(s: &Mat<f64>, delta: f64) -> Mat<f64> {
     sigma
 }
 
-/// The discordance of realization `k` against a Ledoit-Wolf fit of the others, which is what
-/// fitting them alone would give: their own mean, sample covariance S_(k), intensity (by
-/// [`ledoit_wolf_intensity`], on the others standardised by their own variances) and target
-/// diag(S_(k)). Variables constant among the others are set aside, as in a fit. `xc` holds all
-/// N realizations centred on their mean (N > 3). NaN when the estimate is singular, which
-/// `Baseline::fit` reports as a non-finite discordance.
-fn refit_discordance(xc: &Mat<f64>, k: usize) -> f64 {
-    let (n, p) = (xc.nrows(), xc.ncols());
-    let others = n - 1;
-    // With u = x_k - mean, the others' mean is mean - u / (N - 1), so their centred rows are
-    // xc_i + u / (N - 1), and x_k - mean_(k) = N / (N - 1) u.
-    let shift: Vec<f64> = (0..p).map(|j| xc[(k, j)] / others as f64).collect();
-    let row = |i: usize| if i < k { i } else { i + 1 };
-    let var: Vec<f64> = (0..p)
-        .map(|j| {
-            (0..others)
-                .map(|i| (xc[(row(i), j)] + shift[j]).powi(2))
-                .sum::<f64>()
-                / (others - 1) as f64
-        })
-        .collect();
-    let largest = var.iter().fold(0.0f64, |a, b| a.max(*b));
-    let kept: Vec<usize> = (0..p)
-        .filter(|&j| var[j] > CONSTANT * largest && var[j] > 0.0)
-        .collect();
-    let rest = Mat::from_fn(others, kept.len(), |i, j| {
-        xc[(row(i), kept[j])] + shift[kept[j]]
-    });
-    let s = (1.0 / (others - 1) as f64) * (rest.transpose() * &rest);
-    let delta = ledoit_wolf_intensity(&rest, &s);
-    let Some(factor) = cholesky(&shrunk(&s, delta)) else {
-        return f64::NAN;
-    };
-    let lift = n as f64 / others as f64;
-    let u: Vec<f64> = kept.iter().map(|&j| lift * xc[(k, j)]).collect();
-    forward_norm_sq(&factor, &u)
-}
-
 /// The lower Cholesky factor, or `None` when the matrix is not numerically positive definite
-/// (judged on its diagonal-scaled form, so that units do not matter).
+/// ([`cholesky_rows`]).
 fn cholesky(m: &Mat<f64>) -> Option<Mat<f64>> {
     let p = m.nrows();
-    if p == 0 {
-        return Some(Mat::zeros(0, 0));
-    }
-    let llt = m.llt(Side::Lower).ok()?;
-    let l = llt.L().to_owned();
-    let ratio = (0..p)
-        .map(|i| l[(i, i)] * l[(i, i)] / m[(i, i)])
-        .fold(f64::INFINITY, f64::min);
-    (l.is_all_finite() && ratio > MIN_PIVOT_RATIO).then_some(l)
+    let mut a: Vec<f64> = (0..p * p).map(|t| m[(t / p, t % p)]).collect();
+    cholesky_rows(&mut a, p)
+        .then(|| Mat::from_fn(p, p, |i, j| if j <= i { a[i * p + j] } else { 0.0 }))
 }
 
-/// Ledoit and Wolf's (2004) estimate of the optimal shrinkage of the sample covariance towards
-/// its diagonal, computed on the standardised variables (so the target is the identity there):
-/// delta = min(1, b^2 / d^2) with d^2 = |R - I|_F^2 and b^2 = sum_k |z_k z_k' - R|_F^2 / N^2,
-/// R the (1/N) correlation matrix and z_k the standardised samples.
+/// Overwrites the lower triangle of the row-major p x p matrix `a` with its Cholesky factor L.
+/// False when `a` is not numerically positive definite, judged on its diagonal-scaled form so
+/// that units do not matter: a pivot L_ii^2 at or below [`MIN_PIVOT_RATIO`] of a_ii, or a
+/// non-finite entry. The slots are small (tens of variables) and the leave-one-out refits
+/// factor thousands of them, so this is a plain loop rather than a library call.
+pub(crate) fn cholesky_rows(a: &mut [f64], p: usize) -> bool {
+    // 1 / L_jj, so that the p^2 / 2 off-diagonal entries cost a product, not a division.
+    let mut reciprocal = vec![0.0; p];
+    for i in 0..p {
+        let diagonal = a[i * p + i];
+        let (above, row) = a.split_at_mut(i * p);
+        for j in 0..i {
+            row[j] = (row[j] - dot(&row[..j], &above[j * p..j * p + j])) * reciprocal[j];
+        }
+        let pivot = row[i] - dot(&row[..i], &row[..i]);
+        if !(pivot > MIN_PIVOT_RATIO * diagonal && pivot.is_finite()) {
+            return false;
+        }
+        row[i] = pivot.sqrt();
+        reciprocal[i] = 1.0 / row[i];
+    }
+    (0..p).all(|i| a[i * p..i * p + i + 1].iter().all(|x| x.is_finite()))
+}
+
+/// x . y, in four interleaved partial sums (a single running sum would make every product
+/// wait for the previous addition).
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut partial = [0.0; 4];
+    let (xs, xr) = x.split_at(x.len() - x.len() % 4);
+    for (cx, cy) in xs.chunks_exact(4).zip(y.chunks_exact(4)) {
+        for t in 0..4 {
+            partial[t] += cx[t] * cy[t];
+        }
+    }
+    let tail: f64 = xr.iter().zip(&y[xs.len()..]).map(|(a, b)| a * b).sum();
+    (partial[0] + partial[1]) + (partial[2] + partial[3]) + tail
+}
+
+/// Ledoit and Wolf's (2004) estimate of the optimal shrinkage of the sample covariance `s` of
+/// the centred samples `xc` towards its diagonal ([`intensity`]).
 fn ledoit_wolf_intensity(xc: &Mat<f64>, s: &Mat<f64>) -> f64 {
     let (n, p) = (xc.nrows(), xc.ncols());
+    let moments = (0..n).map(|k| {
+        (0..p).fold((0.0, 0.0), |(q, w), j| {
+            let z2 = xc[(k, j)].powi(2) / s[(j, j)];
+            (q + z2, w + z2 * z2)
+        })
+    });
+    intensity(p, n, |a, b| s[(a, b)], moments)
+}
+
+/// The Ledoit-Wolf intensity on the standardised variables (where the target is the identity):
+/// delta = min(1, b^2 / d^2) with d^2 = |R - I|_F^2 and b^2 = sum_k |z_k z_k' - R|_F^2 / N^2,
+/// R the (1/N) correlation matrix and z_k the standardised samples, off-diagonal parts only
+/// (the target keeps the diagonal). `s(a, b)` is the sample covariance of the `n` samples of
+/// `p` variables and `moments` gives each sample's (|z_k|^2, sum_j z_kj^4): since the z_k z_k'
+/// average to R, sum_k |z_k z_k' - R|^2 = sum_k (|z_k|^4 - sum_j z_kj^4) - N d^2.
+pub(crate) fn intensity(
+    p: usize,
+    n: usize,
+    s: impl Fn(usize, usize) -> f64,
+    moments: impl Iterator<Item = (f64, f64)>,
+) -> f64 {
     if p <= 1 {
         return 0.0;
     }
-    let sd: Vec<f64> = (0..p).map(|j| s[(j, j)].sqrt()).collect();
-    let z = Mat::from_fn(n, p, |k, j| xc[(k, j)] / sd[j]);
-    let r = (1.0 / n as f64) * (z.transpose() * &z);
+    // R = (N - 1) / N times the correlation matrix, since S has the N - 1 denominator.
+    let scale = (n - 1) as f64 / n as f64;
+    let inverse: Vec<f64> = (0..p).map(|a| scale / s(a, a)).collect();
     let mut d2 = 0.0;
-    for i in 0..p {
-        for j in 0..p {
-            let target = if i == j { r[(i, i)] } else { 0.0 };
-            d2 += (r[(i, j)] - target).powi(2);
+    for (a, ia) in inverse.iter().enumerate() {
+        for (b, ib) in inverse.iter().enumerate() {
+            if a != b {
+                d2 += s(a, b).powi(2) * ia * ib;
+            }
         }
     }
     if d2 <= 0.0 {
         return 0.0;
     }
-    // sum_k |z_k z_k' - R|^2 = sum_k |z_k|^4 - N |R|^2 (off-diagonal parts only, as the
-    // target keeps the diagonal), summed term by term. On plain row-major copies: this loop
-    // dominates the leave-one-out refits.
-    let z_rows: Vec<f64> = (0..n * p).map(|t| z[(t / p, t % p)]).collect();
-    let r_rows: Vec<f64> = (0..p * p).map(|t| r[(t / p, t % p)]).collect();
-    let mut b2 = 0.0;
-    for zk in z_rows.chunks_exact(p) {
-        for ((i, zki), ri) in zk.iter().enumerate().zip(r_rows.chunks_exact(p)) {
-            for ((j, zkj), rij) in zk.iter().enumerate().zip(ri) {
-                if i != j {
-                    b2 += (zki * zkj - rij).powi(2);
-                }
-            }
-        }
-    }
-    b2 /= (n * n) as f64;
+    let products: f64 = moments.map(|(q, w)| q * q - w).sum();
+    let b2 = (products - n as f64 * d2) / (n * n) as f64;
     (b2 / d2).clamp(0.0, 1.0)
 }
 
@@ -403,6 +409,56 @@ mod tests {
             SlotModel::fit(&samples, CovarianceEstimator::LedoitWolf, "C row", 2).unwrap();
         assert!(model.shrinkage > 0.0 && model.shrinkage <= 1.0);
         assert!(model.discordance(&samples[0]).is_finite());
+    }
+
+    #[test]
+    fn the_cholesky_factor_is_faers_and_singular_matrices_are_refused() {
+        // Against faer's LLT on an SPD matrix of mixed units; measured 1.3e-15 relative to
+        // the larger of the two pivots, allowed 5e-14.
+        let p = 7;
+        let g = Mat::from_fn(p, p, |i, j| {
+            ((i * 5 + j * 3) % 7) as f64 + if i == j { 4.0 } else { 0.0 }
+        });
+        let units = Mat::from_fn(p, p, |i, j| {
+            if i == j {
+                10f64.powi(i as i32 - 3)
+            } else {
+                0.0
+            }
+        });
+        let m = &units * (&g * g.transpose()) * &units;
+        let want = m.llt(faer::Side::Lower).unwrap().L().to_owned();
+        let got = cholesky(&m).unwrap();
+        for i in 0..p {
+            for j in 0..p {
+                let scale = want[(i, i)].abs().max(want[(j, j)].abs());
+                assert!(
+                    (got[(i, j)] - want[(i, j)]).abs() < 1e-14 * scale,
+                    "({i}, {j})"
+                );
+            }
+        }
+        // Rank one, a negative pivot, and a NaN are all refused.
+        let v = Mat::from_fn(3, 1, |i, _| 1.0 + i as f64);
+        assert!(cholesky(&(&v * v.transpose())).is_none());
+        let indefinite = Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { 2.0 });
+        assert!(cholesky(&indefinite).is_none());
+        let nan = Mat::from_fn(2, 2, |i, j| {
+            if i == 1 && j == 0 {
+                f64::NAN
+            } else {
+                1.0 + (i == j) as u8 as f64
+            }
+        });
+        assert!(cholesky(&nan).is_none());
+        // Just above the pivot limit is accepted, just below is not: [[1, r], [r, 1]] has the
+        // pivot ratio 1 - r^2.
+        let near = |ratio: f64| {
+            let r = (1.0 - ratio).sqrt();
+            Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { r })
+        };
+        assert!(cholesky(&near(4.0 * MIN_PIVOT_RATIO)).is_some());
+        assert!(cholesky(&near(0.25 * MIN_PIVOT_RATIO)).is_none());
     }
 
     #[test]

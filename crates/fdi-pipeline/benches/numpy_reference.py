@@ -106,32 +106,34 @@ def pair(ref_f, ref_shapes, f, shapes):
     return out
 
 
-def slot_fit(x):
+def ledoit_wolf(x):
+    """Mean and Ledoit-Wolf covariance (1 - delta) S + delta diag(S) of the rows of x."""
     n, p = x.shape
     mean = x.mean(axis=0)
     xc = x - mean
     s = xc.T @ xc / (n - 1)
-    sd = np.sqrt(np.diag(s))
-    z = xc / sd
+    z = xc / np.sqrt(np.diag(s))
     r = z.T @ z / n
-    off = r - np.diag(np.diag(r))
-    d2 = np.sum(off ** 2)
-    b2 = 0.0
-    for k in range(n):
-        zz = np.outer(z[k], z[k])
-        b2 += np.sum((zz - r)[~np.eye(p, dtype=bool)] ** 2)
-    b2 /= n * n
+    off = ~np.eye(p, dtype=bool)
+    d2 = np.sum(r[off] ** 2)
+    b2 = np.sum((np.einsum("ki,kj->kij", z, z) - r)[:, off] ** 2) / (n * n)
     delta = min(1.0, b2 / d2) if d2 > 0 else 0.0
-    sigma = (1 - delta) * s + delta * np.diag(np.diag(s))
+    return mean, (1 - delta) * s + delta * np.diag(np.diag(s))
+
+
+def slot_fit(x):
+    """The slot's model, and each healthy row scored against a fit of the others alone."""
+    n, _ = x.shape
+    mean, sigma = ledoit_wolf(x)
     factor = sla.cho_factor(sigma, lower=True)
-    scale = (1 - delta) * (n - 1) / (n - 2)
-    m = scale * s + delta * np.diag(np.diag(s))
-    mfactor = sla.cho_factor(m, lower=True)
-    c = (1 - delta) * n / ((n - 1) * (n - 2))
     healthy = []
     for k in range(n):
-        q = xc[k] @ sla.cho_solve(mfactor, xc[k])
-        healthy.append((n / (n - 1)) ** 2 * q / max(1 - c * q, 1e-12))
+        others = np.delete(x, k, axis=0)
+        var = others.var(axis=0, ddof=1)
+        kept = (var > 1e-24 * var.max()) & (var > 0)
+        m_k, sigma_k = ledoit_wolf(others[:, kept])
+        u = x[k, kept] - m_k
+        healthy.append(u @ sla.cho_solve(sla.cho_factor(sigma_k, lower=True), u))
     return mean, factor, np.array(healthy)
 
 

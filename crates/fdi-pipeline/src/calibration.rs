@@ -26,6 +26,10 @@ use serde::{Deserialize, Serialize};
 use crate::error::{PipelineError, Result, SettingProblem};
 use crate::gains::{GainScatter, Spectrum, mean_spectrum};
 
+/// The name of the progress stage that draws the resampled healthy sets (timing tools single
+/// it out: it is the one stage a plain identify-and-score implementation does not have).
+pub const STAGE: &str = "false-alarm rate: resampled healthy sets";
+
 /// The level above which a diagnosis warns that its thresholds alarm too often on healthy data,
 /// when the baseline was not calibrated to another one.
 pub const DEFAULT_FALSE_ALARM_LEVEL: f64 = 0.05;

@@ -192,7 +192,7 @@ impl Pipeline {
             observed.observed.iter().map(|(o, _)| o.clone()).collect();
         let (statistics, conditions) = self.healthy_statistics(observed.observed, progress)?;
         let inputs_seen = self.healthy_inputs(&reduced, step, &aligner)?;
-        progress.start("false-alarm rate: resampled healthy sets", 1);
+        progress.start(crate::calibration::STAGE, 1);
         let excitation = crate::calibration::Excitation {
             modes: self.slot_modes(&aligner),
             frequencies_hz: &inputs_seen.reference_frequencies_hz,
