@@ -1,8 +1,9 @@
 //! The warning about ill-conditioned current alignments (it counts the alignments above
-//! `CONDITION_WARNING`, 1e8 strictly, and quotes the worst), and the evidence handed to the
-//! expert system (every channel in its place, the extremes capped).
+//! `CONDITION_WARNING`, 1e8 strictly, and quotes the worst) and its place among the current
+//! set's warnings, and the evidence handed to the expert system (every channel in its place,
+//! the extremes capped).
 
-use super::{capped_evidence, ill_conditioned_warning};
+use super::{capped_evidence, current_warnings, ill_conditioned_warning};
 use crate::gains::GainComparison;
 
 #[test]
@@ -19,6 +20,23 @@ fn ill_conditioned_alignments_are_counted_and_the_worst_quoted() {
         unreachable!("just above the limit warns");
     };
     assert!(w.starts_with("1 of 1 "), "{w}");
+}
+
+#[test]
+fn the_current_sets_warnings_carry_the_ill_conditioned_alignments() {
+    // What a diagnosis reports is `current_warnings`: the warning must reach it, not only be
+    // formed (issue 19's planted mistake 9 disconnected it and every other test passed).
+    let records: Vec<fdi_data::TestRecord> = Vec::new();
+    let warnings = current_warnings(&[], &records, &[12.0, 3.4e9]);
+    assert_eq!(
+        warnings,
+        vec![ill_conditioned_warning(&[12.0, 3.4e9]).unwrap_or_default()]
+    );
+    assert!(
+        warnings[0].starts_with("1 of 2 current alignments"),
+        "{warnings:?}"
+    );
+    assert!(current_warnings(&[], &records, &[12.0, 40.0]).is_empty());
 }
 
 #[test]
