@@ -8,7 +8,7 @@
 
 use faer::Mat;
 
-use crate::slot::{CONSTANT, cholesky_rows, forward_norm_sq, intensity};
+use crate::slot::{cholesky_rows, forward_norm_sq, intensity, varying};
 
 /// A kept variable whose variance among the others falls below this fraction of its variance
 /// over all N is dominated by the realization left out: the downdate would lose the digits
@@ -74,10 +74,7 @@ impl Refit {
             }
         }
         var.iter_mut().for_each(|v| *v /= others - 1.0);
-        let largest = var.iter().fold(0.0f64, |a, b| a.max(*b));
-        let kept: Vec<usize> = (0..p)
-            .filter(|&j| var[j] > CONSTANT * largest && var[j] > 0.0)
-            .collect();
+        let kept = varying(&var);
         let q = kept.len();
         let mut sigma = self.others_covariance(k, &kept, &mean, &var);
         let inverse: Vec<f64> = var.iter().map(|v| 1.0 / v).collect();

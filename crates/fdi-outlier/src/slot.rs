@@ -51,8 +51,8 @@ pub struct SlotModel {
     pub count: usize,
 }
 
-/// Variances below this fraction of the largest one count as constant.
-pub(crate) const CONSTANT: f64 = 1e-24;
+/// Variances at or below this fraction of the largest one count as constant.
+const CONSTANT: f64 = 1e-24;
 /// Cholesky factors whose squared diagonal ratio falls below this are singular.
 const MIN_PIVOT_RATIO: f64 = 1e-14;
 
@@ -86,10 +86,7 @@ impl SlotModel {
                     / (n - 1) as f64
             })
             .collect();
-        let largest = var.iter().fold(0.0f64, |a, b| a.max(*b));
-        let kept: Vec<usize> = (0..p_all)
-            .filter(|&j| var[j] > CONSTANT * largest && var[j] > 0.0)
-            .collect();
+        let kept = varying(&var);
         let p = kept.len();
         let mean: Vec<f64> = kept.iter().map(|&j| mean_all[j]).collect();
         // Centred samples, N x p.
@@ -191,6 +188,16 @@ impl Fitted {
                 .collect(),
         }
     }
+}
+
+/// The variables that vary, given their variances: those above [`CONSTANT`] times the
+/// largest (so above zero: the largest is at least 0). The fit and every leave-one-out refit
+/// set the others aside.
+pub(crate) fn varying(var: &[f64]) -> Vec<usize> {
+    let largest = var.iter().fold(0.0f64, |a, b| a.max(*b));
+    (0..var.len())
+        .filter(|&j| var[j] > CONSTANT * largest)
+        .collect()
 }
 
 /// |L^-1 u|^2 for the lower-triangular L whose entries `l(i, j)` gives.
@@ -459,6 +466,18 @@ mod tests {
         };
         assert!(cholesky(&near(4.0 * MIN_PIVOT_RATIO)).is_some());
         assert!(cholesky(&near(0.25 * MIN_PIVOT_RATIO)).is_none());
+    }
+
+    #[test]
+    fn a_variable_varies_above_1e_24_of_the_largest_variance_in_any_units() {
+        // Exactly at the limit is constant; the limit scales with the largest variance, here
+        // 1e-12 (a mutant dividing by it would set aside everything); nothing varies in a slot
+        // of constants.
+        assert_eq!(varying(&[1.0, 1e-24, 2e-24, 0.0]), vec![0, 2]);
+        assert_eq!(varying(&[1e-12, 1e-36, 3e-36, 1e-30]), vec![0, 2, 3]);
+        assert_eq!(varying(&[1e-12, 1e-40]), vec![0]);
+        assert!(varying(&[0.0, 0.0]).is_empty());
+        assert!(varying(&[]).is_empty());
     }
 
     #[test]
