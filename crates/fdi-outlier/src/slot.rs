@@ -77,16 +77,17 @@ impl SlotModel {
         let mean_all: Vec<f64> = (0..p_all)
             .map(|j| samples.iter().map(|s| s[j]).sum::<f64>() / n as f64)
             .collect();
-        let var: Vec<f64> = (0..p_all)
+        // Which variables vary is a relative rule, so the sums of squares serve as well as the
+        // variances.
+        let squares: Vec<f64> = (0..p_all)
             .map(|j| {
                 samples
                     .iter()
                     .map(|s| (s[j] - mean_all[j]).powi(2))
                     .sum::<f64>()
-                    / (n - 1) as f64
             })
             .collect();
-        let kept = varying(&var);
+        let kept = varying(&squares);
         let p = kept.len();
         let mean: Vec<f64> = kept.iter().map(|&j| mean_all[j]).collect();
         // Centred samples, N x p.
@@ -190,9 +191,9 @@ impl Fitted {
     }
 }
 
-/// The variables that vary, given their variances: those above [`CONSTANT`] times the
-/// largest (so above zero: the largest is at least 0). The fit and every leave-one-out refit
-/// set the others aside.
+/// The variables that vary, given their variances (or any common multiple of them): those
+/// above [`CONSTANT`] times the largest (so above zero: the largest is at least 0). The fit
+/// and every leave-one-out refit set the others aside.
 pub(crate) fn varying(var: &[f64]) -> Vec<usize> {
     let largest = var.iter().fold(0.0f64, |a, b| a.max(*b));
     (0..var.len())
