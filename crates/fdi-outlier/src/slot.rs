@@ -481,6 +481,49 @@ mod tests {
         assert!(varying(&[]).is_empty());
     }
 
+    /// `n` realizations of `p` variables, in general position.
+    fn general(n: usize, p: usize) -> Vec<Vec<f64>> {
+        (0..n)
+            .map(|k| {
+                (0..p)
+                    .map(|j| ((k * (j + 2)) as f64 * 0.7 + j as f64).sin() + 0.1 * k as f64)
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_sample_covariance_takes_up_to_n_minus_2_variables() {
+        // The leave-one-out estimate of N - 1 realizations has rank N - 2, so p = N - 2 is the
+        // most it can take: accepted at N = 6, p = 4, refused at N = 5 (and N = 6, p = 5).
+        for (n, p, fits) in [(6, 4, true), (5, 4, false), (6, 5, false), (3, 1, true)] {
+            let got = SlotModel::fit(&general(n, p), CovarianceEstimator::Sample, "A row", 0);
+            assert_eq!(got.is_ok(), fits, "N = {n}, p = {p}");
+        }
+    }
+
+    #[test]
+    fn three_realizations_are_scored_in_sample() {
+        // Leaving one out of three leaves two: no covariance worth the name, so the scores
+        // are the in-sample ones (docs/statistics.md); four are scored leave-one-out.
+        for estimator in [CovarianceEstimator::Sample, CovarianceEstimator::LedoitWolf] {
+            let (model, fitted) = SlotModel::fit(&general(3, 1), estimator, "A row", 0).unwrap();
+            let loo = fitted.healthy(&model, HealthyScoring::LeaveOneOut);
+            assert_eq!(
+                loo,
+                fitted.healthy(&model, HealthyScoring::InSample),
+                "{estimator:?}"
+            );
+            let (model, fitted) = SlotModel::fit(&general(4, 1), estimator, "A row", 0).unwrap();
+            let loo = fitted.healthy(&model, HealthyScoring::LeaveOneOut);
+            let in_sample = fitted.healthy(&model, HealthyScoring::InSample);
+            assert!(
+                loo.iter().zip(&in_sample).all(|(a, b)| a > b),
+                "{estimator:?}"
+            );
+        }
+    }
+
     #[test]
     fn constant_variables_are_set_aside() {
         let samples: Vec<Vec<f64>> = (0..10)
