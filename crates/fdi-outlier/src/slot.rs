@@ -459,11 +459,16 @@ mod tests {
             }
         });
         assert!(cholesky(&nan).is_none());
-        // Just above the pivot limit is accepted, just below is not: [[1, r], [r, 1]] has the
-        // pivot ratio 1 - r^2.
+        // Four times above the pivot limit is accepted, four times below is not: [[1, r s],
+        // [r s, s^2]] has the pivot ratio 1 - r^2 whatever the second variable's unit s (here
+        // 1e3, so that the ratio must be taken to the pivot's own diagonal entry).
         let near = |ratio: f64| {
-            let r = (1.0 - ratio).sqrt();
-            Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { r })
+            let (r, s) = ((1.0 - ratio).sqrt(), 1e3);
+            Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 0) => 1.0,
+                (1, 1) => s * s,
+                _ => r * s,
+            })
         };
         assert!(cholesky(&near(4.0 * MIN_PIVOT_RATIO)).is_some());
         assert!(cholesky(&near(0.25 * MIN_PIVOT_RATIO)).is_none());
