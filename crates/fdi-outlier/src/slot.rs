@@ -264,7 +264,9 @@ pub(crate) fn cholesky_rows(a: &mut [f64], p: usize) -> bool {
         row[i] = pivot.sqrt();
         reciprocal[i] = 1.0 / row[i];
     }
-    (0..p).all(|i| a[i * p..i * p + i + 1].iter().all(|x| x.is_finite()))
+    // A non-finite entry of row i of L enters that row's pivot as its square: no other
+    // check is needed.
+    true
 }
 
 /// x . y, in four interleaved partial sums (a single running sum would make every product
@@ -446,7 +448,7 @@ mod tests {
                 );
             }
         }
-        // Rank one, a negative pivot, and a NaN are all refused.
+        // Rank one, a negative pivot, a NaN and an infinite entry are all refused.
         let v = Mat::from_fn(3, 1, |i, _| 1.0 + i as f64);
         assert!(cholesky(&(&v * v.transpose())).is_none());
         let indefinite = Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { 2.0 });
@@ -459,6 +461,12 @@ mod tests {
             }
         });
         assert!(cholesky(&nan).is_none());
+        let infinite = Mat::from_fn(3, 3, |i, j| match (i, j) {
+            (2, 0) | (0, 2) => f64::INFINITY,
+            _ if i == j => 2.0,
+            _ => 0.5,
+        });
+        assert!(cholesky(&infinite).is_none());
         // Four times above the pivot limit is accepted, four times below is not: [[1, r s],
         // [r s, s^2]] has the pivot ratio 1 - r^2 whatever the second variable's unit s (here
         // 1e3, so that the ratio must be taken to the pivot's own diagonal entry).
