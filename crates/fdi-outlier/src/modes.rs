@@ -117,7 +117,8 @@ pub(crate) fn compare(
             cur += center(&disc.f[i])?;
             hea += center(&base.healthy.f[i])?;
         }
-        (hea > 0.0 && !included.is_empty()).then(|| cur / hea)
+        // Without an included mode the healthy sum is 0: no ratio.
+        (hea > 0.0).then(|| cur / hea)
     };
     let f_chg_median = ratio(median_present).unwrap_or(1.0);
     let f_chg = ratio(mean_present).unwrap_or_else(|| {
