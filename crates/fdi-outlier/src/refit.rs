@@ -158,6 +158,17 @@ mod tests {
             .collect()
     }
 
+    /// Each leave-one-out discordance within `tolerance` of its refit's, relative to the
+    /// larger of the refit's and 1.
+    fn agree(pairs: &[(f64, f64)], tolerance: f64) {
+        for (k, (got, want)) in pairs.iter().enumerate() {
+            assert!(
+                (got - want).abs() < tolerance * want.max(1.0),
+                "k={k}: {got} vs {want}"
+            );
+        }
+    }
+
     #[test]
     fn a_variable_that_varies_mostly_at_one_realization_is_summed_afresh() {
         // The third variable is 1e-9 sin(k) except 1 at the last realization: without it its
@@ -179,12 +190,7 @@ mod tests {
         let (got, want) = pairs[8];
         assert!(want > 1e10, "{want}");
         assert!((got - want).abs() < 5e-14 * want, "{got} vs {want}");
-        for (k, (got, want)) in pairs.iter().enumerate() {
-            assert!(
-                (got - want).abs() < 1e-13 * want.max(1.0),
-                "k={k}: {got} vs {want}"
-            );
-        }
+        agree(&pairs, 5e-14);
     }
 
     #[test]
@@ -209,12 +215,7 @@ mod tests {
                 }
             })
             .collect();
-        for (k, (got, want)) in against_refits(&samples).into_iter().enumerate() {
-            assert!(
-                (got - want).abs() < 5e-14 * want.max(1.0),
-                "k={k}: {got} vs {want}"
-            );
-        }
+        agree(&against_refits(&samples), 5e-14);
     }
 
     #[test]
@@ -232,9 +233,6 @@ mod tests {
                     .collect()
             })
             .collect();
-        for (k, (got, want)) in against_refits(&samples).into_iter().enumerate() {
-            let diff = (got - want).abs() / want.max(1.0);
-            assert!(diff < 1e-13, "k={k}: {got} vs {want}");
-        }
+        agree(&against_refits(&samples), 1e-13);
     }
 }
