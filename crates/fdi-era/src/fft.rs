@@ -67,7 +67,7 @@ pub(crate) fn summed_autocorrelation<'a>(
     lags: usize,
 ) -> Vec<f64> {
     let lags = lags.min(len.saturating_sub(1));
-    let size = (len + lags + 1).next_power_of_two().max(2);
+    let size = (len + lags).next_power_of_two().max(2);
     let mut power = vec![0.0; size];
     let (mut re, mut im) = (vec![0.0; size], vec![0.0; size]);
     let w = twiddles(size);
@@ -113,7 +113,18 @@ mod tests {
     #[test]
     fn the_transform_gives_the_direct_sums() {
         // Lengths that are and are not powers of two, lags up to the length.
-        for (len, lags) in [(1, 0), (2, 1), (7, 6), (64, 10), (100, 99), (1000, 300)] {
+        // (60, 4) pads to exactly len + lags = 64, the least size that keeps the circular
+        // sums linear; (50, 0) has no lag to pad for.
+        for (len, lags) in [
+            (1, 0),
+            (2, 1),
+            (7, 6),
+            (50, 0),
+            (60, 4),
+            (64, 10),
+            (100, 99),
+            (1000, 300),
+        ] {
             let x: Vec<f64> = (0..len)
                 .map(|k| ((k * 37 % 101) as f64 / 50.0 - 1.0) + (0.3 * k as f64).sin())
                 .collect();
@@ -134,19 +145,22 @@ mod tests {
 
     #[test]
     fn cosine_sums_are_the_direct_sums() {
-        let c: Vec<f64> = (0..300)
-            .map(|k| 1.0 / (1.0 + k as f64) - 0.002 * k as f64)
-            .collect();
-        let points = 256;
-        let got = cosine_sums(&c, points);
-        assert_eq!(got.len(), points + 1);
-        for (i, g) in got.iter().enumerate() {
-            let want: f64 = c
-                .iter()
-                .enumerate()
-                .map(|(t, v)| v * (PI * (i * t) as f64 / points as f64).cos())
-                .sum();
-            assert!((g - want).abs() < 1e-12, "{i}: {g} vs {want}");
+        // Up to 2 points coefficients are used, down to the one-point grid {0, Nyquist}.
+        for (count, points) in [(300, 256), (2, 1), (4, 2), (7, 4)] {
+            let c: Vec<f64> = (0..count)
+                .map(|k| 1.0 / (1.0 + k as f64) - 0.002 * k as f64)
+                .collect();
+            let got = cosine_sums(&c, points);
+            assert_eq!(got.len(), points + 1);
+            for (i, g) in got.iter().enumerate() {
+                let want: f64 = c
+                    .iter()
+                    .take(2 * points)
+                    .enumerate()
+                    .map(|(t, v)| v * (PI * (i * t) as f64 / points as f64).cos())
+                    .sum();
+                assert!((g - want).abs() < 1e-12, "{points} {i}: {g} vs {want}");
+            }
         }
     }
 

@@ -351,3 +351,16 @@ fn each_limit_lies_halfway_between_two_ranked_draws_and_a_silent_statistic_keeps
     assert_eq!(c.keys, ["f_chg", "gain_deviation"]);
     assert_eq!(c.rate, 0.05);
 }
+
+#[test]
+fn statistics_silent_on_every_draw_keep_every_configured_limit() {
+    // No draw compares a mode, fits a gain or a misfit: no rank gives a limit, every rank
+    // alarms on no draw, and the search ends at the last rank that has a next draw.
+    let s = sample(300, 5, |_| [0.0; 3]);
+    let configured = Thresholds::default();
+    let c = calibrate(&[s], None, Rules::Improved, &configured, 0.05).unwrap();
+    assert_eq!(c.thresholds, configured);
+    assert!(c.keys.is_empty(), "{:?}", c.keys);
+    assert_eq!(c.rate, 0.0);
+    assert_eq!(c.flagged_each, 299);
+}

@@ -68,6 +68,9 @@ fn the_noise_rule_counts_the_values_above_the_level_within_the_cap() {
     assert_eq!(above(&sigma, 5, 0.2, false, Some(3)), 3);
     assert_eq!(above(&sigma, 5, 0.2, true, Some(3)), 2);
     assert_eq!(above(&sigma, 2, 0.2, false, None), 2);
+    // A value at the level does not stand above it.
+    assert_eq!(above(&sigma, 5, 2.0, false, None), 2);
+    assert_eq!(above(&sigma, 5, 0.5, false, None), 3);
     // Nothing above the level: the least order of the rule.
     assert_eq!(above(&sigma, 5, 20.0, false, None), 1);
     assert_eq!(above(&sigma, 5, 20.0, true, None), 2);
