@@ -63,6 +63,68 @@ fn white_weights_give_the_time_domain_energy() {
 }
 
 #[test]
+fn each_inputs_weights_are_its_spectral_density_over_its_mean_and_a_silent_input_weighs_nothing() {
+    // Lag-1 correlation half the variance: the Parzen weight at tau = 1 of 1 lag is 1/4, so
+    // the density is R0 (1 + cos(w) / 4), and cos(pi (k + 1/2) / F) sums to 0 over the
+    // midpoint grid: the mean is R0 and each weight 1 + cos(w) / 4. Input 2 is white with
+    // variance 2.5 (weights 1); input 3 is silent. Measured to 2.2e-16.
+    let autocorrelation = faer::mat![[1.0, 2.5, 0.0, 3.0], [0.5, 0.0, 0.0, 1.5]];
+    let band = Band::from_autocorrelation(&autocorrelation, 0.01);
+    assert_eq!(band.dt, 0.01);
+    assert_eq!(band.weights.len(), 4);
+    for k in 0..FREQUENCIES {
+        let w = std::f64::consts::PI * (k as f64 + 0.5) / FREQUENCIES as f64;
+        let coloured = 1.0 + 0.25 * w.cos();
+        for (j, want) in [(0, coloured), (1, 1.0), (2, 0.0), (3, coloured)] {
+            let got = band.weights[j][k];
+            assert!(
+                (got - want).abs() < 1e-14,
+                "input {j}, frequency {k}: {got} vs {want}"
+            );
+        }
+    }
+}
+
+#[test]
+fn sequences_of_different_lengths_are_each_transformed_at_their_own_lags() {
+    // re = sqrt(w) sum_k Y_k cos(2 pi f k dt), im = -sqrt(w) sum_k Y_k sin(2 pi f k dt),
+    // k = 1..len - 1, summed here directly for each sequence (measured to 7.1e-15).
+    let band = Band {
+        dt: 0.01,
+        weights: vec![vec![4.0; FREQUENCIES], vec![0.25; FREQUENCIES]],
+    };
+    let short = markov(3, 2, 20, |_, _| 1.0);
+    let long = markov(3, 2, 33, |i, j| 1.0 + (i + j) as f64);
+    let got = band.transform_all(&[&short, &long, &short]);
+    for (y, spectrum) in [&short, &long, &short].into_iter().zip(&got) {
+        for f in 0..FREQUENCIES {
+            for c in 0..6 {
+                let (i, j) = (c / 2, c % 2);
+                let scale = [2.0, 0.5][j];
+                let phase =
+                    |k: usize| 2.0 * std::f64::consts::PI * frequency(f, 0.01) * k as f64 * 0.01;
+                let re: f64 = (1..y.len())
+                    .map(|k| y.get(k)[(i, j)] * phase(k).cos())
+                    .sum();
+                let im: f64 = (1..y.len())
+                    .map(|k| -y.get(k)[(i, j)] * phase(k).sin())
+                    .sum();
+                assert!(
+                    (spectrum.re[(f, c)] - scale * re).abs() < 1e-13,
+                    "{} {f} {c}",
+                    y.len()
+                );
+                assert!(
+                    (spectrum.im[(f, c)] - scale * im).abs() < 1e-13,
+                    "{} {f} {c}",
+                    y.len()
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn set_mean_variance_is_the_two_sample_variance_without_a_varying_condition() {
     // Equal within-set variances: v/N_h + v/N_c, nothing between.
     assert!((set_mean_variance(2.0, 20.0, Some(2.0), 5.0) - (0.1 + 0.4)).abs() < 1e-15);
