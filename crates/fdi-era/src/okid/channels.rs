@@ -184,3 +184,109 @@ pub(super) fn explain_failure(err: EraError, record: &Record<'_>) -> EraError {
     }
     err
 }
+
+#[cfg(test)]
+mod tests {
+    use faer::Mat;
+
+    use super::*;
+
+    /// 64 samples of 2 inputs and 4 outputs, every channel varying and no two proportional,
+    /// then `edit` applied.
+    fn channels(edit: impl Fn(&mut Mat<f64>, &mut Mat<f64>)) -> (Mat<f64>, Mat<f64>) {
+        let wave = |k: usize, c: usize| ((k * (c + 2) * 7 % 31) as f64 * 0.4 + c as f64).sin();
+        let mut u = Mat::from_fn(64, 2, |k, c| wave(k, c));
+        let mut y = Mat::from_fn(64, 4, |k, c| wave(k, c + 2));
+        edit(&mut u, &mut y);
+        (u, y)
+    }
+
+    #[test]
+    fn constant_and_silent_channels_are_named_one_based_inputs_first() {
+        let (u, y) = channels(|u, y| {
+            u.col_mut(1).fill(0.0);
+            y.col_mut(2).fill(-0.75);
+        });
+        let record = Record::new(0.01, u.as_ref(), y.as_ref()).unwrap();
+        let err = check_channels(&record).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                EraError::SilentChannel {
+                    what: "input",
+                    column: 2
+                }
+            ),
+            "{err}"
+        );
+        // An impulse record's quiet inputs are not checked.
+        let err = check_outputs(&record).unwrap_err();
+        assert!(
+            matches!(err, EraError::ConstantChannel { what: "output", column: 3, value } if value == -0.75),
+            "{err}"
+        );
+        let (u, y) = channels(|_, y| {
+            y.col_mut(0).fill(2.0);
+            y.col_mut(3).fill(0.0);
+        });
+        let record = Record::new(0.01, u.as_ref(), y.as_ref()).unwrap();
+        assert_eq!(constant_outputs(&record), [0, 3]);
+        let (u, y) = channels(|_, _| {});
+        let record = Record::new(0.01, u.as_ref(), y.as_ref()).unwrap();
+        assert!(check_channels(&record).is_ok());
+        assert!(check_outputs(&record).is_ok());
+        assert!(constant_outputs(&record).is_empty());
+    }
+
+    #[test]
+    fn a_channel_is_constant_within_1e_12_of_its_peak_and_scaled_by_a_power_of_two() {
+        // 1024 + 2^-30 differs from 1024 by 9.1e-13 of the peak; 1024 + 2^-29 by 1.8e-12.
+        for (step, constant) in [(2f64.powi(-30), true), (2f64.powi(-29), false)] {
+            let m = Mat::from_fn(5, 1, |k, _| 1024.0 + if k == 3 { step } else { 0.0 });
+            let stat = Stat::of(m.as_ref(), 0);
+            assert_eq!(stat.is_constant(), constant, "{step:e}");
+            assert_eq!(stat.peak, 1024.0 + step);
+            assert_eq!(stat.scale(), 1024.0);
+        }
+        let m = Mat::from_fn(4, 1, |k, _| [-0.3, 0.1, 0.2, -0.05][k]);
+        let stat = Stat::of(m.as_ref(), 0);
+        assert_eq!((stat.peak, stat.scale()), (0.3, 0.25));
+        assert!(!stat.is_constant());
+    }
+
+    #[test]
+    fn a_failure_no_channel_explains_is_returned_unchanged_in_any_units() {
+        for unit in [1.0, 1e3] {
+            let (u, y) = channels(|u, y| {
+                *u *= unit;
+                *y *= unit;
+            });
+            let record = Record::new(0.01, u.as_ref(), y.as_ref()).unwrap();
+            let rank = EraError::RankDeficient {
+                observer_order: 4,
+                condition: 1e17,
+            };
+            let err = explain_failure(rank, &record);
+            assert!(
+                matches!(err, EraError::RankDeficient { observer_order: 4, condition } if condition == 1e17),
+                "{unit}: {err}"
+            );
+            let err = explain_failure(EraError::NumericalFailure("x"), &record);
+            assert!(
+                matches!(err, EraError::NumericalFailure("x")),
+                "{unit}: {err}"
+            );
+        }
+        // The same data with output 4 a copy of input 1 scaled: now a channel is to blame.
+        let (u, y) = channels(|u, y| {
+            let copy = Mat::from_fn(64, 1, |k, _| -2.0 * u[(k, 0)]);
+            y.col_mut(3).copy_from(copy.col(0));
+        });
+        let record = Record::new(0.01, u.as_ref(), y.as_ref()).unwrap();
+        let err = explain_failure(EraError::NumericalFailure("x"), &record);
+        assert!(
+            matches!(&err, EraError::ProportionalChannels { first, second } if first == "input 1" && second == "output 4"),
+            "{err}"
+        );
+    }
+}

@@ -216,6 +216,46 @@ fn the_largest_observer_order_keeps_four_samples_per_unknown() {
     // Short records lower it until the regression has four samples per unknown.
     let p = fdi_era::max_observer_order(3, 5, 300);
     assert!(300 >= p + 4 * (3 + 8 * p) && 300 < (p + 1) + 4 * (3 + 8 * (p + 1)));
+    // Exactly four samples per unknown is enough: p = 8 needs 8 + 4 (3 + 64) = 276 samples.
+    assert_eq!(fdi_era::max_observer_order(3, 5, 276), 8);
+    assert_eq!(fdi_era::max_observer_order(3, 5, 275), 7);
+    // A record too short for any order still gets order 1, which OKID then refuses by name.
+    assert_eq!(fdi_era::max_observer_order(3, 5, 10), 1);
+}
+
+#[test]
+fn the_observer_order_scan_reads_as_one_line() {
+    let mut scan = fdi_era::ObserverOrderScan {
+        chosen: 8,
+        orders: (1..=16).collect(),
+        criterion: vec![0.0; 16],
+        relative_residual: vec![0.1; 16],
+        exact: false,
+        sensor_loss: None,
+        loss_orders: Vec::new(),
+        records: 4,
+    };
+    assert_eq!(
+        scan.describe(),
+        "observer order 8 (minimum of the information criterion BIC of the one-step \
+         prediction residual over p = 1..16 on 4 records)"
+    );
+    scan.sensor_loss = Some(2);
+    scan.records = 1;
+    assert_eq!(
+        scan.describe(),
+        "observer order 8 (minimum of the information criterion BIC of the one-step \
+         prediction residual over p = 1..16 on the record, enough for the observer to do \
+         without output 3)"
+    );
+    scan.exact = true;
+    scan.chosen = 5;
+    scan.orders = (1..=6).collect();
+    assert_eq!(
+        scan.describe(),
+        "observer order 5 (noise-free data: one lag above the first exact fit, over p = 1..6 \
+         on the record)"
+    );
 }
 
 #[test]

@@ -117,3 +117,73 @@ fn a_zero_channel_or_mismatched_records_stop_the_scan_by_name() {
         Err(EraError::Empty { .. })
     ));
 }
+
+#[test]
+fn a_scan_stopped_by_the_record_length_still_reports_every_lost_outputs_order() {
+    // 300 samples of 3 inputs and 5 outputs support p = 8 at most (8 + 4 (3 + 64) = 276): the
+    // scan's first range is all there is, and the order chosen lies at its top, so no wider
+    // range follows. Each output left out still gets its order (empty only for one output or
+    // noise-free data), none above the order chosen.
+    let test = simulate(&five_dof(), 300, 0.05, 3, 0);
+    let scan = scan_observer_order(&[record(&test)], 1).unwrap();
+    assert!(!scan.exact);
+    assert_eq!(scan.orders, (1..=8).collect::<Vec<_>>());
+    assert_eq!(scan.chosen, 8);
+    assert_eq!(scan.loss_orders.len(), 5, "{:?}", scan.loss_orders);
+    assert!(
+        scan.loss_orders.iter().all(|p| (1..=8).contains(p)),
+        "{:?}",
+        scan.loss_orders
+    );
+    // The loss named is the first that needs the most lags, when that is more than the
+    // criterion's own minimum.
+    let best = (1..=8)
+        .min_by(|a, b| scan.criterion[a - 1].total_cmp(&scan.criterion[b - 1]))
+        .unwrap();
+    let most = scan.loss_orders.iter().copied().max().unwrap();
+    let first_most = scan.loss_orders.iter().position(|&p| p == most);
+    assert!(most > best, "{best} {:?}", scan.loss_orders);
+    assert!(scan.loss_orders.iter().filter(|&&p| p == most).count() > 1);
+    assert_eq!(scan.sensor_loss, first_most);
+    // A single output has no other to do without.
+    let one = scan_observer_order(&[first_outputs(&test, 1)], 1).unwrap();
+    assert!(!one.exact);
+    assert!(
+        one.loss_orders.is_empty() && one.sensor_loss.is_none(),
+        "{one:?}"
+    );
+}
+
+#[test]
+fn the_scan_widens_until_its_minimum_is_clear_of_the_top_and_then_stops() {
+    // 3000 samples support p = 60. The range doubles from 1..8 while the minimum lies within
+    // a quarter of the top (at least 2): 1..16 ends with it above 12, 1..32 has it at 24 or
+    // below, and the scan stops there rather than going on to 60.
+    let test = simulate(&five_dof(), 3000, 0.05, 3, 0);
+    let scan = scan_observer_order(&[record(&test)], 1).unwrap();
+    assert_eq!(fdi_era::max_observer_order(3, 5, 3000), 60);
+    assert_eq!(scan.orders, (1..=32).collect::<Vec<_>>());
+    assert!((13..=24).contains(&scan.chosen), "{}", scan.chosen);
+    assert_eq!(scan.criterion.len(), 32);
+}
+
+#[test]
+fn each_lost_outputs_order_is_that_of_the_record_without_it() {
+    // The regression a dead output i leaves is the full regression of the record with output
+    // i removed: the minimum of that record's explicit least-squares criterion over the same
+    // rows is the scan's order for the loss of i.
+    let test = simulate(&five_dof(), 1500, 0.05, 3, 0);
+    let scan = scan_observer_order(&[record(&test)], 1).unwrap();
+    let cap = scan.orders.len();
+    assert_eq!(scan.loss_orders.len(), 5);
+    for lost in 0..5 {
+        let kept: Vec<usize> = (0..5).filter(|&i| i != lost).collect();
+        let outputs = Mat::from_fn(test.outputs.nrows(), 4, |k, c| test.outputs[(k, kept[c])]);
+        let without = Record::new(test.dt, test.inputs.as_ref(), outputs.as_ref()).unwrap();
+        let criterion: Vec<f64> = (1..=cap).map(|p| bic_by_qr(&without, p, cap)).collect();
+        let best = (1..=cap)
+            .min_by(|a, b| criterion[a - 1].total_cmp(&criterion[b - 1]))
+            .unwrap();
+        assert_eq!(scan.loss_orders[lost], best, "output {} lost", lost + 1);
+    }
+}
