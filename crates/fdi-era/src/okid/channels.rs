@@ -195,7 +195,7 @@ mod tests {
     /// then `edit` applied.
     fn channels(edit: impl Fn(&mut Mat<f64>, &mut Mat<f64>)) -> (Mat<f64>, Mat<f64>) {
         let wave = |k: usize, c: usize| ((k * (c + 2) * 7 % 31) as f64 * 0.4 + c as f64).sin();
-        let mut u = Mat::from_fn(64, 2, |k, c| wave(k, c));
+        let mut u = Mat::from_fn(64, 2, wave);
         let mut y = Mat::from_fn(64, 4, |k, c| wave(k, c + 2));
         edit(&mut u, &mut y);
         (u, y)
