@@ -145,6 +145,17 @@ fn a_scan_stopped_by_the_record_length_still_reports_every_lost_outputs_order() 
     assert!(most > best, "{best} {:?}", scan.loss_orders);
     assert!(scan.loss_orders.iter().filter(|&&p| p == most).count() > 1);
     assert_eq!(scan.sensor_loss, first_most);
+    // 150 samples support p = 4, where the criterion's own minimum lies: still no wider
+    // range, still every loss's order, and none raises the order.
+    let short = simulate(&five_dof(), 150, 0.05, 3, 0);
+    let scan = scan_observer_order(&[record(&short)], 1).unwrap();
+    assert_eq!(scan.orders, [1, 2, 3, 4]);
+    let best = (1..=4)
+        .min_by(|a, b| scan.criterion[a - 1].total_cmp(&scan.criterion[b - 1]))
+        .unwrap();
+    assert_eq!((scan.chosen, best), (4, 4));
+    assert_eq!(scan.loss_orders.len(), 5, "{:?}", scan.loss_orders);
+    assert_eq!(scan.sensor_loss, None);
     // A single output has no other to do without.
     let one = scan_observer_order(&[first_outputs(&test, 1)], 1).unwrap();
     assert!(!one.exact);
