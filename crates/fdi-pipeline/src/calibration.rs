@@ -208,7 +208,7 @@ impl NullDraw {
     }
 
     /// The values finite and not negative.
-    fn is_valid(&self) -> bool {
+    pub(crate) fn is_valid(&self) -> bool {
         <[f64; 7]>::from(*self)
             .iter()
             .all(|v| v.is_finite() && *v >= 0.0)
@@ -378,13 +378,10 @@ impl HealthySet<'_> {
             crate::evidence::mode_excitation(&x.modes, &x.psd(&auto_h), &x.psd(&auto_c), &gains);
         let stats = fdi_outlier::Baseline::fit(&obs_h, self.statistics).ok()?;
         let comparison = stats.compare_with_excitation(&obs_c, &excitation).ok()?;
-        let evidence = Evidence {
-            output_deviations: gains.output_deviations,
-            input_deviations: gains.input_deviations,
-            output_offsets: crate::zeros::ZeroBaseline::fit(&zero_h).compare(&zero_c),
-            misfit_chg: Some(gains.misfit_chg),
-            ..Evidence::inputs(1)
-        };
+        // The evidence a diagnosis would hand the rules, built by the same function.
+        let offsets = crate::zeros::ZeroBaseline::fit(&zero_h).compare(&zero_c);
+        let inputs = gains.input_gains.len();
+        let evidence = crate::run::capped_evidence(inputs, &gains, offsets, Vec::new());
         let draw = NullDraw::of(&comparison.coefficients, &evidence);
         draw.is_valid().then_some(draw)
     }

@@ -364,3 +364,67 @@ fn statistics_silent_on_every_draw_keep_every_configured_limit() {
     assert_eq!(c.rate, 0.0);
     assert_eq!(c.flagged_each, 299);
 }
+
+#[test]
+fn calibration_settings_are_checked_at_each_limit() {
+    use crate::calibration::{CalibrationSettings, DEFAULT_FALSE_ALARM_LEVEL};
+    use crate::error::{PipelineError, SettingProblem};
+    let with = |rate: Option<f64>, current: Option<usize>, resamples: usize| CalibrationSettings {
+        false_alarm_rate: rate,
+        current_tests: current,
+        resamples,
+        seed: 0,
+    };
+    for rate in [1e-9, 0.01, 0.5] {
+        assert!(with(Some(rate), None, 100).check().is_ok(), "{rate}");
+        assert_eq!(with(Some(rate), None, 100).level(), rate);
+    }
+    assert_eq!(with(None, None, 100).level(), DEFAULT_FALSE_ALARM_LEVEL);
+    for rate in [0.0, -0.1, 0.5 + 1e-12, f64::NAN] {
+        let err = with(Some(rate), None, 100).check().unwrap_err();
+        assert!(
+            matches!(
+                err,
+                PipelineError::Setting {
+                    key: "false_alarm_rate",
+                    problem: SettingProblem::Above { found, .. }
+                } if found.to_bits() == rate.to_bits()
+            ),
+            "{rate}: {err}"
+        );
+    }
+    assert!(with(None, Some(1), 20).check().is_ok());
+    let err = with(None, Some(0), 100).check().unwrap_err();
+    assert!(
+        matches!(
+            err,
+            PipelineError::Setting {
+                key: "current_tests",
+                problem: SettingProblem::AtLeast { min: 1, found: 0 }
+            }
+        ),
+        "{err}"
+    );
+    let err = with(None, None, 19).check().unwrap_err();
+    assert!(
+        matches!(
+            err,
+            PipelineError::Setting {
+                key: "resamples",
+                problem: SettingProblem::AtLeast { min: 20, found: 19 }
+            }
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_draw_is_kept_only_when_every_statistic_is_finite_and_not_negative() {
+    assert!(draw([0.0; 7]).is_valid());
+    assert!(draw([1.2, 0.8, 3.0, 1.0, 0.9, 2.5, 1e100]).is_valid());
+    for (k, bad) in [(0, f64::NAN), (3, -1e-300), (5, f64::INFINITY), (6, -2.0)] {
+        let mut v = [1.0; 7];
+        v[k] = bad;
+        assert!(!draw(v).is_valid(), "{k}: {bad}");
+    }
+}

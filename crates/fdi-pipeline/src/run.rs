@@ -460,7 +460,7 @@ fn ill_conditioned_warning(conditions: &[f64]) -> Option<String> {
 
 /// The coordinate-free evidence for the rules, capped like the discordances: beyond 1e100 a
 /// gain only says "orders of magnitude".
-fn capped_evidence(
+pub(crate) fn capped_evidence(
     inputs: usize,
     gains: &GainComparison,
     offsets: Vec<f64>,
