@@ -39,6 +39,9 @@ fn binomial_coefficients_are_the_closed_form() {
     assert_eq!(binomial(20, 10), 184_756.0);
     assert_eq!(binomial(4, 0), 1.0);
     assert_eq!(binomial(7, 7), 1.0);
+    // By its smaller side, C(n, k) = C(n, n - k): three exact products, not 97 rounded ones.
+    assert_eq!(binomial(100, 97), 161_700.0);
+    assert_eq!(binomial(60, 57), binomial(60, 3));
     // 100 choose 50 = 1.0089e29.
     assert!((binomial(100, 50) / 1.008_913_445_455_642e29 - 1.0).abs() < 1e-12);
 }

@@ -60,7 +60,65 @@ pub(crate) fn mode_excitation(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use faer::Mat;
+    use faer::{Mat, c64};
+
+    fn mode(participation: [f64; 2], shape: [f64; 3]) -> Mode {
+        Mode {
+            eigenvalue: c64::new(0.9, 0.1),
+            pole: c64::new(-1.0, 10.0),
+            frequency_hz: 1.6,
+            natural_frequency_hz: 1.6,
+            damping_ratio: 0.1,
+            oscillatory: true,
+            stable: true,
+            shape: shape.iter().map(|&z| c64::new(0.0, z)).collect(),
+            participation: participation.iter().map(|&p| c64::new(p, -p)).collect(),
+            mpc: 1.0,
+            emac_output: None,
+            emac_input: None,
+            emac: None,
+            contribution: 1.0,
+        }
+    }
+
+    #[test]
+    fn each_modes_excitation_is_its_input_share_times_its_output_share_by_hand() {
+        let gains = GainComparison {
+            output_gains: vec![1.0, 0.5, 2.0],
+            input_gains: vec![0.5, 1.0],
+            output_deviations: vec![0.0; 3],
+            input_deviations: vec![0.0; 2],
+            misfit: 0.0,
+            misfit_noise: 0.0,
+            misfit_chg: 1.0,
+        };
+        // Mode 1: |p|^2 = 2 |p|^2 per input, healthy spectra 1 and 3: forces 2 x 1 x 1 = 2
+        // and 2 x 4 x 3 = 24, shares 1/13 and 12/13. Now input 1's spectrum halves and input
+        // 2's is 3: input side (1/13) 0.25 0.5 + (12/13) 1 1 = 12.125 / 13. Shape shares 1, 4,
+        // 4 (of 9): output side (1 + 4 0.25 + 4 4) / 9 = 2. Mode 2 is driven by input 2 only,
+        // whose spectrum is silent now and was silent before for input 1: (1) 1 0 = 0, with no
+        // sensor seeing it (output side 1). Mode 3 has no healthy force at all.
+        let modes = [
+            mode([1.0, 2.0], [1.0, 2.0, 2.0]),
+            mode([0.0, 1.0], [0.0, 0.0, 0.0]),
+            mode([0.0, 0.0], [1.0, 0.0, 0.0]),
+        ];
+        let refs: Vec<&Mode> = modes.iter().collect();
+        let healthy = vec![vec![1.0, 3.0], vec![0.0, 3.0], vec![1.0, 1.0]];
+        let current = vec![vec![0.5, 3.0], vec![2.0, 0.0], vec![1.0, 1.0]];
+        let got = mode_excitation(&refs, &healthy, &current, &gains);
+        assert_eq!(got.len(), 3);
+        let Some(first) = got[0] else {
+            unreachable!("mode 1 is driven")
+        };
+        let want = 12.125 / 13.0 * 2.0;
+        assert!((first - want).abs() < 1e-15, "{first} vs {want}");
+        assert_eq!(got[1], Some(0.0));
+        assert_eq!(got[2], None);
+        assert_eq!(spectrum_lags(3), 16);
+        assert_eq!(spectrum_lags(100), 100);
+        assert_eq!(spectrum_lags(1000), 256);
+    }
 
     #[test]
     fn the_psd_of_white_noise_is_flat_and_a_sine_peaks_at_its_frequency() {
