@@ -466,3 +466,7 @@ impl crate::Pipeline {
         }
     }
 }
+
+#[cfg(test)]
+#[path = "resampling_tests.rs"]
+mod resampling_tests;
