@@ -69,6 +69,10 @@ pub const GROUPS: [&str; 4] = ["A row", "B column", "C row", "mode"];
 /// Where the modes' slot models stand in [`Baseline::slots`].
 pub const MODES: usize = 3;
 
+/// The fewest healthy values a slot's mean and covariance are estimated from: with fewer,
+/// a leave-one-out refit (and any spread) has a single value left.
+pub const MIN_HEALTHY: usize = 3;
+
 /// Statistics settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

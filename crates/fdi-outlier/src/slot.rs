@@ -66,12 +66,12 @@ impl SlotModel {
     ) -> Result<(Self, Fitted)> {
         let n = samples.len();
         let p_all = samples.first().map_or(0, Vec::len);
-        if n < 3 {
+        if n < crate::MIN_HEALTHY {
             return Err(OutlierError::TooFewRealizations {
                 group,
                 slot: slot + 1,
                 count: n,
-                needed: 3,
+                needed: crate::MIN_HEALTHY,
             });
         }
         let mean_all: Vec<f64> = (0..p_all)

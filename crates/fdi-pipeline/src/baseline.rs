@@ -124,12 +124,13 @@ impl Baseline {
     fn check_ranges(&self) -> std::result::Result<(), String> {
         let st = &self.statistics;
         // Realizations set aside as unalignable leave fewer discordances than realizations.
-        if st.healthy.len() < 3 || st.healthy.len() > self.tests {
+        if st.healthy.len() < fdi_outlier::MIN_HEALTHY || st.healthy.len() > self.tests {
             return Err(format!(
-                "{} healthy realizations stated, {} with discordances (at least 3 are needed, \
+                "{} healthy realizations stated, {} with discordances (at least {} are needed, \
                  and no more than the realizations)",
                 self.tests,
-                st.healthy.len()
+                st.healthy.len(),
+                fdi_outlier::MIN_HEALTHY
             ));
         }
         if self.reference_frequencies_hz.iter().any(|f| *f <= 0.0)

@@ -244,12 +244,12 @@ pub(crate) fn binomial(n: usize, k: usize) -> f64 {
 }
 
 /// The sizes of pseudo-current set that `n` realizations support, with `extra` among them:
-/// at most half of them, and at least 3 left to fit the statistics.
+/// at most half of them, and at least [`fdi_outlier::MIN_HEALTHY`] left to fit the statistics.
 pub(crate) fn sizes_for(n: usize, extra: Option<usize>) -> Vec<usize> {
     let mut sizes: Vec<usize> = CURRENT_SIZES.into_iter().chain(extra).collect();
     sizes.sort_unstable();
     sizes.dedup();
-    sizes.retain(|&k| k > 0 && 2 * k <= n && n - k >= 3);
+    sizes.retain(|&k| k > 0 && 2 * k <= n && n - k >= fdi_outlier::MIN_HEALTHY);
     sizes
 }
 
@@ -355,7 +355,9 @@ impl HealthySet<'_> {
             }
             .push(o.clone());
         }
-        if obs_c.is_empty() || obs_h.len() < 3 {
+        // The statistics refuse such a split themselves; refused here before the gains and
+        // zeros are fitted for nothing.
+        if obs_c.is_empty() || obs_h.len() < fdi_outlier::MIN_HEALTHY {
             return None;
         }
         let (mut spec_c, mut spec_h) = (Vec::new(), Vec::new());

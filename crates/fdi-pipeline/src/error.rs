@@ -206,8 +206,9 @@ pub enum PipelineError {
     },
     /// Too few healthy realizations for the statistics.
     #[error(
-        "{found} healthy realizations; at least 3 are needed for statistics (more tests, \
-         --segments or --augment)"
+        "{found} healthy realizations; at least {} are needed for statistics (more tests, \
+         --segments or --augment)",
+        fdi_outlier::MIN_HEALTHY
     )]
     TooFewRealizations {
         /// Realizations there are.
@@ -215,8 +216,9 @@ pub enum PipelineError {
     },
     /// Too few healthy realizations aligned to the reference.
     #[error(
-        "only {found} healthy realizations could be aligned to the reference; at least 3 are \
-         needed for statistics"
+        "only {found} healthy realizations could be aligned to the reference; at least {} are \
+         needed for statistics",
+        fdi_outlier::MIN_HEALTHY
     )]
     TooFewAligned {
         /// Realizations aligned.

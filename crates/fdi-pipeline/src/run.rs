@@ -124,7 +124,7 @@ impl Pipeline {
         let sizes = sizes?;
         let lags = spectrum_lags(sizes.hankel.span());
         let reduced = self.reduce(healthy, Side::Healthy, &sizes, None, lags, progress)?;
-        if reduced.len() < 3 {
+        if reduced.len() < fdi_outlier::MIN_HEALTHY {
             return Err(PipelineError::TooFewRealizations {
                 found: reduced.len(),
             });
@@ -133,13 +133,13 @@ impl Pipeline {
     }
 
     /// The per-slot statistics of the aligned healthy observations and the condition of each
-    /// alignment; at least 3 must have been aligned.
+    /// alignment; at least [`fdi_outlier::MIN_HEALTHY`] must have been aligned.
     fn healthy_statistics(
         &self,
         observed: Vec<(Observation, f64)>,
         progress: &dyn Progress,
     ) -> Result<(fdi_outlier::Baseline, Vec<f64>)> {
-        if observed.len() < 3 {
+        if observed.len() < fdi_outlier::MIN_HEALTHY {
             return Err(PipelineError::TooFewAligned {
                 found: observed.len(),
             });

@@ -147,11 +147,11 @@ impl StudyConfig {
     /// Checks everything that can be checked without reading the models: counts, simulation
     /// settings, windows, faults, pipeline settings and that every case names a system.
     pub fn check(&self) -> Result<()> {
-        if self.realizations < 3 {
+        if self.realizations < fdi_outlier::MIN_HEALTHY {
             return Err(PipelineError::Setting {
                 key: "realizations",
                 problem: SettingProblem::AtLeast {
-                    min: 3,
+                    min: fdi_outlier::MIN_HEALTHY,
                     found: self.realizations,
                 },
             });

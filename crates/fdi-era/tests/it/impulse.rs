@@ -24,6 +24,10 @@ fn one_record_per_input_gives_the_markov_parameters() {
     let markov = MarkovParameters::from_impulse_records(&records, 60).unwrap();
     let (_, truth) = true_markov(&five_dof(), 60);
     assert!(markov.relative_difference(&truth) < 1e-12);
+    // Each input pulsed twice (in two records each): the two responses are averaged.
+    let twice: Vec<Record<'_>> = records.iter().chain(&records).copied().collect();
+    let markov = MarkovParameters::from_impulse_records(&twice, 60).unwrap();
+    assert!(markov.relative_difference(&truth) < 1e-12);
 }
 
 #[test]

@@ -57,6 +57,44 @@ fn markov_parameters_reject_inconsistent_blocks() {
             available: 3
         })
     ));
+    // Every block may be kept, and none may not.
+    assert_eq!(a.truncated(3).unwrap().len(), 3);
+    assert!(matches!(
+        a.truncated(0),
+        Err(EraError::CannotKeep {
+            count: 0,
+            available: 3
+        })
+    ));
+    // Sets of the same length differing in one dimension only.
+    let wider = MarkovParameters::new(0.02, vec![Mat::zeros(2, 2); 3]).unwrap();
+    let taller = MarkovParameters::new(0.02, vec![Mat::zeros(3, 1); 3]).unwrap();
+    for (other, shape) in [(wider, (2, 2)), (taller, (3, 1))] {
+        assert!(matches!(
+            MarkovParameters::average(&[a.clone(), other]),
+            Err(EraError::SetsDiffer {
+                set: 2,
+                blocks: 3,
+                shape: found,
+                first_blocks: 3,
+                first_shape: (2, 1)
+            }) if found == shape
+        ));
+    }
+}
+
+#[test]
+fn the_markov_norm_is_that_of_the_stacked_blocks_after_d() {
+    // Y0 = D is left out: sqrt(1 + 4 + 9 + 16) from Y1 and Y2, whatever D is.
+    let block = |v: [f64; 2]| Mat::from_fn(2, 1, |i, _| v[i]);
+    let y = MarkovParameters::new(
+        0.02,
+        vec![block([7.0, 5.0]), block([1.0, 2.0]), block([3.0, 4.0])],
+    )
+    .unwrap();
+    assert_eq!(y.norm(), 30f64.sqrt());
+    let only_d = MarkovParameters::new(0.02, vec![block([7.0, 5.0])]).unwrap();
+    assert_eq!(only_d.norm(), 0.0);
 }
 
 #[test]
@@ -100,4 +138,15 @@ fn realizations_of_inconsistent_shapes_are_rejected() {
             found: (2, 3)
         })
     ));
+}
+
+#[test]
+fn the_relative_difference_is_the_largest_block_difference_over_the_largest_reference_block() {
+    let blocks = |v: &[[f64; 2]]| v.iter().map(|b| Mat::from_fn(2, 1, |i, _| b[i])).collect();
+    let y = MarkovParameters::new(0.02, blocks(&[[1.0, 0.0], [3.0, 4.0], [9.0, 9.0]])).unwrap();
+    let r = MarkovParameters::new(0.02, blocks(&[[1.0, 1.0], [6.0, 8.0]])).unwrap();
+    // Over the common two blocks: differences of norm 1 and 5, reference blocks of norm
+    // sqrt(2) and 10.
+    assert_eq!(y.relative_difference(&r), 0.5);
+    assert_eq!(y.relative_difference(&y), 0.0);
 }
