@@ -287,17 +287,25 @@ mod tests {
 
     #[test]
     fn assignment_matches_brute_force_on_small_problems() {
-        // Deterministic pseudo-random 4x5 costs.
+        // Deterministic pseudo-random 4x5 costs in [0, 4 scale), missing at 2.5 scale: the
+        // optimum does not depend on the unit, nor may the padding's cost of a forbidden
+        // pair, which must stay above the missing cost at every scale.
+        for scale in [0.2, 1.0, 1e7] {
+            brute_force_agrees(scale);
+        }
+    }
+
+    fn brute_force_agrees(scale: f64) {
         let mut state = 12345u64;
         let mut next = || {
             state = state
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
-            (state >> 33) as f64 / (1u64 << 31) as f64 * 4.0
+            (state >> 33) as f64 / (1u64 << 31) as f64 * 4.0 * scale
         };
         for _ in 0..200 {
             let cost: Vec<Vec<f64>> = (0..4).map(|_| (0..5).map(|_| next()).collect()).collect();
-            let miss = 2.5;
+            let miss = 2.5 * scale;
             let got = assign(&cost, miss);
             let total = |a: &[Option<usize>]| -> f64 {
                 a.iter()
@@ -338,8 +346,8 @@ mod tests {
                 }
             }
             assert!(
-                (total(&got) - best).abs() < 1e-9,
-                "{} vs {best}",
+                (total(&got) - best).abs() < 1e-9 * scale,
+                "scale {scale}: {} vs {best}",
                 total(&got)
             );
         }

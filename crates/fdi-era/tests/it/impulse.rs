@@ -108,6 +108,42 @@ fn non_impulse_inputs_and_missing_inputs_are_errors() {
 }
 
 #[test]
+fn a_late_pulse_needs_as_many_samples_after_it_as_markov_parameters() {
+    // Unit pulses at sample 10 of each input: 50 samples leave exactly the 40 asked for, and
+    // the responses are those of a pulse at 0; 45 samples leave 35.
+    let d = five_dof().state_space().unwrap().discretize(0.02).unwrap();
+    let delayed = |samples: usize, j: usize| {
+        let mut u = Mat::<f64>::zeros(samples, 3);
+        u[(10, j)] = 1.0;
+        let y = d.simulate(u.as_ref());
+        (u, y)
+    };
+    let run = |samples: usize| {
+        let data: Vec<_> = (0..3).map(|j| delayed(samples, j)).collect();
+        let records: Vec<Record<'_>> = data
+            .iter()
+            .map(|(u, y)| Record::new(0.02, u.as_ref(), y.as_ref()).unwrap())
+            .collect();
+        MarkovParameters::from_impulse_records(&records, 40)
+    };
+    let (_, truth) = true_markov(&five_dof(), 40);
+    assert!(run(50).unwrap().relative_difference(&truth) < 1e-12);
+    let err = run(45).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EraError::ImpulseTooShort {
+                record: Some(1),
+                input: 1,
+                samples: 35,
+                needed: 40
+            }
+        ),
+        "{err}"
+    );
+}
+
+#[test]
 fn measured_impulse_responses_map_to_columns() {
     let tests: Vec<_> = (0..3).map(|j| impulse_test(Some(j), 80)).collect();
     let responses: Vec<_> = tests.iter().map(|t| t.outputs.as_ref()).collect();
