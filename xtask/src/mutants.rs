@@ -183,7 +183,11 @@ fn mutants_command(
     command
         .args(["mutants", "--package", planned.name])
         .args(["--test-package", planned.name])
-        .args(["--timeout", "300", "--build-timeout", "900"])
+        // A mutant that loops (a Hungarian step that never ends) is caught at 5 times the
+        // unmutated tests' time, not after a fixed wait: a fixed 300 s made each such mutant
+        // of fdi-era cost as much as 30 to 50 others. The floor covers a quick baseline.
+        .args(["--timeout-multiplier", "5", "--minimum-test-timeout", "60"])
+        .args(["--build-timeout", "900"])
         .arg("--output")
         .arg(out);
     if let Some((k, n)) = shard {

@@ -141,3 +141,34 @@ fn input_lags_are_set_aside_for_a_sweep_and_not_for_a_decimated_white_input() {
         assert_eq!(e.insignificant, 0, "white {index}: directions set aside");
     }
 }
+
+#[test]
+fn normal_equations_beyond_their_limit_give_way_to_the_truncated_solve() {
+    // The 5-DOF model with 10 observer lags and outputs nearly noise-free: the lagged outputs
+    // the 10 states already explain are told apart only by noise at 1e-6 or 1e-7, which
+    // puts the normal equations' condition beyond 1e12 (2.4e13 and 2.5e15 measured). The
+    // truncated solve of the regressor takes over, reporting the regressor's own condition
+    // (its square root, 5.0e6 and 5.0e7), and sets the 40 noise directions of the lagged
+    // outputs aside, where the noise level is all they carry.
+    let model = crate::common::five_dof();
+    let okid = OkidParams {
+        observer_order: Some(10),
+        ..OkidParams::default()
+    }
+    .check()
+    .unwrap();
+    let (_, truth) = crate::common::true_markov(&model, okid.params().markov_count);
+    for noise in [1e-6, 1e-7] {
+        let test = crate::common::simulate(&model, 2000, noise, 1, 0);
+        let e = okid.estimate(&crate::common::record(&test)).unwrap();
+        assert!(
+            (1e6..1e12).contains(&e.condition),
+            "noise {noise:e}: condition {:e}",
+            e.condition
+        );
+        assert_eq!(e.insignificant, 40, "noise {noise:e}");
+        // The Markov parameters' error follows the noise (0.37 of it measured).
+        let err = e.markov.relative_difference(&truth);
+        assert!(err < 4.0 * noise, "noise {noise:e}: {err:e}");
+    }
+}
