@@ -150,25 +150,32 @@ fn normal_equations_beyond_their_limit_give_way_to_the_truncated_solve() {
     // truncated solve of the regressor takes over, reporting the regressor's own condition
     // (its square root, 5.0e6 and 5.0e7), and sets the 40 noise directions of the lagged
     // outputs aside, where the noise level is all they carry.
+    // The QR solver hands over beyond 1e4, the square root of where the normal equations
+    // start to look at directions (1e8).
     let model = crate::common::five_dof();
-    let okid = OkidParams {
-        observer_order: Some(10),
-        ..OkidParams::default()
-    }
-    .check()
-    .unwrap();
-    let (_, truth) = crate::common::true_markov(&model, okid.params().markov_count);
-    for noise in [1e-6, 1e-7] {
+    for (solver, noise) in [
+        (OkidSolver::NormalEquations, 1e-6),
+        (OkidSolver::NormalEquations, 1e-7),
+        (OkidSolver::Qr, 1e-6),
+    ] {
+        let okid = OkidParams {
+            observer_order: Some(10),
+            solver,
+            ..OkidParams::default()
+        }
+        .check()
+        .unwrap();
+        let (_, truth) = crate::common::true_markov(&model, okid.params().markov_count);
         let test = crate::common::simulate(&model, 2000, noise, 1, 0);
         let e = okid.estimate(&crate::common::record(&test)).unwrap();
         assert!(
             (1e6..1e12).contains(&e.condition),
-            "noise {noise:e}: condition {:e}",
+            "{solver:?}, noise {noise:e}: condition {:e}",
             e.condition
         );
-        assert_eq!(e.insignificant, 40, "noise {noise:e}");
+        assert_eq!(e.insignificant, 40, "{solver:?}, noise {noise:e}");
         // The Markov parameters' error follows the noise (0.37 of it measured).
         let err = e.markov.relative_difference(&truth);
-        assert!(err < 4.0 * noise, "noise {noise:e}: {err:e}");
+        assert!(err < 4.0 * noise, "{solver:?}, noise {noise:e}: {err:e}");
     }
 }

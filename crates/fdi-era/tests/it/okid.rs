@@ -316,3 +316,35 @@ fn a_known_order_raises_the_observer_order() {
     .unwrap();
     assert_eq!(fixed.estimate(&rec).unwrap().observer_order, 3);
 }
+
+#[test]
+fn both_solvers_solve_the_same_ridge_problem() {
+    // A ridge lambda on the unit diagonal of the Jacobi-scaled normal equations is the
+    // least-squares problem of the column-scaled regressor stacked on sqrt(lambda) I: the
+    // Cholesky and the QR solvers must agree, and differ from the plain solve.
+    let model = five_dof();
+    let test = simulate(&model, 1500, 0.05, 4, 0);
+    let rec = record(&test);
+    let ridge = |solver, regularization| {
+        OkidParams {
+            observer_order: Some(6),
+            markov_count: 30,
+            regularization,
+            solver,
+            target_order: None,
+        }
+        .check()
+        .unwrap()
+        .estimate(&rec)
+        .unwrap()
+        .markov
+    };
+    let normal = ridge(OkidSolver::NormalEquations, 0.5);
+    let qr = ridge(OkidSolver::Qr, 0.5);
+    let plain = ridge(OkidSolver::Qr, 0.0);
+    let apart = normal.relative_difference(&qr);
+    let shrunk = plain.relative_difference(&qr);
+    // Measured 1.0e-15 apart; the ridge moves the estimate by 0.90 of its largest block.
+    assert!(apart < 1e-13, "the solvers differ by {apart:e}");
+    assert!(shrunk > 0.3, "the ridge moved it by {shrunk:e} only");
+}
