@@ -211,3 +211,36 @@ pub(super) fn resolve_inputs(
     }
     Some(Spectral { x, ..part })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_direction_at_the_floor_is_dropped_and_the_rest_judged_against_the_noise() {
+        // Singular values 4, 1 and 0.25 with a floor of 1/16 of the largest: 0.25 is at the
+        // floor (exact in binary), so two directions count. Projections 12 and 3 explain 153
+        // of 180: a residual of 27 over 3 degrees of freedom, noise 3, relative residual
+        // sqrt(27/180) = 0.387. The first direction is kept (12 is 4 noise units, above 3, and
+        // 4 >= 0.387 x 4), with coefficient 12/4; the second is weaker than the relative
+        // residual (1 < 0.387 x 4).
+        let v = Mat::<f64>::identity(3, 3);
+        let projection = Mat::from_fn(3, 1, |i, _| [12.0, 3.0, 1.0][i]);
+        let s = solve(&Directions {
+            sigma: &[4.0, 1.0, 0.25],
+            v: v.as_ref(),
+            projection: projection.as_ref(),
+            square: &[180.0],
+            total: &[180.0],
+            dof: 3,
+            floor: 0.0625,
+        });
+        assert_eq!((s.rank, s.insignificant, s.condition), (2, 1, 4.0));
+        assert_eq!(
+            (s.x[(0, 0)], s.x[(1, 0)], s.x[(2, 0)]),
+            (3.0, 0.0, 0.0),
+            "{:?}",
+            s.x
+        );
+    }
+}
