@@ -174,3 +174,21 @@ fn set_mean_variance_matches_a_one_way_random_effects_population() {
     );
     // The two-sample variance alone, v_h/N_h + v_c/N_c, would be about 0.33: 13 times short.
 }
+
+#[test]
+fn the_scatter_is_the_spread_about_the_mean_over_the_degrees_of_freedom_and_its_energy() {
+    // One channel at one frequency: responses 1 + 2i, 3 - i and 2 + 2i, mean 2 + i (energy
+    // 5), squared distances 2, 5 and 1: scatter 8 / (2 x 5).
+    let point = |re: f64, im: f64| Spectrum {
+        re: Mat::from_fn(1, 1, |_, _| re),
+        im: Mat::from_fn(1, 1, |_, _| im),
+        m: 1,
+        r: 1,
+    };
+    let tests = [point(1.0, 2.0), point(3.0, -1.0), point(2.0, 2.0)];
+    let mean = mean_spectrum(&tests).unwrap();
+    assert_eq!((mean.re[(0, 0)], mean.im[(0, 0)]), (2.0, 1.0));
+    assert_eq!(scatter(&tests, &mean), 0.8);
+    // No healthy response: no scatter to speak of.
+    assert_eq!(scatter(&tests, &point(0.0, 0.0)), 0.0);
+}

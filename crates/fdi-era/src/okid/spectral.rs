@@ -219,28 +219,25 @@ mod tests {
     #[test]
     fn a_direction_at_the_floor_is_dropped_and_the_rest_judged_against_the_noise() {
         // Singular values 4, 1 and 0.25 with a floor of 1/16 of the largest: 0.25 is at the
-        // floor (exact in binary), so two directions count. Projections 12 and 3 explain 153
-        // of 180: a residual of 27 over 3 degrees of freedom, noise 3, relative residual
-        // sqrt(27/180) = 0.387. The first direction is kept (12 is 4 noise units, above 3, and
-        // 4 >= 0.387 x 4), with coefficient 12/4; the second is weaker than the relative
-        // residual (1 < 0.387 x 4).
+        // floor (exact in binary), so two directions count. Each output leaves a residual of
+        // 27 over 3 degrees of freedom: noise 3, and a coefficient is significant above 9.
+        // Output 1 (projections 12 and 10, y'y = 271): relative residual sqrt(27/271) = 0.316;
+        // the first direction is kept (12/4), the second, significant as it is, is weaker
+        // than the relative residual (1 < 0.316 x 4). Output 2 (projections 9 and 0.5,
+        // y'y = 108.25): 9 is not above 9, and the second is neither strong nor significant.
         let v = Mat::<f64>::identity(3, 3);
-        let projection = Mat::from_fn(3, 1, |i, _| [12.0, 3.0, 1.0][i]);
+        let projection = Mat::from_fn(3, 2, |i, j| [[12.0, 9.0], [10.0, 0.5], [1.0, 1.0]][i][j]);
         let s = solve(&Directions {
             sigma: &[4.0, 1.0, 0.25],
             v: v.as_ref(),
             projection: projection.as_ref(),
-            square: &[180.0],
-            total: &[180.0],
+            square: &[271.0, 108.25],
+            total: &[271.0, 108.25],
             dof: 3,
             floor: 0.0625,
         });
-        assert_eq!((s.rank, s.insignificant, s.condition), (2, 1, 4.0));
-        assert_eq!(
-            (s.x[(0, 0)], s.x[(1, 0)], s.x[(2, 0)]),
-            (3.0, 0.0, 0.0),
-            "{:?}",
-            s.x
-        );
+        assert_eq!((s.rank, s.insignificant, s.condition), (2, 2, 4.0));
+        let x: Vec<[f64; 2]> = (0..3).map(|i| [s.x[(i, 0)], s.x[(i, 1)]]).collect();
+        assert_eq!(x, [[3.0, 0.0], [0.0, 0.0], [0.0, 0.0]]);
     }
 }
