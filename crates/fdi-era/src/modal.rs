@@ -363,5 +363,11 @@ mod tests {
         assert!((mpc(&rotated) - 1.0).abs() < 1e-15);
         // Components 90 degrees apart with equal size: no collinearity at all.
         assert!(mpc(&[c64::new(1.0, 0.0), c64::new(0.0, 1.0)]).abs() < 1e-15);
+        // Between the two: 2 + i and 1 scatter as [[5, 2], [2, 1]], eigenvalues 3 -+ 2 sqrt 2,
+        // so ((l1 - l2) / (l1 + l2))^2 = (4 sqrt 2 / 6)^2 = 8/9, at any phase.
+        let between = [c64::new(2.0, 1.0), c64::new(1.0, 0.0)];
+        assert!((mpc(&between) - 8.0 / 9.0).abs() < 1e-15);
+        let turned: Vec<c64> = between.iter().map(|z| z * rot).collect();
+        assert!((mpc(&turned) - 8.0 / 9.0).abs() < 1e-15);
     }
 }

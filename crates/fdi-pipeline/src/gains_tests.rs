@@ -192,3 +192,53 @@ fn the_scatter_is_the_spread_about_the_mean_over_the_degrees_of_freedom_and_its_
     // No healthy response: no scatter to speak of.
     assert_eq!(scatter(&tests, &point(0.0, 0.0)), 0.0);
 }
+
+#[test]
+fn with_one_input_each_output_gain_is_its_own_least_squares_fit() {
+    // One input: the gain pattern g h is one free scale per output, s_i = Re(Y conj X) / |X|^2
+    // summed over the band, and the misfit is what those fits leave, sum_i (|Y_i|^2 - s_i
+    // Re(Y_i conj X_i)) over sum_i |X_i|^2: both from the spectra summed here by hand.
+    let band = white(1);
+    let x = band.transform(&markov(3, 1, 40, |_, _| 1.0));
+    // Each output a scaled reference plus a decay of another shape: no gain pattern.
+    let shifted = MarkovParameters::new(
+        0.01,
+        (0..40)
+            .map(|k| {
+                Mat::from_fn(3, 1, |i, _| {
+                    let lag = |k: usize| if k == 0 { 0.0 } else { 0.5f64.powi(k as i32) };
+                    [0.7, 1.3, 2.0][i] * markov(3, 1, 40, |_, _| 1.0).get(k)[(i, 0)]
+                        + 0.2 * lag(k) * (i + 1) as f64
+                })
+            })
+            .collect(),
+    )
+    .unwrap();
+    let y = band.transform(&shifted);
+    let sums = |a: &Spectrum, b: &Spectrum, c: usize| -> f64 {
+        (0..FREQUENCIES)
+            .map(|f| a.re[(f, c)] * b.re[(f, c)] + a.im[(f, c)] * b.im[(f, c)])
+            .sum()
+    };
+    let fitted = fit(&products(&y, &x));
+    let (mut residual, mut energy) = (0.0, 0.0);
+    for i in 0..3 {
+        let (yx, xx, yy) = (sums(&y, &x, i), sums(&x, &x, i), sums(&y, &y, i));
+        let s = yx / xx;
+        let got = fitted.outputs[i] * fitted.inputs[0];
+        // Measured 1.5e-16 relative; the misfit, a difference of sums, 1.5e-14.
+        assert!(
+            (got - s).abs() < 1e-14 * s.abs(),
+            "output {i}: {got} vs {s}"
+        );
+        residual += yy - s * yx;
+        energy += xx;
+    }
+    let want = residual / energy;
+    assert!(want > 1e-3, "the case must leave a misfit: {want}");
+    assert!(
+        (fitted.misfit - want).abs() < 1e-12 * want,
+        "{} vs {want}",
+        fitted.misfit
+    );
+}
