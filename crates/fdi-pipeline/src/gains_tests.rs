@@ -242,3 +242,11 @@ fn with_one_input_each_output_gain_is_its_own_least_squares_fit() {
         fitted.misfit
     );
 }
+
+#[test]
+fn the_median_of_odd_and_even_counts_and_of_none() {
+    assert_eq!(median(&[5.0, 1.0, 3.0]), 3.0);
+    assert_eq!(median(&[4.0, 1.0, 3.0, 10.0]), 3.5);
+    assert_eq!(median(&[2.0]), 2.0);
+    assert_eq!(median(&[]), 1.0);
+}

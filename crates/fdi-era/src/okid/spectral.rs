@@ -240,4 +240,24 @@ mod tests {
         let x: Vec<[f64; 2]> = (0..3).map(|i| [s.x[(i, 0)], s.x[(i, 1)]]).collect();
         assert_eq!(x, [[3.0, 0.0], [0.0, 0.0], [0.0, 0.0]]);
     }
+
+    #[test]
+    fn no_direction_above_the_floor_solves_to_zero() {
+        let v = Mat::<f64>::identity(2, 2);
+        let projection = Mat::<f64>::zeros(2, 1);
+        let s = solve(&Directions {
+            sigma: &[0.0, 0.0],
+            v: v.as_ref(),
+            projection: projection.as_ref(),
+            square: &[1.0],
+            total: &[1.0],
+            dof: 3,
+            floor: 0.0625,
+        });
+        assert_eq!(
+            (s.rank, s.insignificant, s.condition),
+            (0, 0, f64::INFINITY)
+        );
+        assert_eq!((s.x.nrows(), s.x.ncols(), s.x.norm_max()), (2, 1, 0.0));
+    }
 }
