@@ -82,3 +82,33 @@ fn without_hankel_blocks_there_is_no_emac() {
     assert_eq!((m.emac_output, m.emac_input, m.emac), (None, None, None));
     assert!(m.is_consistent(1.0, 0.0));
 }
+
+#[test]
+fn a_modes_contribution_sums_its_response_over_the_hankel_horizon() {
+    // A = 0.97 R(0.3): the pole e^{0.3 i} has eigenvector psi = (1, -i) and dual row
+    // w = (1, i) / 2 (w psi = 1), so the pair contributes 2 |C psi| |w B| sum_{k < h} 0.97^k,
+    // over h = (alpha + beta) stride = 14 samples of the Hankel data, and 1000 without them.
+    let c = [[1.0, 0.5], [0.2, -1.0], [0.7, 0.1]];
+    let b = [[1.0, 0.4], [0.3, -0.8]];
+    let i = faer::c64::new(0.0, 1.0);
+    let one = faer::c64::new(1.0, 0.0);
+    let c_psi: f64 = c
+        .iter()
+        .map(|row| (one * row[0] - i * row[1]).norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    let w_b: f64 = (0..2)
+        .map(|j| ((one * b[0][j] + i * b[1][j]) * 0.5).norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    let want = |h: i32| 2.0 * c_psi * w_b * (1.0 - 0.97f64.powi(h)) / (1.0 - 0.97);
+    let mut r = distorted((1.0, 0.0), (1.0, 0.0));
+    let with_blocks = r.modes().unwrap()[0].contribution;
+    r.emac_blocks = None;
+    let without = r.modes().unwrap()[0].contribution;
+    for (got, h) in [(with_blocks, 14), (without, 1000)] {
+        // Measured 4.4e-16 relative.
+        let rel = (got / want(h) - 1.0).abs();
+        assert!(rel < 1e-14, "horizon {h}: {got} vs {}", want(h));
+    }
+}
