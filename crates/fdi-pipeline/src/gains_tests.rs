@@ -234,6 +234,12 @@ fn with_one_input_each_output_gain_is_its_own_least_squares_fit() {
         residual += yy - s * yx;
         energy += xx;
     }
+    // The common factor is fixed on the larger group, the outputs: their median gain is 1.
+    assert!(
+        (median(&fitted.outputs) - 1.0).abs() < 1e-15,
+        "{:?}",
+        fitted.outputs
+    );
     let want = residual / energy;
     assert!(want > 1e-3, "the case must leave a misfit: {want}");
     assert!(
@@ -249,4 +255,31 @@ fn the_median_of_odd_and_even_counts_and_of_none() {
     assert_eq!(median(&[4.0, 1.0, 3.0, 10.0]), 3.5);
     assert_eq!(median(&[2.0]), 2.0);
     assert_eq!(median(&[]), 1.0);
+}
+
+#[test]
+fn the_common_factor_sits_on_the_larger_group_and_dead_channels_keep_a_gain_of_zero() {
+    // One output, three inputs: inputs 2 and 3 at 3 and 4 times the reference, so the input
+    // gains are (1, 3, 4) up to the common factor, fixed by the inputs' median: 1/3 of them.
+    let band = white(3);
+    let x = band.transform(&markov(1, 3, 40, |_, _| 1.0));
+    let y = band.transform(&markov(1, 3, 40, |_, j| [1.0, 3.0, 4.0][j]));
+    let f = fit(&products(&y, &x));
+    let want = [1.0 / 3.0, 1.0, 4.0 / 3.0];
+    for (got, want) in f.inputs.iter().zip(want) {
+        assert!((got - want).abs() < 1e-14, "{:?}", f.inputs);
+    }
+    assert!((f.outputs[0] - 3.0).abs() < 1e-14, "{:?}", f.outputs);
+    // Three outputs, two of them dead in the test and one silent in the reference: the
+    // median output gain is 0, which fixes nothing, and a silent reference gives a gain of 0.
+    let x = band.transform(&markov(3, 3, 40, |i, _| if i == 2 { 0.0 } else { 1.0 }));
+    let y = band.transform(&markov(3, 3, 40, |i, _| if i == 0 { 2.0 } else { 0.0 }));
+    let f = fit(&products(&y, &x));
+    assert!(
+        f.outputs.iter().chain(&f.inputs).all(|g| g.is_finite()),
+        "{f:?}"
+    );
+    assert_eq!((f.outputs[1], f.outputs[2]), (0.0, 0.0));
+    let product = f.outputs[0] * f.inputs[0];
+    assert!((product - 2.0).abs() < 1e-12, "{f:?}");
 }

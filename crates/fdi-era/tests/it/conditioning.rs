@@ -179,3 +179,36 @@ fn normal_equations_beyond_their_limit_give_way_to_the_truncated_solve() {
         assert!(err < 4.0 * noise, "{solver:?}, noise {noise:e}: {err:e}");
     }
 }
+
+#[test]
+fn a_sweeps_markov_parameters_are_those_of_the_structure_less_the_unexcited_band() {
+    // The input lags are solved direction by direction, given the output lags' least-squares
+    // coefficients: the Markov parameters then differ from the structure's only by what the
+    // sweep leaves unexcited above 11.5 Hz, 6.2 % of the largest block at 5 % noise and 2.5 %
+    // at 0.1 % (measured). Solving the input lags against the wrong remainder (the output
+    // lags' share added instead of taken off, or taken with the input lags) puts them 3 to
+    // 450 times the largest block off.
+    let model = shear_frame();
+    let okid = okid(OkidSolver::NormalEquations, 15);
+    for noise in [0.05, 1e-3] {
+        let params = SimulationParams {
+            dt: 1.0 / (5.0 * 9.2),
+            samples: 3650,
+            excitation: Excitation::Sweep {
+                f0_hz: 0.63,
+                f1_hz: 11.5,
+            },
+            noise_level: noise,
+            seed: 1,
+        };
+        let test = Simulator::new(&model, &[], params).unwrap().simulate(0);
+        let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap();
+        let e = okid.estimate(&record).unwrap();
+        assert!(e.deficient_rank.is_none() && (1e8..1e12).contains(&e.condition));
+        assert!(e.insignificant > 0, "noise {noise:e}: nothing set aside");
+        let d = model.state_space().unwrap().discretize(test.dt).unwrap();
+        let truth = fdi_era::MarkovParameters::new(test.dt, d.markov_parameters(60)).unwrap();
+        let err = e.markov.relative_difference(&truth);
+        assert!(err < 0.5, "noise {noise:e}: {err:e} of the largest block");
+    }
+}

@@ -103,7 +103,15 @@ fn a_modes_contribution_sums_its_response_over_the_hankel_horizon() {
         .sqrt();
     let want = |h: i32| 2.0 * c_psi * w_b * (1.0 - 0.97f64.powi(h)) / (1.0 - 0.97);
     let mut r = distorted((1.0, 0.0), (1.0, 0.0));
-    let with_blocks = r.modes().unwrap()[0].contribution;
+    // The pair is reported once, by its eigenvalue of positive imaginary part.
+    let mode = &r.modes().unwrap()[0];
+    let lambda = faer::c64::new(0.97 * 0.3f64.cos(), 0.97 * 0.3f64.sin());
+    assert!(
+        (mode.eigenvalue - lambda).norm() < 1e-15,
+        "{}",
+        mode.eigenvalue
+    );
+    let with_blocks = mode.contribution;
     r.emac_blocks = None;
     let without = r.modes().unwrap()[0].contribution;
     for (got, h) in [(with_blocks, 14), (without, 1000)] {
