@@ -282,4 +282,7 @@ fn the_common_factor_sits_on_the_larger_group_and_dead_channels_keep_a_gain_of_z
     assert_eq!((f.outputs[1], f.outputs[2]), (0.0, 0.0));
     let product = f.outputs[0] * f.inputs[0];
     assert!((product - 2.0).abs() < 1e-12, "{f:?}");
+    // A reference with no response at all: nothing to misfit (0, not 0/0).
+    let silent = band.transform(&markov(3, 3, 40, |_, _| 0.0));
+    assert_eq!(fit(&products(&y, &silent)).misfit, 0.0);
 }

@@ -111,6 +111,12 @@ fn a_modes_contribution_sums_its_response_over_the_hankel_horizon() {
         "{}",
         mode.eigenvalue
     );
+    // s = ln(lambda) / dt at dt = 0.01 s: its size, its imaginary part and -Re s / |s|.
+    let s = faer::c64::new(0.97f64.ln(), 0.3) / 0.01;
+    let two_pi = 2.0 * std::f64::consts::PI;
+    assert!((mode.frequency_hz - 0.3 / 0.01 / two_pi).abs() < 1e-12);
+    assert!((mode.natural_frequency_hz - s.norm() / two_pi).abs() < 1e-12);
+    assert!((mode.damping_ratio + s.re / s.norm()).abs() < 1e-14);
     let with_blocks = mode.contribution;
     r.emac_blocks = None;
     let without = r.modes().unwrap()[0].contribution;
@@ -119,4 +125,15 @@ fn a_modes_contribution_sums_its_response_over_the_hankel_horizon() {
         let rel = (got / want(h) - 1.0).abs();
         assert!(rel < 1e-14, "horizon {h}: {got} vs {}", want(h));
     }
+}
+
+#[test]
+fn a_pole_at_one_has_no_frequency_and_no_damping() {
+    // An integrator: lambda = 1, s = 0, neither oscillatory nor stable, damping 0 (not 0/0).
+    let one = Mat::from_fn(1, 1, |_, _| 1.0);
+    let r = Realization::new(one.clone(), one.clone(), one, Mat::zeros(1, 1), 0.01).unwrap();
+    let modes = r.modes().unwrap();
+    let m = &modes[0];
+    assert_eq!((m.natural_frequency_hz, m.damping_ratio), (0.0, 0.0));
+    assert!(!m.oscillatory && !m.stable);
 }
