@@ -212,3 +212,27 @@ fn a_sweeps_markov_parameters_are_those_of_the_structure_less_the_unexcited_band
         assert!(err < 0.5, "noise {noise:e}: {err:e} of the largest block");
     }
 }
+
+#[test]
+fn a_dead_actuators_record_is_left_to_least_squares() {
+    // The sweep's force recorded but not applied: the outputs are noise that no input
+    // direction explains. Every direction would be set aside, which would claim a structure
+    // that does not respond; the regression is left to least squares instead, nothing set
+    // aside (32 directions would be).
+    let model = shear_frame();
+    let okid = okid(OkidSolver::NormalEquations, 15);
+    let test = swept_record(&model, 0);
+    let mut state = 11u64;
+    let noise = Mat::from_fn(test.outputs.nrows(), test.outputs.ncols(), |_, _| {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    });
+    let record = Record::new(test.dt, test.inputs.as_ref(), noise.as_ref()).unwrap();
+    let e = okid.estimate(&record).unwrap();
+    assert!(e.deficient_rank.is_none() && (1e8..1e12).contains(&e.condition));
+    assert_eq!(e.insignificant, 0);
+    assert_eq!(e.markov.len(), 60);
+    assert!(e.markov.blocks().iter().all(|b| b.is_all_finite()));
+}
