@@ -357,6 +357,9 @@ mod tests {
         assert!((mac(&a, &b) - 1.0).abs() < 1e-15);
         let c = [c64::new(2.0, 0.0), c64::new(-1.0, 0.0)];
         assert!(mac(&a, &c).abs() < 1e-15);
+        // A zero vector correlates with nothing (0, not 0/0 taken as 1).
+        let zero = [c64::new(0.0, 0.0); 2];
+        assert_eq!((mac(&zero, &a), mac(&a, &zero)), (0.0, 0.0));
         // A real shape rotated by any phase is still monophase.
         let rot = c64::new(0.6, 0.8);
         let rotated: Vec<c64> = a.iter().map(|z| z * rot).collect();
