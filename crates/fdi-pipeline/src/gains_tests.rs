@@ -286,3 +286,54 @@ fn the_common_factor_sits_on_the_larger_group_and_dead_channels_keep_a_gain_of_z
     let silent = band.transform(&markov(3, 3, 40, |_, _| 0.0));
     assert_eq!(fit(&products(&y, &silent)).misfit, 0.0);
 }
+
+#[test]
+fn healthy_gains_are_each_tests_against_the_others_and_current_ones_relative_to_them() {
+    // Output 1 of three healthy tests at a = 1, 1.2 and 0.8 times the reference, the rest
+    // alike: each against the mean of the other two has the gain a_k / mean_{j != k} a_j
+    // (the other outputs' median fixes the common factor at 1).
+    let band = white(3);
+    let at = |a: f64| markov(5, 3, 40, move |i, _| if i == 0 { a } else { 1.0 });
+    let healthy = [at(1.0), at(1.2), at(0.8)];
+    let refs: Vec<&MarkovParameters> = healthy.iter().collect();
+    let baseline = GainBaseline::fit(&refs, band.clone()).unwrap();
+    let a = [1.0, 1.2, 0.8];
+    let loo: Vec<f64> = (0..3).map(|k| a[k] / ((3.0 - a[k]) / 2.0)).collect();
+    let mean = loo.iter().sum::<f64>() / 3.0;
+    let sd = (loo.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+    assert!(
+        (baseline.output_mean[0] - mean).abs() < 1e-12,
+        "{:?}",
+        baseline.output_mean
+    );
+    assert!(
+        (baseline.output_sd[0] - sd).abs() < 1e-12,
+        "{:?}",
+        baseline.output_sd
+    );
+    assert!((baseline.output_mean[1] - 1.0).abs() < 1e-12 && baseline.output_sd[1] < 1e-12);
+    // Two current tests at 1.5 and 1.7 against the healthy mean (1.0): gains relative to the
+    // healthy mean gain, deviations in standard errors of the difference of the set means.
+    let current = [at(1.5), at(1.7)];
+    let c = baseline.compare(&current.iter().collect::<Vec<_>>());
+    let (cm, cs) = (1.6, 0.2 / 2f64.sqrt());
+    assert!(
+        (c.output_gains[0] - cm / mean).abs() < 1e-12,
+        "{:?}",
+        c.output_gains
+    );
+    let se = set_mean_variance(sd.powi(2), 3.0, Some(cs.powi(2)), 2.0).sqrt();
+    assert!((c.output_deviations[0] - (cm - mean) / se).abs() < 1e-9 * (cm - mean) / se);
+    // One current test has no scatter of its own: the healthy one alone sets the error.
+    let one = baseline.compare(&[&current[0]]);
+    let se = set_mean_variance(sd.powi(2), 3.0, None, 1.0).sqrt();
+    let want = (1.5 - mean) / se;
+    assert!(
+        (one.output_deviations[0] - want).abs() < 1e-9 * want,
+        "{:?}",
+        one.output_deviations
+    );
+    // Fewer than two healthy tests: no scatter to fit.
+    assert!(GainBaseline::fit(&refs[..1], band.clone()).is_err());
+    assert!(GainBaseline::fit(&refs[..2], band).is_ok());
+}
