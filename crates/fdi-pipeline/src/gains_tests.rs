@@ -333,6 +333,15 @@ fn healthy_gains_are_each_tests_against_the_others_and_current_ones_relative_to_
         "{:?}",
         one.output_deviations
     );
+    // A stored baseline is checked against the shapes it claims and its numbers' ranges.
+    assert_eq!(baseline.check(5, 3, 40), Ok(()));
+    assert!(baseline.check(5, 3, 41).is_err());
+    let mut bad = baseline.clone();
+    bad.output_sd[0] = -0.1;
+    assert!(bad.check(5, 3, 40).is_err());
+    let mut bad = baseline.clone();
+    bad.input_mean[1] = f64::NAN;
+    assert!(bad.check(5, 3, 40).is_err());
     // Fewer than two healthy tests: no scatter to fit.
     assert!(GainBaseline::fit(&refs[..1], band.clone()).is_err());
     assert!(GainBaseline::fit(&refs[..2], band).is_ok());
