@@ -324,6 +324,28 @@ fn healthy_gains_are_each_tests_against_the_others_and_current_ones_relative_to_
     );
     let se = set_mean_variance(sd.powi(2), 3.0, Some(cs.powi(2)), 2.0).sqrt();
     assert!((c.output_deviations[0] - (cm - mean) / se).abs() < 1e-9 * (cm - mean) / se);
+    // The misfit's noise: the two sets' scatters about their means, output 1's responses
+    // off by 0, 0.2, 0.2 (healthy, N - 1 = 2) and 0.1, 0.1 (current, N - 1 = 1), over each
+    // mean's energy E1 a^2 + E_rest, with E1 and E_rest the reference's band energies.
+    let x = band.transform(&at(1.0));
+    let energy = |rows: std::ops::Range<usize>| -> f64 {
+        rows.flat_map(|i| (0..3).map(move |j| i * 3 + j))
+            .map(|c| {
+                (0..FREQUENCIES)
+                    .map(|f| x.re[(f, c)].powi(2) + x.im[(f, c)].powi(2))
+                    .sum::<f64>()
+            })
+            .sum()
+    };
+    let (e1, rest) = (energy(0..1), energy(1..5));
+    let healthy_scatter = 0.08 * e1 / 2.0 / (e1 + rest);
+    let own = 0.02 * e1 / (1.6f64.powi(2) * e1 + rest);
+    let want = set_mean_variance(healthy_scatter, 3.0, Some(own), 2.0);
+    assert!(
+        (c.misfit_noise - want).abs() < 1e-12 * want,
+        "{} vs {want}",
+        c.misfit_noise
+    );
     // One current test has no scatter of its own: the healthy one alone sets the error.
     let one = baseline.compare(&[&current[0]]);
     let se = set_mean_variance(sd.powi(2), 3.0, None, 1.0).sqrt();
