@@ -346,6 +346,13 @@ fn healthy_gains_are_each_tests_against_the_others_and_current_ones_relative_to_
         "{} vs {want}",
         c.misfit_noise
     );
+    // A change that is no gain pattern (one entry's response gone) leaves a misfit, read in
+    // units of the larger of its noise and the smallest effect worth naming.
+    let broken = markov(5, 3, 40, |i, j| if (i, j) == (1, 1) { 0.0 } else { 1.0 });
+    let b = baseline.compare(&[&broken]);
+    assert!(b.misfit > 1e-3, "{}", b.misfit);
+    let units = b.misfit_noise.max(MISFIT_EFFECT);
+    assert!((b.misfit_chg - b.misfit / units).abs() < 1e-12 * b.misfit_chg);
     // One current test has no scatter of its own: the healthy one alone sets the error.
     let one = baseline.compare(&[&current[0]]);
     let se = set_mean_variance(sd.powi(2), 3.0, None, 1.0).sqrt();
