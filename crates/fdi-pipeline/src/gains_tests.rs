@@ -365,6 +365,20 @@ fn healthy_gains_are_each_tests_against_the_others_and_current_ones_relative_to_
     // A stored baseline is checked against the shapes it claims and its numbers' ranges.
     assert_eq!(baseline.check(5, 3, 40), Ok(()));
     assert!(baseline.check(5, 3, 41).is_err());
+    for shorten in [0, 1, 2, 3] {
+        let mut bad = baseline.clone();
+        [
+            &mut bad.output_mean,
+            &mut bad.output_sd,
+            &mut bad.input_mean,
+            &mut bad.input_sd,
+        ][shorten]
+            .pop();
+        assert!(
+            bad.check(5, 3, 40).is_err(),
+            "statistic {shorten} one short"
+        );
+    }
     let mut bad = baseline.clone();
     bad.output_sd[0] = -0.1;
     assert!(bad.check(5, 3, 40).is_err());
