@@ -379,6 +379,13 @@ fn healthy_gains_are_each_tests_against_the_others_and_current_ones_relative_to_
             "statistic {shorten} one short"
         );
     }
+    // A band with an input or a frequency missing.
+    let mut bad = baseline.clone();
+    bad.band.weights.pop();
+    assert!(bad.check(5, 3, 40).is_err());
+    let mut bad = baseline.clone();
+    bad.band.weights[2].pop();
+    assert!(bad.check(5, 3, 40).is_err());
     let mut bad = baseline.clone();
     bad.output_sd[0] = -0.1;
     assert!(bad.check(5, 3, 40).is_err());
