@@ -101,8 +101,9 @@ fn normal_equations_match_qr_when_only_the_outputs_are_collinear() {
 }
 
 /// A sweep from 0.63 to 11.5 Hz at 46 Hz (5 times the top mode, as the robustness matrix's
-/// swept condition), 5 % output noise: the input lags above the sweep carry nothing.
-fn swept_record(model: &Model, index: u64) -> fdi_structure::TestRecord {
+/// swept condition), with output noise at `noise_level`: the input lags above the sweep carry
+/// nothing.
+fn swept_record(model: &Model, index: u64, noise_level: f64) -> fdi_structure::TestRecord {
     let params = SimulationParams {
         dt: 1.0 / (5.0 * 9.2),
         samples: 3650,
@@ -110,7 +111,7 @@ fn swept_record(model: &Model, index: u64) -> fdi_structure::TestRecord {
             f0_hz: 0.63,
             f1_hz: 11.5,
         },
-        noise_level: 0.05,
+        noise_level,
         seed: 1,
     };
     Simulator::new(model, &[], params).unwrap().simulate(index)
@@ -127,7 +128,7 @@ fn input_lags_are_set_aside_for_a_sweep_and_not_for_a_decimated_white_input() {
     let sim = simulator(&model);
     let dt = RAW_DT * FACTOR as f64;
     for index in 0..4 {
-        let test = swept_record(&model, index);
+        let test = swept_record(&model, index, 0.05);
         let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap();
         let e = swept.estimate(&record).unwrap();
         // The path under test: the normal equations beyond 1e8 (4.2e11 measured), not the
@@ -191,17 +192,7 @@ fn a_sweeps_markov_parameters_are_those_of_the_structure_less_the_unexcited_band
     let model = shear_frame();
     let okid = okid(OkidSolver::NormalEquations, 15);
     for noise in [0.05, 1e-3] {
-        let params = SimulationParams {
-            dt: 1.0 / (5.0 * 9.2),
-            samples: 3650,
-            excitation: Excitation::Sweep {
-                f0_hz: 0.63,
-                f1_hz: 11.5,
-            },
-            noise_level: noise,
-            seed: 1,
-        };
-        let test = Simulator::new(&model, &[], params).unwrap().simulate(0);
+        let test = swept_record(&model, 0, noise);
         let record = Record::new(test.dt, test.inputs.as_ref(), test.outputs.as_ref()).unwrap();
         let e = okid.estimate(&record).unwrap();
         assert!(e.deficient_rank.is_none() && (1e8..1e12).contains(&e.condition));
@@ -221,7 +212,7 @@ fn a_dead_actuators_record_is_left_to_least_squares() {
     // aside (32 directions would be).
     let model = shear_frame();
     let okid = okid(OkidSolver::NormalEquations, 15);
-    let test = swept_record(&model, 0);
+    let test = swept_record(&model, 0, 0.05);
     let mut state = 11u64;
     let noise = Mat::from_fn(test.outputs.nrows(), test.outputs.ncols(), |_, _| {
         state = state
