@@ -10,6 +10,7 @@ mod impulse;
 mod layout;
 mod matching_close;
 mod okid;
+mod okid_api;
 mod order;
 mod order_rule;
 mod settings;

@@ -41,23 +41,41 @@ fn two_tests(samples: usize, noise: f64, seed: u64) -> Vec<TestRecord> {
         .collect()
 }
 
-/// BIC of order p on rows `cap..N` from an explicit QR least-squares fit of each output.
-fn bic_by_qr(rec: &Record<'_>, p: usize, cap: usize) -> f64 {
+/// Each output's residual sum of squares over its own, of order p on rows `cap..N`, from an
+/// explicit QR least-squares fit of each output.
+fn variance_by_qr(rec: &Record<'_>, p: usize, cap: usize) -> Vec<f64> {
     let phi = fdi_era::internals::regressor(rec, p);
-    let (n, r, m) = (rec.samples(), rec.n_inputs(), rec.n_outputs());
+    let (n, m) = (rec.samples(), rec.n_outputs());
     let rows = n - cap;
     let x = phi.as_ref().subrows(cap - p, rows).to_owned();
     let y = Mat::from_fn(rows, m, |k, i| rec.outputs[(k + cap, i)]);
     let coef = x.qr().solve_lstsq(&y);
     let residual = &y - &x * &coef;
+    (0..m)
+        .map(|i| residual.col(i).squared_norm_l2() / y.col(i).squared_norm_l2())
+        .collect()
+}
+
+/// BIC of order p on rows `cap..N` from [`variance_by_qr`].
+fn bic_by_qr(rec: &Record<'_>, p: usize, cap: usize) -> f64 {
+    let (n, r, m) = (rec.samples(), rec.n_inputs(), rec.n_outputs());
+    let rows = (n - cap) as f64;
     let q = (r + p * (r + m)) as f64;
-    let mut total = 0.0;
-    for i in 0..m {
-        let rss = residual.col(i).squared_norm_l2();
-        let tss = y.col(i).squared_norm_l2();
-        total += rows as f64 * (rss / tss).ln();
-    }
-    total + (rows as f64).ln() * m as f64 * q
+    let fit: f64 = variance_by_qr(rec, p, cap)
+        .iter()
+        .map(|v| rows * v.ln())
+        .sum();
+    fit + rows.ln() * m as f64 * q
+}
+
+/// The relative RMS residual of order p: over outputs and then records, the mean of
+/// sqrt(RSS / TSS).
+fn relative_residual_by_qr(all: &[Record<'_>], p: usize, cap: usize) -> f64 {
+    let per_record = all.iter().map(|rec| {
+        let v = variance_by_qr(rec, p, cap);
+        v.iter().map(|s| s.sqrt()).sum::<f64>() / v.len() as f64
+    });
+    per_record.sum::<f64>() / all.len() as f64
 }
 
 #[test]
@@ -73,6 +91,10 @@ fn the_criterion_is_that_of_explicit_least_squares() {
             (got - want).abs() < 1e-6 * want.abs(),
             "p = {p}: {got} vs {want}"
         );
+        let want = relative_residual_by_qr(&all, p, cap);
+        let got = scan.relative_residual[p - 1];
+        // 1.1e-10 apart measured (the scan's ridge and Cholesky against QR).
+        assert!((got - want).abs() < 1e-8 * want, "p = {p}: {got} vs {want}");
     }
     // The choice is the criterion's minimum, or the largest order a single loss needs.
     let best = (1..=cap)
@@ -116,6 +138,37 @@ fn a_zero_channel_or_mismatched_records_stop_the_scan_by_name() {
         scan_observer_order(&[], 1),
         Err(EraError::Empty { .. })
     ));
+}
+
+#[test]
+fn a_channel_alive_only_in_its_last_sample_is_named_by_its_lag_columns() {
+    use fdi_era::EraError;
+    // Nonzero only in the last sample: its sum of squares over the regression rows is
+    // positive, but every lagged copy of it (which ends one sample earlier) is zero, so the
+    // scan finds it among the lag columns, u(k - 1) and y(k - 1), rather than as a target or
+    // as u(k). Every channel position is tried: 2 inputs and 5 outputs.
+    let test = simulate(&five_dof(), 1000, 0.01, 3, 0);
+    let last = test.samples() - 1;
+    let (r, m) = (test.inputs.ncols(), test.outputs.ncols());
+    let channels = (0..r)
+        .map(|j| ("input", j))
+        .chain((0..m).map(|i| ("output", i)));
+    for (what, index) in channels {
+        let late = edit_samples(test.clone(), |t, k| {
+            if k < last {
+                match what {
+                    "input" => t.inputs[(k, index)] = 0.0,
+                    _ => t.outputs[(k, index)] = 0.0,
+                }
+            }
+        });
+        let err = scan_observer_order(&[record(&late)], 1).unwrap_err();
+        assert!(
+            matches!(err, EraError::ScanSilentChannel { what: w, column } if (w, column) == (what, index + 1)),
+            "{what} {}: {err}",
+            index + 1
+        );
+    }
 }
 
 #[test]
