@@ -175,6 +175,9 @@ fn normal_equations_beyond_their_limit_give_way_to_the_truncated_solve() {
             e.condition
         );
         assert_eq!(e.insignificant, 40, "{solver:?}, noise {noise:e}");
+        // Set aside as insignificant, not truncated: every singular value lies above the
+        // truncation (1e-10 of the largest), so the solution is unique.
+        assert_eq!(e.deficient_rank, None, "{solver:?}, noise {noise:e}");
         // The Markov parameters' error follows the noise (0.37 of it measured).
         let err = e.markov.relative_difference(&truth);
         assert!(err < 4.0 * noise, "{solver:?}, noise {noise:e}: {err:e}");

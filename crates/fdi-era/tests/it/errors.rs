@@ -72,6 +72,22 @@ fn okid_needs_enough_samples_and_excitation() {
         ),
         "{err}"
     );
+    // The count the error gives is the least that is accepted: 92 samples are one short, 93
+    // leave exactly one equation per unknown.
+    let err = okid_error(&simulate(&five_dof(), 92, 0.05, 1, 0));
+    assert!(
+        matches!(
+            err,
+            EraError::ObserverTooShort {
+                samples: 92,
+                needed: 93,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    let exact = simulate(&five_dof(), 93, 0.05, 1, 0);
+    assert!(observer_order_10().estimate(&record(&exact)).is_ok());
     // The error of the standard record after `edit` at every sample.
     let spoilt = |edit: Edit| okid_error(&edit_samples(standard(), edit));
     // An input that is never driven.
@@ -137,6 +153,24 @@ fn okid_names_a_spike_or_an_underflow() {
     };
     assert_eq!((what, column), ("output", 5));
     assert!(peak > 0.0 && peak < 1e-290, "{peak:e}");
+    // A peak of exactly 1e-290 still holds its precision (the smallest normal number is
+    // 2.2e-308): the channel is estimated, not refused.
+    let mut faint = standard();
+    let peak = faint.outputs.col(4).norm_max();
+    for k in 0..faint.samples() {
+        let v = faint.outputs[(k, 4)] / peak * 1e-290;
+        faint.outputs[(k, 4)] = v.clamp(-1e-290, 1e-290);
+    }
+    let top = (0..faint.samples())
+        .max_by(|a, b| {
+            faint.outputs[(*a, 4)]
+                .abs()
+                .total_cmp(&faint.outputs[(*b, 4)].abs())
+        })
+        .unwrap();
+    faint.outputs[(top, 4)] = 1e-290_f64.copysign(faint.outputs[(top, 4)]);
+    assert_eq!(faint.outputs.col(4).norm_max(), 1e-290);
+    assert!(observer_order_10().estimate(&record(&faint)).is_ok());
 }
 
 #[test]

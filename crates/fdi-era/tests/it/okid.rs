@@ -117,6 +117,11 @@ fn normal_equations_equal_the_explicit_regressor_gram() {
     let g_direct = phi.transpose() * &phi;
     let target = test.outputs.as_ref().subrows(p, 300 - p);
     let rhs_direct = phi.transpose() * target;
+    // q = r + p (r + m) unknowns: 3 + 7 * 8 for 3 inputs and 5 outputs.
+    assert_eq!(
+        (g.nrows(), g.ncols(), rhs.nrows(), rhs.ncols()),
+        (59, 59, 59, 5)
+    );
     // Entries span inputs (~1) and outputs (~1e-5): compare each entry to its own scale.
     for i in 0..g.nrows() {
         for j in 0..g.ncols() {

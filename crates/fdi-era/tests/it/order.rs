@@ -146,7 +146,7 @@ fn a_channel_alive_only_in_its_last_sample_is_named_by_its_lag_columns() {
     // Nonzero only in the last sample: its sum of squares over the regression rows is
     // positive, but every lagged copy of it (which ends one sample earlier) is zero, so the
     // scan finds it among the lag columns, u(k - 1) and y(k - 1), rather than as a target or
-    // as u(k). Every channel position is tried: 2 inputs and 5 outputs.
+    // as u(k). Every channel position is tried: 3 inputs and 5 outputs.
     let test = simulate(&five_dof(), 1000, 0.01, 3, 0);
     let last = test.samples() - 1;
     let (r, m) = (test.inputs.ncols(), test.outputs.ncols());
