@@ -13,6 +13,8 @@ mod okid;
 mod okid_api;
 mod order;
 mod order_rule;
+mod realization;
 mod settings;
 mod shapes;
+mod spectrum;
 mod stabilisation;

@@ -1,0 +1,107 @@
+//! A realization's matrices: finiteness, the strided controllability and observability
+//! matrices by closed form, and its serialised form.
+
+use faer::Mat;
+use fdi_era::{EraError, Realization};
+
+/// A diagonal A (poles 0.9, -0.5 and 0.3) with 2 inputs and 2 outputs: A^k B and C A^k are
+/// the rows and columns of B and C times the poles' powers.
+const POLES: [f64; 3] = [0.9, -0.5, 0.3];
+
+fn diagonal_system() -> Realization {
+    let a = Mat::from_fn(3, 3, |i, j| if i == j { POLES[i] } else { 0.0 });
+    let b = Mat::from_fn(3, 2, |i, j| [[1.0, 2.0], [0.0, 1.0], [3.0, -1.0]][i][j]);
+    let c = Mat::from_fn(2, 3, |i, j| [[1.0, -2.0, 0.5], [0.0, 4.0, 1.0]][i][j]);
+    Realization::new(a, b, c, Mat::zeros(2, 2), 0.01).unwrap()
+}
+
+#[test]
+fn any_non_finite_matrix_is_refused() {
+    let s = diagonal_system();
+    for which in 0..4 {
+        let mut m = [s.a.clone(), s.b.clone(), s.c.clone(), s.d.clone()];
+        m[which][(0, 0)] = f64::NAN;
+        let [a, b, c, d] = m;
+        let err = Realization::new(a, b, c, d, 0.01).unwrap_err();
+        assert!(
+            matches!(err, EraError::NumericalFailure("the realization")),
+            "matrix {which}: {err}"
+        );
+    }
+}
+
+#[test]
+fn strided_controllability_and_observability_are_powers_of_the_poles() {
+    let s = diagonal_system();
+    for (blocks, stride) in [(3, 1), (4, 2), (2, 5)] {
+        let q = if stride == 1 {
+            s.controllability(blocks)
+        } else {
+            s.controllability_strided(blocks, stride)
+        };
+        assert_eq!((q.nrows(), q.ncols()), (3, 2 * blocks));
+        let p = if stride == 1 {
+            s.observability(blocks)
+        } else {
+            s.observability_strided(blocks, stride)
+        };
+        assert_eq!((p.nrows(), p.ncols()), (2 * blocks, 3));
+        for k in 0..blocks {
+            let power = |i: usize| POLES[i].powi((k * stride) as i32);
+            for i in 0..3 {
+                for j in 0..2 {
+                    let want = power(i) * s.b[(i, j)];
+                    assert!((q[(i, 2 * k + j)] - want).abs() < 1e-15, "Q {k} ({i}, {j})");
+                    let want = s.c[(j, i)] * power(i);
+                    assert!((p[(2 * k + j, i)] - want).abs() < 1e-15, "P {k} ({j}, {i})");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_realization_reads_back_as_written_and_an_old_file_has_stride_one() {
+    let mut s = diagonal_system();
+    s.hankel_singular_values = vec![3.0, 2.0, 0.5];
+    s.emac_blocks = Some(fdi_era::EmacBlocks {
+        alpha: 4,
+        beta: 5,
+        stride: 3,
+        observability_last: Mat::from_fn(2, 3, |i, j| (i + 2 * j) as f64 - 1.5),
+        controllability_last: Mat::from_fn(3, 2, |i, j| 0.25 * (i * j) as f64),
+    });
+    let text = toml::to_string(&s).unwrap();
+    // Row-major nested arrays.
+    assert!(
+        text.contains("c = [[1.0, -2.0, 0.5], [0.0, 4.0, 1.0]]"),
+        "{text}"
+    );
+    let back: Realization = toml::from_str(&text).unwrap();
+    assert_eq!(back.a, s.a);
+    assert_eq!(back.b, s.b);
+    assert_eq!(back.c, s.c);
+    assert_eq!((&back.d, back.dt), (&s.d, s.dt));
+    assert_eq!(back.hankel_singular_values, s.hankel_singular_values);
+    let (e, want) = (back.emac_blocks.unwrap(), s.emac_blocks.as_ref().unwrap());
+    assert_eq!((e.alpha, e.beta, e.stride), (4, 5, 3));
+    assert_eq!(e.observability_last, want.observability_last);
+    assert_eq!(e.controllability_last, want.controllability_last);
+    // Files written before the stride existed took consecutive blocks.
+    let old = text.replace("stride = 3\n", "");
+    assert_ne!(old, text);
+    let back: Realization = toml::from_str(&old).unwrap();
+    assert_eq!(back.emac_blocks.unwrap().stride, 1);
+    // A ragged matrix is refused, naming its row (1-based) and the lengths.
+    let ragged = text.replace(
+        "c = [[1.0, -2.0, 0.5], [0.0, 4.0, 1.0]]",
+        "c = [[1.0, -2.0, 0.5], [0.0, 4.0]]",
+    );
+    let err = toml::from_str::<Realization>(&ragged)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("matrix row 2 has 2 entries, expected 3"),
+        "{err}"
+    );
+}
