@@ -16,5 +16,6 @@ mod order_rule;
 mod realization;
 mod settings;
 mod shapes;
+mod sizing;
 mod spectrum;
 mod stabilisation;

@@ -1,0 +1,205 @@
+//! The Hankel size chosen from Markov parameters, by closed form: a sampling of 2048 Hz puts
+//! the spectrum's 1024 points 1 Hz apart, so that modes at whole frequencies are found where
+//! they are, and every rule of the choice can be worked out by hand.
+
+use faer::Mat;
+use fdi_era::{
+    EraError, HankelSize, MarkovParameters, OrderSelection, SpanLimit, choose_hankel, resonances,
+    sizing_markov_count,
+};
+
+const DT: f64 = 1.0 / 2048.0;
+
+/// Impulse responses of lightly damped (1 %) modes at `modes_hz`, `outputs` x 1, the i-th
+/// output scaled by 10^(3 i) (the spectrum weighs every pair by its own energy), Y0 = 0.
+fn modal_markov(modes_hz: &[f64], count: usize, outputs: usize) -> MarkovParameters {
+    let blocks = (0..count)
+        .map(|k| {
+            Mat::from_fn(outputs, 1, |i, _| {
+                let t = k as f64 * DT;
+                let y: f64 = modes_hz
+                    .iter()
+                    .map(|f| {
+                        let w = 2.0 * std::f64::consts::PI * f;
+                        (-0.01 * w * t).exp() * (w * t).sin()
+                    })
+                    .sum();
+                y * 1e3f64.powi(i as i32)
+            })
+        })
+        .collect();
+    MarkovParameters::new(DT, blocks).unwrap()
+}
+
+#[test]
+fn resonances_are_the_spectrum_peaks_whatever_the_units() {
+    for outputs in [1, 2] {
+        let markov = modal_markov(&[16.0, 128.0], 1000, outputs);
+        assert_eq!(resonances(&markov), vec![16.0, 128.0], "{outputs} outputs");
+    }
+    // Fewer than 4 Markov parameters have no spectrum.
+    assert!(resonances(&modal_markov(&[16.0], 3, 1)).is_empty());
+}
+
+#[test]
+fn the_span_covers_three_periods_of_the_slowest_mode() {
+    // 16 Hz: ceil(3 * 2048 / 16) = 384 samples. The top mode's 1.25 x 128 = 160 Hz asks
+    // blocks floor(2048 / (8 * 160)) = 1 sample apart: 384 blocks, split 192 + 192.
+    let choice = choose_hankel(&[modal_markov(&[16.0, 128.0], 1000, 1)], None).unwrap();
+    assert_eq!(
+        choice.size,
+        HankelSize {
+            alpha: 192,
+            beta: 192,
+            stride: 1
+        }
+    );
+    assert_eq!((choice.size.markov_count(), choice.size.span()), (385, 384));
+    assert_eq!(choice.limit, SpanLimit::Periods);
+    assert_eq!(
+        (choice.slowest_hz, choice.highest_hz),
+        (Some(16.0), Some(160.0))
+    );
+    assert_eq!(choice.decay_samples, None);
+    let era = choice.size.era(OrderSelection::Fixed(4));
+    assert_eq!(
+        (era.alpha, era.beta, era.stride, era.order),
+        (Some(192), Some(192), 1, OrderSelection::Fixed(4))
+    );
+    assert_eq!(
+        choice.describe(DT),
+        "192 x 192 block Hankel, stride 1, span 0.1875 s (3.0 periods of the slowest mode \
+         (16.0000 Hz), as aimed)"
+    );
+}
+
+#[test]
+fn the_span_stops_at_the_markov_parameters_available_and_at_the_budget() {
+    // 300 Markov parameters give 299 samples: 150 + 149 blocks.
+    let short = choose_hankel(&[modal_markov(&[16.0, 128.0], 300, 1)], None).unwrap();
+    assert_eq!((short.size.alpha, short.size.beta), (150, 149));
+    assert_eq!(short.limit, SpanLimit::Available);
+    assert!(
+        short
+            .describe(DT)
+            .ends_with("cut at the Markov parameters available)")
+    );
+    // 4 Hz asks 1536 blocks; one output and one input afford 503 (252 x 251 x 251 = 1.59e7
+    // of the SVD budget 1.6e7, 252^3 = 1.6003e7 is over).
+    let slow = choose_hankel(&[modal_markov(&[4.0, 128.0], 2000, 1)], None).unwrap();
+    assert_eq!((slow.size.alpha, slow.size.beta), (252, 251));
+    assert_eq!(slow.limit, SpanLimit::Budget);
+    assert!(slow.describe(DT).ends_with("cut to the SVD budget)"));
+}
+
+#[test]
+fn a_single_fast_mode_gets_the_minimum_dimensions() {
+    // 64 Hz: 96 samples at a stride of floor(2048 / (8 * 80)) = 3 are 33 blocks, fewer than
+    // the 40 + 40 the minimum dimension needs.
+    let choice = choose_hankel(&[modal_markov(&[64.0], 1000, 1)], None).unwrap();
+    assert_eq!(
+        choice.size,
+        HankelSize {
+            alpha: 40,
+            beta: 40,
+            stride: 3
+        }
+    );
+    assert_eq!(choice.limit, SpanLimit::Minimum);
+    assert!(choice.describe(DT).ends_with("the minimum size)"));
+    // With 100 Markov parameters, 40 + 40 blocks 3 apart do not fit: 99 samples hold
+    // 97 / 3 + 2 = 34 blocks, split 17 + 17.
+    let choice = choose_hankel(&[modal_markov(&[64.0], 100, 1)], None).unwrap();
+    assert_eq!((choice.size.alpha, choice.size.beta), (17, 17));
+    assert_eq!(choice.limit, SpanLimit::Available);
+}
+
+#[test]
+fn modes_above_the_band_do_not_set_the_size() {
+    let markov = modal_markov(&[16.0, 128.0], 1000, 1);
+    // Only 16 Hz lies in a band to 100 Hz: the stride follows 1.25 x 16 = 20 Hz.
+    let low = choose_hankel(std::slice::from_ref(&markov), Some(100.0)).unwrap();
+    assert_eq!((low.highest_hz, low.size.stride), (Some(20.0), 12));
+    // A band to 150 Hz keeps both modes and caps the top at 150 Hz.
+    let high = choose_hankel(std::slice::from_ref(&markov), Some(150.0)).unwrap();
+    assert_eq!((high.highest_hz, high.size.stride), (Some(150.0), 1));
+    // A band top that is not a frequency is ignored.
+    for bad in [f64::NAN, 0.0, -5.0] {
+        let any = choose_hankel(std::slice::from_ref(&markov), Some(bad)).unwrap();
+        assert_eq!(any.highest_hz, Some(160.0));
+    }
+}
+
+#[test]
+fn without_modes_the_size_is_the_classical_one() {
+    let silent = MarkovParameters::new(DT, vec![Mat::zeros(1, 1); 200]).unwrap();
+    let choice = choose_hankel(&[silent], None).unwrap();
+    assert_eq!(
+        choice.size,
+        HankelSize {
+            alpha: 20,
+            beta: 20,
+            stride: 1
+        }
+    );
+    assert_eq!(
+        (choice.limit, choice.slowest_hz),
+        (SpanLimit::NoModes, None)
+    );
+    assert!(
+        choice
+            .describe(DT)
+            .ends_with("(no mode of interest found: the classical size)")
+    );
+    // 30 Markov parameters leave 28 blocks, 14 + 14.
+    let short = MarkovParameters::new(DT, vec![Mat::zeros(1, 1); 30]).unwrap();
+    let choice = choose_hankel(&[short], None).unwrap();
+    assert_eq!((choice.size.alpha, choice.size.beta), (14, 14));
+    assert!(matches!(
+        choose_hankel(&[], None),
+        Err(EraError::Empty { .. })
+    ));
+}
+
+/// Two tests about `markov` that agree up to lag `k0` and then differ by +-10 at every lag:
+/// their mean is `markov`, their scatter 200 per lag from `k0` on and 0 before.
+fn split_at(markov: &MarkovParameters, k0: usize) -> [MarkovParameters; 2] {
+    [1.0, -1.0].map(|sign| {
+        let blocks = (0..markov.len())
+            .map(|k| {
+                let offset = if k >= k0 { 10.0 * sign } else { 0.0 };
+                Mat::from_fn(1, 1, |_, _| markov.get(k)[(0, 0)] + offset)
+            })
+            .collect();
+        MarkovParameters::new(DT, blocks).unwrap()
+    })
+}
+
+#[test]
+fn the_decay_horizon_is_where_the_scatter_takes_over() {
+    let markov = modal_markov(&[16.0, 128.0], 1000, 1);
+    // Smoothed over 1000 / 80 = 12 lags either side, the scatter window first reaches into
+    // lag k0 at k0 - 12: the horizon is k0 - 13.
+    for (k0, limit) in [(600, SpanLimit::Periods), (300, SpanLimit::Decay)] {
+        let tests = split_at(&markov, k0);
+        let choice = choose_hankel(&tests, None).unwrap();
+        assert_eq!(choice.decay_samples, Some(k0 - 13), "k0 {k0}");
+        assert_eq!(choice.limit, limit, "k0 {k0}");
+    }
+    // Cut at 287 samples: 144 + 143 blocks.
+    let choice = choose_hankel(&split_at(&markov, 300), None).unwrap();
+    assert_eq!((choice.size.alpha, choice.size.beta), (144, 143));
+    assert!(choice.describe(DT).ends_with("cut at the decay horizon)"));
+}
+
+#[test]
+fn the_sizing_estimate_is_a_third_of_the_record_within_the_budget() {
+    // One output and one input afford 503 blocks (above), 16 samples apart at most:
+    // 501 * 16 + 3 = 8019 Markov parameters. Three of each afford 84 + 83 blocks
+    // (252 x 249 x 249 = 1.56e7): 165 * 16 + 3 = 2643.
+    assert_eq!(sizing_markov_count(3000, 1, 1), 1000);
+    assert_eq!(sizing_markov_count(1_000_000, 1, 1), 8019);
+    assert_eq!(sizing_markov_count(1_000_000, 3, 3), 2643);
+    // Never fewer than the classical 40 blocks' 43.
+    assert_eq!(sizing_markov_count(60, 1, 1), 43);
+}
