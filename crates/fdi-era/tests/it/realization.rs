@@ -105,3 +105,72 @@ fn a_realization_reads_back_as_written_and_an_old_file_has_stride_one() {
         "{err}"
     );
 }
+
+#[test]
+fn a_similarity_transform_moves_every_factor_and_keeps_the_markov_parameters() {
+    let mut s = diagonal_system();
+    s.emac_blocks = Some(fdi_era::EmacBlocks {
+        alpha: 4,
+        beta: 5,
+        stride: 2,
+        observability_last: Mat::from_fn(2, 3, |i, j| (i + 2 * j) as f64 - 1.5),
+        controllability_last: Mat::from_fn(3, 2, |i, j| 0.25 * (i + j) as f64 + 0.5),
+    });
+    // T and its inverse by hand.
+    let t = Mat::from_fn(3, 3, |i, j| {
+        [[2.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 4.0]][i][j]
+    });
+    let t_inv = Mat::from_fn(3, 3, |i, j| {
+        [[0.5, -0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.25]][i][j]
+    });
+    let moved = s.similarity(t.as_ref(), t_inv.as_ref()).unwrap();
+    // B' = T B: row 0 is 2 B0 + B1.
+    assert_eq!(moved.b[(0, 0)], 2.0 * s.b[(0, 0)] + s.b[(1, 0)]);
+    assert_eq!(moved.b[(2, 1)], 4.0 * s.b[(2, 1)]);
+    // C' = C T^-1: column 1 is -0.5 C0 + C1.
+    assert_eq!(moved.c[(1, 1)], -0.5 * s.c[(1, 0)] + s.c[(1, 1)]);
+    let (e, e0) = (
+        moved.emac_blocks.as_ref().unwrap(),
+        s.emac_blocks.as_ref().unwrap(),
+    );
+    assert_eq!(
+        e.controllability_last[(0, 1)],
+        2.0 * e0.controllability_last[(0, 1)] + e0.controllability_last[(1, 1)]
+    );
+    assert_eq!(
+        e.observability_last[(1, 2)],
+        0.25 * e0.observability_last[(1, 2)]
+    );
+    assert_eq!((e.alpha, e.beta, e.stride), (4, 5, 2));
+    // What does not depend on coordinates does not change.
+    let (before, after) = (
+        s.markov_parameters(8).unwrap(),
+        moved.markov_parameters(8).unwrap(),
+    );
+    assert!(after.relative_difference(&before) < 1e-15);
+    let product = |e: &fdi_era::EmacBlocks| &e.observability_last * &e.controllability_last;
+    assert!((product(e) - product(e0)).norm_max() < 1e-14);
+    // A transform of the wrong size is refused, naming which.
+    let wrong = Mat::<f64>::identity(2, 2);
+    let err = s.similarity(t.as_ref(), wrong.as_ref()).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EraError::ShapeMismatch {
+                what: "the inverse similarity transform",
+                ..
+            }
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn sample_intervals_agree_to_a_millionth_of_their_size() {
+    use fdi_era::same_interval;
+    for dt in [1.0, 1e-3, 50.0] {
+        assert!(same_interval(dt * (1.0 + 5e-7), dt), "{dt}");
+        assert!(!same_interval(dt * (1.0 + 2e-6), dt), "{dt}");
+        assert!(!same_interval(dt * (1.0 - 2e-6), dt), "{dt}");
+    }
+}
