@@ -174,3 +174,27 @@ fn sample_intervals_agree_to_a_millionth_of_their_size() {
         assert!(!same_interval(dt * (1.0 - 2e-6), dt), "{dt}");
     }
 }
+
+#[test]
+fn markov_parameters_read_back_as_written() {
+    let markov = diagonal_system().markov_parameters(4).unwrap();
+    let text = toml::to_string(&markov).unwrap();
+    let back: fdi_era::MarkovParameters = toml::from_str(&text).unwrap();
+    assert_eq!((back.len(), back.dt()), (4, 0.01));
+    for k in 0..4 {
+        assert_eq!(back.get(k), markov.get(k), "Y{k}");
+    }
+    // Y1 = C B, written row-major.
+    let first = markov.get(1);
+    let row = format!("[{:?}, {:?}]", first[(0, 0)], first[(0, 1)]);
+    assert!(text.contains(&row), "{row} in {text}");
+    let ragged = text.replacen(&row, &format!("[{:?}]", first[(0, 0)]), 1);
+    let err = toml::from_str::<fdi_era::MarkovParameters>(&ragged)
+        .unwrap_err()
+        .to_string();
+    // The first row sets the length the others must have.
+    assert!(
+        err.contains("matrix row 2 has 2 entries, expected 1"),
+        "{err}"
+    );
+}
