@@ -13,22 +13,51 @@ const DT: f64 = 1.0 / 2048.0;
 /// Impulse responses of lightly damped (1 %) modes at `modes_hz`, `outputs` x 1, the i-th
 /// output scaled by 10^(3 i) (the spectrum weighs every pair by its own energy), Y0 = 0.
 fn modal_markov(modes_hz: &[f64], count: usize, outputs: usize) -> MarkovParameters {
+    let modes: Vec<(f64, f64)> = modes_hz.iter().map(|f| (*f, 1.0)).collect();
+    let per_output: Vec<Vec<(f64, f64)>> = (0..outputs)
+        .map(|i| {
+            modes
+                .iter()
+                .map(|(f, a)| (*f, a * 1e3f64.powi(i as i32)))
+                .collect()
+        })
+        .collect();
+    markov_of(&per_output, count)
+}
+
+/// One input and an output per entry of `outputs`, each the sum of its (frequency in Hz,
+/// amplitude) modes, 1 % damped, Y0 = 0.
+fn markov_of(outputs: &[Vec<(f64, f64)>], count: usize) -> MarkovParameters {
     let blocks = (0..count)
         .map(|k| {
-            Mat::from_fn(outputs, 1, |i, _| {
-                let t = k as f64 * DT;
-                let y: f64 = modes_hz
+            let t = k as f64 * DT;
+            Mat::from_fn(outputs.len(), 1, |i, _| {
+                outputs[i]
                     .iter()
-                    .map(|f| {
+                    .map(|(f, a)| {
                         let w = 2.0 * std::f64::consts::PI * f;
-                        (-0.01 * w * t).exp() * (w * t).sin()
+                        a * (-0.01 * w * t).exp() * (w * t).sin()
                     })
-                    .sum();
-                y * 1e3f64.powi(i as i32)
+                    .sum()
             })
         })
         .collect();
     MarkovParameters::new(DT, blocks).unwrap()
+}
+
+#[test]
+fn each_pair_weighs_alike_and_weak_peaks_are_not_resonances() {
+    // Output 1 sees 16 Hz only, output 2 128 Hz only, 1e6 times larger: scaled to unit
+    // energy, both peaks count.
+    let apart = markov_of(&[vec![(16.0, 1.0)], vec![(128.0, 1e6)]], 1000);
+    assert_eq!(resonances(&apart), vec![16.0, 128.0]);
+    // A third mode at 300 Hz with 0.3 of the amplitude counts: its energy, a^2 / (4 zeta w),
+    // is 4.8e-3 of the 16 Hz mode's, and the lag window spreads both peaks alike. With 1e-3
+    // of the amplitude (5e-8 of the energy, far below MIN_PEAK = 1e-3) it does not.
+    let strong = markov_of(&[vec![(16.0, 1.0), (300.0, 0.3)]], 1000);
+    assert_eq!(resonances(&strong), vec![16.0, 300.0]);
+    let weak = markov_of(&[vec![(16.0, 1.0), (300.0, 1e-3)]], 1000);
+    assert_eq!(resonances(&weak), vec![16.0]);
 }
 
 #[test]
