@@ -136,6 +136,19 @@ fn a_single_fast_mode_gets_the_minimum_dimensions() {
     );
     assert_eq!(choice.limit, SpanLimit::Minimum);
     assert!(choice.describe(DT).ends_with("the minimum size)"));
+    // Eight modes, 128 to 352 Hz, expect 16 states: each dimension at least 4 x 8 + 10 = 42.
+    let modes: Vec<f64> = (0..8).map(|i| 128.0 + 32.0 * i as f64).collect();
+    let markov = modal_markov(&modes, 1000, 1);
+    // The outer peaks lean one grid step (1 Hz) away from their neighbours' skirts.
+    let found = resonances(&markov);
+    assert_eq!(found.len(), 8, "{found:?}");
+    assert!(
+        found.iter().zip(&modes).all(|(f, m)| (f - m).abs() <= 1.0),
+        "{found:?}"
+    );
+    let choice = choose_hankel(&[markov], None).unwrap();
+    assert_eq!((choice.size.alpha, choice.size.beta), (42, 42));
+    assert_eq!(choice.limit, SpanLimit::Minimum);
     // With 100 Markov parameters, 40 + 40 blocks 3 apart do not fit: 99 samples hold
     // 97 / 3 + 2 = 34 blocks, split 17 + 17.
     let choice = choose_hankel(&[modal_markov(&[64.0], 100, 1)], None).unwrap();
