@@ -388,10 +388,34 @@ fn healthy_gains_are_each_tests_against_the_others_and_current_ones_relative_to_
     assert!(bad.check(5, 3, 40).is_err());
     let mut bad = baseline.clone();
     bad.output_sd[0] = -0.1;
-    assert!(bad.check(5, 3, 40).is_err());
+    assert_eq!(
+        bad.check(5, 3, 40),
+        Err("a negative scatter of the healthy gains".to_string())
+    );
+    // Each number out of its range is refused by the range check itself, whatever the others.
+    let non_finite = Err("non-finite gain statistics".to_string());
+    let spoil: [fn(&mut GainBaseline); 9] = [
+        |b| b.output_mean[0] = f64::INFINITY,
+        |b| b.output_sd[4] = f64::NAN,
+        |b| b.input_mean[1] = f64::NAN,
+        |b| b.input_sd[2] = f64::INFINITY,
+        |b| b.band.weights[1][3] = f64::NAN,
+        |b| b.band.weights[0][0] = -1e-9,
+        |b| b.scatter = f64::NAN,
+        |b| b.scatter = -0.5,
+        |b| b.tests = 1,
+    ];
+    for (i, edit) in spoil.iter().enumerate() {
+        let mut bad = baseline.clone();
+        edit(&mut bad);
+        assert_eq!(bad.check(5, 3, 40), non_finite, "edit {i}");
+    }
     let mut bad = baseline.clone();
-    bad.input_mean[1] = f64::NAN;
-    assert!(bad.check(5, 3, 40).is_err());
+    bad.input_mean[1] = 0.0;
+    assert_eq!(
+        bad.check(5, 3, 40),
+        Err("a healthy output or input response that is not positive".to_string())
+    );
     // Fewer than two healthy tests: no scatter to fit.
     assert!(GainBaseline::fit(&refs[..1], band.clone()).is_err());
     assert!(GainBaseline::fit(&refs[..2], band).is_ok());
