@@ -420,3 +420,28 @@ fn healthy_gains_are_each_tests_against_the_others_and_current_ones_relative_to_
     assert!(GainBaseline::fit(&refs[..1], band.clone()).is_err());
     assert!(GainBaseline::fit(&refs[..2], band).is_ok());
 }
+
+#[test]
+fn a_test_left_out_of_a_mean_leaves_the_mean_of_the_others() {
+    let band = white(2);
+    let tests: Vec<MarkovParameters> = (0..4)
+        .map(|t| markov(3, 2, 30, move |i, j| 1.0 + 0.1 * (t * (i + j + 1)) as f64))
+        .collect();
+    let spectra: Vec<Spectrum> = tests.iter().map(|m| band.transform(m)).collect();
+    let all = mean_spectrum(&spectra).unwrap();
+    for k in 0..4 {
+        let others: Vec<&Spectrum> = (0..4).filter(|&t| t != k).map(|t| &spectra[t]).collect();
+        let want = mean_spectrum(&others).unwrap();
+        let got = leave_out(&all, &spectra[k], 4);
+        assert_eq!((got.m, got.r), (3, 2));
+        let scale = want.re.norm_max().max(want.im.norm_max());
+        assert!(
+            (&got.re - &want.re).norm_max() < 1e-14 * scale,
+            "re, test {k}"
+        );
+        assert!(
+            (&got.im - &want.im).norm_max() < 1e-14 * scale,
+            "im, test {k}"
+        );
+    }
+}
