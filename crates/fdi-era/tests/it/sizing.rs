@@ -228,6 +228,22 @@ fn the_decay_horizon_is_where_the_scatter_takes_over() {
         assert_eq!(choice.decay_samples, Some(k0 - 13), "k0 {k0}");
         assert_eq!(choice.limit, limit, "k0 {k0}");
     }
+    // Three tests h + e, h - e and h about a mean of energy 1 to lag 499 and 0.01 after,
+    // with e^2 = 0.2 at every lag: the scatter, 2 e^2 / (3 - 1), sums to 5 over a window of
+    // 25 lags, which holds c lags of energy 1 when it ends at 512 - c: 0.99 c + 0.25 > 5
+    // first fails at c = 4, so the horizon is 507.
+    let e = 0.2f64.sqrt();
+    let plateau = |offset: f64| {
+        let blocks = (0..1000)
+            .map(|k| Mat::from_fn(1, 1, |_, _| if k < 500 { 1.0 } else { 0.1 } + offset))
+            .collect();
+        MarkovParameters::new(DT, blocks).unwrap()
+    };
+    let three = [plateau(e), plateau(-e), plateau(0.0)];
+    assert_eq!(
+        choose_hankel(&three, None).unwrap().decay_samples,
+        Some(507)
+    );
     // Cut at 287 samples: 144 + 143 blocks.
     let choice = choose_hankel(&split_at(&markov, 300), None).unwrap();
     assert_eq!((choice.size.alpha, choice.size.beta), (144, 143));
