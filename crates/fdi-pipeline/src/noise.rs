@@ -207,6 +207,62 @@ mod tests {
             2
         );
     }
+
+    #[test]
+    fn the_noise_is_read_from_eight_tests_spread_over_the_set() {
+        let reference = markov(0.0, 1);
+        let size = HankelSize {
+            alpha: 8,
+            beta: 8,
+            stride: 1,
+        };
+        let svd = hankel_strided(&reference, 8, 8, 1, 0).thin_svd().unwrap();
+        // Of ten tests, the eight read are i * 9 / 7 for i = 0..8: 0, 1, 2, 3, 5, 6, 7, 9.
+        // Tests 4 and 8 as loud as the response are never read; test 5 is.
+        let order_with_loud = |loud: &[usize]| {
+            let tests: Vec<MarkovParameters> = (0..10)
+                .map(|t| markov(if loud.contains(&t) { 50.0 } else { 1e-9 }, t as u64 + 2))
+                .collect();
+            let tests: Vec<&MarkovParameters> = tests.iter().collect();
+            super::identified_order(&tests, &reference, &svd, size, 8, 1.0)
+        };
+        assert_eq!(order_with_loud(&[4, 8]), 3);
+        assert_eq!(order_with_loud(&[5]), 0);
+        assert_eq!(order_with_loud(&[9]), 0);
+        // A single test is read itself.
+        let one = [markov(1e-9, 2)];
+        let one: Vec<&MarkovParameters> = one.iter().collect();
+        assert_eq!(
+            super::identified_order(&one, &reference, &svd, size, 8, 1.0),
+            3
+        );
+    }
+
+    #[test]
+    fn an_order_rule_is_stored_as_its_sentence_and_read_back() {
+        use super::OrderRule;
+        let sentences = [
+            (OrderRule::Configured, "as configured".to_string()),
+            (
+                OrderRule::NoiseMargin,
+                "automatic: the Hankel singular directions that stand 3 times above a single \
+                 test's noise"
+                    .to_string(),
+            ),
+            (
+                OrderRule::LargestGap,
+                "largest drop of the singular values".to_string(),
+            ),
+        ];
+        for (rule, sentence) in sentences {
+            assert_eq!(String::from(rule), sentence);
+            assert_eq!(OrderRule::try_from(sentence), Ok(rule));
+        }
+        assert_eq!(
+            OrderRule::try_from("by eye".to_string()),
+            Err("unknown order rule 'by eye'".to_string())
+        );
+    }
 }
 
 #[cfg(test)]
