@@ -239,6 +239,32 @@ mod tests {
     }
 
     #[test]
+    fn the_order_falls_with_the_noise_scale_and_copies_of_a_test_count_as_one() {
+        let reference = markov(0.0, 1);
+        let size = HankelSize {
+            alpha: 8,
+            beta: 8,
+            stride: 1,
+        };
+        let svd = hankel_strided(&reference, 8, 8, 1, 0).thin_svd().unwrap();
+        let test = markov(0.01, 7);
+        let (one, four) = (vec![&test], vec![&test; 4]);
+        // Scales 2^(k/2): the noise's RMS over the tests read is what counts, so four copies
+        // of one test give its order, and more noise never identifies more.
+        let orders: Vec<usize> = (-40..=40)
+            .map(|k| {
+                let scale = 2f64.powf(f64::from(k) / 2.0);
+                let single = super::identified_order(&one, &reference, &svd, size, 8, scale);
+                let copies = super::identified_order(&four, &reference, &svd, size, 8, scale);
+                assert_eq!(single, copies, "scale {scale:e}");
+                single
+            })
+            .collect();
+        assert!(orders.windows(2).all(|w| w[1] <= w[0]), "{orders:?}");
+        assert!(orders[0] >= 3 && orders[80] == 0, "{orders:?}");
+    }
+
+    #[test]
     fn an_order_rule_is_stored_as_its_sentence_and_read_back() {
         use super::OrderRule;
         let sentences = [
