@@ -61,6 +61,53 @@ fn each_pair_weighs_alike_and_weak_peaks_are_not_resonances() {
 }
 
 #[test]
+fn every_output_input_pair_shows_its_modes_and_the_feed_through_none() {
+    // Two outputs and two inputs, each pair with a mode of its own at amplitudes 1e3 apart,
+    // one pair silent (a sensor no input reaches): three resonances.
+    let pair_modes = [[(16.0, 1.0), (128.0, 1e3)], [(300.0, 1e-3), (0.0, 0.0)]];
+    let w = |f: f64| 2.0 * std::f64::consts::PI * f;
+    let with_feed_through = |d: f64| {
+        let blocks = (0..1000)
+            .map(|k| {
+                let t = k as f64 * DT;
+                Mat::from_fn(2, 2, |i, j| {
+                    let (f, a) = pair_modes[i][j];
+                    if k == 0 {
+                        d
+                    } else {
+                        a * (-0.01 * w(f) * t).exp() * (w(f) * t).sin()
+                    }
+                })
+            })
+            .collect();
+        MarkovParameters::new(DT, blocks).unwrap()
+    };
+    assert_eq!(
+        resonances(&with_feed_through(0.0)),
+        vec![16.0, 128.0, 300.0]
+    );
+    // Y0 = D is the feed-through, not the dynamics: it does not enter the spectrum.
+    assert_eq!(
+        resonances(&with_feed_through(1e3)),
+        vec![16.0, 128.0, 300.0]
+    );
+    // A 4-sample response [0, 1, 0, -1] has, over 2 lags, the spectrum
+    // 2/3 - 2 parzen(2, 2) / 3 cos(2 w): one peak, at half the Nyquist frequency. With
+    // fewer than 4 samples there is no spectrum.
+    let short = |values: &[f64]| {
+        let blocks = values
+            .iter()
+            .map(|v| Mat::from_fn(1, 1, |_, _| *v))
+            .collect();
+        MarkovParameters::new(DT, blocks).unwrap()
+    };
+    assert_eq!(resonances(&short(&[0.0, 1.0, 0.0, -1.0])), vec![512.0]);
+    for len in 1..4 {
+        assert!(resonances(&short(&[0.0, 1.0, 0.0, -1.0][..len])).is_empty());
+    }
+}
+
+#[test]
 fn resonances_are_the_spectrum_peaks_whatever_the_units() {
     for outputs in [1, 2] {
         let markov = modal_markov(&[16.0, 128.0], 1000, outputs);
