@@ -49,4 +49,15 @@ fn a_current_zero_is_measured_against_the_spread_of_single_healthy_tests() {
     let d = b.compare(&[vec![[1.5, -0.2]], vec![[1.5, -0.2]]]);
     assert!((d[0] + 0.2 / (1e-4 * 1.25f64).sqrt()).abs() < 1e-9, "{d:?}");
     assert!(b.check(1).is_ok() && b.check(2).is_err());
+    // Either list one short, or any value not finite, is refused.
+    let one_entry = "the healthy zeros do not have one entry per output";
+    let mut short = b.clone();
+    short.sd.clear();
+    assert_eq!(short.check(1), Err(one_entry));
+    let mut short = b.clone();
+    short.mean.clear();
+    assert_eq!(short.check(1), Err(one_entry));
+    let mut bad = b.clone();
+    bad.sd[0][1] = f64::NAN;
+    assert_eq!(bad.check(1), Err("a healthy zero is not finite"));
 }
