@@ -151,6 +151,10 @@ fn the_span_covers_three_periods_of_the_slowest_mode() {
 
 #[test]
 fn the_span_stops_at_the_markov_parameters_available_and_at_the_budget() {
+    // 385 Markov parameters give exactly the 384 samples aimed at: the aim, not the cut.
+    let exact = choose_hankel(&[modal_markov(&[16.0, 128.0], 385, 1)], None).unwrap();
+    assert_eq!((exact.size.alpha, exact.size.beta), (192, 192));
+    assert_eq!(exact.limit, SpanLimit::Periods);
     // 300 Markov parameters give 299 samples: 150 + 149 blocks.
     let short = choose_hankel(&[modal_markov(&[16.0, 128.0], 300, 1)], None).unwrap();
     assert_eq!((short.size.alpha, short.size.beta), (150, 149));
