@@ -295,6 +295,14 @@ fn the_decay_horizon_is_where_the_scatter_takes_over() {
         choose_hankel(&three, None).unwrap().decay_samples,
         Some(507)
     );
+    // Two identical tests: no scatter, so the horizon is the last lag, 399 of 400 Markov
+    // parameters; 8 Hz asks more than that, and what cuts the span is what is available.
+    let markov = modal_markov(&[8.0, 128.0], 400, 1);
+    let choice = choose_hankel(&[markov.clone(), markov], None).unwrap();
+    assert_eq!(choice.decay_samples, Some(399));
+    assert_eq!(choice.limit, SpanLimit::Available);
+    assert_eq!((choice.size.alpha, choice.size.beta), (200, 199));
+    let markov = modal_markov(&[16.0, 128.0], 1000, 1);
     // Cut at 287 samples: 144 + 143 blocks.
     let choice = choose_hankel(&split_at(&markov, 300), None).unwrap();
     assert_eq!((choice.size.alpha, choice.size.beta), (144, 143));
