@@ -200,6 +200,27 @@ fn a_single_fast_mode_gets_the_minimum_dimensions() {
     let choice = choose_hankel(&[markov], None).unwrap();
     assert_eq!((choice.size.alpha, choice.size.beta), (42, 42));
     assert_eq!(choice.limit, SpanLimit::Minimum);
+    // One output and three inputs: 40 block rows of 1 and 14 block columns of 3 (42 >= 40).
+    // An even split of the 54 blocks would round to 41 + 13, columns 39 wide.
+    let wide = {
+        let one = modal_markov(&[64.0], 1000, 1);
+        let blocks = (0..1000)
+            .map(|k| Mat::from_fn(1, 3, |_, j| one.get(k)[(0, 0)] * (j + 1) as f64))
+            .collect();
+        MarkovParameters::new(DT, blocks).unwrap()
+    };
+    let choice = choose_hankel(&[wide], None).unwrap();
+    assert_eq!((choice.size.alpha, choice.size.beta), (40, 14));
+    // Six hundred outputs and inputs: even one block each (600 x 600 x 600) exceeds the
+    // budget.
+    let huge = MarkovParameters::new(DT, vec![Mat::zeros(600, 600); 5]).unwrap();
+    assert!(matches!(
+        choose_hankel(&[huge], None),
+        Err(EraError::HankelBudget {
+            outputs: 600,
+            inputs: 600
+        })
+    ));
     // With 100 Markov parameters, 40 + 40 blocks 3 apart do not fit: 99 samples hold
     // 97 / 3 + 2 = 34 blocks, split 17 + 17.
     let choice = choose_hankel(&[modal_markov(&[64.0], 100, 1)], None).unwrap();
@@ -317,6 +338,11 @@ fn the_sizing_estimate_is_a_third_of_the_record_within_the_budget() {
     assert_eq!(sizing_markov_count(3000, 1, 1), 1000);
     assert_eq!(sizing_markov_count(1_000_000, 1, 1), 8019);
     assert_eq!(sizing_markov_count(1_000_000, 3, 3), 2643);
+    // Three outputs and one input: rows 3 x 84 and columns 251 (1.59e7), 335 blocks:
+    // 333 * 16 + 3 = 5331. Six hundred of each: no split fits, the classical 40 blocks:
+    // 38 * 16 + 3 = 611.
+    assert_eq!(sizing_markov_count(1_000_000, 3, 1), 5331);
+    assert_eq!(sizing_markov_count(1_000_000, 600, 600), 611);
     // Never fewer than the classical 40 blocks' 43.
     assert_eq!(sizing_markov_count(60, 1, 1), 43);
 }
