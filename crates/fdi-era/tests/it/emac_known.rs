@@ -136,4 +136,7 @@ fn a_pole_at_one_has_no_frequency_and_no_damping() {
     let m = &modes[0];
     assert_eq!((m.natural_frequency_hz, m.damping_ratio), (0.0, 0.0));
     assert!(!m.oscillatory && !m.stable);
+    // Its response never decays: over the 1000-sample horizon of a realization without
+    // Hankel blocks it sums to |c| |b| 1000 (not the geometric series' 0/0).
+    assert_eq!(m.contribution, 1000.0);
 }
