@@ -198,3 +198,36 @@ fn markov_parameters_read_back_as_written() {
         "{err}"
     );
 }
+
+#[test]
+fn a_modes_shape_peaks_at_one_and_keeps_its_residue() {
+    // Real poles, so each mode's residue is C's column times B's row for its pole: its shape
+    // is that column over its largest entry, its participation the row times that entry.
+    let s = diagonal_system();
+    let modes = s.modes().unwrap();
+    assert_eq!(modes.len(), 3);
+    for mode in &modes {
+        let p = POLES
+            .iter()
+            .position(|q| (mode.eigenvalue.re - q).abs() < 1e-14)
+            .unwrap();
+        let peak = mode.shape.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        assert!(
+            (peak - 1.0).abs() < 1e-15,
+            "pole {}: {:?}",
+            POLES[p],
+            mode.shape
+        );
+        for i in 0..2 {
+            for j in 0..2 {
+                let residue = mode.shape[i] * mode.participation[j];
+                let want = s.c[(i, p)] * s.b[(p, j)];
+                assert!((residue.re - want).abs() < 1e-14 && residue.im.abs() < 1e-14);
+            }
+        }
+    }
+    // The pole -0.5's column of C is (-2, 4): the shape is (-0.5, 1), B's row (0, 1) times 4.
+    let m = modes.iter().find(|m| m.eigenvalue.re < 0.0).unwrap();
+    assert!((m.shape[0].re + 0.5).abs() < 1e-14 && (m.shape[1].re - 1.0).abs() < 1e-14);
+    assert!((m.participation[1].re - 4.0).abs() < 1e-14);
+}
