@@ -323,6 +323,18 @@ fn the_decay_horizon_is_where_the_scatter_takes_over() {
     assert_eq!(choice.decay_samples, Some(399));
     assert_eq!(choice.limit, SpanLimit::Available);
     assert_eq!((choice.size.alpha, choice.size.beta), (200, 199));
+    // A response that stops at lag 300, twice: where neither energy nor scatter is left,
+    // nothing stands out; the last window still reaching lag 299 ends at 311.
+    let ringing = modal_markov(&[16.0], 1000, 1);
+    let stopped = MarkovParameters::new(
+        DT,
+        (0..1000)
+            .map(|k| ringing.get(k) * if k < 300 { 1.0 } else { 0.0 })
+            .collect(),
+    )
+    .unwrap();
+    let choice = choose_hankel(&[stopped.clone(), stopped], None).unwrap();
+    assert_eq!(choice.decay_samples, Some(311));
     let markov = modal_markov(&[16.0, 128.0], 1000, 1);
     // Cut at 287 samples: 144 + 143 blocks.
     let choice = choose_hankel(&split_at(&markov, 300), None).unwrap();
