@@ -230,4 +230,14 @@ fn a_modes_shape_peaks_at_one_and_keeps_its_residue() {
     let m = modes.iter().find(|m| m.eigenvalue.re < 0.0).unwrap();
     assert!((m.shape[0].re + 0.5).abs() < 1e-14 && (m.shape[1].re - 1.0).abs() < 1e-14);
     assert!((m.participation[1].re - 4.0).abs() < 1e-14);
+    // A mode no sensor sees has a zero shape, not 0/0.
+    let mut blind = diagonal_system();
+    blind.c[(0, 2)] = 0.0;
+    blind.c[(1, 2)] = 0.0;
+    let modes = blind.modes().unwrap();
+    let unseen = modes
+        .iter()
+        .find(|m| (m.eigenvalue.re - 0.3).abs() < 1e-14)
+        .unwrap();
+    assert_eq!(unseen.shape, vec![faer::c64::new(0.0, 0.0); 2]);
 }
