@@ -175,17 +175,27 @@ mod tests {
         MarkovParameters::new(0.01, blocks).unwrap()
     }
 
-    #[test]
-    fn an_odd_count_of_identified_directions_rounds_down_to_even() {
+    /// The noise-free reference, its 8 x 8 Hankel size and that matrix's SVD.
+    fn noise_free_reference() -> (
+        MarkovParameters,
+        HankelSize,
+        faer::linalg::solvers::Svd<f64>,
+    ) {
         let reference = markov(0.0, 1);
-        let tests: Vec<MarkovParameters> = (2..6).map(|s| markov(1e-9, s)).collect();
-        let tests: Vec<&MarkovParameters> = tests.iter().collect();
         let size = HankelSize {
             alpha: 8,
             beta: 8,
             stride: 1,
         };
         let svd = hankel_strided(&reference, 8, 8, 1, 0).thin_svd().unwrap();
+        (reference, size, svd)
+    }
+
+    #[test]
+    fn an_odd_count_of_identified_directions_rounds_down_to_even() {
+        let (reference, size, svd) = noise_free_reference();
+        let tests: Vec<MarkovParameters> = (2..6).map(|s| markov(1e-9, s)).collect();
+        let tests: Vec<&MarkovParameters> = tests.iter().collect();
         // Three directions stand far above noise of 1e-9: the mode's two and the pole's one.
         assert_eq!(
             super::identified_order(&tests, &reference, &svd, size, 8, 1.0),
@@ -210,13 +220,7 @@ mod tests {
 
     #[test]
     fn the_noise_is_read_from_eight_tests_spread_over_the_set() {
-        let reference = markov(0.0, 1);
-        let size = HankelSize {
-            alpha: 8,
-            beta: 8,
-            stride: 1,
-        };
-        let svd = hankel_strided(&reference, 8, 8, 1, 0).thin_svd().unwrap();
+        let (reference, size, svd) = noise_free_reference();
         // Of ten tests, the eight read are i * 9 / 7 for i = 0..8: 0, 1, 2, 3, 5, 6, 7, 9.
         // Tests 4 and 8 as loud as the response are never read; test 5 is.
         let order_with_loud = |loud: &[usize]| {
@@ -240,13 +244,7 @@ mod tests {
 
     #[test]
     fn the_order_falls_with_the_noise_scale_and_copies_of_a_test_count_as_one() {
-        let reference = markov(0.0, 1);
-        let size = HankelSize {
-            alpha: 8,
-            beta: 8,
-            stride: 1,
-        };
-        let svd = hankel_strided(&reference, 8, 8, 1, 0).thin_svd().unwrap();
+        let (reference, size, svd) = noise_free_reference();
         let test = markov(0.01, 7);
         let (one, four) = (vec![&test], vec![&test; 4]);
         // Scales 2^(k/2): the noise's RMS over the tests read is what counts, so four copies
